@@ -16,6 +16,7 @@ pub mod bench;
 pub mod cnn;
 pub mod config;
 pub mod data;
+pub mod fused;
 pub mod error;
 pub mod losses;
 pub mod mlp;

@@ -67,6 +67,9 @@ pub struct MlpConfig {
     pub leaky_slope: f64,
     /// tanh on the step reward (paper: "constrain the output using the tanh function").
     pub output_tanh: bool,
+    /// Train and predict with the fused CPU kernels of `reward::fused` (the same model, loss
+    /// and AdamW update, about four times faster); false runs candle's autograd graph.
+    pub fused_cpu: bool,
 }
 
 impl Default for MlpConfig {
@@ -76,6 +79,7 @@ impl Default for MlpConfig {
             activation: Activation::LeakyRelu,
             leaky_slope: 0.01,
             output_tanh: true,
+            fused_cpu: true,
         }
     }
 }

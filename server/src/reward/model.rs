@@ -14,7 +14,8 @@ use candle_nn::{VarBuilder, VarMap};
 use serde::{Deserialize, Serialize};
 
 use super::cnn::{RewardCnn, SaliencyNet};
-use super::config::{ModelKind, TrainConfig};
+use super::config::{DeviceKind, ModelKind, TrainConfig};
+use super::fused::FusedMlp;
 use super::data::{ObsSpec, Observations, Steps};
 use super::error::{Result, config_err, data_err};
 use super::mlp::RewardMlp;
@@ -48,6 +49,17 @@ impl Params {
     pub fn vars(&self) -> Result<Vec<Var>> {
         match self {
             Params::Trainable(map) => nn::sorted_vars(map),
+            Params::Frozen(_) => Err(config_err("a loaded model cannot be trained further")),
+        }
+    }
+
+    pub fn named_vars(&self) -> Result<HashMap<String, Var>> {
+        match self {
+            Params::Trainable(map) => Ok(map
+                .data()
+                .lock()
+                .map_err(|_| candle_core::Error::Msg("variable store lock poisoned".into()))?
+                .clone()),
             Params::Frozen(_) => Err(config_err("a loaded model cannot be trained further")),
         }
     }
@@ -116,7 +128,7 @@ impl InputSpec {
         Ok(())
     }
 
-    fn vector_in_dim(&self) -> Result<usize> {
+    pub fn vector_in_dim(&self) -> Result<usize> {
         match self.obs {
             ObsSpec::Vector { dim } => Ok(dim + self.act_dim + self.cond_dim),
             ObsSpec::Image { .. } => Err(config_err(
@@ -352,6 +364,23 @@ impl RewardEnsemble {
 
     pub fn member_vars(&self, i: usize) -> Result<Vec<Var>> {
         self.params[i].vars()
+    }
+
+    pub fn member_named_vars(&self, i: usize) -> Result<HashMap<String, Var>> {
+        self.params[i].named_vars()
+    }
+
+    /// Member `i` as the fused CPU kernels' arrays, when it is an MLP with `mlp.fused_cpu` on.
+    pub fn fused_member(&self, i: usize) -> Result<Option<FusedMlp>> {
+        if self.cfg.kind != ModelKind::Mlp
+            || !self.cfg.mlp.fused_cpu
+            || self.cfg.device != DeviceKind::Cpu
+        {
+            return Ok(None);
+        }
+        let tensors = self.params[i].tensors()?;
+        let d = self.spec.vector_in_dim()?;
+        Ok(Some(FusedMlp::from_tensors(&tensors, "", &self.cfg.mlp, d)?))
     }
 
     /// Scores of segments `starts` (length `spec.seg_len`) under member `i`, `[B]`;

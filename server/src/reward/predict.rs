@@ -12,6 +12,7 @@ use candle_core::{Device, Tensor};
 use super::config::ModelKind;
 use super::data::{ObsSpec, Observations, Steps};
 use super::error::{Result, config_err, data_err};
+use super::fused::FusedMlp;
 use super::model::{AttributeModel, KeypointModel, RewardEnsemble, RewardNet, SaliencyModel};
 use super::transformer::PtBatch;
 
@@ -34,6 +35,8 @@ pub struct Relabeler<'m> {
     ctx_pos: Vec<u32>,
     /// Episode timestep of the next step pushed.
     next_t: u32,
+    /// The members as fused CPU kernels (MLP models with `mlp.fused_cpu`).
+    fused: Option<Vec<FusedMlp>>,
 }
 
 impl<'m> Relabeler<'m> {
@@ -44,7 +47,7 @@ impl<'m> Relabeler<'m> {
                 "this reward model is conditioned on attributes; use Relabeler::conditioned",
             ));
         }
-        Ok(Self::build(model, None, batch))
+        Self::build(model, None, batch)
     }
 
     /// For attribute-conditioned reward models: every step gets the same target vector.
@@ -56,17 +59,20 @@ impl<'m> Relabeler<'m> {
                 model.spec.cond_dim
             )));
         }
-        Ok(Self::build(model, Some(target), batch))
+        Self::build(model, Some(target), batch)
     }
 
-    fn build(model: &'m RewardEnsemble, cond: Option<Vec<f32>>, batch: usize) -> Self {
+    fn build(model: &'m RewardEnsemble, cond: Option<Vec<f32>>, batch: usize) -> Result<Self> {
         let window = model
             .cfg
             .transformer
             .window
             .unwrap_or(model.spec.seg_len)
             .max(1);
-        Self {
+        let fused = (0..model.len())
+            .map(|i| model.fused_member(i))
+            .collect::<Result<Option<Vec<_>>>>()?;
+        Ok(Self {
             model,
             cond,
             batch: batch.max(1),
@@ -75,7 +81,8 @@ impl<'m> Relabeler<'m> {
             ctx_act: Vec::new(),
             ctx_pos: Vec::new(),
             next_t: 0,
-        }
+            fused,
+        })
     }
 
     /// Rewards of the next transitions, appended to `out`. `episode_ends` (terminals |
@@ -147,6 +154,15 @@ impl<'m> Relabeler<'m> {
     fn chunk(&mut self, obs: ObsChunk, act: &[f32], ends: &[bool], n: usize) -> Result<Vec<f32>> {
         let k = self.model.len() as f32;
         let mut acc = vec![0f32; n];
+        if let (Some(fused), ObsChunk::Vector(o)) = (&self.fused, obs) {
+            let x = self.vector_rows(o, act, n)?;
+            let mut r = vec![0f32; n];
+            for m in fused {
+                m.predict(&x, &mut r);
+                acc.iter_mut().zip(&r).for_each(|(a, v)| *a += v / k);
+            }
+            return Ok(acc);
+        }
         match self.model.kind() {
             ModelKind::Mlp | ModelKind::Cnn => {
                 let x = self.pointwise_input(obs, act, n)?;
@@ -171,21 +187,30 @@ impl<'m> Relabeler<'m> {
         Ok(acc)
     }
 
+    /// Rows concat(obs, act, cond) of `n` vector transitions.
+    fn vector_rows(&self, o: &[f32], act: &[f32], n: usize) -> Result<Vec<f32>> {
+        let ObsSpec::Vector { dim } = self.model.spec.obs else {
+            return Err(data_err("the model expects image observations"));
+        };
+        let ad = self.model.spec.act_dim;
+        let cd = self.cond.as_ref().map_or(0, |c| c.len());
+        let mut rows = Vec::with_capacity(n * (dim + ad + cd));
+        for t in 0..n {
+            rows.extend_from_slice(&o[t * dim..(t + 1) * dim]);
+            rows.extend_from_slice(&act[t * ad..(t + 1) * ad]);
+            if let Some(c) = &self.cond {
+                rows.extend_from_slice(c);
+            }
+        }
+        Ok(rows)
+    }
+
     fn pointwise_input(&self, obs: ObsChunk, act: &[f32], n: usize) -> Result<Tensor> {
         let spec = &self.model.spec;
         match (obs, &spec.obs) {
-            (ObsChunk::Vector(o), ObsSpec::Vector { dim }) => {
-                let ad = spec.act_dim;
-                let cd = self.cond.as_ref().map_or(0, |c| c.len());
-                let d = dim + ad + cd;
-                let mut rows = Vec::with_capacity(n * d);
-                for t in 0..n {
-                    rows.extend_from_slice(&o[t * dim..(t + 1) * dim]);
-                    rows.extend_from_slice(&act[t * ad..(t + 1) * ad]);
-                    if let Some(c) = &self.cond {
-                        rows.extend_from_slice(c);
-                    }
-                }
+            (ObsChunk::Vector(o), ObsSpec::Vector { .. }) => {
+                let rows = self.vector_rows(o, act, n)?;
+                let d = rows.len() / n.max(1);
                 Ok(Tensor::from_vec(rows, (n, d), &Device::Cpu)?)
             }
             (

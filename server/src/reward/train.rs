@@ -27,14 +27,15 @@ use serde::{Deserialize, Serialize};
 use super::cnn::SaliencyNet;
 use super::config::{ModelKind, TrainConfig};
 use super::data::{
-    AttributeSet, KeypointSet, Observations, PairSet, RatingSet, VisualSet, split_indices,
+    AttributeSet, KeypointSet, Observations, PairSet, RatingSet, Steps, VisualSet, split_indices,
 };
+use super::fused::{FusedMlp, FusedTrainer};
 use super::error::{Result, RewardError, config_err, data_err};
 use super::losses;
 use super::mlp::RewardMlp;
 use super::model::{
     AttributeModel, AttributeNorm, InputSpec, KeypointModel, Model, RewardEnsemble, SaliencyModel,
-    StepIndex, ZetaModel, build_fresh, build_frozen, member_seed,
+    StepIndex, ZetaModel, build_fresh, build_frozen, member_seed, vector_rows,
 };
 use super::nn::FastRng;
 
@@ -192,9 +193,7 @@ fn run_epochs(
         .into_iter()
         .map(|v| AdamW::new(v, params.clone()))
         .collect::<candle_core::Result<Vec<_>>>()?;
-    let mut shuffles: Vec<ChaCha8Rng> = (0..opts.len())
-        .map(|i| ChaCha8Rng::seed_from_u64(member_seed(seed, i) ^ 0x5817_FF1E))
-        .collect();
+    let mut shuffles = shuffle_rngs(seed, opts.len());
     let mut drops: Vec<FastRng> = (0..opts.len())
         .map(|i| FastRng::new(member_seed(seed, i) ^ 0x0D40_90A7))
         .collect();
@@ -212,17 +211,29 @@ fn run_epochs(
                     continue;
                 };
                 let value = loss.to_scalar::<f32>()? as f64;
-                if !value.is_finite() {
-                    return Err(data_err(format!(
-                        "training diverged (loss {value}) in epoch {epoch}; lower the learning rate"
-                    )));
-                }
+                check_finite(value, epoch)?;
                 opts[m].backward_step(&loss)?;
                 loss_sum += value;
                 batches += 1;
             }
         }
         let metrics = eval()?;
+        run.end_epoch(stage, epoch, epochs, loss_sum, batches, metrics)?;
+    }
+    Ok(())
+}
+
+impl Run<'_, '_> {
+    /// Record an epoch and report it; a `Break` from the callback cancels the run.
+    fn end_epoch(
+        &mut self,
+        stage: &str,
+        epoch: usize,
+        epochs: usize,
+        loss_sum: f64,
+        batches: usize,
+        metrics: Metrics,
+    ) -> Result<()> {
         let report = EpochReport {
             stage: stage.to_string(),
             epoch,
@@ -236,14 +247,112 @@ fn run_epochs(
             val_accuracy: metrics.accuracy,
             val_accuracy_decisive: metrics.decisive,
             val_count: metrics.count,
-            elapsed_s: run.start.elapsed().as_secs_f64(),
+            elapsed_s: self.start.elapsed().as_secs_f64(),
         };
-        run.history.push(report.clone());
-        if (run.progress)(report).is_break() {
+        self.history.push(report.clone());
+        if (self.progress)(report).is_break() {
             return Err(RewardError::Cancelled);
         }
+        Ok(())
+    }
+}
+
+fn check_finite(value: f64, epoch: usize) -> Result<()> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(data_err(format!(
+            "training diverged (loss {value}) in epoch {epoch}; lower the learning rate"
+        )))
+    }
+}
+
+fn shuffle_rngs(seed: u64, members: usize) -> Vec<ChaCha8Rng> {
+    (0..members)
+        .map(|i| ChaCha8Rng::seed_from_u64(member_seed(seed, i) ^ 0x5817_FF1E))
+        .collect()
+}
+
+/// Comparative training of an MLP ensemble on the fused CPU kernels: the same batches (same
+/// shuffles), loss and update as the candle path of [`run_epochs`], several times faster.
+fn fused_comparative_epochs(
+    run: &mut Run,
+    ens: &RewardEnsemble,
+    set: &PairSet,
+    train_idx: &[usize],
+    val_idx: &[usize],
+) -> Result<()> {
+    let cfg = run.cfg;
+    let mut trainers = (0..ens.len())
+        .map(|i| {
+            let net = ens
+                .fused_member(i)?
+                .ok_or_else(|| config_err("member is not a fused MLP"))?;
+            Ok(FusedTrainer::new(net, cfg.lr, cfg.weight_decay))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let mut shuffles = shuffle_rngs(cfg.seed, trainers.len());
+    let len = set.seg_len;
+    let val_starts0: Vec<usize> = val_idx.iter().map(|&i| set.pairs[i].start0).collect();
+    let val_starts1: Vec<usize> = val_idx.iter().map(|&i| set.pairs[i].start1).collect();
+    let val_labels: Vec<[f32; 2]> = val_idx.iter().map(|&i| set.pairs[i].label).collect();
+    for epoch in 1..=cfg.epochs {
+        let (mut loss_sum, mut batches) = (0f64, 0usize);
+        for (m, trainer) in trainers.iter_mut().enumerate() {
+            let mut order: Vec<usize> = (0..train_idx.len()).collect();
+            order.shuffle(&mut shuffles[m]);
+            for chunk in order.chunks(cfg.batch_size) {
+                if run.cancel.load(Ordering::Relaxed) {
+                    return Err(RewardError::Cancelled);
+                }
+                let pairs: Vec<_> = chunk.iter().map(|&j| set.pairs[train_idx[j]]).collect();
+                let starts: Vec<usize> = pairs
+                    .iter()
+                    .map(|p| p.start0)
+                    .chain(pairs.iter().map(|p| p.start1))
+                    .collect();
+                let x = vector_rows(&set.steps, &starts, len, None)?;
+                let labels: Vec<[f32; 2]> = pairs.iter().map(|p| p.label).collect();
+                let value = trainer.step_bradley_terry(&x, len, &labels)?;
+                check_finite(value, epoch)?;
+                loss_sum += value;
+                batches += 1;
+            }
+        }
+        let metrics = if val_idx.is_empty() {
+            Metrics::default()
+        } else {
+            let nets: Vec<&FusedMlp> = trainers.iter().map(|t| &t.net).collect();
+            let s0 = fused_scores(&nets, &set.steps, &val_starts0, len)?;
+            let s1 = fused_scores(&nets, &set.steps, &val_starts1, len)?;
+            comparative_metrics(&s0, &s1, &val_labels, cfg.tie_band)
+        };
+        run.end_epoch("reward", epoch, cfg.epochs, loss_sum, batches, metrics)?;
+    }
+    for (i, t) in trainers.iter().enumerate() {
+        t.net.store(&ens.member_named_vars(i)?, &cfg.mlp)?;
     }
     Ok(())
+}
+
+/// Ensemble-mean segment scores on the fused kernels.
+fn fused_scores(nets: &[&FusedMlp], steps: &Steps, starts: &[usize], len: usize) -> Result<Vec<f32>> {
+    let mut out = Vec::with_capacity(starts.len());
+    let k = nets.len() as f32;
+    let mut r = Vec::new();
+    for chunk in starts.chunks(256) {
+        let x = vector_rows(steps, chunk, len, None)?;
+        let mut acc = vec![0f32; chunk.len()];
+        r.resize(chunk.len() * len, 0.0);
+        for net in nets {
+            net.predict(&x, &mut r);
+            for (a, seg) in acc.iter_mut().zip(r.chunks_exact(len)) {
+                *a += seg.iter().sum::<f32>() / k;
+            }
+        }
+        out.extend(acc);
+    }
+    Ok(out)
 }
 
 fn pair_target(labels: &[[f32; 2]]) -> Result<Tensor> {
@@ -311,6 +420,15 @@ fn train_comparative(set: &PairSet, run: &mut Run) -> Result<(Model, Task, usize
     }
     let spec = input_spec(&set.steps, set.seg_len, 0);
     let ens = RewardEnsemble::new(cfg, spec)?;
+    if ens.fused_member(0)?.is_some() {
+        fused_comparative_epochs(run, &ens, set, &train_idx, &val_idx)?;
+        return Ok((
+            Model::Reward(ens.freeze()?),
+            Task::Comparative,
+            train_idx.len(),
+            val_idx.len(),
+        ));
+    }
     let index = StepIndex::new(&set.steps);
     let vars = (0..ens.len())
         .map(|i| ens.member_vars(i))

@@ -530,6 +530,7 @@ pub fn scatter_title(r: Option<f64>) -> String {
 /// Readable names for the settings a run was started with.
 fn setting_label(key: &str) -> String {
     match key {
+        "kind" => "Architecture".into(),
         "epochs" => "Epochs".into(),
         "lr" => "Learning rate".into(),
         "batch_size" => "Batch size".into(),
@@ -541,24 +542,41 @@ fn setting_label(key: &str) -> String {
     }
 }
 
-/// `(label, value)` rows of a settings object, in key order; nested objects as compact JSON.
+/// `(label, value)` rows of a run's settings, in key order: the top-level values and the
+/// section of the chosen architecture (`kind`); the other architectures' sections are left out,
+/// since they did not apply to this run.
 pub fn settings_rows(settings: &Value) -> Vec<(String, String)> {
     let Some(map) = settings.as_object() else {
         return Vec::new();
     };
-    map.iter()
-        .map(|(k, v)| {
-            let value = match v {
-                Value::String(s) => s.clone(),
-                Value::Number(n) => match n.as_f64() {
-                    Some(f) if n.is_f64() => format_value(f, 6),
-                    _ => n.to_string(),
-                },
-                other => other.to_string(),
-            };
-            (setting_label(k), value)
-        })
-        .collect()
+    let kind = map.get("kind").and_then(Value::as_str);
+    let mut rows = Vec::new();
+    for (k, v) in map {
+        match v {
+            Value::Object(section) => {
+                if Some(k.as_str()) == kind {
+                    rows.extend(
+                        section
+                            .iter()
+                            .map(|(sk, sv)| (setting_label(sk), value_text(sv))),
+                    );
+                }
+            }
+            _ => rows.push((setting_label(k), value_text(v))),
+        }
+    }
+    rows
+}
+
+fn value_text(v: &Value) -> String {
+    match v {
+        Value::String(s) => s.clone(),
+        Value::Number(n) => match n.as_f64() {
+            Some(f) if n.is_f64() => format_value(f, 6),
+            _ => n.to_string(),
+        },
+        other => other.to_string(),
+    }
 }
 
 #[cfg(test)]
@@ -598,17 +616,22 @@ mod tests {
             "True vs learned step reward (Pearson r = 0.873)"
         );
         assert_eq!(scatter_title(None), "True vs learned step reward");
-        let rows = settings_rows(
-            &json!({"lr": 0.0003, "epochs": 50, "hidden": [256, 256], "device": "cpu", "tie_band": 0.1}),
-        );
+        let rows = settings_rows(&json!({
+            "kind": "mlp", "lr": 0.0003, "epochs": 50, "device": "cpu", "tie_band": 0.1,
+            "mlp": {"hidden": [256, 256]},
+            "transformer": {"n_head": 4},
+            "cnn": {"convs": []},
+        }));
+        let text = |a: &str, b: &str| (a.to_string(), b.to_string());
         assert_eq!(
             rows,
             vec![
-                ("device".to_string(), "cpu".to_string()),
-                ("Epochs".to_string(), "50".to_string()),
-                ("hidden".to_string(), "[256,256]".to_string()),
-                ("Learning rate".to_string(), "0.0003".to_string()),
-                ("tie band".to_string(), "0.1".to_string()),
+                text("device", "cpu"),
+                text("Epochs", "50"),
+                text("Architecture", "mlp"),
+                text("Learning rate", "0.0003"),
+                text("hidden", "[256,256]"),
+                text("tie band", "0.1"),
             ]
         );
         assert!(settings_rows(&Value::Null).is_empty());
