@@ -59,6 +59,10 @@ pub struct BenchArgs {
     /// Transitions to relabel.
     #[arg(long, default_value_t = 1_000_000)]
     relabel_steps: usize,
+    /// Also time the MLP on candle's autograd graph (`mlp.fused_cpu = false`), the baseline
+    /// of the fused kernels.
+    #[arg(long)]
+    candle_baseline: bool,
 }
 
 /// The dataset's steps and rewards, from a file or the store. For a store dataset also the
@@ -219,6 +223,7 @@ pub async fn bench(args: BenchArgs) -> anyhow::Result<()> {
         skip_transformer: args.skip_transformer,
         relabel_steps: args.relabel_steps,
         relabel_steps_transformer: args.relabel_steps.min(100_000),
+        candle_baseline: args.candle_baseline,
         ..BenchConfig::default()
     };
     let report =

@@ -34,6 +34,8 @@ pub struct BenchConfig {
     pub mlp_epochs: usize,
     pub transformer_epochs: usize,
     pub skip_transformer: bool,
+    /// Also time the MLP on candle's autograd graph instead of the fused kernels.
+    pub candle_baseline: bool,
 }
 
 impl Default for BenchConfig {
@@ -52,6 +54,7 @@ impl Default for BenchConfig {
             mlp_epochs: 1,
             transformer_epochs: 1,
             skip_transformer: false,
+            candle_baseline: false,
         }
     }
 }
@@ -62,6 +65,9 @@ pub struct BenchReport {
     pub train_pairs: usize,
     pub mlp_epoch_s: f64,
     pub mlp_relabel_tps: f64,
+    /// The same MLP epoch and relabelling on candle's autograd graph (`--candle-baseline`).
+    pub mlp_candle_epoch_s: Option<f64>,
+    pub mlp_candle_relabel_tps: Option<f64>,
     pub transformer_epoch_s: Option<f64>,
     pub transformer_relabel_tps: Option<f64>,
 }
@@ -138,32 +144,52 @@ pub fn run(cfg: &BenchConfig, log: &mut dyn FnMut(&str)) -> Result<BenchReport> 
         "workload: {train_pairs} training pairs x 2 segments x {} steps, obs {}, act {}; {threads} threads",
         cfg.seg_len, cfg.obs_dim, cfg.act_dim
     ));
-    let epoch_time =
-        |kind: ModelKind, epochs: usize, log: &mut dyn FnMut(&str)| -> Result<(f64, Model)> {
-            let mut tc = TrainConfig::for_kind(kind);
-            tc.epochs = epochs.max(1);
-            tc.val_fraction = cfg.val_fraction;
-            let mut times = Vec::new();
-            let mut last = 0.0;
-            let trained = train(TrainingSet::Comparative(&set), &tc, &mut |r| {
-                times.push(r.elapsed_s - last);
-                last = r.elapsed_s;
-                ControlFlow::Continue(())
-            })?;
-            let best = times.iter().copied().fold(f64::INFINITY, f64::min);
-            log(&format!(
-                "{}: {best:.2} s per epoch (ensemble of {}, incl. validation), epochs {times:?}",
-                kind.as_str(),
-                tc.ensemble_size
-            ));
-            Ok((best, trained.model))
+    let epoch_time = |kind: ModelKind,
+                      fused: bool,
+                      epochs: usize,
+                      log: &mut dyn FnMut(&str)|
+     -> Result<(f64, Model)> {
+        let mut tc = TrainConfig::for_kind(kind);
+        tc.mlp.fused_cpu = fused;
+        tc.epochs = epochs.max(1);
+        tc.val_fraction = cfg.val_fraction;
+        let mut times = Vec::new();
+        let mut last = 0.0;
+        let trained = train(TrainingSet::Comparative(&set), &tc, &mut |r| {
+            times.push(r.elapsed_s - last);
+            last = r.elapsed_s;
+            ControlFlow::Continue(())
+        })?;
+        let best = times.iter().copied().fold(f64::INFINITY, f64::min);
+        let path = match kind {
+            ModelKind::Mlp if fused => " (fused CPU kernels)",
+            ModelKind::Mlp => " (candle autograd graph)",
+            _ => "",
         };
-    let (mlp_epoch_s, mlp) = epoch_time(ModelKind::Mlp, cfg.mlp_epochs, log)?;
+        log(&format!(
+            "{}{path}: {best:.2} s per epoch (ensemble of {}, incl. validation), epochs {times:?}",
+            kind.as_str(),
+            tc.ensemble_size
+        ));
+        Ok((best, trained.model))
+    };
+    let (mlp_epoch_s, mlp) = epoch_time(ModelKind::Mlp, true, cfg.mlp_epochs, log)?;
     let mlp_relabel_tps = relabel_tps(&mlp, &set.steps, cfg.relabel_steps, cfg.relabel_batch)?;
-    log(&format!("mlp relabel: {mlp_relabel_tps:.0} transitions/s"));
+    log(&format!(
+        "mlp relabel (fused): {mlp_relabel_tps:.0} transitions/s"
+    ));
+    let (mut mlp_candle_epoch_s, mut mlp_candle_relabel_tps) = (None, None);
+    if cfg.candle_baseline {
+        let (s, m) = epoch_time(ModelKind::Mlp, false, cfg.mlp_epochs, log)?;
+        let tps = relabel_tps(&m, &set.steps, cfg.relabel_steps, cfg.relabel_batch)?;
+        log(&format!(
+            "mlp relabel (candle graph): {tps:.0} transitions/s"
+        ));
+        (mlp_candle_epoch_s, mlp_candle_relabel_tps) = (Some(s), Some(tps));
+    }
     let (mut transformer_epoch_s, mut transformer_relabel_tps) = (None, None);
     if !cfg.skip_transformer {
-        let (s, pt) = epoch_time(ModelKind::Transformer, cfg.transformer_epochs, log)?;
+        let (s, pt) = epoch_time(ModelKind::Transformer, true, cfg.transformer_epochs, log)?;
         transformer_epoch_s = Some(s);
         let tps = relabel_tps(
             &pt,
@@ -179,6 +205,8 @@ pub fn run(cfg: &BenchConfig, log: &mut dyn FnMut(&str)) -> Result<BenchReport> 
         train_pairs,
         mlp_epoch_s,
         mlp_relabel_tps,
+        mlp_candle_epoch_s,
+        mlp_candle_relabel_tps,
         transformer_epoch_s,
         transformer_relabel_tps,
     })

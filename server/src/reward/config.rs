@@ -245,6 +245,10 @@ pub struct TrainConfig {
     pub tie_band: f32,
     /// Drop (0.5, 0.5) labels from training (the reference transformer code does; off here).
     pub drop_ties: bool,
+    /// Train reward ensembles on per-dimension standardised observations and actions, folded
+    /// into the first layer at the end (see `reward::normalize`); not in the reference code.
+    #[serde(default = "default_true")]
+    pub normalize_inputs: bool,
     #[serde(default)]
     pub mlp: MlpConfig,
     #[serde(default)]
@@ -257,6 +261,10 @@ pub struct TrainConfig {
     pub attribute: AttributeConfig,
     #[serde(default)]
     pub saliency: SaliencyConfig,
+}
+
+fn default_true() -> bool {
+    true
 }
 
 impl TrainConfig {
@@ -274,6 +282,7 @@ impl TrainConfig {
             device: DeviceKind::Cpu,
             tie_band: 0.1,
             drop_ties: false,
+            normalize_inputs: true,
             mlp: MlpConfig::default(),
             cnn: CnnConfig::default(),
             transformer: TransformerConfig::default(),

@@ -5,10 +5,12 @@
 //! products and the rest in full-size elementwise temporaries, allocator page faults and thread
 //! barriers between ops. This runs the same network (the parameters `l{i}.weight`, `l{i}.bias`,
 //! `head.*` of [`super::mlp::RewardMlp`], the same loss and candle's AdamW update) as one gemm
-//! per layer and direction with the bias folded into the product, activation derivatives
-//! applied in place, and buffers kept across batches. Rows are split across threads by whole
-//! segments, so each thread runs the whole stack on its share without barriers, and the weight
-//! gradients are reduced once per batch. The tests check it against candle's autograd.
+//! per layer and direction; bias, activation and its derivative, and the bias gradient are each
+//! one vectorised pass (AVX-512 or AVX2 when the CPU has it: the crate itself is built for
+//! baseline x86-64). Every thread takes whole pairs of the batch and runs forward, loss and
+//! backward over a few pairs at a time, so the activations stay in cache and threads never wait
+//! for each other inside a batch; their weight gradients are summed once per batch. The tests
+//! check gradients and updates against candle's autograd and optimiser.
 
 use std::collections::HashMap;
 
@@ -18,6 +20,40 @@ use rayon::prelude::*;
 
 use super::config::{Activation, MlpConfig};
 use super::error::{Result, config_err, data_err};
+
+/// Compile an elementwise kernel for AVX-512 and AVX2+FMA as well as baseline x86-64, and pick
+/// the best the CPU supports at run time.
+macro_rules! simd_kernel {
+    ($(#[$m:meta])* fn $name:ident($($arg:ident: $ty:ty),* $(,)?) $body:block) => {
+        $(#[$m])*
+        fn $name($($arg: $ty),*) {
+            #[inline(always)]
+            fn body($($arg: $ty),*) $body
+            #[cfg(target_arch = "x86_64")]
+            {
+                #[target_feature(enable = "avx512f")]
+                unsafe fn v4($($arg: $ty),*) {
+                    body($($arg),*)
+                }
+                #[target_feature(enable = "avx2,fma")]
+                unsafe fn v3($($arg: $ty),*) {
+                    body($($arg),*)
+                }
+                if std::arch::is_x86_feature_detected!("avx512f") {
+                    // SAFETY: the CPU supports the features v4 is compiled for.
+                    return unsafe { v4($($arg),*) };
+                }
+                if std::arch::is_x86_feature_detected!("avx2")
+                    && std::arch::is_x86_feature_detected!("fma")
+                {
+                    // SAFETY: as above, for v3.
+                    return unsafe { v3($($arg),*) };
+                }
+            }
+            body($($arg),*)
+        }
+    };
+}
 
 /// One affine layer, weight row-major `[out, in]` as in candle's `Linear`.
 #[derive(Clone, Debug)]
@@ -69,7 +105,9 @@ impl FusedMlp {
             let w = tensor_vec(get("weight")?)?;
             let b = tensor_vec(get("bias")?)?;
             if w.len() != out * d || b.len() != out {
-                return Err(config_err(format!("tensor {prefix}{name} has the wrong shape")));
+                return Err(config_err(format!(
+                    "tensor {prefix}{name} has the wrong shape"
+                )));
             }
             layers.push(Dense {
                 in_dim: d,
@@ -125,8 +163,8 @@ impl FusedMlp {
         for (i, l) in self.layers[..n_hidden].iter().enumerate() {
             let input: &[f32] = if i == 0 { x } else { &cur[..rows * l.in_dim] };
             let dst = &mut next[..rows * l.out_dim];
-            affine(l, input, rows, dst);
-            leaky_inplace(dst, self.slope);
+            matmul_wt(l, input, rows, dst);
+            bias_leaky(dst, &l.b, self.slope);
             std::mem::swap(&mut cur, &mut next);
         }
         let head = &self.layers[n_hidden];
@@ -135,10 +173,8 @@ impl FusedMlp {
         } else {
             &cur[..rows * head.in_dim]
         };
-        affine(head, input, rows, out);
-        if self.output_tanh {
-            out.iter_mut().for_each(|v| *v = v.tanh());
-        }
+        matmul_wt(head, input, rows, out);
+        bias_head(out, head.b[0], self.output_tanh);
     }
 
     /// Step rewards for `x` (`[n, in_dim]`), rows split across the rayon pool.
@@ -148,16 +184,18 @@ impl FusedMlp {
         const CHUNK: usize = 1024;
         out.par_chunks_mut(CHUNK)
             .zip(x.par_chunks(CHUNK * d))
-            .for_each_init(Vec::new, |scratch, (o, xi)| self.forward_into(xi, o, scratch));
+            .for_each_init(Vec::new, |scratch, (o, xi)| {
+                self.forward_into(xi, o, scratch)
+            });
     }
 }
 
-/// `dst[rows, out] = input[rows, in] · Wᵀ + b` on this thread.
-fn affine(l: &Dense, input: &[f32], rows: usize, dst: &mut [f32]) {
+/// `dst[rows, out] = input[rows, in] · Wᵀ` on this thread (bias added by the next pass).
+fn matmul_wt(l: &Dense, input: &[f32], rows: usize, dst: &mut [f32]) {
     debug_assert_eq!(input.len(), rows * l.in_dim);
     debug_assert_eq!(dst.len(), rows * l.out_dim);
-    for row in dst.chunks_exact_mut(l.out_dim) {
-        row.copy_from_slice(&l.b);
+    if rows == 0 {
+        return;
     }
     // SAFETY: the slices hold exactly rows×in, out×in and rows×out elements with the strides
     // given (row-major input and dst, Wᵀ read through W's row-major layout).
@@ -169,13 +207,121 @@ fn affine(l: &Dense, input: &[f32], rows: usize, dst: &mut [f32]) {
             dst.as_mut_ptr(),
             1,
             l.out_dim as isize,
-            true,
+            false,
             input.as_ptr(),
             1,
             l.in_dim as isize,
             l.w.as_ptr(),
             l.in_dim as isize,
             1,
+            0.0,
+            1.0,
+            false,
+            false,
+            false,
+            Parallelism::None,
+        );
+    }
+}
+
+simd_kernel! {
+    /// `z ← leaky(z + b)` row by row.
+    fn bias_leaky(z: &mut [f32], b: &[f32], slope: f32) {
+        for row in z.chunks_exact_mut(b.len()) {
+            for (v, &bi) in row.iter_mut().zip(b) {
+                let x = *v + bi;
+                *v = if x < 0.0 { x * slope } else { x };
+            }
+        }
+    }
+}
+
+fn bias_head(r: &mut [f32], b: f32, tanh: bool) {
+    for v in r.iter_mut() {
+        *v = if tanh { (*v + b).tanh() } else { *v + b };
+    }
+}
+
+simd_kernel! {
+    /// `g ← g · leaky'(h)` (read from the activation's output: positive exactly where its input
+    /// was, for any slope ≥ 0) and `db += Σ_rows g`.
+    fn grad_leaky_db(g: &mut [f32], h: &[f32], slope: f32, db: &mut [f32]) {
+        let w = db.len();
+        for (row, hrow) in g.chunks_exact_mut(w).zip(h.chunks_exact(w)) {
+            for ((v, &hi), d) in row.iter_mut().zip(hrow).zip(db.iter_mut()) {
+                let x = if hi <= 0.0 { *v * slope } else { *v };
+                *v = x;
+                *d += x;
+            }
+        }
+    }
+}
+
+simd_kernel! {
+    /// The last hidden layer's dZ from the head: `g[n, j] = g_out[n] · w[j] · leaky'(h[n, j])`,
+    /// and `db += Σ_rows g`.
+    fn head_grad_leaky_db(g: &mut [f32], g_out: &[f32], w: &[f32], h: &[f32], slope: f32, db: &mut [f32]) {
+        let width = w.len();
+        for ((row, hrow), &go) in g.chunks_exact_mut(width).zip(h.chunks_exact(width)).zip(g_out) {
+            for (((v, &wj), &hi), d) in row.iter_mut().zip(w).zip(hrow).zip(db.iter_mut()) {
+                let x = go * wj;
+                let x = if hi <= 0.0 { x * slope } else { x };
+                *v = x;
+                *d += x;
+            }
+        }
+    }
+}
+
+simd_kernel! {
+    fn add_assign(a: &mut [f32], b: &[f32]) {
+        for (x, &y) in a.iter_mut().zip(b) {
+            *x += y;
+        }
+    }
+}
+
+simd_kernel! {
+    /// candle's AdamW update for one tensor (`scale_*` are the bias corrections).
+    fn adamw_update(
+        theta: &mut [f32],
+        g: &[f32],
+        m: &mut [f32],
+        v: &mut [f32],
+        hp: [f32; 7],
+    ) {
+        let [b1, b2, scale_m, scale_v, decay, lr, eps] = hp;
+        for (((t, &gi), mi), vi) in theta.iter_mut().zip(g).zip(m.iter_mut()).zip(v.iter_mut()) {
+            *mi = *mi * b1 + gi * (1.0 - b1);
+            *vi = *vi * b2 + gi * gi * (1.0 - b2);
+            let m_hat = *mi * scale_m;
+            let v_hat = *vi * scale_v;
+            *t = *t * decay - lr * (m_hat / (v_hat.sqrt() + eps));
+        }
+    }
+}
+
+/// `dW[out, in] += dZᵀ · input` on this thread.
+fn weight_grad_acc(dz: &[f32], input: &[f32], rows: usize, out: usize, inp: usize, dw: &mut [f32]) {
+    if rows == 0 {
+        return;
+    }
+    // SAFETY: dz is rows×out and input rows×in (row-major); dw is out×in row-major.
+    unsafe {
+        gemm(
+            out,
+            inp,
+            rows,
+            dw.as_mut_ptr(),
+            1,
+            inp as isize,
+            true,
+            dz.as_ptr(),
+            out as isize,
+            1,
+            input.as_ptr(),
+            1,
+            inp as isize,
             1.0,
             1.0,
             false,
@@ -186,31 +332,51 @@ fn affine(l: &Dense, input: &[f32], rows: usize, dst: &mut [f32]) {
     }
 }
 
-fn leaky_inplace(v: &mut [f32], slope: f32) {
-    for x in v.iter_mut() {
-        if *x < 0.0 {
-            *x *= slope;
-        }
+/// `dst[rows, in] = g[rows, out] · W[out, in]` on this thread.
+fn input_grad(g: &[f32], l: &Dense, rows: usize, dst: &mut [f32]) {
+    if rows == 0 {
+        return;
+    }
+    // SAFETY: g is rows×out, W is out×in, dst is rows×in, all row-major.
+    unsafe {
+        gemm(
+            rows,
+            l.in_dim,
+            l.out_dim,
+            dst.as_mut_ptr(),
+            1,
+            l.in_dim as isize,
+            false,
+            g.as_ptr(),
+            1,
+            l.out_dim as isize,
+            l.w.as_ptr(),
+            1,
+            l.in_dim as isize,
+            0.0,
+            1.0,
+            false,
+            false,
+            false,
+            Parallelism::None,
+        );
     }
 }
 
-/// Multiply a gradient by the activation's derivative, read from the activation's output
-/// (positive exactly where the input was, for any slope ≥ 0).
-fn leaky_grad_inplace(g: &mut [f32], h: &[f32], slope: f32) {
-    for (gi, &hi) in g.iter_mut().zip(h) {
-        if hi <= 0.0 {
-            *gi *= slope;
-        }
-    }
-}
+/// Rows per micro-chunk: a few pairs whose activations stay in cache through the backward
+/// pass (2000 rows × 256 × 4 B = 2 MB per layer). Measured on the bench workload.
+const MICRO_ROWS: usize = 2048;
 
-/// Per-thread buffers: the activations of its rows and its share of the gradients.
+/// Per-thread buffers: the activations of the current micro-chunk and this thread's share of
+/// the batch's gradients.
 struct Worker {
     acts: Vec<Vec<f32>>,
     r: Vec<f32>,
+    g_out: Vec<f32>,
     g_a: Vec<f32>,
     g_b: Vec<f32>,
     grads: Vec<(Vec<f32>, Vec<f32>)>,
+    loss: f64,
 }
 
 impl Worker {
@@ -218,6 +384,7 @@ impl Worker {
         Self {
             acts: vec![Vec::new(); net.layers.len() - 1],
             r: Vec::new(),
+            g_out: Vec::new(),
             g_a: Vec::new(),
             g_b: Vec::new(),
             grads: net
@@ -225,6 +392,7 @@ impl Worker {
                 .iter()
                 .map(|l| (vec![0.0; l.w.len()], vec![0.0; l.b.len()]))
                 .collect(),
+            loss: 0.0,
         }
     }
 
@@ -237,129 +405,116 @@ impl Worker {
             let dst = &mut after[0];
             dst.resize(rows * l.out_dim, 0.0);
             let input: &[f32] = if i == 0 { x } else { &before[i - 1] };
-            affine(l, input, rows, dst);
-            leaky_inplace(dst, net.slope);
+            matmul_wt(l, input, rows, dst);
+            bias_leaky(dst, &l.b, net.slope);
         }
         self.r.resize(rows, 0.0);
         let head = &net.layers[n_hidden];
-        let input: &[f32] = if n_hidden == 0 { x } else { &self.acts[n_hidden - 1] };
-        affine(head, input, rows, &mut self.r);
-        if net.output_tanh {
-            self.r.iter_mut().for_each(|v| *v = v.tanh());
-        }
+        let input: &[f32] = if n_hidden == 0 {
+            x
+        } else {
+            &self.acts[n_hidden - 1]
+        };
+        matmul_wt(head, input, rows, &mut self.r);
+        bias_head(&mut self.r, head.b[0], net.output_tanh);
     }
 
-    /// Backward from `d_score[s]` (gradient of the loss w.r.t. segment `s`'s score, segments
-    /// of `seg_len` rows) into `self.grads` (overwritten).
+    /// Backward of the current micro-chunk from `d_score[s]` (d loss / d score of segment `s`,
+    /// segments of `seg_len` rows), added to `self.grads`.
     fn backward(&mut self, net: &FusedMlp, x: &[f32], d_score: &[f32], seg_len: usize) {
         let rows = self.r.len();
         let n_hidden = net.layers.len() - 1;
-        // dL/d(head output) per row.
-        let mut g_out = std::mem::take(&mut self.g_b);
-        g_out.clear();
+        self.g_out.clear();
         for (s, &ds) in d_score.iter().enumerate() {
             for &r in &self.r[s * seg_len..(s + 1) * seg_len] {
-                g_out.push(if net.output_tanh { ds * (1.0 - r * r) } else { ds });
+                self.g_out.push(if net.output_tanh {
+                    ds * (1.0 - r * r)
+                } else {
+                    ds
+                });
             }
         }
         let head = &net.layers[n_hidden];
-        let h_in: &[f32] = if n_hidden == 0 { x } else { &self.acts[n_hidden - 1] };
-        weight_grad(&g_out, h_in, rows, 1, head.in_dim, &mut self.grads[n_hidden]);
+        let h_in: &[f32] = if n_hidden == 0 {
+            x
+        } else {
+            &self.acts[n_hidden - 1]
+        };
+        {
+            let (dw, db) = &mut self.grads[n_hidden];
+            weight_grad_acc(&self.g_out, h_in, rows, 1, head.in_dim, dw);
+            db[0] += self.g_out.iter().map(|&v| v as f64).sum::<f64>() as f32;
+        }
         if n_hidden == 0 {
-            self.g_b = g_out;
             return;
         }
-        // dZ of the last hidden layer: outer product with the head weights, times the
-        // activation's derivative.
-        let h = head.in_dim;
         let mut g = std::mem::take(&mut self.g_a);
-        g.resize(rows * h, 0.0);
-        for (n, row) in g.chunks_exact_mut(h).enumerate() {
-            let gn = g_out[n];
-            for (v, &w) in row.iter_mut().zip(&head.w) {
-                *v = gn * w;
-            }
-        }
-        leaky_grad_inplace(&mut g, &self.acts[n_hidden - 1], net.slope);
-        let mut spare = g_out;
+        let mut spare = std::mem::take(&mut self.g_b);
+        g.resize(rows * head.in_dim, 0.0);
+        head_grad_leaky_db(
+            &mut g,
+            &self.g_out,
+            &head.w,
+            &self.acts[n_hidden - 1],
+            net.slope,
+            &mut self.grads[n_hidden - 1].1,
+        );
         for i in (0..n_hidden).rev() {
             let l = &net.layers[i];
             let input: &[f32] = if i == 0 { x } else { &self.acts[i - 1] };
-            weight_grad(&g, input, rows, l.out_dim, l.in_dim, &mut self.grads[i]);
+            weight_grad_acc(&g, input, rows, l.out_dim, l.in_dim, &mut self.grads[i].0);
             if i == 0 {
                 break;
             }
             spare.resize(rows * l.in_dim, 0.0);
-            // SAFETY: g is rows×out, W is out×in, spare is rows×in, all row-major.
-            unsafe {
-                gemm(
-                    rows,
-                    l.in_dim,
-                    l.out_dim,
-                    spare.as_mut_ptr(),
-                    1,
-                    l.in_dim as isize,
-                    false,
-                    g.as_ptr(),
-                    1,
-                    l.out_dim as isize,
-                    l.w.as_ptr(),
-                    1,
-                    l.in_dim as isize,
-                    0.0,
-                    1.0,
-                    false,
-                    false,
-                    false,
-                    Parallelism::None,
-                );
-            }
-            leaky_grad_inplace(&mut spare, &self.acts[i - 1], net.slope);
+            input_grad(&g, l, rows, &mut spare);
+            grad_leaky_db(
+                &mut spare,
+                &self.acts[i - 1],
+                net.slope,
+                &mut self.grads[i - 1].1,
+            );
             std::mem::swap(&mut g, &mut spare);
         }
         self.g_a = g;
         self.g_b = spare;
     }
-}
 
-/// `dW[out, in] = dZᵀ · input`, `db = Σ_rows dZ`, overwriting `grad`.
-fn weight_grad(
-    dz: &[f32],
-    input: &[f32],
-    rows: usize,
-    out: usize,
-    inp: usize,
-    grad: &mut (Vec<f32>, Vec<f32>),
-) {
-    let (dw, db) = grad;
-    // SAFETY: dz is rows×out and input rows×in (row-major); dw is out×in row-major.
-    unsafe {
-        gemm(
-            out,
-            inp,
-            rows,
-            dw.as_mut_ptr(),
-            1,
-            inp as isize,
-            false,
-            dz.as_ptr(),
-            out as isize,
-            1,
-            input.as_ptr(),
-            1,
-            inp as isize,
-            0.0,
-            1.0,
-            false,
-            false,
-            false,
-            Parallelism::None,
-        );
-    }
-    db.iter_mut().for_each(|v| *v = 0.0);
-    for row in dz.chunks_exact(out) {
-        for (a, &v) in db.iter_mut().zip(row) {
-            *a += v;
+    /// Forward, Bradley–Terry loss and backward for this thread's pairs (`x`: for each pair
+    /// the rows of its segment 0, then of its segment 1). `batch` is the whole batch's size
+    /// (the loss is a mean over it). Gradients are overwritten; the loss sum is in `self.loss`.
+    fn pairs(
+        &mut self,
+        net: &FusedMlp,
+        x: &[f32],
+        labels: &[[f32; 2]],
+        seg_len: usize,
+        batch: usize,
+    ) {
+        for (dw, db) in &mut self.grads {
+            dw.fill(0.0);
+            db.fill(0.0);
+        }
+        self.loss = 0.0;
+        let d = net.in_dim();
+        let per_chunk = (MICRO_ROWS / (2 * seg_len)).max(1);
+        let mut d_score = Vec::with_capacity(2 * per_chunk);
+        for (c, chunk) in labels.chunks(per_chunk).enumerate() {
+            let rows = chunk.len() * 2 * seg_len;
+            let lo = c * per_chunk * 2 * seg_len * d;
+            let xc = &x[lo..lo + rows * d];
+            self.forward(net, xc, rows);
+            d_score.clear();
+            for (p, y) in chunk.iter().enumerate() {
+                let s0: f32 = self.r[2 * p * seg_len..(2 * p + 1) * seg_len].iter().sum();
+                let s1: f32 = self.r[(2 * p + 1) * seg_len..(2 * p + 2) * seg_len]
+                    .iter()
+                    .sum();
+                let (loss, d0, d1) = bradley_terry_pair(s0, s1, *y, batch);
+                self.loss += loss;
+                d_score.extend([d0, d1]);
+            }
+            self.backward(net, xc, &d_score, seg_len);
         }
     }
 }
@@ -399,11 +554,15 @@ impl AdamW {
 
     fn step(&mut self, net: &mut FusedMlp, grads: &[(Vec<f32>, Vec<f32>)]) {
         self.t += 1;
-        let (b1, b2) = (self.beta1 as f32, self.beta2 as f32);
-        let scale_m = (1.0 / (1.0 - self.beta1.powi(self.t))) as f32;
-        let scale_v = (1.0 / (1.0 - self.beta2.powi(self.t))) as f32;
-        let decay = (1.0 - self.lr * self.weight_decay) as f32;
-        let (lr, eps) = (self.lr as f32, self.eps as f32);
+        let hp = [
+            self.beta1 as f32,
+            self.beta2 as f32,
+            (1.0 / (1.0 - self.beta1.powi(self.t))) as f32,
+            (1.0 / (1.0 - self.beta2.powi(self.t))) as f32,
+            (1.0 - self.lr * self.weight_decay) as f32,
+            self.lr as f32,
+            self.eps as f32,
+        ];
         for (((l, g), m), v) in net
             .layers
             .iter_mut()
@@ -411,19 +570,8 @@ impl AdamW {
             .zip(self.m.iter_mut())
             .zip(self.v.iter_mut())
         {
-            for (theta, g, m, v) in [
-                (&mut l.w, &g.0, &mut m.0, &mut v.0),
-                (&mut l.b, &g.1, &mut m.1, &mut v.1),
-            ] {
-                for i in 0..theta.len() {
-                    let gi = g[i];
-                    m[i] = m[i] * b1 + gi * (1.0 - b1);
-                    v[i] = v[i] * b2 + gi * gi * (1.0 - b2);
-                    let m_hat = m[i] * scale_m;
-                    let v_hat = v[i] * scale_v;
-                    theta[i] = theta[i] * decay - lr * (m_hat / (v_hat.sqrt() + eps));
-                }
-            }
+            adamw_update(&mut l.w, &g.0, &mut m.0, &mut v.0, hp);
+            adamw_update(&mut l.b, &g.1, &mut m.1, &mut v.1, hp);
         }
     }
 }
@@ -433,7 +581,6 @@ pub struct FusedTrainer {
     pub net: FusedMlp,
     opt: AdamW,
     workers: Vec<Worker>,
-    d_score: Vec<f32>,
 }
 
 impl FusedTrainer {
@@ -443,74 +590,52 @@ impl FusedTrainer {
             opt: AdamW::new(&net, lr, weight_decay),
             workers: (0..threads).map(|_| Worker::new(&net)).collect(),
             net,
-            d_score: Vec::new(),
         }
     }
 
-    /// Segment scores (sum of step rewards) of `segments` segments of `seg_len` rows of `x`,
-    /// keeping the activations for [`Self::backward_step`].
-    fn forward_segments(&mut self, x: &[f32], segments: usize, seg_len: usize) -> Vec<f32> {
-        let d = self.net.in_dim();
-        let parts = split(segments, self.workers.len());
-        let net = &self.net;
-        self.workers
-            .par_iter_mut()
-            .zip(parts.par_iter())
-            .for_each(|(w, &(s0, s1))| {
-                w.forward(net, &x[s0 * seg_len * d..s1 * seg_len * d], (s1 - s0) * seg_len)
-            });
-        let mut scores = Vec::with_capacity(segments);
-        for (w, &(s0, s1)) in self.workers.iter().zip(&parts) {
-            for s in 0..s1 - s0 {
-                scores.push(w.r[s * seg_len..(s + 1) * seg_len].iter().sum());
-            }
-        }
-        scores
-    }
-
-    fn backward_step(&mut self, x: &[f32], segments: usize, seg_len: usize) {
-        let d = self.net.in_dim();
-        let parts = split(segments, self.workers.len());
-        let net = &self.net;
-        let d_score = &self.d_score;
-        self.workers
-            .par_iter_mut()
-            .zip(parts.par_iter())
-            .for_each(|(w, &(s0, s1))| {
-                if s1 > s0 {
-                    w.backward(net, &x[s0 * seg_len * d..s1 * seg_len * d], &d_score[s0..s1], seg_len)
-                } else {
-                    w.grads
-                        .iter_mut()
-                        .for_each(|(a, b)| (a.fill(0.0), b.fill(0.0)).1);
-                }
-            });
-        let (first, rest) = self.workers.split_at_mut(1);
-        for w in rest.iter() {
-            for ((a, b), (c, e)) in first[0].grads.iter_mut().zip(&w.grads) {
-                a.iter_mut().zip(c).for_each(|(x, y)| *x += y);
-                b.iter_mut().zip(e).for_each(|(x, y)| *x += y);
-            }
-        }
-        self.opt.step(&mut self.net, &first[0].grads);
-    }
-
-    /// One Bradley–Terry step on a batch of pairs: `x` holds the rows of the `2B` segments
-    /// (segment 0 of every pair, then segment 1 of every pair), `labels` the `(y0, y1)` targets.
-    /// Returns the batch loss before the update (soft cross-entropy, mean over pairs).
-    pub fn step_bradley_terry(&mut self, x: &[f32], seg_len: usize, labels: &[[f32; 2]]) -> Result<f64> {
+    /// Loss (mean over the batch) and summed gradients, left in `workers[0]`.
+    fn loss_and_grads(&mut self, x: &[f32], seg_len: usize, labels: &[[f32; 2]]) -> Result<f64> {
         let b = labels.len();
-        if b == 0 || x.len() != 2 * b * seg_len * self.net.in_dim() {
+        let d = self.net.in_dim();
+        if b == 0 || x.len() != 2 * b * seg_len * d {
             return Err(data_err("batch rows do not match the labels"));
         }
-        let scores = self.forward_segments(x, 2 * b, seg_len);
-        let (loss, d) = bradley_terry_grad(&scores, labels);
-        self.d_score = d;
-        self.backward_step(x, 2 * b, seg_len);
+        let parts = split(b, self.workers.len());
+        let net = &self.net;
+        self.workers
+            .par_iter_mut()
+            .zip(parts.par_iter())
+            .for_each(|(w, &(p0, p1))| {
+                let rows = 2 * seg_len * d;
+                w.pairs(net, &x[p0 * rows..p1 * rows], &labels[p0..p1], seg_len, b)
+            });
+        let (first, rest) = self.workers.split_at_mut(1);
+        let mut loss = first[0].loss;
+        for w in rest.iter() {
+            loss += w.loss;
+            for ((a, b), (c, e)) in first[0].grads.iter_mut().zip(&w.grads) {
+                add_assign(a, c);
+                add_assign(b, e);
+            }
+        }
+        Ok(loss / b as f64)
+    }
+
+    /// One Bradley–Terry step on a batch of pairs: `x` holds, for each pair, the rows of its
+    /// segment 0 and then of its segment 1; `labels` the `(y0, y1)` targets. Returns the batch
+    /// loss before the update (soft cross-entropy, mean over pairs).
+    pub fn step_bradley_terry(
+        &mut self,
+        x: &[f32],
+        seg_len: usize,
+        labels: &[[f32; 2]],
+    ) -> Result<f64> {
+        let loss = self.loss_and_grads(x, seg_len, labels)?;
+        self.opt.step(&mut self.net, &self.workers[0].grads);
         Ok(loss)
     }
 
-    /// Gradients of the Bradley–Terry loss without an update (for the tests).
+    /// Loss and gradients without an update (for the tests).
     #[cfg(test)]
     pub fn grads_bradley_terry(
         &mut self,
@@ -518,15 +643,9 @@ impl FusedTrainer {
         seg_len: usize,
         labels: &[[f32; 2]],
     ) -> (f64, Vec<(Vec<f32>, Vec<f32>)>) {
-        let b = labels.len();
-        let scores = self.forward_segments(x, 2 * b, seg_len);
-        let (loss, d) = bradley_terry_grad(&scores, labels);
-        self.d_score = d;
-        let saved = self.net.clone();
-        let saved_opt = self.opt.clone();
-        self.backward_step(x, 2 * b, seg_len);
-        self.net = saved;
-        self.opt = saved_opt;
+        let loss = self
+            .loss_and_grads(x, seg_len, labels)
+            .expect("valid batch");
         (loss, self.workers[0].grads.clone())
     }
 }
@@ -536,24 +655,20 @@ fn split(n: usize, k: usize) -> Vec<(usize, usize)> {
     (0..k).map(|i| (n * i / k, n * (i + 1) / k)).collect()
 }
 
-/// Loss and d loss / d score for scores laid out as (segments 0 …, segments 1 …):
-/// `-(1/B) Σ_b Σ_k y_bk log softmax(s_b)_k`.
-fn bradley_terry_grad(scores: &[f32], labels: &[[f32; 2]]) -> (f64, Vec<f32>) {
-    let b = labels.len();
-    let mut d = vec![0f32; 2 * b];
-    let mut loss = 0f64;
-    for (i, y) in labels.iter().enumerate() {
-        let (s0, s1) = (scores[i] as f64, scores[b + i] as f64);
-        let mx = s0.max(s1);
-        let lse = mx + ((s0 - mx).exp() + (s1 - mx).exp()).ln();
-        let (lp0, lp1) = (s0 - lse, s1 - lse);
-        let (y0, y1) = (y[0] as f64, y[1] as f64);
-        loss -= y0 * lp0 + y1 * lp1;
-        let ysum = y0 + y1;
-        d[i] = ((lp0.exp() * ysum - y0) / b as f64) as f32;
-        d[b + i] = ((lp1.exp() * ysum - y1) / b as f64) as f32;
-    }
-    (loss / b as f64, d)
+/// One pair's term of `-(1/B) Σ_b Σ_k y_bk log softmax(s_b)_k` and its derivatives by s0, s1.
+fn bradley_terry_pair(s0: f32, s1: f32, y: [f32; 2], batch: usize) -> (f64, f32, f32) {
+    let (s0, s1) = (s0 as f64, s1 as f64);
+    let mx = s0.max(s1);
+    let lse = mx + ((s0 - mx).exp() + (s1 - mx).exp()).ln();
+    let (lp0, lp1) = (s0 - lse, s1 - lse);
+    let (y0, y1) = (y[0] as f64, y[1] as f64);
+    let ysum = y0 + y1;
+    let b = batch as f64;
+    (
+        -(y0 * lp0 + y1 * lp1),
+        ((lp0.exp() * ysum - y0) / b) as f32,
+        ((lp1.exp() * ysum - y1) / b) as f32,
+    )
 }
 
 #[cfg(test)]
@@ -587,13 +702,20 @@ mod tests {
         build_fresh(11, |vb| RewardMlp::new(vb, cfg, d)).expect("net")
     }
 
-    /// Candle's Bradley–Terry loss for segments laid out as (segments 0 …, segments 1 …).
-    fn candle_loss(net: &RewardMlp, x: &[f32], d: usize, seg: usize, labels: &[[f32; 2]]) -> Tensor {
+    /// Candle's Bradley–Terry loss on the fused trainer's row layout.
+    fn candle_loss(
+        net: &RewardMlp,
+        x: &[f32],
+        d: usize,
+        seg: usize,
+        labels: &[[f32; 2]],
+    ) -> Tensor {
         let b = labels.len();
         let xt = Tensor::from_slice(x, (2 * b * seg, d), &Device::Cpu).expect("x");
-        let scores = net.forward(&xt).and_then(|r| Ok(r.reshape((2 * b, seg))?.sum(1)?));
-        let pairs = scores
-            .and_then(|s| Ok(s.reshape((2, b))?.t()?.contiguous()?))
+        // Rows per pair: segment 0, then segment 1.
+        let pairs = net
+            .forward(&xt)
+            .and_then(|r| Ok(r.reshape((b, 2, seg))?.sum(2)?))
             .expect("scores");
         let flat: Vec<f32> = labels.iter().flatten().copied().collect();
         let target = Tensor::from_vec(flat, (b, 2), &Device::Cpu).expect("target");
@@ -604,32 +726,67 @@ mod tests {
         assert_eq!(a.len(), b.len(), "{what}: lengths");
         let scale = b.iter().fold(1e-3f32, |m, v| m.max(v.abs()));
         for (i, (x, y)) in a.iter().zip(b).enumerate() {
-            assert!((x - y).abs() <= tol * scale, "{what}[{i}]: fused {x} vs candle {y}");
+            assert!(
+                (x - y).abs() <= tol * scale,
+                "{what}[{i}]: fused {x} vs candle {y}"
+            );
         }
     }
 
     const LABELS: [[f32; 2]; 5] = [[1.0, 0.0], [0.0, 1.0], [0.5, 0.5], [0.7, 0.3], [1.0, 0.0]];
+    /// Long enough segments that each thread's pairs span several micro-chunks.
+    const LONG_LABELS: [[f32; 2]; 10] = [
+        [1.0, 0.0],
+        [0.0, 1.0],
+        [0.5, 0.5],
+        [0.7, 0.3],
+        [1.0, 0.0],
+        [0.0, 1.0],
+        [0.5, 0.5],
+        [1.0, 0.0],
+        [0.2, 0.8],
+        [0.0, 1.0],
+    ];
 
     #[test]
     fn fused_gradients_match_candle_autograd() {
         for act in [Activation::LeakyRelu, Activation::Relu] {
-            let (d, seg) = (5, 4);
+            let (d, seg) = (5, 300);
+            assert!(MICRO_ROWS / (2 * seg) < LONG_LABELS.len() / 2);
             let cfg = small_cfg(act);
             let (net, params) = candle_net(&cfg, d);
-            let x = rows(2 * LABELS.len() * seg, d, 3);
-            let loss = candle_loss(&net, &x, d, seg, &LABELS);
+            let x = rows(2 * LONG_LABELS.len() * seg, d, 3);
+            let loss = candle_loss(&net, &x, d, seg, &LONG_LABELS);
             let grads = loss.backward().expect("backward");
             let vars = params.named_vars().expect("vars");
-            let fused = FusedMlp::from_tensors(&params.tensors().expect("t"), "", &cfg, d).expect("fused");
+            let fused =
+                FusedMlp::from_tensors(&params.tensors().expect("t"), "", &cfg, d).expect("fused");
             let mut tr = FusedTrainer::new(fused, 1e-3, 0.0);
-            let (floss, fgrads) = tr.grads_bradley_terry(&x, seg, &LABELS);
+            let (floss, fgrads) = tr.grads_bradley_terry(&x, seg, &LONG_LABELS);
             let closs = loss.to_scalar::<f32>().expect("scalar") as f64;
             assert!((floss - closs).abs() < 1e-5, "loss {floss} vs {closs}");
             for (li, name) in ["l0", "l1", "head"].iter().enumerate() {
                 for (p, got) in [("weight", &fgrads[li].0), ("bias", &fgrads[li].1)] {
                     let var = &vars[&format!("{name}.{p}")];
-                    let want = grads.get(var).expect("grad").flatten_all().and_then(|t| t.to_vec1::<f32>());
-                    close(got, &want.expect("vec"), 1e-4, &format!("{act:?} {name}.{p}"));
+                    let want = grads
+                        .get(var)
+                        .expect("grad")
+                        .flatten_all()
+                        .and_then(|t| t.to_vec1::<f32>());
+                    // Bias gradients sum thousands of rows of both signs; the head's is a
+                    // near-cancelling sum that candle accumulates in f32 (here in f64), so
+                    // the bound is absolute (relative to the 1e-3 floor of `close`).
+                    let tol = match (*name, p) {
+                        ("head", "bias") => 0.1,
+                        (_, "bias") => 1e-3,
+                        _ => 1e-4,
+                    };
+                    close(
+                        got,
+                        &want.expect("vec"),
+                        tol,
+                        &format!("{act:?} {name}.{p}"),
+                    );
                 }
             }
         }
@@ -640,12 +797,17 @@ mod tests {
         let (d, seg) = (5, 4);
         let cfg = small_cfg(Activation::LeakyRelu);
         let (net, params) = candle_net(&cfg, d);
-        let fused = FusedMlp::from_tensors(&params.tensors().expect("t"), "", &cfg, d).expect("fused");
+        let fused =
+            FusedMlp::from_tensors(&params.tensors().expect("t"), "", &cfg, d).expect("fused");
         let (lr, wd) = (1e-2, 0.1);
         let mut tr = FusedTrainer::new(fused, lr, wd);
         let mut opt = candle_nn::AdamW::new(
             params.vars().expect("vars"),
-            candle_nn::ParamsAdamW { lr, weight_decay: wd, ..Default::default() },
+            candle_nn::ParamsAdamW {
+                lr,
+                weight_decay: wd,
+                ..Default::default()
+            },
         )
         .expect("adamw");
         for step in 0..3 {
@@ -673,13 +835,17 @@ mod tests {
             .forward(&Tensor::from_slice(&x, (n, d), &Device::Cpu).expect("x"))
             .and_then(|t| Ok(t.to_vec1::<f32>()?))
             .expect("forward");
-        let mut fused = FusedMlp::from_tensors(&params.tensors().expect("t"), "", &cfg, d).expect("fused");
+        let mut fused =
+            FusedMlp::from_tensors(&params.tensors().expect("t"), "", &cfg, d).expect("fused");
         let mut got = vec![0f32; n];
         fused.predict(&x, &mut got);
         close(&got, &want, 1e-5, "reward");
         fused.layers[0].b[0] += 1.0;
-        fused.store(&params.named_vars().expect("vars"), &cfg).expect("store");
-        let back = FusedMlp::from_tensors(&params.tensors().expect("t"), "", &cfg, d).expect("fused");
+        fused
+            .store(&params.named_vars().expect("vars"), &cfg)
+            .expect("store");
+        let back =
+            FusedMlp::from_tensors(&params.tensors().expect("t"), "", &cfg, d).expect("fused");
         assert_eq!(back.layers[0].b, fused.layers[0].b);
     }
 }

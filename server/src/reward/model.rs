@@ -15,11 +15,12 @@ use serde::{Deserialize, Serialize};
 
 use super::cnn::{RewardCnn, SaliencyNet};
 use super::config::{DeviceKind, ModelKind, TrainConfig};
-use super::fused::FusedMlp;
 use super::data::{ObsSpec, Observations, Steps};
 use super::error::{Result, config_err, data_err};
+use super::fused::FusedMlp;
 use super::mlp::RewardMlp;
 use super::nn::{self, FastRng, SeededVarMap};
+use super::normalize::InputNorm;
 use super::transformer::{PreferenceTransformer, PtBatch};
 
 /// Where a model's weights live.
@@ -346,6 +347,18 @@ impl RewardEnsemble {
         Self::from_tensors(&self.cfg, self.spec.clone(), &self.tensors()?)
     }
 
+    /// [`Self::freeze`] for a model trained on standardised inputs: the standardisation is
+    /// folded into the raw-input layers, so the frozen model takes raw inputs.
+    pub fn freeze_normalized(&self, norm: Option<&InputNorm>) -> Result<Self> {
+        let mut t = self.tensors()?;
+        if let Some(n) = norm {
+            for i in 0..self.len() {
+                n.fold(self.cfg.kind, &mut t, &format!("m{i}."))?;
+            }
+        }
+        Self::from_tensors(&self.cfg, self.spec.clone(), &t)
+    }
+
     pub fn len(&self) -> usize {
         self.members.len()
     }
@@ -380,7 +393,12 @@ impl RewardEnsemble {
         }
         let tensors = self.params[i].tensors()?;
         let d = self.spec.vector_in_dim()?;
-        Ok(Some(FusedMlp::from_tensors(&tensors, "", &self.cfg.mlp, d)?))
+        Ok(Some(FusedMlp::from_tensors(
+            &tensors,
+            "",
+            &self.cfg.mlp,
+            d,
+        )?))
     }
 
     /// Scores of segments `starts` (length `spec.seg_len`) under member `i`, `[B]`;

@@ -120,6 +120,41 @@ fn mlp_ensemble_learns_a_one_dimension_preference() -> Result<()> {
     Ok(())
 }
 
+/// D4RL-like scales: dimension 0 around 500 (± 1), the others around −40 ± 20. Without input
+/// standardisation the tanh head saturates and the same run does not learn the preference.
+#[test]
+fn inputs_are_standardised_and_the_saved_model_takes_raw_inputs() -> Result<()> {
+    let mut steps = random_steps(3000, 4, 2, 1);
+    if let Observations::Vector { data, .. } = &mut steps.obs {
+        for (i, v) in data.iter_mut().enumerate() {
+            *v = if i % 4 == 0 {
+                500.0 + *v
+            } else {
+                -40.0 + 20.0 * *v
+            };
+        }
+    }
+    let set = planted_pairs(steps, 10, 400, 2);
+    let mut cfg = TrainConfig::for_kind(ModelKind::Mlp);
+    cfg.mlp.hidden = vec![64, 64, 64];
+    cfg.epochs = 15;
+    cfg.lr = 1e-3;
+    let trained = train(TrainingSet::Comparative(&set), &cfg, &mut quiet())?;
+    let acc = final_report(&trained).val_accuracy_decisive.unwrap_or(0.0);
+    assert!(acc > 0.9, "held-out accuracy with standardisation {acc}");
+    // The frozen model reads raw observations: its rewards still follow dimension 0.
+    let model = trained.model.as_reward().expect("reward model");
+    let r = predict::predict_rewards(model, &set.steps, 1000)?;
+    let corr = predict::pearson(&r, &obs_column(&set.steps, 0)).unwrap_or(0.0);
+    assert!(corr > 0.9, "pearson on raw inputs {corr}");
+    cfg.normalize_inputs = false;
+    let raw = train(TrainingSet::Comparative(&set), &cfg, &mut quiet())?;
+    let raw_acc = final_report(&raw).val_accuracy_decisive.unwrap_or(0.0);
+    eprintln!("held-out accuracy: {acc:.3} standardised, {raw_acc:.3} raw");
+    assert!(raw_acc < 0.6, "without standardisation {raw_acc}");
+    Ok(())
+}
+
 fn small_transformer(cfg: &mut TrainConfig) {
     cfg.transformer.embd_dim = 32;
     cfg.transformer.n_head = 2;

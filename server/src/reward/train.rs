@@ -29,8 +29,8 @@ use super::config::{ModelKind, TrainConfig};
 use super::data::{
     AttributeSet, KeypointSet, Observations, PairSet, RatingSet, Steps, VisualSet, split_indices,
 };
-use super::fused::{FusedMlp, FusedTrainer};
 use super::error::{Result, RewardError, config_err, data_err};
+use super::fused::{FusedMlp, FusedTrainer};
 use super::losses;
 use super::mlp::RewardMlp;
 use super::model::{
@@ -38,6 +38,7 @@ use super::model::{
     StepIndex, ZetaModel, build_fresh, build_frozen, member_seed, vector_rows,
 };
 use super::nn::FastRng;
+use super::normalize::InputNorm;
 
 /// Which feedback a model was trained from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -306,11 +307,8 @@ fn fused_comparative_epochs(
                     return Err(RewardError::Cancelled);
                 }
                 let pairs: Vec<_> = chunk.iter().map(|&j| set.pairs[train_idx[j]]).collect();
-                let starts: Vec<usize> = pairs
-                    .iter()
-                    .map(|p| p.start0)
-                    .chain(pairs.iter().map(|p| p.start1))
-                    .collect();
+                // The fused trainer's layout: each pair's segment 0, then its segment 1.
+                let starts: Vec<usize> = pairs.iter().flat_map(|p| [p.start0, p.start1]).collect();
                 let x = vector_rows(&set.steps, &starts, len, None)?;
                 let labels: Vec<[f32; 2]> = pairs.iter().map(|p| p.label).collect();
                 let value = trainer.step_bradley_terry(&x, len, &labels)?;
@@ -336,7 +334,12 @@ fn fused_comparative_epochs(
 }
 
 /// Ensemble-mean segment scores on the fused kernels.
-fn fused_scores(nets: &[&FusedMlp], steps: &Steps, starts: &[usize], len: usize) -> Result<Vec<f32>> {
+fn fused_scores(
+    nets: &[&FusedMlp],
+    steps: &Steps,
+    starts: &[usize],
+    len: usize,
+) -> Result<Vec<f32>> {
     let mut out = Vec::with_capacity(starts.len());
     let k = nets.len() as f32;
     let mut r = Vec::new();
@@ -408,9 +411,31 @@ fn input_spec(steps: &super::data::Steps, seg_len: usize, cond_dim: usize) -> In
     }
 }
 
+/// The dataset's input statistics when `normalize_inputs` is on (vector observations only).
+fn input_norm(steps: &Steps, cfg: &TrainConfig) -> Option<InputNorm> {
+    if cfg.normalize_inputs {
+        InputNorm::of(steps)
+    } else {
+        None
+    }
+}
+
 fn train_comparative(set: &PairSet, run: &mut Run) -> Result<(Model, Task, usize, usize)> {
     set.validate()?;
     let cfg = run.cfg;
+    let norm = input_norm(&set.steps, cfg);
+    let normed;
+    let set = match &norm {
+        Some(n) => {
+            normed = PairSet {
+                steps: n.apply(&set.steps),
+                seg_len: set.seg_len,
+                pairs: set.pairs.clone(),
+            };
+            &normed
+        }
+        None => set,
+    };
     let (mut train_idx, val_idx) = split_indices(set.pairs.len(), cfg.val_fraction, cfg.seed);
     if cfg.drop_ties {
         train_idx.retain(|&i| !set.pairs[i].is_tie());
@@ -423,7 +448,7 @@ fn train_comparative(set: &PairSet, run: &mut Run) -> Result<(Model, Task, usize
     if ens.fused_member(0)?.is_some() {
         fused_comparative_epochs(run, &ens, set, &train_idx, &val_idx)?;
         return Ok((
-            Model::Reward(ens.freeze()?),
+            Model::Reward(ens.freeze_normalized(norm.as_ref())?),
             Task::Comparative,
             train_idx.len(),
             val_idx.len(),
@@ -467,7 +492,7 @@ fn train_comparative(set: &PairSet, run: &mut Run) -> Result<(Model, Task, usize
         },
     )?;
     Ok((
-        Model::Reward(ens.freeze()?),
+        Model::Reward(ens.freeze_normalized(norm.as_ref())?),
         Task::Comparative,
         train_idx.len(),
         val_idx.len(),
@@ -477,6 +502,20 @@ fn train_comparative(set: &PairSet, run: &mut Run) -> Result<(Model, Task, usize
 fn train_evaluative(set: &RatingSet, run: &mut Run) -> Result<(Model, Task, usize, usize)> {
     set.validate()?;
     let cfg = run.cfg;
+    let norm = input_norm(&set.steps, cfg);
+    let normed;
+    let set = match &norm {
+        Some(n) => {
+            normed = RatingSet {
+                steps: n.apply(&set.steps),
+                seg_len: set.seg_len,
+                n_classes: set.n_classes,
+                ratings: set.ratings.clone(),
+            };
+            &normed
+        }
+        None => set,
+    };
     let (train_idx, val_idx) = split_indices(set.ratings.len(), cfg.val_fraction, cfg.seed);
     let spec = input_spec(&set.steps, set.seg_len, 0);
     let ens = RewardEnsemble::new(cfg, spec)?;
@@ -537,7 +576,7 @@ fn train_evaluative(set: &RatingSet, run: &mut Run) -> Result<(Model, Task, usiz
         },
     )?;
     Ok((
-        Model::Reward(ens.freeze()?),
+        Model::Reward(ens.freeze_normalized(norm.as_ref())?),
         Task::Evaluative,
         train_idx.len(),
         val_idx.len(),
