@@ -129,12 +129,35 @@ pub struct ProjectProgress {
     pub total_labels: i64,
 }
 
+/// One attribute of attribute feedback (e.g. speed, stride, torso height).
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+pub struct AttributeDef {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+}
+
+/// A project's settings for its feedback type; the fields of other types stay empty.
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[serde(default)]
+pub struct FeedbackConfig {
+    /// Attribute feedback: the attributes every pair is compared on.
+    pub attributes: Vec<AttributeDef>,
+    /// Evaluative feedback: the rating levels, worst first (default bad / average / good);
+    /// a rating is stored as the level's index `0..n-1`.
+    pub rating_levels: Vec<String>,
+    /// Visual feedback: the classes a box can have (default `object`).
+    pub box_classes: Vec<String>,
+}
+
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct ProjectInfo {
     pub id: i32,
     pub name: String,
     pub dataset_id: i32,
     pub feedback_type: FeedbackType,
+    #[serde(default)]
+    pub feedback_config: FeedbackConfig,
     pub sampler: String,
     pub segment_length: i32,
     pub num_queries: i32,
@@ -154,6 +177,8 @@ pub struct CreateProject {
     pub dataset_id: i32,
     #[serde(default = "default_feedback")]
     pub feedback_type: FeedbackType,
+    #[serde(default)]
+    pub feedback_config: FeedbackConfig,
     #[serde(default = "default_sampler")]
     pub sampler: String,
     pub segment_length: i32,

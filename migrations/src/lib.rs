@@ -8,6 +8,7 @@ pub use sea_orm_migration::prelude::*;
 
 mod m20261212_000001_init;
 mod m20261212_000002_reward_models;
+mod m20261212_000003_feedback_types;
 
 /// A foreign key `from_table.from_col -> to_table.id` that cascades deletes.
 pub(crate) fn fk(
@@ -31,6 +32,7 @@ impl MigratorTrait for Migrator {
         vec![
             Box::new(m20261212_000001_init::Migration),
             Box::new(m20261212_000002_reward_models::Migration),
+            Box::new(m20261212_000003_feedback_types::Migration),
         ]
     }
 }

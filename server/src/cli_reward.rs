@@ -9,7 +9,7 @@ use crate::reward::bench::{BenchConfig, run as run_bench};
 use crate::reward::config::{ModelKind, TrainConfig};
 use crate::reward::data::Steps;
 use crate::reward::predict::predict_rewards;
-use crate::reward::train::{EpochReport, TrainingSet, train_cancellable};
+use crate::reward::train::{EpochReport, train_cancellable};
 use crate::store::{self, datasets};
 use crate::training::sets::{self, PREDICT_BATCH};
 use anyhow::{Context, anyhow, bail};
@@ -56,6 +56,12 @@ pub struct BenchArgs {
     /// Skip the Preference Transformer (it is the slow part).
     #[arg(long)]
     skip_transformer: bool,
+    /// Skip the MLP (to time or profile the transformer alone).
+    #[arg(long)]
+    skip_mlp: bool,
+    /// Training pairs (no validation split, so the epoch time is training alone).
+    #[arg(long, default_value_t = 1600)]
+    pairs: usize,
     /// Transitions to relabel.
     #[arg(long, default_value_t = 1_000_000)]
     relabel_steps: usize,
@@ -109,14 +115,21 @@ pub async fn train(database_url: &str, args: TrainArgs) -> anyhow::Result<()> {
     let text = std::fs::read_to_string(&args.labels)
         .with_context(|| format!("cannot read {}", args.labels.display()))?;
     let lines = jsonl::parse(&text).map_err(|e| anyhow!("{}: {e}", args.labels.display()))?;
-    let mut labels = Vec::with_capacity(lines.len());
+    let mut specs = Vec::with_capacity(lines.len());
     let mut seg_len = None;
+    let mut kind = None;
     for (n, l) in &lines {
-        if l.feedback != "comparative" {
-            bail!(
-                "{}: line {n}: feedback `{}` (only comparative labels train a reward model yet)",
+        let here = app::wire::FeedbackType::parse(&l.feedback).ok_or_else(|| {
+            anyhow!(
+                "{}: line {n}: unknown feedback `{}`",
                 args.labels.display(),
                 l.feedback
+            )
+        })?;
+        if *kind.get_or_insert(here) != here {
+            bail!(
+                "{}: line {n}: all labels must have the same feedback type",
+                args.labels.display()
             );
         }
         if *seg_len.get_or_insert(l.length) != l.length {
@@ -125,13 +138,18 @@ pub async fn train(database_url: &str, args: TrainArgs) -> anyhow::Result<()> {
                 args.labels.display()
             );
         }
-        let pair = crate::feedback::comparative(&l.label)
-            .map_err(|e| anyhow!("{}: line {n}: {e}", args.labels.display()))?;
-        labels.push((l.start_0, l.start_1, pair));
+        specs.push(sets::LabelSpec {
+            start_0: l.start_0,
+            start_1: l.start_1,
+            value: l.label.clone(),
+        });
     }
-    let seg_len = seg_len.ok_or_else(|| anyhow!("{}: no labels", args.labels.display()))? as usize;
+    let (seg_len, kind) = match (seg_len, kind) {
+        (Some(s), Some(k)) => (s as usize, k),
+        _ => bail!("{}: no labels", args.labels.display()),
+    };
     let (steps, true_rewards, _) = load(database_url, &args.dataset).await?;
-    let set = sets::pair_set(steps, seg_len, &labels)
+    let set = sets::training_set(kind, &Default::default(), steps, seg_len, &specs)
         .map_err(|e| anyhow!("{}: {e}", args.labels.display()))?;
     let out = args.out.clone();
     tokio::task::spawn_blocking(move || -> anyhow::Result<()> {
@@ -166,12 +184,12 @@ pub async fn train(database_url: &str, args: TrainArgs) -> anyhow::Result<()> {
             ControlFlow::Continue(())
         };
         let never = AtomicBool::new(false);
-        let trained =
-            train_cancellable(TrainingSet::Comparative(&set), &cfg, &mut progress, &never)?;
+        let trained = train_cancellable(set.as_training(), &cfg, &mut progress, &never)?;
         bar.finish_and_clear();
         trained.save(&out)?;
-        if let Some(model) = trained.model.as_reward() {
-            let r = sets::report(model, &set.steps, &true_rewards, &trained.report)
+        {
+            let model = trained.model.as_reward();
+            let r = sets::report(model, set.steps(), &true_rewards, &trained.report)
                 .map_err(anyhow::Error::msg)?;
             println!(
                 "validation accuracy {:.3} ({} train / {} validation labels){}",
@@ -221,6 +239,8 @@ pub async fn relabel(database_url: &str, args: RelabelArgs) -> anyhow::Result<()
 pub async fn bench(args: BenchArgs) -> anyhow::Result<()> {
     let cfg = BenchConfig {
         skip_transformer: args.skip_transformer,
+        skip_mlp: args.skip_mlp,
+        pairs: args.pairs,
         relabel_steps: args.relabel_steps,
         relabel_steps_transformer: args.relabel_steps.min(100_000),
         candle_baseline: args.candle_baseline,

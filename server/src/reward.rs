@@ -12,6 +12,7 @@
 //! functions) and [`train`] (the loops).
 
 pub mod artifact;
+pub mod attention;
 pub mod bench;
 pub mod cnn;
 pub mod config;
@@ -23,7 +24,9 @@ pub mod mlp;
 pub mod model;
 pub mod nn;
 pub mod normalize;
+pub mod ops;
 pub mod predict;
+mod simd;
 pub mod train;
 pub mod transformer;
 

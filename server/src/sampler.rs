@@ -22,11 +22,20 @@ pub enum SamplerError {
         available: u64,
         length: i64,
     },
+    #[error(
+        "{requested} queries asked for, but only {available} distinct segments of length {length} exist"
+    )]
+    TooFewSegments {
+        requested: u64,
+        available: u64,
+        length: i64,
+    },
     #[error("unknown sampler `{0}` (available: random)")]
     Unknown(String),
 }
 
-/// A sampler proposes `n` distinct pairs of segment starts of length `h`.
+/// A sampler proposes `n` distinct pairs of segment starts of length `h` (comparative and
+/// attribute feedback), or `n` distinct single segments (evaluative, visual, keypoint).
 pub trait Sampler: Send + Sync {
     fn sample(
         &self,
@@ -35,6 +44,14 @@ pub trait Sampler: Send + Sync {
         n: u64,
         seed: u64,
     ) -> Result<Vec<(i64, i64)>, SamplerError>;
+
+    fn sample_single(
+        &self,
+        episodes: &[EpisodeSpan],
+        h: i64,
+        n: u64,
+        seed: u64,
+    ) -> Result<Vec<i64>, SamplerError>;
 }
 
 pub fn by_name(name: &str) -> Result<Box<dyn Sampler>, SamplerError> {

@@ -1,6 +1,8 @@
 //! The JSONL label format: one JSON object per label.
 //! `{"feedback":"comparative","query":ID,"annotator":NAME,"start_0":S0,"start_1":S1,"length":H,"label":[a,b],"created_at":...}`
-//! Starts are global step indices in the dataset's flat order. On import only `feedback`, the
+//! Starts are global step indices in the dataset's flat order; single-segment feedback
+//! (evaluative, visual, keypoint) has no `start_1`. Keypoint lines also carry `global_steps`,
+//! the key points as global step indices (`start_0 + offset`). On import only `feedback`, the
 //! starts, `length` and `label` are required.
 
 use crate::store::labels::LabelRow;
@@ -14,22 +16,39 @@ pub struct JsonlLabel {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub annotator: Option<String>,
     pub start_0: i64,
-    pub start_1: i64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start_1: Option<i64>,
     pub length: i32,
     pub label: serde_json::Value,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub global_steps: Option<Vec<i64>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub created_at: Option<String>,
 }
 
 pub fn to_line(row: &LabelRow) -> JsonlLabel {
+    let label: serde_json::Value =
+        serde_json::from_str(&row.label.value).unwrap_or(serde_json::Value::Null);
+    let global_steps = (row.label.feedback_type == "keypoint").then(|| {
+        label
+            .as_array()
+            .map(|a| {
+                a.iter()
+                    .filter_map(serde_json::Value::as_i64)
+                    .map(|t| row.query.start_0 + t)
+                    .collect()
+            })
+            .unwrap_or_default()
+    });
     JsonlLabel {
         feedback: row.label.feedback_type.clone(),
         query: Some(row.query.id),
         annotator: Some(row.annotator.clone()),
         start_0: row.query.start_0,
-        start_1: row.query.start_1,
+        start_1: (row.query.arity != 1).then_some(row.query.start_1),
         length: row.query.length,
-        label: serde_json::from_str(&row.label.value).unwrap_or(serde_json::Value::Null),
+        label,
+        global_steps,
         created_at: Some(crate::rfc3339(row.label.created_at)),
     }
 }

@@ -18,7 +18,8 @@ use super::train::{TrainingSet, train};
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct BenchConfig {
-    /// Labelled pairs in all; `val_fraction` of them are held out (2000 → 1600 training).
+    /// Labelled pairs in all; `val_fraction` of them are held out. The default times training
+    /// alone (1600 pairs, no validation), as the PyTorch reference does.
     pub pairs: usize,
     pub val_fraction: f64,
     pub seg_len: usize,
@@ -34,6 +35,7 @@ pub struct BenchConfig {
     pub mlp_epochs: usize,
     pub transformer_epochs: usize,
     pub skip_transformer: bool,
+    pub skip_mlp: bool,
     /// Also time the MLP on candle's autograd graph instead of the fused kernels.
     pub candle_baseline: bool,
 }
@@ -41,8 +43,8 @@ pub struct BenchConfig {
 impl Default for BenchConfig {
     fn default() -> Self {
         Self {
-            pairs: 2000,
-            val_fraction: 0.2,
+            pairs: 1600,
+            val_fraction: 0.0,
             seg_len: 200,
             obs_dim: 17,
             act_dim: 6,
@@ -54,6 +56,7 @@ impl Default for BenchConfig {
             mlp_epochs: 1,
             transformer_epochs: 1,
             skip_transformer: false,
+            skip_mlp: false,
             candle_baseline: false,
         }
     }
@@ -63,8 +66,8 @@ impl Default for BenchConfig {
 pub struct BenchReport {
     pub threads: usize,
     pub train_pairs: usize,
-    pub mlp_epoch_s: f64,
-    pub mlp_relabel_tps: f64,
+    pub mlp_epoch_s: Option<f64>,
+    pub mlp_relabel_tps: Option<f64>,
     /// The same MLP epoch and relabelling on candle's autograd graph (`--candle-baseline`).
     pub mlp_candle_epoch_s: Option<f64>,
     pub mlp_candle_relabel_tps: Option<f64>,
@@ -167,25 +170,27 @@ pub fn run(cfg: &BenchConfig, log: &mut dyn FnMut(&str)) -> Result<BenchReport> 
             _ => "",
         };
         log(&format!(
-            "{}{path}: {best:.2} s per epoch (ensemble of {}, incl. validation), epochs {times:?}",
+            "{}{path}: {best:.2} s per epoch (ensemble of {}), epochs {times:?}",
             kind.as_str(),
             tc.ensemble_size
         ));
         Ok((best, trained.model))
     };
-    let (mlp_epoch_s, mlp) = epoch_time(ModelKind::Mlp, true, cfg.mlp_epochs, log)?;
-    let mlp_relabel_tps = relabel_tps(&mlp, &set.steps, cfg.relabel_steps, cfg.relabel_batch)?;
-    log(&format!(
-        "mlp relabel (fused): {mlp_relabel_tps:.0} transitions/s"
-    ));
+    let (mut mlp_epoch_s, mut mlp_relabel_tps) = (None, None);
     let (mut mlp_candle_epoch_s, mut mlp_candle_relabel_tps) = (None, None);
-    if cfg.candle_baseline {
-        let (s, m) = epoch_time(ModelKind::Mlp, false, cfg.mlp_epochs, log)?;
-        let tps = relabel_tps(&m, &set.steps, cfg.relabel_steps, cfg.relabel_batch)?;
-        log(&format!(
-            "mlp relabel (candle graph): {tps:.0} transitions/s"
-        ));
-        (mlp_candle_epoch_s, mlp_candle_relabel_tps) = (Some(s), Some(tps));
+    if !cfg.skip_mlp {
+        let (s, mlp) = epoch_time(ModelKind::Mlp, true, cfg.mlp_epochs, log)?;
+        let tps = relabel_tps(&mlp, &set.steps, cfg.relabel_steps, cfg.relabel_batch)?;
+        log(&format!("mlp relabel (fused): {tps:.0} transitions/s"));
+        (mlp_epoch_s, mlp_relabel_tps) = (Some(s), Some(tps));
+        if cfg.candle_baseline {
+            let (s, m) = epoch_time(ModelKind::Mlp, false, cfg.mlp_epochs, log)?;
+            let tps = relabel_tps(&m, &set.steps, cfg.relabel_steps, cfg.relabel_batch)?;
+            log(&format!(
+                "mlp relabel (candle graph): {tps:.0} transitions/s"
+            ));
+            (mlp_candle_epoch_s, mlp_candle_relabel_tps) = (Some(s), Some(tps));
+        }
     }
     let (mut transformer_epoch_s, mut transformer_relabel_tps) = (None, None);
     if !cfg.skip_transformer {

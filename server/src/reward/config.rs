@@ -154,6 +154,9 @@ pub struct TransformerConfig {
     /// the transformer module for why and the measured effect. Distances are clamped to
     /// `max_positions - 1`.
     pub relative_bias: bool,
+    /// Attention as one fused CPU op (`reward::attention`: the same math, several times less
+    /// memory traffic); false composes it from candle ops.
+    pub fused_cpu: bool,
 }
 
 impl Default for TransformerConfig {
@@ -169,6 +172,7 @@ impl Default for TransformerConfig {
             reward_tanh: false,
             window: None,
             relative_bias: true,
+            fused_cpu: true,
         }
     }
 }

@@ -20,40 +20,7 @@ use rayon::prelude::*;
 
 use super::config::{Activation, MlpConfig};
 use super::error::{Result, config_err, data_err};
-
-/// Compile an elementwise kernel for AVX-512 and AVX2+FMA as well as baseline x86-64, and pick
-/// the best the CPU supports at run time.
-macro_rules! simd_kernel {
-    ($(#[$m:meta])* fn $name:ident($($arg:ident: $ty:ty),* $(,)?) $body:block) => {
-        $(#[$m])*
-        fn $name($($arg: $ty),*) {
-            #[inline(always)]
-            fn body($($arg: $ty),*) $body
-            #[cfg(target_arch = "x86_64")]
-            {
-                #[target_feature(enable = "avx512f")]
-                unsafe fn v4($($arg: $ty),*) {
-                    body($($arg),*)
-                }
-                #[target_feature(enable = "avx2,fma")]
-                unsafe fn v3($($arg: $ty),*) {
-                    body($($arg),*)
-                }
-                if std::arch::is_x86_feature_detected!("avx512f") {
-                    // SAFETY: the CPU supports the features v4 is compiled for.
-                    return unsafe { v4($($arg),*) };
-                }
-                if std::arch::is_x86_feature_detected!("avx2")
-                    && std::arch::is_x86_feature_detected!("fma")
-                {
-                    // SAFETY: as above, for v3.
-                    return unsafe { v3($($arg),*) };
-                }
-            }
-            body($($arg),*)
-        }
-    };
-}
+use super::simd::simd_kernel;
 
 /// One affine layer, weight row-major `[out, in]` as in candle's `Linear`.
 #[derive(Clone, Debug)]
@@ -367,6 +334,9 @@ fn input_grad(g: &[f32], l: &Dense, rows: usize, dst: &mut [f32]) {
 /// pass (2000 rows × 256 × 4 B = 2 MB per layer). Measured on the bench workload.
 const MICRO_ROWS: usize = 2048;
 
+/// Weight and bias gradients of every layer.
+type Grads = Vec<(Vec<f32>, Vec<f32>)>;
+
 /// Per-thread buffers: the activations of the current micro-chunk and this thread's share of
 /// the batch's gradients.
 struct Worker {
@@ -375,7 +345,7 @@ struct Worker {
     g_out: Vec<f32>,
     g_a: Vec<f32>,
     g_b: Vec<f32>,
-    grads: Vec<(Vec<f32>, Vec<f32>)>,
+    grads: Grads,
     loss: f64,
 }
 
@@ -642,7 +612,7 @@ impl FusedTrainer {
         x: &[f32],
         seg_len: usize,
         labels: &[[f32; 2]],
-    ) -> (f64, Vec<(Vec<f32>, Vec<f32>)>) {
+    ) -> (f64, Grads) {
         let loss = self
             .loss_and_grads(x, seg_len, labels)
             .expect("valid batch");

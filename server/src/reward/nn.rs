@@ -203,6 +203,14 @@ impl LayerNorm {
     }
 
     pub fn forward(&self, x: &Tensor) -> Result<Tensor> {
+        if x.device().is_cpu() {
+            return Ok(super::ops::layer_norm(
+                x,
+                &self.weight,
+                &self.bias,
+                self.eps as f32,
+            )?);
+        }
         let mean = x.mean_keepdim(D::Minus1)?;
         let xc = x.broadcast_sub(&mean)?;
         let var = xc.sqr()?.mean_keepdim(D::Minus1)?;
@@ -232,6 +240,18 @@ impl FastRng {
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
         z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
         z ^ (z >> 31)
+    }
+
+    /// Fill `out` with an inverted-dropout mask (the values [`Self::dropout_mask`] gives).
+    pub fn fill_dropout(&mut self, out: &mut [f32], p: f32) {
+        let keep = 1.0 / (1.0 - p);
+        let threshold = (p as f64 * u32::MAX as f64) as u32;
+        for pair in out.chunks_mut(2) {
+            let r = self.next_u64();
+            for (slot, half) in pair.iter_mut().zip([r as u32, (r >> 32) as u32]) {
+                *slot = if half < threshold { 0.0 } else { keep };
+            }
+        }
     }
 
     /// Inverted-dropout mask: 0 with probability `p`, else 1/(1-p).

@@ -29,7 +29,7 @@ pub struct InputNorm {
 const MIN_STD: f64 = 1e-6;
 
 fn moments(data: &[f32], dim: usize) -> (Vec<f32>, Vec<f32>) {
-    let n = if dim == 0 { 0 } else { data.len() / dim };
+    let n = data.len().checked_div(dim).unwrap_or(0);
     let mut mean = vec![0f64; dim];
     let mut m2 = vec![0f64; dim];
     // Welford per dimension: one pass, stable for large offsets.

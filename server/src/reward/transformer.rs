@@ -33,6 +33,9 @@ use std::ops::Range;
 use candle_core::{DType, Device, Tensor};
 use candle_nn::{Linear, VarBuilder};
 
+use std::sync::Arc;
+
+use super::attention::{FusedAttention, QueryRows};
 use super::config::TransformerConfig;
 use super::error::{Result, data_err};
 use super::nn::{self, FastRng, LayerNorm};
@@ -53,6 +56,7 @@ struct Block {
     fc_proj: Linear,
     n_head: usize,
     dropout: f32,
+    fused: bool,
 }
 
 /// Which tokens a block computes outputs for.
@@ -87,6 +91,7 @@ impl Block {
             fc_proj: nn::linear_gpt(cfg.ff_dim, d, vb.pp("fc_proj"))?,
             n_head: cfg.n_head,
             dropout: cfg.dropout,
+            fused: cfg.fused_cpu,
         })
     }
 
@@ -99,24 +104,99 @@ impl Block {
         mut rng: Option<&mut FastRng>,
     ) -> Result<Tensor> {
         let (b, t, d) = x.dims3()?;
-        let hd = d / self.n_head;
         let h = self.ln1.forward(x)?;
         let qkv = nn::apply(&self.c_attn, &h)?;
+        let resid = match queries {
+            Queries::All => x.clone(),
+            Queries::ActionSteps(r) => x
+                .reshape((b, t / 2, 2, d))?
+                .narrow(2, 1, 1)?
+                .narrow(1, r.start, r.len())?
+                .reshape((b, r.len(), d))?,
+        };
+        let y = if self.fused {
+            self.attention_fused(&qkv, mask, queries, t, rng.as_deref_mut())?
+        } else {
+            self.attention_composed(&qkv, mask, queries, t, rng.as_deref_mut())?
+        };
+        let y = nn::dropout(
+            &nn::apply(&self.c_proj, &y)?,
+            self.dropout,
+            rng.as_deref_mut(),
+        )?;
+        let x1 = (resid + y)?;
+        let m = super::ops::gelu(&nn::apply(&self.fc, &self.ln2.forward(&x1)?)?)?;
+        let m = nn::dropout(&nn::apply(&self.fc_proj, &m)?, self.dropout, rng)?;
+        Ok((x1 + m)?)
+    }
+}
+
+impl Block {
+    /// Attention outputs `[B, Tq, D]` (heads merged) from the packed projection, one fused op.
+    fn attention_fused(
+        &self,
+        qkv: &Tensor,
+        mask: &Tensor,
+        queries: &Queries,
+        t: usize,
+        rng: Option<&mut FastRng>,
+    ) -> Result<Tensor> {
+        let (b, _, d3) = qkv.dims3()?;
+        let rows = match queries {
+            Queries::All => QueryRows {
+                first: 0,
+                step: 1,
+                count: t,
+            },
+            Queries::ActionSteps(r) => QueryRows {
+                first: 2 * r.start + 1,
+                step: 2,
+                count: r.len(),
+            },
+        };
+        let bias = match &self.rel_bias {
+            Some(table) => self.bias(table, queries, t)?.squeeze(0)?,
+            None => Tensor::zeros((self.n_head, rows.count, t), DType::F32, &Device::Cpu)?,
+        };
+        let (nb, _, _, _) = mask.dims4()?;
+        let op = FusedAttention {
+            batch: b,
+            tokens: t,
+            heads: self.n_head,
+            width: d3 / 3,
+            queries: rows,
+            mask: Arc::new(mask.flatten_all()?.to_vec1::<f32>()?),
+            mask_batches: nb,
+            dropout: self.dropout,
+            seed: rng.filter(|_| self.dropout > 0.0).map(|r| r.next_u64()),
+        };
+        Ok(op.apply(qkv, &bias)?)
+    }
+
+    /// The same attention composed from candle ops (the reference the fused op is tested
+    /// against, and the path for other devices).
+    fn attention_composed(
+        &self,
+        qkv: &Tensor,
+        mask: &Tensor,
+        queries: &Queries,
+        t: usize,
+        rng: Option<&mut FastRng>,
+    ) -> Result<Tensor> {
+        let (b, _, d3) = qkv.dims3()?;
+        let d = d3 / 3;
+        let hd = d / self.n_head;
         let q = qkv.narrow(2, 0, d)?;
         let k = qkv.narrow(2, d, d)?;
         let v = qkv.narrow(2, 2 * d, d)?;
-        let select = |z: &Tensor| -> Result<Tensor> {
-            match queries {
-                Queries::All => Ok(z.clone()),
-                Queries::ActionSteps(r) => Ok(z
-                    .reshape((b, t / 2, 2, d))?
-                    .narrow(2, 1, 1)?
-                    .narrow(1, r.start, r.len())?
-                    .reshape((b, r.len(), d))?),
-            }
+        let q = match queries {
+            Queries::All => q,
+            Queries::ActionSteps(r) => q
+                .reshape((b, t / 2, 2, d))?
+                .narrow(2, 1, 1)?
+                .narrow(1, r.start, r.len())?
+                .reshape((b, r.len(), d))?,
         };
-        let q = select(&q)?;
-        let resid = select(x)?;
         let tq = q.dim(1)?;
         let heads = |z: Tensor, len: usize| -> Result<Tensor> {
             Ok(z.reshape((b, len, self.n_head, hd))?
@@ -132,21 +212,10 @@ impl Block {
             None => att,
         };
         let att = nn::softmax_last(&att.broadcast_add(mask)?)?;
-        let att = nn::dropout(&att, self.dropout, rng.as_deref_mut())?;
-        let y = att.matmul(&v)?.transpose(1, 2)?.reshape((b, tq, d))?;
-        let y = nn::dropout(
-            &nn::apply(&self.c_proj, &y)?,
-            self.dropout,
-            rng.as_deref_mut(),
-        )?;
-        let x1 = (resid + y)?;
-        let m = nn::apply(&self.fc, &self.ln2.forward(&x1)?)?.gelu()?;
-        let m = nn::dropout(&nn::apply(&self.fc_proj, &m)?, self.dropout, rng)?;
-        Ok((x1 + m)?)
+        let att = nn::dropout(&att, self.dropout, rng)?;
+        Ok(att.matmul(&v)?.transpose(1, 2)?.reshape((b, tq, d))?)
     }
-}
 
-impl Block {
     /// The relative-position bias `[1, heads, Tq, T]` for the query tokens.
     fn bias(&self, table: &Tensor, queries: &Queries, t: usize) -> Result<Tensor> {
         let q_tokens: Vec<usize> = match queries {

@@ -29,8 +29,15 @@ pub async fn create_label(
     ApiJson(req): ApiJson<LabelRequest>,
 ) -> ApiResult<(StatusCode, Json<LabelInfo>)> {
     let (q, p) = accessible_query(&state, &user, id).await?;
-    let kind = FeedbackType::parse(&p.feedback_type).unwrap_or(FeedbackType::Comparative);
-    let value = feedback::normalize(kind, &req.label).map_err(ApiError::Unprocessable)?;
+    let d = datasets::by_id(&state.db, p.dataset_id).await?;
+    let config = projects::feedback_config(&p);
+    let ctx = feedback::LabelContext {
+        config: &config,
+        segment_length: i64::from(q.length),
+        frame_size: datasets::frame_size(&d),
+    };
+    let value = feedback::normalize(projects::feedback_type(&p), &ctx, &req.label)
+        .map_err(ApiError::Unprocessable)?;
     let key = req
         .idempotency_key
         .or_else(|| {
@@ -139,7 +146,14 @@ pub async fn validate_import_text(
     let lines = jsonl::parse(text).map_err(ApiError::Unprocessable)?;
     let d = datasets::by_id(state_db, p.dataset_id).await?;
     let spans = projects::episode_spans(state_db, d.id).await?;
-    let kind = FeedbackType::parse(&p.feedback_type).unwrap_or(FeedbackType::Comparative);
+    let kind = projects::feedback_type(p);
+    let config = projects::feedback_config(p);
+    let ctx = feedback::LabelContext {
+        config: &config,
+        segment_length: i64::from(p.segment_length),
+        frame_size: datasets::frame_size(&d),
+    };
+    let arity = feedback::arity(kind);
     let mut items = Vec::with_capacity(lines.len());
     for (n, line) in lines {
         let err = |m: String| ApiError::Unprocessable(format!("line {n}: {m}"));
@@ -156,7 +170,18 @@ pub async fn validate_import_text(
                 line.length, p.segment_length
             )));
         }
-        for s in [line.start_0, line.start_1] {
+        let start_1 = match (arity, line.start_1) {
+            (2, Some(s)) => Some(s),
+            (2, None) => return Err(err(format!("{} labels need `start_1`", kind.as_str()))),
+            (_, Some(s)) if s != line.start_0 => {
+                return Err(err(format!(
+                    "{} labels have one segment: no `start_1`",
+                    kind.as_str()
+                )));
+            }
+            _ => None,
+        };
+        for s in std::iter::once(line.start_0).chain(start_1) {
             if !segment_fits(&spans, s, i64::from(line.length)) {
                 return Err(err(format!(
                     "segment at {s} of length {} does not lie inside one episode",
@@ -164,11 +189,11 @@ pub async fn validate_import_text(
                 )));
             }
         }
-        let value = feedback::normalize(kind, &line.label).map_err(err)?;
+        let value = feedback::normalize(kind, &ctx, &line.label).map_err(err)?;
         let created_at = line.created_at.as_deref().and_then(jsonl::parse_time);
         items.push(ImportItem {
             start_0: line.start_0,
-            start_1: line.start_1,
+            start_1,
             value,
             annotator: line.annotator,
             created_at,

@@ -53,7 +53,8 @@ pub async fn get_query(
     Ok(Json(queries::info(&q, &p)))
 }
 
-/// `GET /api/v1/queries/{id}/segments`: both segments' step data, ready for the players.
+/// `GET /api/v1/queries/{id}/segments`: the segments' step data (one or two), ready for the
+/// players.
 pub async fn get_query_segments(
     State(state): State<AppState>,
     user: CurrentUser,
@@ -62,7 +63,7 @@ pub async fn get_query_segments(
     let (q, p) = accessible_query(&state, &user, id).await?;
     let d = datasets::by_id(&state.db, p.dataset_id).await?;
     let mut segments = Vec::with_capacity(2);
-    for start in [q.start_0, q.start_1] {
+    for start in queries::starts(&q) {
         let steps = datasets::read_steps(&state.db, &d, start, i64::from(q.length)).await?;
         segments.push(segment_data(&d, start, q.length, &steps, user.is_admin()));
     }

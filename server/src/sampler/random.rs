@@ -95,6 +95,45 @@ impl Sampler for RandomSampler {
         }
         Ok(out)
     }
+
+    fn sample_single(
+        &self,
+        episodes: &[EpisodeSpan],
+        h: i64,
+        n: u64,
+        seed: u64,
+    ) -> Result<Vec<i64>, SamplerError> {
+        let starts = Starts::new(episodes, h);
+        if starts.total == 0 {
+            return Err(SamplerError::NoSegments(h));
+        }
+        if n > starts.total {
+            return Err(SamplerError::TooFewSegments {
+                requested: n,
+                available: starts.total,
+                length: h,
+            });
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        if n * 2 > starts.total {
+            let mut all: Vec<u64> = (0..starts.total).collect();
+            all.shuffle(&mut rng);
+            return Ok(all
+                .into_iter()
+                .take(n as usize)
+                .map(|k| starts.get(k))
+                .collect());
+        }
+        let mut seen = HashSet::with_capacity(n as usize);
+        let mut out = Vec::with_capacity(n as usize);
+        while (out.len() as u64) < n {
+            let k = rng.gen_range(0..starts.total);
+            if seen.insert(k) {
+                out.push(starts.get(k));
+            }
+        }
+        Ok(out)
+    }
 }
 
 #[cfg(test)]
@@ -117,6 +156,23 @@ mod tests {
                 length: 100,
             },
         ]
+    }
+
+    #[test]
+    fn single_segments_are_valid_distinct_and_seeded() {
+        let e = eps();
+        let total = (30 - 10 + 1) + (100 - 10 + 1); // the 5-step episode has none
+        for n in [20u64, total as u64] {
+            let s = RandomSampler.sample_single(&e, 10, n, 3).unwrap();
+            assert_eq!(s.len() as u64, n);
+            assert!(s.iter().all(|&a| segment_fits(&e, a, 10)));
+            assert_eq!(s.iter().collect::<HashSet<_>>().len() as u64, n);
+            assert_eq!(s, RandomSampler.sample_single(&e, 10, n, 3).unwrap());
+        }
+        assert!(matches!(
+            RandomSampler.sample_single(&e, 10, total as u64 + 1, 3),
+            Err(SamplerError::TooFewSegments { .. })
+        ));
     }
 
     #[test]

@@ -75,6 +75,7 @@ pub async fn ensure_demo(db: &DatabaseConnection) -> anyhow::Result<()> {
         name: DEMO_PROJECT.into(),
         dataset_id: ds.id,
         feedback_type: FeedbackType::Comparative,
+        feedback_config: Default::default(),
         sampler: "random".into(),
         segment_length: 50,
         num_queries: 100,

@@ -120,6 +120,15 @@ pub async fn insert(
     Ok(model)
 }
 
+/// `(width, height)` of the dataset's frames, when it has image frames.
+pub fn frame_size(d: &dataset::Model) -> Option<(u32, u32)> {
+    let shape: Vec<u32> = serde_json::from_str(d.frame_shape.as_deref()?).ok()?;
+    match shape.as_slice() {
+        [h, w, ..] => Some((*w, *h)),
+        _ => None,
+    }
+}
+
 pub async fn by_id(db: &impl ConnectionTrait, id: i32) -> StoreResult<dataset::Model> {
     dataset::Entity::find_by_id(id)
         .one(db)

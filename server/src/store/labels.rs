@@ -201,7 +201,8 @@ pub async fn rows(
 /// One label to import, already validated against the project.
 pub struct ImportItem {
     pub start_0: i64,
-    pub start_1: i64,
+    /// `None` for single-segment feedback.
+    pub start_1: Option<i64>,
     pub value: serde_json::Value,
     pub annotator: Option<String>,
     pub created_at: Option<i64>,
@@ -258,7 +259,8 @@ pub async fn import(
         let existing = query::Entity::find()
             .filter(query::Column::ProjectId.eq(p.id))
             .filter(query::Column::Start0.eq(item.start_0))
-            .filter(query::Column::Start1.eq(item.start_1))
+            .filter(query::Column::Start1.eq(item.start_1.unwrap_or(item.start_0)))
+            .filter(query::Column::Arity.eq(if item.start_1.is_some() { 2 } else { 1 }))
             .one(&txn)
             .await?;
         let q = match existing {
@@ -270,9 +272,10 @@ pub async fn import(
                     project_id: Set(p.id),
                     ordinal: Set(next_ordinal - 1),
                     start_0: Set(item.start_0),
-                    start_1: Set(item.start_1),
+                    start_1: Set(item.start_1.unwrap_or(item.start_0)),
                     length: Set(p.segment_length),
                     created_at: Set(now_ms()),
+                    arity: Set(if item.start_1.is_some() { 2 } else { 1 }),
                     ..Default::default()
                 }
                 .insert(&txn)

@@ -5,7 +5,9 @@ use super::entities::{dataset, label, project, project_member, query};
 use super::{StoreError, StoreResult, datasets, ph};
 use crate::now_ms;
 use crate::sampler::{self, EpisodeSpan};
-use app::wire::{CreateProject, FeedbackType, ProjectInfo, ProjectProgress};
+use app::wire::{
+    AttributeDef, CreateProject, FeedbackConfig, FeedbackType, ProjectInfo, ProjectProgress,
+};
 use sea_orm::{
     ActiveModelTrait, ColumnTrait, ConnectionTrait, DatabaseConnection, EntityTrait,
     PaginatorTrait, QueryFilter, QueryOrder, Set, Statement, TransactionTrait,
@@ -16,6 +18,7 @@ pub struct ValidProject {
     pub name: String,
     pub dataset_id: i32,
     pub feedback_type: FeedbackType,
+    pub feedback_config: FeedbackConfig,
     pub sampler: String,
     pub segment_length: i32,
     pub num_queries: i32,
@@ -25,18 +28,98 @@ pub struct ValidProject {
     pub instructions: String,
 }
 
+/// Checks the settings of `kind` and fills in defaults; other types' settings are dropped.
+pub fn validate_feedback_config(
+    kind: FeedbackType,
+    cfg: FeedbackConfig,
+) -> Result<FeedbackConfig, String> {
+    fn names(list: &[String], what: &str, max: usize) -> Result<(), String> {
+        if list.len() > max {
+            return Err(format!("at most {max} {what}"));
+        }
+        let mut seen = std::collections::HashSet::new();
+        for n in list {
+            if n.trim().is_empty() || n.chars().count() > 64 {
+                return Err(format!("{what} need names of 1 to 64 characters"));
+            }
+            if !seen.insert(n.as_str()) {
+                return Err(format!("{what}: `{n}` appears twice"));
+            }
+        }
+        Ok(())
+    }
+    let mut out = FeedbackConfig::default();
+    match kind {
+        FeedbackType::Comparative | FeedbackType::Keypoint => {}
+        FeedbackType::Attribute => {
+            if cfg.attributes.is_empty() {
+                return Err(
+                    "attribute feedback needs at least one attribute (name and description)".into(),
+                );
+            }
+            let list: Vec<String> = cfg
+                .attributes
+                .iter()
+                .map(|a| a.name.trim().to_owned())
+                .collect();
+            names(&list, "attributes", 32)?;
+            if cfg.attributes.iter().any(|a| a.description.len() > 2000) {
+                return Err("attribute descriptions are limited to 2000 bytes".into());
+            }
+            out.attributes = cfg
+                .attributes
+                .into_iter()
+                .map(|a| AttributeDef {
+                    name: a.name.trim().to_owned(),
+                    description: a.description,
+                })
+                .collect();
+        }
+        FeedbackType::Evaluative => {
+            out.rating_levels = if cfg.rating_levels.is_empty() {
+                ["bad", "average", "good"].map(String::from).to_vec()
+            } else {
+                cfg.rating_levels
+                    .iter()
+                    .map(|l| l.trim().to_owned())
+                    .collect()
+            };
+            if out.rating_levels.len() < 2 {
+                return Err("evaluative feedback needs at least 2 rating levels".into());
+            }
+            names(&out.rating_levels, "rating levels", 10)?;
+        }
+        FeedbackType::Visual => {
+            out.box_classes = if cfg.box_classes.is_empty() {
+                vec!["object".to_owned()]
+            } else {
+                cfg.box_classes
+                    .iter()
+                    .map(|c| c.trim().to_owned())
+                    .collect()
+            };
+            names(&out.box_classes, "box classes", 100)?;
+        }
+    }
+    Ok(out)
+}
+
+/// A project's stored feedback settings (defaults if the column predates them).
+pub fn feedback_config(p: &project::Model) -> FeedbackConfig {
+    serde_json::from_str(&p.feedback_config).unwrap_or_default()
+}
+
+pub fn feedback_type(p: &project::Model) -> FeedbackType {
+    FeedbackType::parse(&p.feedback_type).unwrap_or(FeedbackType::Comparative)
+}
+
 impl ValidProject {
     pub fn parse(req: CreateProject) -> Result<Self, String> {
         let name = req.name.trim().to_owned();
         if name.is_empty() || name.chars().count() > 128 {
             return Err("project name must have 1 to 128 characters".into());
         }
-        if req.feedback_type != FeedbackType::Comparative {
-            return Err(format!(
-                "feedback type `{}` is not supported yet (only comparative)",
-                req.feedback_type.as_str()
-            ));
-        }
+        let feedback_config = validate_feedback_config(req.feedback_type, req.feedback_config)?;
         if !(1..=100_000).contains(&req.segment_length) {
             return Err("segment_length must be between 1 and 100000 steps".into());
         }
@@ -57,6 +140,7 @@ impl ValidProject {
             name,
             dataset_id: req.dataset_id,
             feedback_type: req.feedback_type,
+            feedback_config,
             sampler: req.sampler,
             segment_length: req.segment_length,
             num_queries: req.num_queries,
@@ -89,15 +173,27 @@ pub async fn create(db: &DatabaseConnection, p: ValidProject) -> StoreResult<pro
         .await
         .map_err(|_| StoreError::Invalid(format!("no dataset {}", p.dataset_id)))?;
     let spans = episode_spans(&txn, ds.id).await?;
+    if p.feedback_type == FeedbackType::Visual && ds.frame_shape.is_none() {
+        return Err(StoreError::Invalid(format!(
+            "visual feedback needs image frames, and dataset `{}` has none",
+            ds.name
+        )));
+    }
     let sampler = sampler::by_name(&p.sampler).map_err(|e| StoreError::Invalid(e.to_string()))?;
-    let pairs = sampler
-        .sample(
-            &spans,
-            i64::from(p.segment_length),
-            p.num_queries as u64,
-            p.seed as u64,
-        )
-        .map_err(|e| StoreError::Invalid(e.to_string()))?;
+    let arity = crate::feedback::arity(p.feedback_type);
+    let (h, n, seed) = (
+        i64::from(p.segment_length),
+        p.num_queries as u64,
+        p.seed as u64,
+    );
+    let pairs = if arity == 2 {
+        sampler.sample(&spans, h, n, seed)
+    } else {
+        sampler
+            .sample_single(&spans, h, n, seed)
+            .map(|s| s.into_iter().map(|a| (a, a)).collect())
+    }
+    .map_err(|e| StoreError::Invalid(e.to_string()))?;
     let now = now_ms();
     let model = project::ActiveModel {
         name: Set(p.name.clone()),
@@ -112,6 +208,8 @@ pub async fn create(db: &DatabaseConnection, p: ValidProject) -> StoreResult<pro
         instructions: Set(p.instructions),
         archived: Set(false),
         created_at: Set(now),
+        feedback_config: Set(serde_json::to_string(&p.feedback_config)
+            .map_err(|e| StoreError::Invalid(e.to_string()))?),
         ..Default::default()
     }
     .insert(&txn)
@@ -134,6 +232,7 @@ pub async fn create(db: &DatabaseConnection, p: ValidProject) -> StoreResult<pro
                 start_1: Set(b),
                 length: Set(p.segment_length),
                 created_at: Set(now),
+                arity: Set(arity),
                 ..Default::default()
             });
         query::Entity::insert_many(rows).exec(&txn).await?;
@@ -282,7 +381,8 @@ pub async fn info(
         id: p.id,
         name: p.name.clone(),
         dataset_id: p.dataset_id,
-        feedback_type: FeedbackType::parse(&p.feedback_type).unwrap_or(FeedbackType::Comparative),
+        feedback_type: feedback_type(p),
+        feedback_config: feedback_config(p),
         sampler: p.sampler.clone(),
         segment_length: p.segment_length,
         num_queries: p.num_queries,

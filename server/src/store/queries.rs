@@ -20,22 +20,28 @@ pub async fn by_id(db: &impl ConnectionTrait, id: i32) -> StoreResult<query::Mod
         .ok_or_else(|| StoreError::NotFound(format!("no query {id}")))
 }
 
+/// The starts of the segments a query shows (one or two).
+pub fn starts(q: &query::Model) -> Vec<i64> {
+    if q.arity == 1 {
+        vec![q.start_0]
+    } else {
+        vec![q.start_0, q.start_1]
+    }
+}
+
 pub fn info(q: &query::Model, p: &project::Model) -> QueryInfo {
     QueryInfo {
         id: q.id,
         project_id: q.project_id,
         index: q.ordinal,
         feedback_type: FeedbackType::parse(&p.feedback_type).unwrap_or(FeedbackType::Comparative),
-        segments: vec![
-            SegmentRef {
-                start: q.start_0,
+        segments: starts(q)
+            .into_iter()
+            .map(|start| SegmentRef {
+                start,
                 length: q.length,
-            },
-            SegmentRef {
-                start: q.start_1,
-                length: q.length,
-            },
-        ],
+            })
+            .collect(),
     }
 }
 

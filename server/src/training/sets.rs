@@ -4,13 +4,18 @@
 use crate::dataset::blocks;
 use crate::dataset::relabel::{Arrays, RelabelError, write_new};
 use crate::dataset::{Observations, RawDataset};
-use crate::reward::data::{Pair, PairSet, Steps};
+use crate::feedback::{self, VisualBox};
+use crate::reward::data::{
+    AttributePair, AttributeSet, BoxPx, KeypointSegment, KeypointSet, Pair, PairSet, Rating,
+    RatingSet, Steps, VisualFrame, VisualSet,
+};
 use crate::reward::model::RewardEnsemble;
 use crate::reward::predict::{pearson, predict_rewards};
-use crate::reward::train::TrainReport;
+use crate::reward::train::{TrainReport, TrainingSet};
 use crate::store::datasets;
 use crate::store::entities::dataset;
 use app::wire::RewardReport;
+use app::wire::{FeedbackConfig, FeedbackType};
 use std::path::Path;
 
 /// Points in the report's scatter plot.
@@ -137,10 +142,190 @@ pub fn pair_set(
     Ok(set)
 }
 
+/// A stored or imported label, as the training sets need it.
+#[derive(Clone, Debug)]
+pub struct LabelSpec {
+    pub start_0: i64,
+    /// `None` for single-segment feedback.
+    pub start_1: Option<i64>,
+    /// The standardized encoding (see [`crate::feedback`]).
+    pub value: serde_json::Value,
+}
+
+/// A training set of any feedback type, owning its data.
+#[derive(Debug)]
+pub enum OwnedSet {
+    Comparative(PairSet),
+    Attribute(AttributeSet),
+    Evaluative(RatingSet),
+    Keypoint(KeypointSet),
+    Visual(VisualSet),
+}
+
+impl OwnedSet {
+    pub fn as_training(&self) -> TrainingSet<'_> {
+        match self {
+            OwnedSet::Comparative(s) => TrainingSet::Comparative(s),
+            OwnedSet::Attribute(s) => TrainingSet::Attribute(s),
+            OwnedSet::Evaluative(s) => TrainingSet::Evaluative(s),
+            OwnedSet::Keypoint(s) => TrainingSet::Keypoint(s),
+            OwnedSet::Visual(s) => TrainingSet::Visual(s),
+        }
+    }
+
+    pub fn steps(&self) -> &Steps {
+        match self {
+            OwnedSet::Comparative(s) => &s.steps,
+            OwnedSet::Attribute(s) => &s.steps,
+            OwnedSet::Evaluative(s) => &s.steps,
+            OwnedSet::Keypoint(s) => &s.steps,
+            OwnedSet::Visual(s) => &s.steps,
+        }
+    }
+}
+
+fn start(s: i64) -> Result<usize, String> {
+    usize::try_from(s).map_err(|_| format!("negative segment start {s} in a label"))
+}
+
+/// The training set for labels of feedback type `kind`. `config` gives the attribute names and
+/// rating levels; when it has none (labels from a file), they are taken from the labels.
+pub fn training_set(
+    kind: FeedbackType,
+    config: &FeedbackConfig,
+    steps: Steps,
+    seg_len: usize,
+    labels: &[LabelSpec],
+) -> Result<OwnedSet, String> {
+    let numbered = |i: usize, e: String| format!("label {}: {e}", i + 1);
+    let second = |i: usize, l: &LabelSpec| {
+        l.start_1
+            .ok_or_else(|| numbered(i, "a pair needs two segments".into()))
+    };
+    Ok(match kind {
+        FeedbackType::Comparative => {
+            let mut pairs = Vec::with_capacity(labels.len());
+            for (i, l) in labels.iter().enumerate() {
+                let y = feedback::comparative(&l.value).map_err(|e| numbered(i, e))?;
+                pairs.push((l.start_0, second(i, l)?, y));
+            }
+            OwnedSet::Comparative(pair_set(steps, seg_len, &pairs)?)
+        }
+        FeedbackType::Attribute => {
+            let k = if config.attributes.is_empty() {
+                labels
+                    .first()
+                    .and_then(|l| l.value.as_array())
+                    .map_or(0, Vec::len)
+            } else {
+                config.attributes.len()
+            };
+            let mut pairs = Vec::with_capacity(labels.len());
+            for (i, l) in labels.iter().enumerate() {
+                let ys = feedback::attribute(&l.value, k).map_err(|e| numbered(i, e))?;
+                pairs.push(AttributePair {
+                    start0: start(l.start_0)?,
+                    start1: start(second(i, l)?)?,
+                    labels: ys.iter().map(|&[a, b]| [a as f32, b as f32]).collect(),
+                });
+            }
+            let attributes = if config.attributes.is_empty() {
+                (1..=k).map(|i| format!("attribute {i}")).collect()
+            } else {
+                config.attributes.iter().map(|a| a.name.clone()).collect()
+            };
+            let set = AttributeSet {
+                steps,
+                seg_len,
+                attributes,
+                pairs,
+                targets: Vec::new(),
+            };
+            set.validate().map_err(|e| e.to_string())?;
+            OwnedSet::Attribute(set)
+        }
+        FeedbackType::Evaluative => {
+            let levels = if config.rating_levels.is_empty() {
+                labels
+                    .iter()
+                    .filter_map(|l| l.value.as_u64())
+                    .max()
+                    .map_or(0, |m| m as usize + 1)
+                    .max(2)
+            } else {
+                config.rating_levels.len()
+            };
+            let mut ratings = Vec::with_capacity(labels.len());
+            for (i, l) in labels.iter().enumerate() {
+                let r = feedback::evaluative(&l.value, levels).map_err(|e| numbered(i, e))?;
+                ratings.push(Rating {
+                    start: start(l.start_0)?,
+                    class: r as usize,
+                });
+            }
+            let set = RatingSet {
+                steps,
+                seg_len,
+                n_classes: levels,
+                ratings,
+            };
+            set.validate().map_err(|e| e.to_string())?;
+            OwnedSet::Evaluative(set)
+        }
+        FeedbackType::Keypoint => {
+            let mut segments = Vec::with_capacity(labels.len());
+            for (i, l) in labels.iter().enumerate() {
+                let keys =
+                    feedback::keypoints(&l.value, seg_len as i64).map_err(|e| numbered(i, e))?;
+                segments.push(KeypointSegment {
+                    start: start(l.start_0)?,
+                    len: seg_len,
+                    keys: keys.into_iter().map(|k| k as usize).collect(),
+                });
+            }
+            let set = KeypointSet { steps, segments };
+            set.validate().map_err(|e| e.to_string())?;
+            OwnedSet::Keypoint(set)
+        }
+        FeedbackType::Visual => {
+            // One training frame per labelled (segment, step), boxes of all labels merged.
+            let mut frames: std::collections::BTreeMap<usize, Vec<BoxPx>> = Default::default();
+            for (i, l) in labels.iter().enumerate() {
+                let boxes = l
+                    .value
+                    .as_array()
+                    .ok_or_else(|| numbered(i, "a visual label is a list of boxes".into()))?;
+                for b in boxes {
+                    let b = VisualBox::from_json(b)
+                        .ok_or_else(|| numbered(i, "a box is not in the stored encoding".into()))?;
+                    frames
+                        .entry(start(l.start_0)? + b.t as usize)
+                        .or_default()
+                        .push(BoxPx {
+                            x_min: b.xmin as f32,
+                            y_min: b.ymin as f32,
+                            x_max: b.xmax as f32,
+                            y_max: b.ymax as f32,
+                        });
+                }
+            }
+            let set = VisualSet {
+                steps,
+                frames: frames
+                    .into_iter()
+                    .map(|(step, boxes)| VisualFrame { step, boxes })
+                    .collect(),
+            };
+            set.validate().map_err(|e| e.to_string())?;
+            OwnedSet::Visual(set)
+        }
+    })
+}
+
 /// Held-out figures from the training report, and the learned-vs-true comparison when the
-/// dataset has ground-truth rewards.
+/// model gives step rewards and the dataset has ground-truth rewards.
 pub fn report(
-    model: &RewardEnsemble,
+    model: Option<&RewardEnsemble>,
     steps: &Steps,
     true_rewards: &[f32],
     train: &TrainReport,
@@ -155,7 +340,7 @@ pub fn report(
         scatter: Vec::new(),
     };
     let has_truth = !true_rewards.is_empty() && true_rewards.iter().any(|&r| r != true_rewards[0]);
-    if has_truth {
+    if let (Some(model), true) = (model, has_truth) {
         let learned = predict_rewards(model, steps, PREDICT_BATCH).map_err(|e| e.to_string())?;
         report.pearson = pearson(true_rewards, &learned);
         let stride = (learned.len() / SCATTER_POINTS).max(1);

@@ -7,7 +7,7 @@ use super::sets;
 use crate::reward::artifact;
 use crate::reward::config::{ModelKind, TrainConfig};
 use crate::reward::error::RewardError;
-use crate::reward::train::{EpochReport, TrainingSet, train_cancellable};
+use crate::reward::train::{EpochReport, train_cancellable};
 use crate::store::entities::reward_model;
 use crate::store::{datasets, labels, projects, reward_models};
 use app::wire::{EpochInfo, RewardReport};
@@ -55,7 +55,7 @@ struct Outcome {
 
 /// Everything a run needs, loaded before the CPU work starts.
 struct Prepared {
-    set: crate::reward::data::PairSet,
+    set: sets::OwnedSet,
     cfg: TrainConfig,
     true_rewards: Vec<f32>,
 }
@@ -74,24 +74,33 @@ async fn prepare(db: &DatabaseConnection, run: &reward_model::Model) -> Result<P
     let rows = labels::rows(db, p.id, None)
         .await
         .map_err(|e| e.to_string())?;
-    let mut pairs = Vec::with_capacity(rows.len());
+    let mut specs = Vec::with_capacity(rows.len());
     for r in &rows {
         let value: serde_json::Value =
             serde_json::from_str(&r.label.value).map_err(|e| e.to_string())?;
-        let label = crate::feedback::comparative(&value)?;
-        pairs.push((r.query.start_0, r.query.start_1, label));
+        specs.push(sets::LabelSpec {
+            start_0: r.query.start_0,
+            start_1: (r.query.arity != 1).then_some(r.query.start_1),
+            value,
+        });
     }
-    if pairs.len() < 2 {
+    if specs.len() < 2 {
         return Err(format!(
             "the project has {} labels; training needs at least 2",
-            pairs.len()
+            specs.len()
         ));
     }
     let raw = datasets::read_steps(db, &d, 0, d.num_steps)
         .await
         .map_err(|e| e.to_string())?;
     let (steps, true_rewards) = sets::steps_from_store(&d, raw)?;
-    let set = sets::pair_set(steps, p.segment_length as usize, &pairs)?;
+    let set = sets::training_set(
+        projects::feedback_type(&p),
+        &projects::feedback_config(&p),
+        steps,
+        p.segment_length as usize,
+        &specs,
+    )?;
     Ok(Prepared {
         set,
         cfg,
@@ -124,13 +133,14 @@ fn train_blocking(
         let _ = tx.send(e);
         ControlFlow::Continue(())
     };
-    let trained = train_cancellable(TrainingSet::Comparative(&set), &cfg, &mut progress, cancel)?;
-    let ensemble = trained
-        .model
-        .as_reward()
-        .ok_or_else(|| RewardError::Data("training did not produce a reward model".into()))?;
-    let report = sets::report(ensemble, &set.steps, &true_rewards, &trained.report)
-        .map_err(RewardError::Data)?;
+    let trained = train_cancellable(set.as_training(), &cfg, &mut progress, cancel)?;
+    let report = sets::report(
+        trained.model.as_reward(),
+        set.steps(),
+        &true_rewards,
+        &trained.report,
+    )
+    .map_err(RewardError::Data)?;
     let dir = tempfile::tempdir().map_err(|e| RewardError::Io {
         path: std::env::temp_dir(),
         source: e,

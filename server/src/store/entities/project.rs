@@ -21,6 +21,9 @@ pub struct Model {
     pub instructions: String,
     pub archived: bool,
     pub created_at: i64,
+    /// JSON [`app::wire::FeedbackConfig`].
+    #[sea_orm(column_type = "Text")]
+    pub feedback_config: String,
 }
 
 #[derive(Copy, Clone, Debug, EnumIter, DeriveRelation)]

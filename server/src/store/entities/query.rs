@@ -13,6 +13,8 @@ pub struct Model {
     pub start_1: i64,
     pub length: i32,
     pub created_at: i64,
+    /// Segments shown: 2 (`start_0`, `start_1`) or 1 (`start_0` only; `start_1` repeats it).
+    pub arity: i32,
 }
 
 #[derive(Copy, Clone, Debug, EnumIter, DeriveRelation)]

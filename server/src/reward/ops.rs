@@ -1,0 +1,288 @@
+//! Fused CPU custom ops (forward and backward) for the transformer's elementwise layers:
+//! layer normalisation and GELU.
+//!
+//! Why: composed from candle ops, a layer norm is five full-size passes forward and about
+//! fifteen backward, and candle's GELU backward is a chain of ten; on a paper-sized batch each
+//! pass is a 50–100 MB tensor that is allocated, page-faulted and freed. Each op here is one
+//! pass forward and one backward (parallel over rows), with the same math: LayerNorm as in
+//! `torch.nn.LayerNorm` (biased variance, eps inside the root), GELU with the tanh
+//! approximation (candle's `gelu`). Tested against the composed versions, gradients included.
+
+use candle_core::{CpuStorage, CustomOp1, CustomOp3, Layout, Shape, Storage, Tensor};
+use rayon::prelude::*;
+
+use super::simd::simd_kernel;
+
+fn err(msg: &str) -> candle_core::Error {
+    candle_core::Error::Msg(msg.into())
+}
+
+fn slice<'a>(s: &'a CpuStorage, l: &Layout) -> candle_core::Result<&'a [f32]> {
+    let CpuStorage::F32(v) = s else {
+        return Err(err("fused ops expect f32"));
+    };
+    let (a, b) = l
+        .contiguous_offsets()
+        .ok_or_else(|| err("fused ops expect contiguous inputs"))?;
+    Ok(&v[a..b])
+}
+
+fn data(t: &Tensor) -> candle_core::Result<Vec<f32>> {
+    let t = t.contiguous()?;
+    let (st, l) = t.storage_and_layout();
+    match &*st {
+        Storage::Cpu(s) => Ok(slice(s, l)?.to_vec()),
+        _ => Err(err("fused ops run on the CPU")),
+    }
+}
+
+/// Rows per parallel task.
+const ROWS: usize = 64;
+
+/// Layer normalisation over the last dimension with learned scale and shift.
+#[derive(Clone, Copy, Debug)]
+pub struct LayerNormOp {
+    pub eps: f32,
+}
+
+/// One row: (mean, 1/std). Inlined into the dispatched kernels below.
+#[inline(always)]
+fn row_stats(x: &[f32], eps: f32) -> (f32, f32) {
+    let n = x.len() as f32;
+    let mean = x.iter().sum::<f32>() / n;
+    let var = x.iter().map(|v| (v - mean) * (v - mean)).sum::<f32>() / n;
+    (mean, 1.0 / (var + eps).sqrt())
+}
+
+simd_kernel! {
+    fn ln_row(x: &[f32], w: &[f32], b: &[f32], eps: f32, y: &mut [f32]) {
+        let (mean, rstd) = row_stats(x, eps);
+        for (((yv, &xv), &wv), &bv) in y.iter_mut().zip(x).zip(w).zip(b) {
+            *yv = (xv - mean) * rstd * wv + bv;
+        }
+    }
+}
+
+simd_kernel! {
+    /// One row's backward: dx into `dx`, dw and db accumulated.
+    fn ln_row_grad(x: &[f32], w: &[f32], dy: &[f32], eps: f32, dx: &mut [f32], dw: &mut [f32], db: &mut [f32]) {
+        let (mean, rstd) = row_stats(x, eps);
+        let n = x.len() as f32;
+        let (mut s1, mut s2) = (0f32, 0f32);
+        for i in 0..x.len() {
+            let xhat = (x[i] - mean) * rstd;
+            let g = dy[i] * w[i];
+            s1 += g;
+            s2 += g * xhat;
+            dw[i] += dy[i] * xhat;
+            db[i] += dy[i];
+        }
+        let (m1, m2) = (s1 / n, s2 / n);
+        for i in 0..x.len() {
+            let xhat = (x[i] - mean) * rstd;
+            dx[i] = rstd * (dy[i] * w[i] - m1 - xhat * m2);
+        }
+    }
+}
+
+impl CustomOp3 for LayerNormOp {
+    fn name(&self) -> &'static str {
+        "fused-layer-norm"
+    }
+
+    fn cpu_fwd(
+        &self,
+        s1: &CpuStorage,
+        l1: &Layout,
+        s2: &CpuStorage,
+        l2: &Layout,
+        s3: &CpuStorage,
+        l3: &Layout,
+    ) -> candle_core::Result<(CpuStorage, Shape)> {
+        let (x, w, b) = (slice(s1, l1)?, slice(s2, l2)?, slice(s3, l3)?);
+        let d = w.len();
+        if d == 0 || b.len() != d || x.len() % d != 0 {
+            return Err(err("layer norm: shapes do not match"));
+        }
+        let mut y = vec![0f32; x.len()];
+        y.par_chunks_mut(ROWS * d)
+            .zip(x.par_chunks(ROWS * d))
+            .for_each(|(yc, xc)| {
+                for (yr, xr) in yc.chunks_exact_mut(d).zip(xc.chunks_exact(d)) {
+                    ln_row(xr, w, b, self.eps, yr);
+                }
+            });
+        Ok((CpuStorage::F32(y), l1.shape().clone()))
+    }
+
+    fn bwd(
+        &self,
+        x: &Tensor,
+        w: &Tensor,
+        b: &Tensor,
+        _res: &Tensor,
+        grad: &Tensor,
+    ) -> candle_core::Result<(Option<Tensor>, Option<Tensor>, Option<Tensor>)> {
+        let (xv, wv, dy) = (data(x)?, data(w)?, data(grad)?);
+        let d = wv.len();
+        let mut dx = vec![0f32; xv.len()];
+        let (dw, db) = dx
+            .par_chunks_mut(ROWS * d)
+            .zip(xv.par_chunks(ROWS * d).zip(dy.par_chunks(ROWS * d)))
+            .fold(
+                || (vec![0f32; d], vec![0f32; d]),
+                |(mut dw, mut db), (dxc, (xc, dyc))| {
+                    for ((dxr, xr), dyr) in dxc
+                        .chunks_exact_mut(d)
+                        .zip(xc.chunks_exact(d))
+                        .zip(dyc.chunks_exact(d))
+                    {
+                        ln_row_grad(xr, &wv, dyr, self.eps, dxr, &mut dw, &mut db);
+                    }
+                    (dw, db)
+                },
+            )
+            .reduce(
+                || (vec![0f32; d], vec![0f32; d]),
+                |(mut a, mut b), (c, e)| {
+                    a.iter_mut().zip(&c).for_each(|(x, y)| *x += y);
+                    b.iter_mut().zip(&e).for_each(|(x, y)| *x += y);
+                    (a, b)
+                },
+            );
+        Ok((
+            Some(Tensor::from_vec(dx, x.shape(), x.device())?),
+            Some(Tensor::from_vec(dw, w.shape(), w.device())?),
+            Some(Tensor::from_vec(db, b.shape(), b.device())?),
+        ))
+    }
+}
+
+/// `x` normalised over its last dimension, scaled by `w` and shifted by `b` (one fused op).
+pub fn layer_norm(x: &Tensor, w: &Tensor, b: &Tensor, eps: f32) -> candle_core::Result<Tensor> {
+    x.contiguous()?
+        .apply_op3(&w.contiguous()?, &b.contiguous()?, LayerNormOp { eps })
+}
+
+/// GELU, tanh approximation (as candle's `gelu`).
+#[derive(Clone, Copy, Debug)]
+pub struct GeluOp;
+
+const SQRT_2_OVER_PI: f32 = 0.797_884_6;
+const GELU_C: f32 = 0.044_715;
+
+fn gelu_chunk(x: &[f32], y: &mut [f32]) {
+    for (yv, &v) in y.iter_mut().zip(x) {
+        let t = (SQRT_2_OVER_PI * (v + GELU_C * v * v * v)).tanh();
+        *yv = 0.5 * v * (1.0 + t);
+    }
+}
+
+fn gelu_grad_chunk(x: &[f32], dy: &[f32], dx: &mut [f32]) {
+    for ((g, &v), &d) in dx.iter_mut().zip(x).zip(dy) {
+        let t = (SQRT_2_OVER_PI * (v + GELU_C * v * v * v)).tanh();
+        let du = SQRT_2_OVER_PI * (1.0 + 3.0 * GELU_C * v * v);
+        *g = d * (0.5 * (1.0 + t) + 0.5 * v * (1.0 - t * t) * du);
+    }
+}
+
+const CHUNK: usize = 16 * 1024;
+
+impl CustomOp1 for GeluOp {
+    fn name(&self) -> &'static str {
+        "fused-gelu"
+    }
+
+    fn cpu_fwd(&self, s: &CpuStorage, l: &Layout) -> candle_core::Result<(CpuStorage, Shape)> {
+        let x = slice(s, l)?;
+        let mut y = vec![0f32; x.len()];
+        y.par_chunks_mut(CHUNK)
+            .zip(x.par_chunks(CHUNK))
+            .for_each(|(yc, xc)| gelu_chunk(xc, yc));
+        Ok((CpuStorage::F32(y), l.shape().clone()))
+    }
+
+    fn bwd(&self, x: &Tensor, _res: &Tensor, grad: &Tensor) -> candle_core::Result<Option<Tensor>> {
+        let (xv, dy) = (data(x)?, data(grad)?);
+        let mut dx = vec![0f32; xv.len()];
+        dx.par_chunks_mut(CHUNK)
+            .zip(xv.par_chunks(CHUNK).zip(dy.par_chunks(CHUNK)))
+            .for_each(|(dc, (xc, gc))| gelu_grad_chunk(xc, gc, dc));
+        Ok(Some(Tensor::from_vec(dx, x.shape(), x.device())?))
+    }
+}
+
+pub fn gelu(x: &Tensor) -> candle_core::Result<Tensor> {
+    x.contiguous()?.apply_op1(GeluOp)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reward::nn::FastRng;
+    use candle_core::{D, Device, Var};
+
+    fn rand(rng: &mut FastRng, n: usize, scale: f32, shift: f32) -> Vec<f32> {
+        (0..n)
+            .map(|_| {
+                ((rng.next_u64() >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0) * scale + shift
+            })
+            .collect()
+    }
+
+    fn assert_close(a: &Tensor, b: &Tensor, tol: f32, what: &str) -> candle_core::Result<()> {
+        let diff = (a - b)?.abs()?.max_all()?.to_scalar::<f32>()?;
+        assert!(diff < tol, "{what}: differs by {diff}");
+        Ok(())
+    }
+
+    #[test]
+    fn fused_layer_norm_matches_composed_forward_and_gradients() -> candle_core::Result<()> {
+        let (n, d) = (150, 24);
+        let mut rng = FastRng::new(3);
+        let dev = Device::Cpu;
+        let x = Var::from_vec(rand(&mut rng, n * d, 3.0, 1.5), (3, n / 3, d), &dev)?;
+        let w = Var::from_vec(rand(&mut rng, d, 0.5, 1.0), d, &dev)?;
+        let b = Var::from_vec(rand(&mut rng, d, 0.5, 0.0), d, &dev)?;
+        let probe = Tensor::from_vec(rand(&mut rng, n * d, 1.0, 0.0), (3, n / 3, d), &dev)?;
+        let got = layer_norm(x.as_tensor(), w.as_tensor(), b.as_tensor(), 1e-5)?;
+        let xs = x.as_tensor();
+        let mean = xs.mean_keepdim(D::Minus1)?;
+        let xc = xs.broadcast_sub(&mean)?;
+        let var = xc.sqr()?.mean_keepdim(D::Minus1)?;
+        let want = xc
+            .broadcast_div(&(var + 1e-5)?.sqrt()?)?
+            .broadcast_mul(w.as_tensor())?
+            .broadcast_add(b.as_tensor())?;
+        assert_close(&got, &want, 1e-5, "forward")?;
+        let g1 = (&got * &probe)?.sum_all()?.backward()?;
+        let g2 = (&want * &probe)?.sum_all()?.backward()?;
+        for (name, v) in [("x", &x), ("w", &w), ("b", &b)] {
+            assert_close(
+                g1.get(v).expect("grad"),
+                g2.get(v).expect("grad"),
+                1e-4,
+                name,
+            )?;
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn fused_gelu_matches_candle_forward_and_gradient() -> candle_core::Result<()> {
+        let mut rng = FastRng::new(4);
+        let x = Var::from_vec(rand(&mut rng, 40_000, 4.0, 0.0), (200, 200), &Device::Cpu)?;
+        let probe = Tensor::from_vec(rand(&mut rng, 40_000, 1.0, 0.0), (200, 200), &Device::Cpu)?;
+        let got = gelu(x.as_tensor())?;
+        let want = x.as_tensor().gelu()?;
+        assert_close(&got, &want, 1e-5, "forward")?;
+        let g1 = (&got * &probe)?.sum_all()?.backward()?;
+        let g2 = (&want * &probe)?.sum_all()?.backward()?;
+        assert_close(
+            g1.get(&x).expect("grad"),
+            g2.get(&x).expect("grad"),
+            1e-4,
+            "dx",
+        )
+    }
+}
