@@ -87,7 +87,7 @@ fn jsonl_format() -> String {
     "jsonl".into()
 }
 
-/// `GET /api/v1/projects/{id}/export?format=jsonl|clean-offline-rlhf` (admin).
+/// `GET /api/v1/projects/{id}/export?format=jsonl|clean-offline-rlhf|voc` (admin).
 pub async fn export_labels(
     State(state): State<AppState>,
     _admin: Admin,
@@ -131,10 +131,77 @@ pub async fn export_labels(
             )
                 .into_response())
         }
+        "voc" => {
+            if projects::feedback_type(&p) != FeedbackType::Visual {
+                return Err(ApiError::Unprocessable(
+                    "PASCAL VOC holds visual feedback (boxes) only".into(),
+                ));
+            }
+            let d = datasets::by_id(&state.db, p.dataset_id).await?;
+            let zip = voc_zip(&state, &p, &d, &rows).await?;
+            let disposition = format!("attachment; filename=\"project_{}_voc.zip\"", p.id);
+            Ok((
+                [
+                    (CONTENT_TYPE, "application/zip".to_owned()),
+                    (CONTENT_DISPOSITION, disposition),
+                ],
+                zip,
+            )
+                .into_response())
+        }
         other => Err(ApiError::Unprocessable(format!(
-            "unknown export format `{other}` (jsonl or clean-offline-rlhf)"
+            "unknown export format `{other}` (jsonl, clean-offline-rlhf or voc)"
         ))),
     }
+}
+
+/// The VOC zip of a visual project: every labelled frame with the boxes on it.
+async fn voc_zip(
+    state: &AppState,
+    p: &crate::store::entities::project::Model,
+    d: &crate::store::entities::dataset::Model,
+    rows: &[labels::LabelRow],
+) -> ApiResult<Vec<u8>> {
+    let shape: Vec<u32> = d
+        .frame_shape
+        .as_deref()
+        .and_then(|s| serde_json::from_str(s).ok())
+        .unwrap_or_default();
+    let [h, w, c] = shape[..] else {
+        return Err(ApiError::Unprocessable(
+            "the dataset has no image frames".into(),
+        ));
+    };
+    let mut labelled = Vec::with_capacity(rows.len());
+    for r in rows {
+        let value: serde_json::Value =
+            serde_json::from_str(&r.label.value).map_err(ApiError::internal)?;
+        let boxes = value
+            .as_array()
+            .map(|a| {
+                a.iter()
+                    .filter_map(feedback::VisualBox::from_json)
+                    .collect()
+            })
+            .unwrap_or_default();
+        labelled.push((r.query.start_0, boxes));
+    }
+    let frames = crate::export::voc::by_frame(labelled);
+    let mut pixels = Vec::with_capacity(frames.len());
+    for &step in frames.keys() {
+        pixels.push(datasets::read_steps(&state.db, d, step, 1).await?.frames);
+    }
+    let images: Vec<_> = frames
+        .into_iter()
+        .zip(&pixels)
+        .map(|((step, boxes), px)| crate::export::voc::VocImage {
+            step,
+            pixels: px,
+            boxes,
+        })
+        .collect();
+    let classes = projects::feedback_config(p).box_classes;
+    crate::export::voc::write_zip(&images, (w, h, c), &classes, &d.name).map_err(ApiError::Internal)
 }
 
 /// Checks JSONL lines against a project; errors name the line.

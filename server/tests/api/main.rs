@@ -4,6 +4,7 @@
 mod auth;
 mod datasets;
 mod export;
+mod feedback;
 mod helpers;
 mod labels;
 mod store;

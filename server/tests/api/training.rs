@@ -44,7 +44,7 @@ async fn taught_project(app: &TestApp, n: usize) -> i64 {
     pid
 }
 
-async fn wait_for(app: &TestApp, id: i64, done: &[&str], limit: Duration) -> Value {
+pub(crate) async fn wait_for(app: &TestApp, id: i64, done: &[&str], limit: Duration) -> Value {
     let start = Instant::now();
     loop {
         let (s, m) = get(&app.admin, app.at(&format!("/api/v1/reward-models/{id}"))).await;
