@@ -1,5 +1,5 @@
-//! The comparative choice and the inputs that make it: keys and swipes. Pure logic, so it is
-//! tested natively; the page wires it to DOM events.
+//! The annotator's answers (a comparative choice, an evaluative rating) and the inputs that make
+//! them: keys and swipes. Pure logic, so it is tested natively; the page wires it to DOM events.
 
 use serde_json::{Value, json};
 
@@ -38,10 +38,29 @@ impl Choice {
     }
 }
 
+/// An answer to the current query, for any widget.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Answer {
+    Choice(Choice),
+    /// Evaluative: the index of the rating level, worst first.
+    Rating(u32),
+}
+
+impl Answer {
+    /// The standardized label the server stores.
+    pub fn label(self) -> Value {
+        match self {
+            Answer::Choice(c) => c.label(),
+            Answer::Rating(r) => json!(r),
+        }
+    }
+}
+
 /// What a key press asks for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum KeyAction {
     Choose(Choice),
+    Rate(u32),
     TogglePlay,
     StepBack,
     StepForward,
@@ -70,6 +89,18 @@ pub fn key_action(key: &str) -> Option<KeyAction> {
         "s" | "S" => KeyAction::Skip,
         _ => return None,
     })
+}
+
+/// Keys of an evaluative task with `levels` ratings: `1`..`n` rate (worst first); play, step and
+/// skip as in the comparative task; arrows and Space do nothing.
+pub fn rating_key_action(key: &str, levels: usize) -> Option<KeyAction> {
+    if let Some(d) = key.parse::<u32>().ok().filter(|_| key.len() == 1) {
+        return (d >= 1 && (d as usize) <= levels.min(9)).then(|| KeyAction::Rate(d - 1));
+    }
+    match key_action(key)? {
+        KeyAction::Choose(_) | KeyAction::Rate(_) => None,
+        other => Some(other),
+    }
 }
 
 /// Minimum travel, in CSS pixels, for a pointer gesture to count as a swipe.
@@ -147,6 +178,20 @@ mod tests {
         assert_eq!(key_action("s"), Some(KeyAction::Skip));
         assert_eq!(key_action("ArrowUp"), None);
         assert_eq!(key_action("Enter"), None);
+    }
+
+    #[test]
+    fn rating_keys() {
+        assert_eq!(rating_key_action("1", 3), Some(KeyAction::Rate(0)));
+        assert_eq!(rating_key_action("3", 3), Some(KeyAction::Rate(2)));
+        assert_eq!(rating_key_action("4", 3), None);
+        assert_eq!(rating_key_action("0", 3), None);
+        assert_eq!(rating_key_action("ArrowLeft", 3), None);
+        assert_eq!(rating_key_action(" ", 3), None);
+        assert_eq!(rating_key_action("p", 3), Some(KeyAction::TogglePlay));
+        assert_eq!(rating_key_action("s", 5), Some(KeyAction::Skip));
+        assert_eq!(Answer::Rating(2).label().to_string(), "2");
+        assert_eq!(Answer::Choice(Choice::Left).label().to_string(), "[1,0]");
     }
 
     #[test]

@@ -10,13 +10,16 @@ use leptos::prelude::*;
 use leptos_meta::Title;
 use leptos_router::hooks::use_params_map;
 
-pub use choice::{Choice, KeyAction, SHORTCUTS, classify_swipe, key_action, keys_belong_to};
+pub use choice::{
+    Answer, Choice, KeyAction, SHORTCUTS, classify_swipe, key_action, keys_belong_to,
+    rating_key_action,
+};
 
 use crate::components::TopBar;
 use crate::markdown::render_markdown;
 use crate::player::{DecodedSegment, Plan, Playback};
 use crate::wire::{FeedbackType, ProjectInfo, ProjectProgress, QueryInfo};
-use task::ComparativeTask;
+use task::{ComparativeTask, EvaluativeTask};
 
 /// Where the current query stands.
 #[derive(Clone)]
@@ -47,7 +50,7 @@ pub struct Current {
 struct Pending {
     query_id: i32,
     key: String,
-    choice: Choice,
+    answer: Answer,
 }
 
 /// All state of the page, `Copy` so every handler can hold it.
@@ -60,6 +63,11 @@ pub struct Annotator {
     pub error: RwSignal<Option<String>>,
     /// The choice just made, shown briefly over the players.
     pub flash: RwSignal<Option<Choice>>,
+    /// The rating just given (evaluative), shown until the next query.
+    pub rated: RwSignal<Option<u32>>,
+    /// The project's feedback type and, for evaluative feedback, its number of levels.
+    #[cfg_attr(not(feature = "hydrate"), allow(dead_code))]
+    mode: StoredValue<(FeedbackType, usize)>,
     /// Players that have drawn their first frame of the current query.
     pub drawn: RwSignal<usize>,
     pub playback: Playback,
@@ -78,6 +86,8 @@ impl Annotator {
             submitting: RwSignal::new(false),
             error: RwSignal::new(None),
             flash: RwSignal::new(None),
+            rated: RwSignal::new(None),
+            mode: StoredValue::new((FeedbackType::Comparative, 0)),
             drawn: RwSignal::new(0),
             playback: Playback::new(),
             pending: StoredValue::new(None),
@@ -115,6 +125,7 @@ impl Annotator {
     pub fn act(self, action: KeyAction) {
         match action {
             KeyAction::Choose(c) => self.choose(c),
+            KeyAction::Rate(r) => self.rate(r),
             KeyAction::Skip => self.skip(),
             KeyAction::TogglePlay => self.playback.toggle(),
             KeyAction::StepBack => self.playback.step(-1),
@@ -122,8 +133,18 @@ impl Annotator {
         }
     }
 
-    /// Posts `choice` for the current query, then moves on to the next one.
+    /// Posts `choice` for the current (comparative) query.
     pub fn choose(self, choice: Choice) {
+        self.submit(Answer::Choice(choice));
+    }
+
+    /// Posts rating `r` (a level index) for the current (evaluative) query.
+    pub fn rate(self, r: u32) {
+        self.submit(Answer::Rating(r));
+    }
+
+    /// Posts `answer` for the current query, then moves on to the next one.
+    pub fn submit(self, answer: Answer) {
         if !self.ready_untracked() {
             return;
         }
@@ -131,23 +152,26 @@ impl Annotator {
             return;
         };
         let pending = match self.pending.get_value() {
-            Some(p) if p.query_id == query_id => Pending { choice, ..p },
+            Some(p) if p.query_id == query_id => Pending { answer, ..p },
             _ => Pending {
                 query_id,
                 key: new_key(),
-                choice,
+                answer,
             },
         };
         self.pending.set_value(Some(pending.clone()));
         self.submitting.set(true);
         self.error.set(None);
-        self.show_flash(choice);
+        match answer {
+            Answer::Choice(choice) => self.show_flash(choice),
+            Answer::Rating(r) => self.rated.set(Some(r)),
+        }
         #[cfg(feature = "hydrate")]
         leptos::task::spawn_local(async move {
             use crate::api::{ApiError, post_json};
             use crate::wire::{LabelInfo, LabelRequest};
             let body = LabelRequest {
-                label: choice.label(),
+                label: answer.label(),
                 idempotency_key: Some(pending.key),
             };
             let url = format!("/api/v1/queries/{query_id}/labels");
@@ -177,6 +201,7 @@ impl Annotator {
                     }
                     self.error.set(Some(e.message()));
                     self.flash.set(None);
+                    self.rated.set(None);
                     self.submitting.set(false);
                 }
             }
@@ -186,7 +211,7 @@ impl Annotator {
     /// Sends the failed submission again, with its idempotency key.
     pub fn retry(self) {
         if let Some(p) = self.pending.get_value() {
-            self.choose(p.choice);
+            self.submit(p.answer);
         }
     }
 
@@ -234,6 +259,7 @@ impl Annotator {
         let epoch = self.epoch.get_value() + 1;
         self.epoch.set_value(epoch);
         self.phase.set(Phase::Loading);
+        self.rated.set(None);
         self.drawn.set(0);
         self.playback.playing.set(false);
         #[cfg(feature = "hydrate")]
@@ -292,7 +318,11 @@ impl Annotator {
         if ev.default_prevented() || ev.ctrl_key() || ev.meta_key() || ev.alt_key() {
             return;
         }
-        let Some(action) = key_action(&ev.key()) else {
+        let action = match self.mode.get_value() {
+            (FeedbackType::Evaluative, levels) => rating_key_action(&ev.key(), levels),
+            _ => key_action(&ev.key()),
+        };
+        let Some(action) = action else {
             return;
         };
         if let Some(el) = ev
@@ -320,7 +350,12 @@ impl Annotator {
         // Keys stay ours (no scrolling, no button activation) even while input is paused, but a
         // held key must not label query after query.
         ev.prevent_default();
-        if ev.repeat() && matches!(action, KeyAction::Choose(_) | KeyAction::Skip) {
+        if ev.repeat()
+            && matches!(
+                action,
+                KeyAction::Choose(_) | KeyAction::Rate(_) | KeyAction::Skip
+            )
+        {
             return;
         }
         self.act(action);
@@ -356,9 +391,13 @@ async fn fetch_next(
 
 /// Decodes a query's segments and picks how to draw them.
 pub fn prepare(query: QueryInfo, data: crate::wire::QuerySegments) -> Result<Current, String> {
-    if query.feedback_type == FeedbackType::Comparative && data.segments.len() != 2 {
+    let wanted = match query.feedback_type {
+        FeedbackType::Comparative | FeedbackType::Attribute => 2,
+        _ => 1,
+    };
+    if data.segments.len() != wanted {
         return Err(format!(
-            "Query {} has {} segments; a comparison needs 2.",
+            "Query {} has {} segments; this task needs {wanted}.",
             query.id,
             data.segments.len()
         ));
@@ -400,9 +439,14 @@ pub fn AnnotatePage() -> impl IntoView {
                 Ok(p) => {
                     ann.playback.fps.set(f64::from(p.fps.max(1)));
                     ann.progress.set(Some(p.progress.clone()));
-                    let comparative = p.feedback_type == FeedbackType::Comparative;
+                    let supported = matches!(
+                        p.feedback_type,
+                        FeedbackType::Comparative | FeedbackType::Evaluative
+                    );
+                    ann.mode
+                        .set_value((p.feedback_type, p.feedback_config.rating_levels.len()));
                     project.set(Some(Ok(p)));
-                    if comparative {
+                    if supported {
                         ann.project_id.set(Some(id));
                         ann.load_next();
                     }
@@ -452,7 +496,6 @@ fn ProjectView(project: ProjectInfo, ann: Annotator) -> impl IntoView {
         });
         format!("{mine} / {total} labelled")
     };
-    let comparative = project.feedback_type == FeedbackType::Comparative;
     view! {
         <Title text=format!("{} · Uni-RLHF", project.name)/>
         <div class="annotate-head">
@@ -463,16 +506,19 @@ fn ProjectView(project: ProjectInfo, ann: Annotator) -> impl IntoView {
             <p id="progress" class="progress-line" aria-live="polite">{progress_text}</p>
         </div>
         <Instructions project_id=project.id markdown=project.instructions.clone()/>
-        {if comparative {
-            view! { <ComparativeTask ann/> }.into_any()
-        } else {
-            view! {
+        {match project.feedback_type {
+            FeedbackType::Comparative => view! { <ComparativeTask ann/> }.into_any(),
+            FeedbackType::Evaluative => {
+                let levels = project.feedback_config.rating_levels.clone();
+                view! { <EvaluativeTask ann levels/> }.into_any()
+            }
+            _ => view! {
                 <p class="notice" id="unsupported">
                     "This feedback type's widget is not available yet"
                     {format!(" ({}).", project.feedback_type.as_str())}
                 </p>
             }
-            .into_any()
+            .into_any(),
         }}
     }
 }

@@ -1,9 +1,17 @@
-//! The comparative task's view: the two players in the swipe zone, the playback controls, the
-//! three choice buttons, skip, and the shortcut list.
+//! The task views. Comparative: the two players in the swipe zone, the playback controls, the
+//! three choice buttons, skip, and the shortcut list. Evaluative: one player, the controls, one
+//! button per rating level (keys `1`..`n`), skip and the shortcuts.
 
 use leptos::prelude::*;
 
 use super::{Annotator, Choice, Phase, SHORTCUTS, classify_swipe};
+
+/// Rows of the evaluative shortcut list after the rating keys.
+const RATING_SHORTCUTS: [(&[&str], &str); 3] = [
+    (&["P"], "Play / pause"),
+    (&[",", "."], "Step back / forward"),
+    (&["S"], "Skip this query"),
+];
 use crate::player::{PlaybackControls, PlayerPlaceholder, SegmentPlayer};
 
 /// What fills the task area; a memo, so the layout is rebuilt only when this changes, not on
@@ -17,6 +25,17 @@ enum Area {
 
 #[component]
 pub fn ComparativeTask(ann: Annotator) -> impl IntoView {
+    view! { <TaskFrame ann levels=None/> }
+}
+
+#[component]
+pub fn EvaluativeTask(ann: Annotator, levels: Vec<String>) -> impl IntoView {
+    view! { <TaskFrame ann levels=Some(levels)/> }
+}
+
+/// The task area for both kinds: `levels` is `Some` for an evaluative task.
+#[component]
+fn TaskFrame(ann: Annotator, levels: Option<Vec<String>>) -> impl IntoView {
     let area = Memo::new(move |_| {
         ann.phase.with(|p| match p {
             Phase::Done => Area::Done,
@@ -29,7 +48,10 @@ pub fn ComparativeTask(ann: Annotator) -> impl IntoView {
     });
     move || {
         match area.get() {
-        Area::Task => view! { <TaskLayout ann/> }.into_any(),
+        Area::Task => match levels.clone() {
+            None => view! { <TaskLayout ann/> }.into_any(),
+            Some(levels) => view! { <RatingLayout ann levels/> }.into_any(),
+        },
         Area::Done => view! {
             <section class="done" id="done" aria-live="polite">
                 <h2>"All done — thank you!"</h2>
@@ -68,6 +90,95 @@ fn TaskLayout(ann: Annotator) -> impl IntoView {
         <ChoiceBar ann/>
         <SubmitError ann/>
         <Shortcuts/>
+    }
+}
+
+#[component]
+fn RatingLayout(ann: Annotator, levels: Vec<String>) -> impl IntoView {
+    let not_shown = Signal::derive(move || ann.phase.with(|p| !matches!(p, Phase::Ready(_))));
+    let player = move || match ann.phase.get() {
+        Phase::Ready(current) => match current.segments.first().cloned() {
+            Some(segment) => view! {
+                <SegmentPlayer
+                    label="Segment"
+                    slug="single"
+                    segment
+                    plan=current.plan.clone()
+                    playback=ann.playback
+                    drawn=ann.drawn
+                    highlighted=Signal::derive(move || ann.rated.get().is_some())
+                />
+            }
+            .into_any(),
+            None => ().into_any(),
+        },
+        _ => view! { <PlayerPlaceholder label="Segment" slug="single"/> }.into_any(),
+    };
+    let disabled = move || !ann.ready();
+    let n = levels.len();
+    let keyed = levels.iter().take(9).count();
+    view! {
+        <div class="players players-single">{player}</div>
+        <PlaybackControls playback=ann.playback disabled=not_shown/>
+        <div class="choices ratings" role="group" aria-label="How good is this segment?">
+            {levels
+                .iter()
+                .enumerate()
+                .map(|(i, name)| {
+                    let r = i as u32;
+                    view! {
+                        <button
+                            type="button"
+                            id=format!("rating-{i}")
+                            class="choice rating"
+                            class:chosen=move || ann.rated.get() == Some(r)
+                            disabled=disabled
+                            on:click=move |_| ann.rate(r)
+                        >
+                            <span class="choice-text">{name.clone()}</span>
+                            {(i < 9).then(|| view! {
+                                <span class="key-hint" aria-hidden="true"><kbd>{(i + 1).to_string()}</kbd></span>
+                            })}
+                        </button>
+                    }
+                })
+                .collect_view()}
+        </div>
+        <div class="task-footer">
+            <button type="button" id="skip" class="button button-quiet" disabled=disabled on:click=move |_| ann.skip()>
+                "Skip " <kbd>"S"</kbd>
+            </button>
+            <span class="status" id="submit-status" aria-live="polite">
+                {move || {
+                    if ann.submitting.get() {
+                        "Saving…"
+                    } else if ann.phase.with(|p| matches!(p, Phase::Loading)) {
+                        "Loading the next query…"
+                    } else {
+                        ""
+                    }
+                }}
+            </span>
+        </div>
+        <SubmitError ann/>
+        <section class="shortcuts" id="shortcuts" aria-labelledby="shortcuts-heading">
+            <h2 id="shortcuts-heading">"Keyboard shortcuts"</h2>
+            <dl>
+                <div class="shortcut">
+                    <dt><kbd>"1"</kbd>" … "<kbd>{keyed.to_string()}</kbd></dt>
+                    <dd>{format!("Rate: {} levels, worst first", n)}</dd>
+                </div>
+                {RATING_SHORTCUTS
+                    .iter()
+                    .map(|(keys, what)| view! {
+                        <div class="shortcut">
+                            <dt>{keys.iter().map(|k| view! { <kbd>{*k}</kbd> }).collect_view()}</dt>
+                            <dd>{*what}</dd>
+                        </div>
+                    })
+                    .collect_view()}
+            </dl>
+        </section>
     }
 }
 

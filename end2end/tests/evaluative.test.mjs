@@ -1,0 +1,99 @@
+// End to end: an evaluative project (three rating levels). An annotator rates one segment per
+// query by key and by clicking a level's button; the API must hold the level indices.
+// Screenshot: end2end/artifacts/20-evaluative.png.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { mkdirSync } from 'node:fs';
+import path from 'node:path';
+import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD } from './server.mjs';
+
+const artifacts = path.join(repo, 'end2end', 'artifacts');
+mkdirSync(artifacts, { recursive: true });
+
+let server;
+let context;
+let admin;
+let projectId;
+
+before(async () => {
+  server = await startServer();
+  admin = await apiSession(server.url, 'admin', ADMIN_PASSWORD);
+  const p = await admin('POST', '/api/v1/projects', {
+    name: 'rate-gaits',
+    dataset_id: 1,
+    feedback_type: 'evaluative',
+    segment_length: 40,
+    num_queries: 10,
+    instructions: 'Rate how well the point reaches the goal.',
+  });
+  assert.equal(p.status, 201, JSON.stringify(p.body));
+  projectId = p.body.id;
+  const u = await admin('POST', '/api/v1/users', {
+    name: 'rater', password: 'rater-password', role: 'annotator', projects: [projectId],
+  });
+  assert.equal(u.status, 201, JSON.stringify(u.body));
+  context = await launchBrowser();
+});
+
+after(async () => {
+  await context?.close();
+  server?.stop();
+});
+
+async function readyQuery(page, previous) {
+  await page.waitForFunction(
+    (prev) => {
+      const el = document.querySelector('[data-query-id]');
+      return el && el.dataset.ready === 'true' && el.dataset.queryId !== '' && Number(el.dataset.queryId) !== prev;
+    },
+    previous ?? -1,
+    { timeout: 20_000 },
+  );
+  return Number(await page.getAttribute('[data-query-id]', 'data-query-id'));
+}
+
+test('an annotator rates single segments by key and by button', async () => {
+  const page = await context.newPage();
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(String(e)));
+  await page.goto(`${server.url}/login`);
+  await page.fill('input[name="name"]', 'rater');
+  await page.fill('input[name="password"]', 'rater-password');
+  await Promise.all([page.waitForURL((u) => !u.pathname.startsWith('/login')), page.click('button[type="submit"]')]);
+  await page.goto(`${server.url}/projects/${projectId}/annotate`);
+  await page.waitForSelector('[data-hydrated="true"]', { timeout: 20_000 });
+
+  let q = await readyQuery(page);
+  // One player, three rating buttons named after the levels.
+  assert.equal(await page.locator('canvas').count() >= 1, true);
+  assert.equal(await page.locator('.player').count(), 1);
+  const names = await page.locator('.rating .choice-text').allTextContents();
+  assert.deepEqual(names, ['bad', 'average', 'good']);
+  await page.waitForTimeout(500);
+  await page.screenshot({ path: path.join(artifacts, '20-evaluative.png'), fullPage: true });
+
+  const expected = new Map();
+  await page.keyboard.press('3'); // good
+  expected.set(q, 2);
+  q = await readyQuery(page, q);
+  await page.click('#rating-0'); // bad
+  expected.set(q, 0);
+  q = await readyQuery(page, q);
+  await page.keyboard.press('4'); // no fourth level: nothing happens
+  await page.keyboard.press('ArrowLeft'); // comparative keys mean nothing here
+  await page.waitForTimeout(300);
+  assert.equal(Number(await page.getAttribute('[data-query-id]', 'data-query-id')), q);
+  await page.keyboard.press('2'); // average
+  expected.set(q, 1);
+  await readyQuery(page, q);
+
+  const r = await admin('GET', `/api/v1/projects/${projectId}/labels`);
+  assert.equal(r.status, 200);
+  assert.equal(r.body.length, 3, JSON.stringify(r.body));
+  for (const l of r.body) {
+    assert.equal(l.feedback_type, 'evaluative');
+    assert.equal(l.annotator, 'rater');
+    assert.equal(l.label, expected.get(l.query_id), `query ${l.query_id}`);
+  }
+  assert.deepEqual(errors, []);
+});
