@@ -39,20 +39,45 @@ impl Choice {
 }
 
 /// An answer to the current query, for any widget.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Answer {
     Choice(Choice),
     /// Evaluative: the index of the rating level, worst first.
     Rating(u32),
+    /// Keypoint: key steps within the segment (sorted, unique).
+    Keypoints(Vec<usize>),
 }
 
 impl Answer {
     /// The standardized label the server stores.
-    pub fn label(self) -> Value {
+    pub fn label(&self) -> Value {
         match self {
             Answer::Choice(c) => c.label(),
             Answer::Rating(r) => json!(r),
+            Answer::Keypoints(k) => json!(k),
         }
+    }
+}
+
+/// Adds step `t` to sorted, unique key points; false when it was there already.
+pub fn add_keypoint(keys: &mut Vec<usize>, t: usize) -> bool {
+    match keys.binary_search(&t) {
+        Ok(_) => false,
+        Err(i) => {
+            keys.insert(i, t);
+            true
+        }
+    }
+}
+
+/// Removes step `t`; false when it was not a key point.
+pub fn remove_keypoint(keys: &mut Vec<usize>, t: usize) -> bool {
+    match keys.binary_search(&t) {
+        Ok(i) => {
+            keys.remove(i);
+            true
+        }
+        Err(_) => false,
     }
 }
 
@@ -61,6 +86,12 @@ impl Answer {
 pub enum KeyAction {
     Choose(Choice),
     Rate(u32),
+    /// Keypoint: capture the current frame.
+    Capture,
+    /// Keypoint: remove the current frame's key point.
+    RemoveHere,
+    /// Submit the answer built so far (keypoint).
+    Submit,
     TogglePlay,
     StepBack,
     StepForward,
@@ -100,6 +131,20 @@ pub fn rating_key_action(key: &str, levels: usize) -> Option<KeyAction> {
     match key_action(key)? {
         KeyAction::Choose(_) | KeyAction::Rate(_) => None,
         other => Some(other),
+    }
+}
+
+/// Keys of a keypoint task: `K` captures the current frame, Delete/Backspace removes the key
+/// point at the current frame, Enter submits; play, step and skip as in the comparative task.
+pub fn keypoint_key_action(key: &str) -> Option<KeyAction> {
+    match key {
+        "k" | "K" => Some(KeyAction::Capture),
+        "Delete" | "Backspace" => Some(KeyAction::RemoveHere),
+        "Enter" => Some(KeyAction::Submit),
+        _ => match key_action(key)? {
+            KeyAction::Choose(_) => None,
+            other => Some(other),
+        },
     }
 }
 
@@ -192,6 +237,27 @@ mod tests {
         assert_eq!(rating_key_action("s", 5), Some(KeyAction::Skip));
         assert_eq!(Answer::Rating(2).label().to_string(), "2");
         assert_eq!(Answer::Choice(Choice::Left).label().to_string(), "[1,0]");
+    }
+
+    #[test]
+    fn keypoints() {
+        let mut k = Vec::new();
+        assert!(add_keypoint(&mut k, 10));
+        assert!(add_keypoint(&mut k, 3));
+        assert!(!add_keypoint(&mut k, 10));
+        assert_eq!(k, vec![3, 10]);
+        assert!(remove_keypoint(&mut k, 10));
+        assert!(!remove_keypoint(&mut k, 7));
+        assert_eq!(Answer::Keypoints(vec![3, 12]).label().to_string(), "[3,12]");
+        assert_eq!(keypoint_key_action("K"), Some(KeyAction::Capture));
+        assert_eq!(
+            keypoint_key_action("Backspace"),
+            Some(KeyAction::RemoveHere)
+        );
+        assert_eq!(keypoint_key_action("Enter"), Some(KeyAction::Submit));
+        assert_eq!(keypoint_key_action("."), Some(KeyAction::StepForward));
+        assert_eq!(keypoint_key_action("ArrowLeft"), None);
+        assert_eq!(keypoint_key_action("1"), None);
     }
 
     #[test]

@@ -2,6 +2,7 @@
 //! (`next` → `segments`), plays both segments in lockstep and posts the annotator's choice.
 
 pub mod choice;
+mod keypoint;
 mod task;
 
 use std::sync::Arc;
@@ -11,14 +12,15 @@ use leptos_meta::Title;
 use leptos_router::hooks::use_params_map;
 
 pub use choice::{
-    Answer, Choice, KeyAction, SHORTCUTS, classify_swipe, key_action, keys_belong_to,
-    rating_key_action,
+    Answer, Choice, KeyAction, SHORTCUTS, add_keypoint, classify_swipe, key_action,
+    keypoint_key_action, keys_belong_to, rating_key_action, remove_keypoint,
 };
 
 use crate::components::TopBar;
 use crate::markdown::render_markdown;
 use crate::player::{DecodedSegment, Plan, Playback};
 use crate::wire::{FeedbackType, ProjectInfo, ProjectProgress, QueryInfo};
+use keypoint::KeypointTask;
 use task::{ComparativeTask, EvaluativeTask};
 
 /// Where the current query stands.
@@ -65,6 +67,8 @@ pub struct Annotator {
     pub flash: RwSignal<Option<Choice>>,
     /// The rating just given (evaluative), shown until the next query.
     pub rated: RwSignal<Option<u32>>,
+    /// Key points captured so far in the current query (keypoint), sorted.
+    pub keys: RwSignal<Vec<usize>>,
     /// The project's feedback type and, for evaluative feedback, its number of levels.
     #[cfg_attr(not(feature = "hydrate"), allow(dead_code))]
     mode: StoredValue<(FeedbackType, usize)>,
@@ -87,6 +91,7 @@ impl Annotator {
             error: RwSignal::new(None),
             flash: RwSignal::new(None),
             rated: RwSignal::new(None),
+            keys: RwSignal::new(Vec::new()),
             mode: StoredValue::new((FeedbackType::Comparative, 0)),
             drawn: RwSignal::new(0),
             playback: Playback::new(),
@@ -126,6 +131,14 @@ impl Annotator {
         match action {
             KeyAction::Choose(c) => self.choose(c),
             KeyAction::Rate(r) => self.rate(r),
+            KeyAction::Capture => self.capture(),
+            KeyAction::RemoveHere => {
+                let t = self.playback.frame.get_untracked();
+                self.keys.update(|k| {
+                    remove_keypoint(k, t);
+                });
+            }
+            KeyAction::Submit => self.submit_keypoints(),
             KeyAction::Skip => self.skip(),
             KeyAction::TogglePlay => self.playback.toggle(),
             KeyAction::StepBack => self.playback.step(-1),
@@ -143,6 +156,25 @@ impl Annotator {
         self.submit(Answer::Rating(r));
     }
 
+    /// Captures the current frame as a key point (keypoint).
+    pub fn capture(self) {
+        if !self.ready_untracked() {
+            return;
+        }
+        let t = self.playback.frame.get_untracked();
+        self.keys.update(|k| {
+            add_keypoint(k, t);
+        });
+    }
+
+    /// Posts the captured key points, if any.
+    pub fn submit_keypoints(self) {
+        let keys = self.keys.get_untracked();
+        if !keys.is_empty() {
+            self.submit(Answer::Keypoints(keys));
+        }
+    }
+
     /// Posts `answer` for the current query, then moves on to the next one.
     pub fn submit(self, answer: Answer) {
         if !self.ready_untracked() {
@@ -152,11 +184,14 @@ impl Annotator {
             return;
         };
         let pending = match self.pending.get_value() {
-            Some(p) if p.query_id == query_id => Pending { answer, ..p },
+            Some(p) if p.query_id == query_id => Pending {
+                answer: answer.clone(),
+                ..p
+            },
             _ => Pending {
                 query_id,
                 key: new_key(),
-                answer,
+                answer: answer.clone(),
             },
         };
         self.pending.set_value(Some(pending.clone()));
@@ -165,6 +200,7 @@ impl Annotator {
         match answer {
             Answer::Choice(choice) => self.show_flash(choice),
             Answer::Rating(r) => self.rated.set(Some(r)),
+            Answer::Keypoints(_) => {}
         }
         #[cfg(feature = "hydrate")]
         leptos::task::spawn_local(async move {
@@ -260,6 +296,7 @@ impl Annotator {
         self.epoch.set_value(epoch);
         self.phase.set(Phase::Loading);
         self.rated.set(None);
+        self.keys.set(Vec::new());
         self.drawn.set(0);
         self.playback.playing.set(false);
         #[cfg(feature = "hydrate")]
@@ -320,6 +357,7 @@ impl Annotator {
         }
         let action = match self.mode.get_value() {
             (FeedbackType::Evaluative, levels) => rating_key_action(&ev.key(), levels),
+            (FeedbackType::Keypoint, _) => keypoint_key_action(&ev.key()),
             _ => key_action(&ev.key()),
         };
         let Some(action) = action else {
@@ -353,7 +391,11 @@ impl Annotator {
         if ev.repeat()
             && matches!(
                 action,
-                KeyAction::Choose(_) | KeyAction::Rate(_) | KeyAction::Skip
+                KeyAction::Choose(_)
+                    | KeyAction::Rate(_)
+                    | KeyAction::Skip
+                    | KeyAction::Submit
+                    | KeyAction::Capture
             )
         {
             return;
@@ -441,7 +483,9 @@ pub fn AnnotatePage() -> impl IntoView {
                     ann.progress.set(Some(p.progress.clone()));
                     let supported = matches!(
                         p.feedback_type,
-                        FeedbackType::Comparative | FeedbackType::Evaluative
+                        FeedbackType::Comparative
+                            | FeedbackType::Evaluative
+                            | FeedbackType::Keypoint
                     );
                     ann.mode
                         .set_value((p.feedback_type, p.feedback_config.rating_levels.len()));
@@ -512,6 +556,7 @@ fn ProjectView(project: ProjectInfo, ann: Annotator) -> impl IntoView {
                 let levels = project.feedback_config.rating_levels.clone();
                 view! { <EvaluativeTask ann levels/> }.into_any()
             }
+            FeedbackType::Keypoint => view! { <KeypointTask ann/> }.into_any(),
             _ => view! {
                 <p class="notice" id="unsupported">
                     "This feedback type's widget is not available yet"

@@ -23,19 +23,27 @@ enum Area {
     Failed { message: String, can_skip: bool },
 }
 
+/// Which widget fills the task area.
+#[derive(Clone)]
+pub(super) enum Widget {
+    Comparative,
+    Evaluative(Vec<String>),
+    Keypoint,
+}
+
 #[component]
 pub fn ComparativeTask(ann: Annotator) -> impl IntoView {
-    view! { <TaskFrame ann levels=None/> }
+    view! { <TaskFrame ann widget=Widget::Comparative/> }
 }
 
 #[component]
 pub fn EvaluativeTask(ann: Annotator, levels: Vec<String>) -> impl IntoView {
-    view! { <TaskFrame ann levels=Some(levels)/> }
+    view! { <TaskFrame ann widget=Widget::Evaluative(levels)/> }
 }
 
-/// The task area for both kinds: `levels` is `Some` for an evaluative task.
+/// The task area: the widget while there is a query, else "done" or the load error.
 #[component]
-fn TaskFrame(ann: Annotator, levels: Option<Vec<String>>) -> impl IntoView {
+pub(super) fn TaskFrame(ann: Annotator, widget: Widget) -> impl IntoView {
     let area = Memo::new(move |_| {
         ann.phase.with(|p| match p {
             Phase::Done => Area::Done,
@@ -48,9 +56,10 @@ fn TaskFrame(ann: Annotator, levels: Option<Vec<String>>) -> impl IntoView {
     });
     move || {
         match area.get() {
-        Area::Task => match levels.clone() {
-            None => view! { <TaskLayout ann/> }.into_any(),
-            Some(levels) => view! { <RatingLayout ann levels/> }.into_any(),
+        Area::Task => match widget.clone() {
+            Widget::Comparative => view! { <TaskLayout ann/> }.into_any(),
+            Widget::Evaluative(levels) => view! { <RatingLayout ann levels/> }.into_any(),
+            Widget::Keypoint => view! { <super::keypoint::KeypointLayout ann/> }.into_any(),
         },
         Area::Done => view! {
             <section class="done" id="done" aria-live="polite">
@@ -340,7 +349,7 @@ fn ChoiceBar(ann: Annotator) -> impl IntoView {
 
 /// The last submission's error, with a retry that resends it under the same idempotency key.
 #[component]
-fn SubmitError(ann: Annotator) -> impl IntoView {
+pub(super) fn SubmitError(ann: Annotator) -> impl IntoView {
     move || {
         ann.error.get().map(|message| {
             view! {
