@@ -46,6 +46,8 @@ pub enum Answer {
     Rating(u32),
     /// Keypoint: key steps within the segment (sorted, unique).
     Keypoints(Vec<usize>),
+    /// Attribute: one comparative choice per attribute, in the project's order.
+    Attributes(Vec<Choice>),
 }
 
 impl Answer {
@@ -55,6 +57,7 @@ impl Answer {
             Answer::Choice(c) => c.label(),
             Answer::Rating(r) => json!(r),
             Answer::Keypoints(k) => json!(k),
+            Answer::Attributes(a) => Value::Array(a.iter().map(|c| c.label()).collect()),
         }
     }
 }
@@ -90,8 +93,13 @@ pub enum KeyAction {
     Capture,
     /// Keypoint: remove the current frame's key point.
     RemoveHere,
-    /// Submit the answer built so far (keypoint).
+    /// Submit the answer built so far (keypoint, attribute).
     Submit,
+    /// Attribute: set the current row's choice (and move to the next row).
+    SetAttribute(Choice),
+    /// Attribute: move the current row up / down.
+    RowUp,
+    RowDown,
     TogglePlay,
     StepBack,
     StepForward,
@@ -145,6 +153,37 @@ pub fn keypoint_key_action(key: &str) -> Option<KeyAction> {
             KeyAction::Choose(_) => None,
             other => Some(other),
         },
+    }
+}
+
+/// Keys of an attribute task: `←`/`1` left, `2`/Space equal, `→`/`3` right for the current
+/// attribute (then the next one is current), `↑`/`↓` change the current attribute, Enter
+/// submits; play, step and skip as in the comparative task.
+pub fn attribute_key_action(key: &str) -> Option<KeyAction> {
+    Some(match key {
+        "ArrowLeft" | "1" => KeyAction::SetAttribute(Choice::Left),
+        "2" | " " | "Spacebar" => KeyAction::SetAttribute(Choice::Equal),
+        "ArrowRight" | "3" => KeyAction::SetAttribute(Choice::Right),
+        "ArrowUp" => KeyAction::RowUp,
+        "ArrowDown" => KeyAction::RowDown,
+        "Enter" => KeyAction::Submit,
+        _ => match key_action(key)? {
+            KeyAction::Choose(_) => return None,
+            other => other,
+        },
+    })
+}
+
+/// The 3-position track of an attribute: which stop (left, equal, right) is nearest to `x`
+/// on a track from `left` to `left + width`.
+pub fn track_choice(x: f64, left: f64, width: f64) -> Choice {
+    let f = if width > 0.0 { (x - left) / width } else { 0.5 };
+    if f < 1.0 / 3.0 {
+        Choice::Left
+    } else if f < 2.0 / 3.0 {
+        Choice::Equal
+    } else {
+        Choice::Right
     }
 }
 
@@ -258,6 +297,28 @@ mod tests {
         assert_eq!(keypoint_key_action("."), Some(KeyAction::StepForward));
         assert_eq!(keypoint_key_action("ArrowLeft"), None);
         assert_eq!(keypoint_key_action("1"), None);
+    }
+
+    #[test]
+    fn attributes() {
+        let a = Answer::Attributes(vec![Choice::Right, Choice::Equal]);
+        assert_eq!(a.label().to_string(), "[[0,1],[0.5,0.5]]");
+        assert_eq!(
+            attribute_key_action("1"),
+            Some(KeyAction::SetAttribute(Choice::Left))
+        );
+        assert_eq!(
+            attribute_key_action(" "),
+            Some(KeyAction::SetAttribute(Choice::Equal))
+        );
+        assert_eq!(attribute_key_action("ArrowDown"), Some(KeyAction::RowDown));
+        assert_eq!(attribute_key_action("Enter"), Some(KeyAction::Submit));
+        assert_eq!(attribute_key_action("s"), Some(KeyAction::Skip));
+        assert_eq!(track_choice(0.0, 0.0, 300.0), Choice::Left);
+        assert_eq!(track_choice(150.0, 0.0, 300.0), Choice::Equal);
+        assert_eq!(track_choice(299.0, 0.0, 300.0), Choice::Right);
+        assert_eq!(track_choice(-50.0, 0.0, 300.0), Choice::Left);
+        assert_eq!(track_choice(900.0, 0.0, 300.0), Choice::Right);
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! `/projects/:id/annotate`: the annotation page. Loads the project, then one query at a time
 //! (`next` → `segments`), plays both segments in lockstep and posts the annotator's choice.
 
+mod attribute;
 pub mod choice;
 mod keypoint;
 mod task;
@@ -12,14 +13,16 @@ use leptos_meta::Title;
 use leptos_router::hooks::use_params_map;
 
 pub use choice::{
-    Answer, Choice, KeyAction, SHORTCUTS, add_keypoint, classify_swipe, key_action,
-    keypoint_key_action, keys_belong_to, rating_key_action, remove_keypoint,
+    Answer, Choice, KeyAction, SHORTCUTS, add_keypoint, attribute_key_action, classify_swipe,
+    key_action, keypoint_key_action, keys_belong_to, rating_key_action, remove_keypoint,
+    track_choice,
 };
 
 use crate::components::TopBar;
 use crate::markdown::render_markdown;
 use crate::player::{DecodedSegment, Plan, Playback};
 use crate::wire::{FeedbackType, ProjectInfo, ProjectProgress, QueryInfo};
+use attribute::AttributeTask;
 use keypoint::KeypointTask;
 use task::{ComparativeTask, EvaluativeTask};
 
@@ -69,6 +72,9 @@ pub struct Annotator {
     pub rated: RwSignal<Option<u32>>,
     /// Key points captured so far in the current query (keypoint), sorted.
     pub keys: RwSignal<Vec<usize>>,
+    /// Attribute: the choice per attribute so far, and the attribute keys act on.
+    pub attrs: RwSignal<Vec<Option<Choice>>>,
+    pub attr_row: RwSignal<usize>,
     /// The project's feedback type and, for evaluative feedback, its number of levels.
     #[cfg_attr(not(feature = "hydrate"), allow(dead_code))]
     mode: StoredValue<(FeedbackType, usize)>,
@@ -92,6 +98,8 @@ impl Annotator {
             flash: RwSignal::new(None),
             rated: RwSignal::new(None),
             keys: RwSignal::new(Vec::new()),
+            attrs: RwSignal::new(Vec::new()),
+            attr_row: RwSignal::new(0),
             mode: StoredValue::new((FeedbackType::Comparative, 0)),
             drawn: RwSignal::new(0),
             playback: Playback::new(),
@@ -138,7 +146,22 @@ impl Annotator {
                     remove_keypoint(k, t);
                 });
             }
-            KeyAction::Submit => self.submit_keypoints(),
+            KeyAction::Submit => match self.mode.get_value().0 {
+                FeedbackType::Attribute => self.submit_attributes(),
+                _ => self.submit_keypoints(),
+            },
+            KeyAction::SetAttribute(c) => {
+                let row = self.attr_row.get_untracked();
+                self.set_attribute(row, c);
+                let n = self.attrs.with_untracked(Vec::len);
+                self.attr_row.set((row + 1).min(n.saturating_sub(1)));
+            }
+            KeyAction::RowUp => self.attr_row.update(|r| *r = r.saturating_sub(1)),
+            KeyAction::RowDown => {
+                let n = self.attrs.with_untracked(Vec::len);
+                self.attr_row
+                    .update(|r| *r = (*r + 1).min(n.saturating_sub(1)));
+            }
             KeyAction::Skip => self.skip(),
             KeyAction::TogglePlay => self.playback.toggle(),
             KeyAction::StepBack => self.playback.step(-1),
@@ -165,6 +188,26 @@ impl Annotator {
         self.keys.update(|k| {
             add_keypoint(k, t);
         });
+    }
+
+    /// Sets attribute `row` to `choice` (attribute).
+    pub fn set_attribute(self, row: usize, choice: Choice) {
+        if !self.ready_untracked() {
+            return;
+        }
+        self.attrs.update(|a| {
+            if let Some(slot) = a.get_mut(row) {
+                *slot = Some(choice);
+            }
+        });
+    }
+
+    /// Posts the attribute choices once every attribute has one.
+    pub fn submit_attributes(self) {
+        let all: Option<Vec<Choice>> = self.attrs.get_untracked().into_iter().collect();
+        if let Some(all) = all.filter(|a| !a.is_empty()) {
+            self.submit(Answer::Attributes(all));
+        }
     }
 
     /// Posts the captured key points, if any.
@@ -200,7 +243,7 @@ impl Annotator {
         match answer {
             Answer::Choice(choice) => self.show_flash(choice),
             Answer::Rating(r) => self.rated.set(Some(r)),
-            Answer::Keypoints(_) => {}
+            Answer::Keypoints(_) | Answer::Attributes(_) => {}
         }
         #[cfg(feature = "hydrate")]
         leptos::task::spawn_local(async move {
@@ -297,6 +340,10 @@ impl Annotator {
         self.phase.set(Phase::Loading);
         self.rated.set(None);
         self.keys.set(Vec::new());
+        if let (FeedbackType::Attribute, k) = self.mode.get_value() {
+            self.attrs.set(vec![None; k]);
+            self.attr_row.set(0);
+        }
         self.drawn.set(0);
         self.playback.playing.set(false);
         #[cfg(feature = "hydrate")]
@@ -358,6 +405,7 @@ impl Annotator {
         let action = match self.mode.get_value() {
             (FeedbackType::Evaluative, levels) => rating_key_action(&ev.key(), levels),
             (FeedbackType::Keypoint, _) => keypoint_key_action(&ev.key()),
+            (FeedbackType::Attribute, _) => attribute_key_action(&ev.key()),
             _ => key_action(&ev.key()),
         };
         let Some(action) = action else {
@@ -486,9 +534,13 @@ pub fn AnnotatePage() -> impl IntoView {
                         FeedbackType::Comparative
                             | FeedbackType::Evaluative
                             | FeedbackType::Keypoint
+                            | FeedbackType::Attribute
                     );
-                    ann.mode
-                        .set_value((p.feedback_type, p.feedback_config.rating_levels.len()));
+                    let n = match p.feedback_type {
+                        FeedbackType::Attribute => p.feedback_config.attributes.len(),
+                        _ => p.feedback_config.rating_levels.len(),
+                    };
+                    ann.mode.set_value((p.feedback_type, n));
                     project.set(Some(Ok(p)));
                     if supported {
                         ann.project_id.set(Some(id));
@@ -557,6 +609,10 @@ fn ProjectView(project: ProjectInfo, ann: Annotator) -> impl IntoView {
                 view! { <EvaluativeTask ann levels/> }.into_any()
             }
             FeedbackType::Keypoint => view! { <KeypointTask ann/> }.into_any(),
+            FeedbackType::Attribute => {
+                let attributes = project.feedback_config.attributes.clone();
+                view! { <AttributeTask ann attributes/> }.into_any()
+            }
             _ => view! {
                 <p class="notice" id="unsupported">
                     "This feedback type's widget is not available yet"

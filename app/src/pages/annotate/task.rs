@@ -29,6 +29,7 @@ pub(super) enum Widget {
     Comparative,
     Evaluative(Vec<String>),
     Keypoint,
+    Attribute(Vec<crate::wire::AttributeDef>),
 }
 
 #[component]
@@ -60,6 +61,9 @@ pub(super) fn TaskFrame(ann: Annotator, widget: Widget) -> impl IntoView {
             Widget::Comparative => view! { <TaskLayout ann/> }.into_any(),
             Widget::Evaluative(levels) => view! { <RatingLayout ann levels/> }.into_any(),
             Widget::Keypoint => view! { <super::keypoint::KeypointLayout ann/> }.into_any(),
+            Widget::Attribute(attributes) => {
+                view! { <super::attribute::AttributeLayout ann attributes/> }.into_any()
+            }
         },
         Area::Done => view! {
             <section class="done" id="done" aria-live="polite">
@@ -189,6 +193,35 @@ fn RatingLayout(ann: Annotator, levels: Vec<String>) -> impl IntoView {
             </dl>
         </section>
     }
+}
+
+/// The two players of a pair, side by side (attribute feedback: no swipe zone).
+#[component]
+pub(super) fn PairPlayers(ann: Annotator) -> impl IntoView {
+    let players = move || match ann.phase.get() {
+        Phase::Ready(current) => {
+            let (Some(left), Some(right)) = (
+                current.segments.first().cloned(),
+                current.segments.get(1).cloned(),
+            ) else {
+                return ().into_any();
+            };
+            let plan = current.plan.clone();
+            view! {
+                <SegmentPlayer label="Left" slug="left" segment=left plan=plan.clone()
+                    playback=ann.playback drawn=ann.drawn highlighted=Signal::derive(|| false)/>
+                <SegmentPlayer label="Right" slug="right" segment=right plan
+                    playback=ann.playback drawn=ann.drawn highlighted=Signal::derive(|| false)/>
+            }
+            .into_any()
+        }
+        _ => view! {
+            <PlayerPlaceholder label="Left" slug="left"/>
+            <PlayerPlaceholder label="Right" slug="right"/>
+        }
+        .into_any(),
+    };
+    view! { <div class="players">{players}</div> }
 }
 
 /// Both players, inside the element that turns pointer swipes into choices.
