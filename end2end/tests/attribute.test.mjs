@@ -1,5 +1,6 @@
 // End to end: an attribute project with three attributes. An annotator sets one by dragging the
-// track's marker with the mouse, one by a touch drag, one by keys, changes one with a button,
+// track's marker with the mouse, one by a touch drag, one by keys (undone and redone), changes
+// one with a button,
 // and submits with Enter; the API must hold one comparative pair per attribute.
 // Screenshot: end2end/artifacts/40-attribute.png.
 import { test, before, after } from 'node:test';
@@ -92,6 +93,12 @@ test('an annotator sets attributes by drag, touch, keys and button', async () =>
   await page.keyboard.press('ArrowDown');
   await page.keyboard.press('2');
   assert.equal(await marker(page, 2), '1');
+  // Undo the last setting and redo it.
+  await page.keyboard.press('Control+z');
+  assert.equal(await page.locator('#attr-2-equal.chosen').count(), 0);
+  assert.equal(await page.locator('#submit-attrs').isDisabled(), true);
+  await page.keyboard.press('Control+Shift+z');
+  assert.equal(await page.locator('#attr-2-equal.chosen').count(), 1);
   await page.waitForTimeout(300);
   await page.screenshot({ path: path.join(artifacts, '40-attribute.png'), fullPage: true });
   // Change directness with its button: right.

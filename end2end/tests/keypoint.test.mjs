@@ -1,5 +1,6 @@
 // End to end: a keypoint project. An annotator pauses, steps to frames, captures key points by
-// key and by button, jumps back through a thumbnail, removes one, submits with Enter; the API
+// key and by button, jumps back through a thumbnail, removes one, undoes and redoes (keys and
+// buttons), submits with Enter; the API
 // must hold the sorted offsets. Screenshot: end2end/artifacts/30-keypoint.png.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -73,6 +74,17 @@ test('an annotator captures, jumps to, removes and submits key points', async ()
   await page.keyboard.press('Delete');
   await page.click('.key-chip[data-step="3"] .key-remove');
   await page.waitForFunction(() => document.querySelectorAll('.key-chip').length === 1);
+  // Undo brings 3 back, redo removes it again; the buttons do the same.
+  const chips = (n) => page.waitForFunction((k) => document.querySelectorAll('.key-chip').length === k, n);
+  await page.keyboard.press('Control+z');
+  await chips(2);
+  await page.keyboard.press('Control+Shift+z');
+  await chips(1);
+  await page.click('#undo');
+  await chips(2);
+  await page.click('#redo');
+  await chips(1);
+  assert.equal(await page.locator('#redo').isDisabled(), true);
   // And one more at frame 25, then submit with Enter.
   for (let i = 0; i < 15; i++) await page.keyboard.press('.');
   await page.keyboard.press('k');

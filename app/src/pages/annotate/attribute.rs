@@ -5,11 +5,11 @@
 use leptos::prelude::*;
 
 use super::task::{PairPlayers, SubmitError, TaskFrame, Widget};
-use super::{Annotator, Choice, Phase, track_choice};
+use super::{Annotator, Choice, History, Phase, track_choice};
 use crate::player::PlaybackControls;
 use crate::wire::AttributeDef;
 
-const SHORTCUTS: [(&[&str], &str); 7] = [
+const SHORTCUTS: [(&[&str], &str); 9] = [
     (&["←", "1"], "Left shows more of the current attribute"),
     (&["2", "Space"], "About equal"),
     (&["→", "3"], "Right shows more"),
@@ -17,7 +17,28 @@ const SHORTCUTS: [(&[&str], &str); 7] = [
     (&["Enter"], "Submit when every attribute is set"),
     (&["P"], "Play / pause"),
     (&["S"], "Skip this query"),
+    (&["Ctrl+Z"], "Undo"),
+    (&["Ctrl+Shift+Z"], "Redo"),
 ];
+
+/// Undo / redo buttons for the current query's draft (also `Ctrl+Z` / `Ctrl+Shift+Z`).
+#[component]
+pub fn UndoRedo(ann: Annotator) -> impl IntoView {
+    view! {
+        <div class="undo-redo">
+            <button type="button" id="undo" class="button button-quiet"
+                disabled=move || !ann.history.with(History::can_undo)
+                on:click=move |_| ann.undo_redo(true)>
+                "Undo " <kbd>"Ctrl+Z"</kbd>
+            </button>
+            <button type="button" id="redo" class="button button-quiet"
+                disabled=move || !ann.history.with(History::can_redo)
+                on:click=move |_| ann.undo_redo(false)>
+                "Redo " <kbd>"Ctrl+Shift+Z"</kbd>
+            </button>
+        </div>
+    }
+}
 
 #[component]
 pub fn AttributeTask(ann: Annotator, attributes: Vec<AttributeDef>) -> impl IntoView {
@@ -140,6 +161,7 @@ pub fn AttributeLayout(ann: Annotator, attributes: Vec<AttributeDef>) -> impl In
         <div class="attr-rows" role="group" aria-label="Which segment shows more of each attribute?">
             {rows}
         </div>
+        <UndoRedo ann/>
         <div class="key-actions">
             <button
                 type="button"

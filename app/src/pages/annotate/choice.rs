@@ -62,6 +62,63 @@ impl Answer {
     }
 }
 
+/// Undo / redo within one query: `push` the state before each change; `undo` and `redo` swap
+/// the current state with the one they return.
+#[derive(Clone, Debug, PartialEq)]
+pub struct History<T> {
+    undo: Vec<T>,
+    redo: Vec<T>,
+}
+
+impl<T> Default for History<T> {
+    fn default() -> Self {
+        Self {
+            undo: Vec::new(),
+            redo: Vec::new(),
+        }
+    }
+}
+
+impl<T> History<T> {
+    /// Records `before` as the state to return to; a new change forgets what was undone.
+    pub fn push(&mut self, before: T) {
+        self.undo.push(before);
+        self.redo.clear();
+    }
+
+    pub fn undo(&mut self, current: T) -> Option<T> {
+        let prev = self.undo.pop()?;
+        self.redo.push(current);
+        Some(prev)
+    }
+
+    pub fn redo(&mut self, current: T) -> Option<T> {
+        let next = self.redo.pop()?;
+        self.undo.push(current);
+        Some(next)
+    }
+
+    pub fn can_undo(&self) -> bool {
+        !self.undo.is_empty()
+    }
+
+    pub fn can_redo(&self) -> bool {
+        !self.redo.is_empty()
+    }
+}
+
+/// `Ctrl+Z` (or ⌘Z) undoes, `Ctrl+Shift+Z` / `Ctrl+Y` redo: `Some(true)` undo, `Some(false)` redo.
+pub fn undo_key(key: &str, ctrl_or_meta: bool, shift: bool) -> Option<bool> {
+    if !ctrl_or_meta {
+        return None;
+    }
+    match key {
+        "z" | "Z" => Some(!shift),
+        "y" | "Y" => Some(false),
+        _ => None,
+    }
+}
+
 /// Adds step `t` to sorted, unique key points; false when it was there already.
 pub fn add_keypoint(keys: &mut Vec<usize>, t: usize) -> bool {
     match keys.binary_search(&t) {
@@ -319,6 +376,27 @@ mod tests {
         assert_eq!(track_choice(299.0, 0.0, 300.0), Choice::Right);
         assert_eq!(track_choice(-50.0, 0.0, 300.0), Choice::Left);
         assert_eq!(track_choice(900.0, 0.0, 300.0), Choice::Right);
+    }
+
+    #[test]
+    fn history() {
+        let mut h = History::default();
+        assert_eq!(h.undo(5), None);
+        h.push(1);
+        h.push(2);
+        assert_eq!(h.undo(3), Some(2));
+        assert_eq!(h.undo(2), Some(1));
+        assert!(!h.can_undo());
+        assert_eq!(h.redo(1), Some(2));
+        assert_eq!(h.redo(2), Some(3));
+        assert_eq!(h.redo(3), None);
+        h.undo(3);
+        h.push(9); // a new change after undo forgets the redo
+        assert!(!h.can_redo());
+        assert_eq!(undo_key("z", true, false), Some(true));
+        assert_eq!(undo_key("Z", true, true), Some(false));
+        assert_eq!(undo_key("y", true, false), Some(false));
+        assert_eq!(undo_key("z", false, false), None);
     }
 
     #[test]

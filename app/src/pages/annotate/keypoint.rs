@@ -10,7 +10,7 @@ use super::task::{SubmitError, TaskFrame, Widget};
 use super::{Annotator, Phase};
 use crate::player::{DecodedSegment, Plan, PlaybackControls, PlayerPlaceholder, SegmentPlayer};
 
-const SHORTCUTS: [(&[&str], &str); 6] = [
+const SHORTCUTS: [(&[&str], &str); 8] = [
     (&["K"], "Capture the current frame as a key point"),
     (
         &["Delete", "Backspace"],
@@ -20,6 +20,8 @@ const SHORTCUTS: [(&[&str], &str); 6] = [
     (&["P"], "Play / pause"),
     (&[",", "."], "Step back / forward"),
     (&["S"], "Skip this query"),
+    (&["Ctrl+Z"], "Undo"),
+    (&["Ctrl+Shift+Z"], "Redo"),
 ];
 
 #[component]
@@ -134,7 +136,7 @@ pub fn KeypointLayout(ann: Annotator) -> impl IntoView {
                                     type="button"
                                     class="key-remove"
                                     aria-label=format!("Remove the key point at frame {}", t + 1)
-                                    on:click=move |_| ann.keys.update(|k| { super::remove_keypoint(k, t); })
+                                    on:click=move |_| ann.remove_key(t)
                                 >
                                     "×"
                                 </button>
@@ -165,6 +167,7 @@ pub fn KeypointLayout(ann: Annotator) -> impl IntoView {
                 <kbd>"Enter"</kbd>
             </button>
         </div>
+        <super::attribute::UndoRedo ann/>
         {chips}
         <div class="task-footer">
             <button type="button" id="skip" class="button button-quiet" disabled=disabled on:click=move |_| ann.skip()>

@@ -13,10 +13,17 @@ use leptos_meta::Title;
 use leptos_router::hooks::use_params_map;
 
 pub use choice::{
-    Answer, Choice, KeyAction, SHORTCUTS, add_keypoint, attribute_key_action, classify_swipe,
-    key_action, keypoint_key_action, keys_belong_to, rating_key_action, remove_keypoint,
-    track_choice,
+    Answer, Choice, History, KeyAction, SHORTCUTS, add_keypoint, attribute_key_action,
+    classify_swipe, key_action, keypoint_key_action, keys_belong_to, rating_key_action,
+    remove_keypoint, track_choice, undo_key,
 };
+
+/// What undo and redo restore: the in-progress answer of a keypoint or attribute query.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Draft {
+    Keys(Vec<usize>),
+    Attrs(Vec<Option<Choice>>),
+}
 
 use crate::components::TopBar;
 use crate::markdown::render_markdown;
@@ -75,6 +82,8 @@ pub struct Annotator {
     /// Attribute: the choice per attribute so far, and the attribute keys act on.
     pub attrs: RwSignal<Vec<Option<Choice>>>,
     pub attr_row: RwSignal<usize>,
+    /// Undo / redo of the current query's draft.
+    pub history: RwSignal<History<Draft>>,
     /// The project's feedback type and, for evaluative feedback, its number of levels.
     #[cfg_attr(not(feature = "hydrate"), allow(dead_code))]
     mode: StoredValue<(FeedbackType, usize)>,
@@ -100,6 +109,7 @@ impl Annotator {
             keys: RwSignal::new(Vec::new()),
             attrs: RwSignal::new(Vec::new()),
             attr_row: RwSignal::new(0),
+            history: RwSignal::new(History::default()),
             mode: StoredValue::new((FeedbackType::Comparative, 0)),
             drawn: RwSignal::new(0),
             playback: Playback::new(),
@@ -140,12 +150,7 @@ impl Annotator {
             KeyAction::Choose(c) => self.choose(c),
             KeyAction::Rate(r) => self.rate(r),
             KeyAction::Capture => self.capture(),
-            KeyAction::RemoveHere => {
-                let t = self.playback.frame.get_untracked();
-                self.keys.update(|k| {
-                    remove_keypoint(k, t);
-                });
-            }
+            KeyAction::RemoveHere => self.remove_key(self.playback.frame.get_untracked()),
             KeyAction::Submit => match self.mode.get_value().0 {
                 FeedbackType::Attribute => self.submit_attributes(),
                 _ => self.submit_keypoints(),
@@ -179,15 +184,67 @@ impl Annotator {
         self.submit(Answer::Rating(r));
     }
 
+    fn draft(&self) -> Draft {
+        match self.mode.get_value().0 {
+            FeedbackType::Attribute => Draft::Attrs(self.attrs.get_untracked()),
+            _ => Draft::Keys(self.keys.get_untracked()),
+        }
+    }
+
+    fn restore(&self, d: Draft) {
+        match d {
+            Draft::Keys(k) => self.keys.set(k),
+            Draft::Attrs(a) => self.attrs.set(a),
+        }
+    }
+
+    /// Records the draft before a change (only changes that change something reach here).
+    fn remember(&self) {
+        let before = self.draft();
+        self.history.update(|h| h.push(before));
+    }
+
+    /// Undoes (`true`) or redoes (`false`) the last change to the current query's draft.
+    pub fn undo_redo(self, undo: bool) {
+        if self.submitting.get_untracked() {
+            return;
+        }
+        let current = self.draft();
+        let mut restored = None;
+        self.history.update(|h| {
+            restored = if undo {
+                h.undo(current)
+            } else {
+                h.redo(current)
+            };
+        });
+        if let Some(d) = restored {
+            self.restore(d);
+        }
+    }
+
     /// Captures the current frame as a key point (keypoint).
     pub fn capture(self) {
         if !self.ready_untracked() {
             return;
         }
         let t = self.playback.frame.get_untracked();
-        self.keys.update(|k| {
-            add_keypoint(k, t);
-        });
+        if self.keys.with_untracked(|k| k.binary_search(&t).is_err()) {
+            self.remember();
+            self.keys.update(|k| {
+                add_keypoint(k, t);
+            });
+        }
+    }
+
+    /// Removes the key point at step `t`, if there is one.
+    pub fn remove_key(self, t: usize) {
+        if self.keys.with_untracked(|k| k.binary_search(&t).is_ok()) {
+            self.remember();
+            self.keys.update(|k| {
+                remove_keypoint(k, t);
+            });
+        }
     }
 
     /// Sets attribute `row` to `choice` (attribute).
@@ -195,11 +252,13 @@ impl Annotator {
         if !self.ready_untracked() {
             return;
         }
-        self.attrs.update(|a| {
-            if let Some(slot) = a.get_mut(row) {
-                *slot = Some(choice);
-            }
-        });
+        if self
+            .attrs
+            .with_untracked(|a| a.get(row).is_some_and(|v| *v != Some(choice)))
+        {
+            self.remember();
+            self.attrs.update(|a| a[row] = Some(choice));
+        }
     }
 
     /// Posts the attribute choices once every attribute has one.
@@ -340,6 +399,7 @@ impl Annotator {
         self.phase.set(Phase::Loading);
         self.rated.set(None);
         self.keys.set(Vec::new());
+        self.history.set(History::default());
         if let (FeedbackType::Attribute, k) = self.mode.get_value() {
             self.attrs.set(vec![None; k]);
             self.attr_row.set(0);
@@ -399,7 +459,18 @@ impl Annotator {
     #[cfg(feature = "hydrate")]
     fn on_key(self, ev: &web_sys::KeyboardEvent) {
         use leptos::wasm_bindgen::JsCast;
-        if ev.default_prevented() || ev.ctrl_key() || ev.meta_key() || ev.alt_key() {
+        if ev.default_prevented() || ev.alt_key() {
+            return;
+        }
+        if ev.ctrl_key() || ev.meta_key() {
+            let drafts = matches!(
+                self.mode.get_value().0,
+                FeedbackType::Keypoint | FeedbackType::Attribute
+            );
+            if let (true, Some(undo)) = (drafts, undo_key(&ev.key(), true, ev.shift_key())) {
+                ev.prevent_default();
+                self.undo_redo(undo);
+            }
             return;
         }
         let action = match self.mode.get_value() {
