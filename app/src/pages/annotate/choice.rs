@@ -39,7 +39,7 @@ impl Choice {
 }
 
 /// An answer to the current query, for any widget.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Answer {
     Choice(Choice),
     /// Evaluative: the index of the rating level, worst first.
@@ -48,6 +48,8 @@ pub enum Answer {
     Keypoints(Vec<usize>),
     /// Attribute: one comparative choice per attribute, in the project's order.
     Attributes(Vec<Choice>),
+    /// Visual: the boxes drawn, in pixels of the original frames.
+    Boxes(Vec<super::boxes::ImgBox>),
 }
 
 impl Answer {
@@ -58,6 +60,7 @@ impl Answer {
             Answer::Rating(r) => json!(r),
             Answer::Keypoints(k) => json!(k),
             Answer::Attributes(a) => Value::Array(a.iter().map(|c| c.label()).collect()),
+            Answer::Boxes(b) => Value::Array(b.iter().map(|b| b.to_json()).collect()),
         }
     }
 }
@@ -157,6 +160,8 @@ pub enum KeyAction {
     /// Attribute: move the current row up / down.
     RowUp,
     RowDown,
+    /// Visual: delete the selected box.
+    DeleteBox,
     TogglePlay,
     StepBack,
     StepForward,
@@ -229,6 +234,19 @@ pub fn attribute_key_action(key: &str) -> Option<KeyAction> {
             other => other,
         },
     })
+}
+
+/// Keys of a visual task: Delete/Backspace delete the selected box, Enter submits; play, step
+/// (to pick a frame) and skip as in the comparative task.
+pub fn visual_key_action(key: &str) -> Option<KeyAction> {
+    match key {
+        "Delete" | "Backspace" => Some(KeyAction::DeleteBox),
+        "Enter" => Some(KeyAction::Submit),
+        _ => match key_action(key)? {
+            KeyAction::Choose(_) => None,
+            other => Some(other),
+        },
+    }
 }
 
 /// The 3-position track of an attribute: which stop (left, equal, right) is nearest to `x`

@@ -1,10 +1,13 @@
 //! `/projects/:id/annotate`: the annotation page. Loads the project, then one query at a time
-//! (`next` → `segments`), plays both segments in lockstep and posts the annotator's choice.
+//! (`next` → `segments`), plays the query's segments in lockstep and posts the annotator's
+//! answer with the widget of the project's feedback type.
 
 mod attribute;
+pub mod boxes;
 pub mod choice;
 mod keypoint;
 mod task;
+mod visual;
 
 use std::sync::Arc;
 
@@ -12,17 +15,20 @@ use leptos::prelude::*;
 use leptos_meta::Title;
 use leptos_router::hooks::use_params_map;
 
+use boxes::ImgBox;
 pub use choice::{
     Answer, Choice, History, KeyAction, SHORTCUTS, add_keypoint, attribute_key_action,
     classify_swipe, key_action, keypoint_key_action, keys_belong_to, rating_key_action,
-    remove_keypoint, track_choice, undo_key,
+    remove_keypoint, track_choice, undo_key, visual_key_action,
 };
+use visual::VisualTask;
 
 /// What undo and redo restore: the in-progress answer of a keypoint or attribute query.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Draft {
     Keys(Vec<usize>),
     Attrs(Vec<Option<Choice>>),
+    Boxes(Vec<ImgBox>),
 }
 
 use crate::components::TopBar;
@@ -84,6 +90,10 @@ pub struct Annotator {
     pub attr_row: RwSignal<usize>,
     /// Undo / redo of the current query's draft.
     pub history: RwSignal<History<Draft>>,
+    /// Visual: the boxes drawn so far, the selected one, and the class for new boxes.
+    pub vboxes: RwSignal<Vec<ImgBox>>,
+    pub selected: RwSignal<Option<usize>>,
+    pub box_class: RwSignal<String>,
     /// The project's feedback type and, for evaluative feedback, its number of levels.
     #[cfg_attr(not(feature = "hydrate"), allow(dead_code))]
     mode: StoredValue<(FeedbackType, usize)>,
@@ -110,6 +120,9 @@ impl Annotator {
             attrs: RwSignal::new(Vec::new()),
             attr_row: RwSignal::new(0),
             history: RwSignal::new(History::default()),
+            vboxes: RwSignal::new(Vec::new()),
+            selected: RwSignal::new(None),
+            box_class: RwSignal::new(String::new()),
             mode: StoredValue::new((FeedbackType::Comparative, 0)),
             drawn: RwSignal::new(0),
             playback: Playback::new(),
@@ -153,8 +166,10 @@ impl Annotator {
             KeyAction::RemoveHere => self.remove_key(self.playback.frame.get_untracked()),
             KeyAction::Submit => match self.mode.get_value().0 {
                 FeedbackType::Attribute => self.submit_attributes(),
+                FeedbackType::Visual => self.submit_boxes(),
                 _ => self.submit_keypoints(),
             },
+            KeyAction::DeleteBox => self.delete_selected(),
             KeyAction::SetAttribute(c) => {
                 let row = self.attr_row.get_untracked();
                 self.set_attribute(row, c);
@@ -187,6 +202,7 @@ impl Annotator {
     fn draft(&self) -> Draft {
         match self.mode.get_value().0 {
             FeedbackType::Attribute => Draft::Attrs(self.attrs.get_untracked()),
+            FeedbackType::Visual => Draft::Boxes(self.vboxes.get_untracked()),
             _ => Draft::Keys(self.keys.get_untracked()),
         }
     }
@@ -195,11 +211,36 @@ impl Annotator {
         match d {
             Draft::Keys(k) => self.keys.set(k),
             Draft::Attrs(a) => self.attrs.set(a),
+            Draft::Boxes(b) => {
+                self.selected.set(None);
+                self.vboxes.set(b);
+            }
+        }
+    }
+
+    /// Visual: deletes the selected box.
+    pub fn delete_selected(self) {
+        if let Some(i) = self.selected.get_untracked()
+            && i < self.vboxes.with_untracked(Vec::len)
+        {
+            self.remember();
+            self.vboxes.update(|b| {
+                b.remove(i);
+            });
+            self.selected.set(None);
+        }
+    }
+
+    /// Visual: posts the boxes, if any.
+    pub fn submit_boxes(self) {
+        let boxes = self.vboxes.get_untracked();
+        if !boxes.is_empty() {
+            self.submit(Answer::Boxes(boxes));
         }
     }
 
     /// Records the draft before a change (only changes that change something reach here).
-    fn remember(&self) {
+    pub fn remember(&self) {
         let before = self.draft();
         self.history.update(|h| h.push(before));
     }
@@ -302,7 +343,7 @@ impl Annotator {
         match answer {
             Answer::Choice(choice) => self.show_flash(choice),
             Answer::Rating(r) => self.rated.set(Some(r)),
-            Answer::Keypoints(_) | Answer::Attributes(_) => {}
+            Answer::Keypoints(_) | Answer::Attributes(_) | Answer::Boxes(_) => {}
         }
         #[cfg(feature = "hydrate")]
         leptos::task::spawn_local(async move {
@@ -400,6 +441,8 @@ impl Annotator {
         self.rated.set(None);
         self.keys.set(Vec::new());
         self.history.set(History::default());
+        self.vboxes.set(Vec::new());
+        self.selected.set(None);
         if let (FeedbackType::Attribute, k) = self.mode.get_value() {
             self.attrs.set(vec![None; k]);
             self.attr_row.set(0);
@@ -465,7 +508,7 @@ impl Annotator {
         if ev.ctrl_key() || ev.meta_key() {
             let drafts = matches!(
                 self.mode.get_value().0,
-                FeedbackType::Keypoint | FeedbackType::Attribute
+                FeedbackType::Keypoint | FeedbackType::Attribute | FeedbackType::Visual
             );
             if let (true, Some(undo)) = (drafts, undo_key(&ev.key(), true, ev.shift_key())) {
                 ev.prevent_default();
@@ -477,6 +520,7 @@ impl Annotator {
             (FeedbackType::Evaluative, levels) => rating_key_action(&ev.key(), levels),
             (FeedbackType::Keypoint, _) => keypoint_key_action(&ev.key()),
             (FeedbackType::Attribute, _) => attribute_key_action(&ev.key()),
+            (FeedbackType::Visual, _) => visual_key_action(&ev.key()),
             _ => key_action(&ev.key()),
         };
         let Some(action) = action else {
@@ -606,12 +650,16 @@ pub fn AnnotatePage() -> impl IntoView {
                             | FeedbackType::Evaluative
                             | FeedbackType::Keypoint
                             | FeedbackType::Attribute
+                            | FeedbackType::Visual
                     );
                     let n = match p.feedback_type {
                         FeedbackType::Attribute => p.feedback_config.attributes.len(),
                         _ => p.feedback_config.rating_levels.len(),
                     };
                     ann.mode.set_value((p.feedback_type, n));
+                    if let Some(c) = p.feedback_config.box_classes.first() {
+                        ann.box_class.set(c.clone());
+                    }
                     project.set(Some(Ok(p)));
                     if supported {
                         ann.project_id.set(Some(id));
@@ -684,13 +732,11 @@ fn ProjectView(project: ProjectInfo, ann: Annotator) -> impl IntoView {
                 let attributes = project.feedback_config.attributes.clone();
                 view! { <AttributeTask ann attributes/> }.into_any()
             }
-            _ => view! {
-                <p class="notice" id="unsupported">
-                    "This feedback type's widget is not available yet"
-                    {format!(" ({}).", project.feedback_type.as_str())}
-                </p>
+            FeedbackType::Visual => {
+                let classes = project.feedback_config.box_classes.clone();
+                view! { <VisualTask ann classes/> }.into_any()
             }
-            .into_any(),
+
         }}
     }
 }

@@ -30,6 +30,7 @@ pub(super) enum Widget {
     Evaluative(Vec<String>),
     Keypoint,
     Attribute(Vec<crate::wire::AttributeDef>),
+    Visual(Vec<String>),
 }
 
 #[component]
@@ -63,6 +64,9 @@ pub(super) fn TaskFrame(ann: Annotator, widget: Widget) -> impl IntoView {
             Widget::Keypoint => view! { <super::keypoint::KeypointLayout ann/> }.into_any(),
             Widget::Attribute(attributes) => {
                 view! { <super::attribute::AttributeLayout ann attributes/> }.into_any()
+            }
+            Widget::Visual(classes) => {
+                view! { <super::visual::VisualLayout ann classes/> }.into_any()
             }
         },
         Area::Done => view! {
