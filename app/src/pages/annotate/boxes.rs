@@ -144,8 +144,12 @@ mod tests {
         );
         assert_eq!(hit(&boxes, 2, 3.0, 3.0, 0.5), Some((0, Grab::Move)));
         assert_eq!(
-            hit(&boxes, 2, 8.2, 5.9, 0.5),
-            Some((0, Grab::Corner(false, false)))
+            hit(&boxes, 2, 2.2, 1.9, 0.5),
+            Some((0, Grab::Corner(true, true)))
+        );
+        assert_eq!(
+            hit(&boxes, 2, 10.3, 9.2, 0.5),
+            Some((1, Grab::Corner(false, false)))
         );
         assert_eq!(hit(&boxes, 3, 3.0, 3.0, 0.5), None, "other frame");
         assert_eq!(hit(&boxes, 2, 12.0, 1.0, 0.5), None);
