@@ -7,6 +7,7 @@
 
 #[cfg(feature = "hydrate")]
 pub mod api;
+pub mod bodies;
 pub mod components;
 pub mod markdown;
 pub mod pages;

@@ -1,6 +1,7 @@
 //! Wire types shared by the server (which produces them) and the browser client (which consumes
 //! them). They are the JSON bodies of the REST API under `/api/v1`, so REST clients see the same.
 
+use crate::bodies::BodyRef;
 use serde::{Deserialize, Serialize};
 
 /// Body of every error response: `{"error": "..."}`.
@@ -97,6 +98,21 @@ pub enum RenderHint {
     TimeSeries { dims: Vec<usize> },
     /// The dataset has image observations; show them.
     Frames,
+    /// A planar MuJoCo body posed from `infos/qpos` (hopper, walker2d, halfcheetah, or a custom
+    /// [`BodySpec`](crate::bodies::BodySpec)), seen from the side.
+    Skeleton { body: BodyRef },
+    /// A grid world: the agent's cell from observation dims `row` and `col` (rounded), on a
+    /// `rows × cols` grid with optional goal dims and wall cells (`[row, col]`).
+    Grid {
+        row: usize,
+        col: usize,
+        rows: u32,
+        cols: u32,
+        #[serde(default)]
+        goal: Option<[usize; 2]>,
+        #[serde(default)]
+        walls: Vec<[u32; 2]>,
+    },
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]

@@ -165,5 +165,7 @@ fn render_kind(hint: &RenderHint) -> &'static str {
         RenderHint::Point2d { .. } => "2-D point",
         RenderHint::TimeSeries { .. } => "time series",
         RenderHint::Frames => "frames",
+        RenderHint::Skeleton { .. } => "skeleton",
+        RenderHint::Grid { .. } => "grid world",
     }
 }

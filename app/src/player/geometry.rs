@@ -3,6 +3,7 @@
 //! unit-tested natively and a GPU renderer can reuse it.
 
 use super::segment::DecodedSegment;
+use crate::bodies::BodySpec;
 use crate::wire::RenderHint;
 
 /// Most line-plot dims drawn at once; beyond that the plot is unreadable.
@@ -29,6 +30,20 @@ pub enum Plan {
         steps: usize,
     },
     Frames,
+    Skeleton {
+        body: BodySpec,
+        /// `(zmin, zmax)` in metres that every pose of every segment fits in, ground included:
+        /// one vertical scale for both players.
+        height: (f32, f32),
+    },
+    Grid {
+        row: usize,
+        col: usize,
+        rows: u32,
+        cols: u32,
+        goal: Option<[usize; 2]>,
+        walls: Vec<[u32; 2]>,
+    },
 }
 
 /// Chooses the plan for a query's segments, falling back to a line plot when the hint does not
@@ -59,6 +74,31 @@ pub fn plan(hint: &RenderHint, segments: &[DecodedSegment]) -> Plan {
         {
             Plan::Frames
         }
+        RenderHint::Skeleton { body } => match body.resolve() {
+            Some(body)
+                if !segments.is_empty()
+                    && segments.iter().all(|s| body.check(s.qpos_dim).is_ok()) =>
+            {
+                let height = skeleton_height(&body, segments);
+                Plan::Skeleton { body, height }
+            }
+            _ => series(segments, Vec::new(), obs_dim),
+        },
+        RenderHint::Grid {
+            row,
+            col,
+            rows,
+            cols,
+            goal,
+            walls,
+        } if *row < obs_dim && *col < obs_dim && *rows > 0 && *cols > 0 => Plan::Grid {
+            row: *row,
+            col: *col,
+            rows: *rows,
+            cols: *cols,
+            goal: goal.filter(|[a, b]| *a < obs_dim && *b < obs_dim),
+            walls: walls.clone(),
+        },
         RenderHint::TimeSeries { dims } => series(
             segments,
             dims.iter().copied().filter(|d| *d < obs_dim).collect(),
@@ -66,6 +106,26 @@ pub fn plan(hint: &RenderHint, segments: &[DecodedSegment]) -> Plan {
         ),
         _ => series(segments, Vec::new(), obs_dim),
     }
+}
+
+/// The vertical extent of every pose, padded, with the ground (z = 0) always in view.
+fn skeleton_height(body: &BodySpec, segments: &[DecodedSegment]) -> (f32, f32) {
+    let (mut lo, mut hi) = (0.0f32, 0.5f32);
+    for s in segments {
+        for t in 0..s.length {
+            let Some(links) = s.qpos_row(t).and_then(|q| body.pose(q)) else {
+                continue;
+            };
+            for (l, spec) in links.iter().zip(&body.links) {
+                for p in [l.from, l.to] {
+                    lo = lo.min(p[1] - spec.radius);
+                    hi = hi.max(p[1] + spec.radius);
+                }
+            }
+        }
+    }
+    let pad = (hi - lo) * 0.06;
+    (lo - pad, hi + pad)
 }
 
 fn series(segments: &[DecodedSegment], mut dims: Vec<usize>, obs_dim: usize) -> Plan {
@@ -231,6 +291,8 @@ mod tests {
             length: rows.len(),
             obs_dim,
             obs: rows.iter().flat_map(|r| r.iter().copied()).collect(),
+            qpos_dim: 0,
+            qpos: Vec::new(),
             frames: None,
         }
     }
@@ -298,6 +360,52 @@ mod tests {
         assert!(
             matches!(plan(&RenderHint::Frames, &s), Plan::Series { ref dims, .. } if *dims == vec![0, 1, 2, 3])
         );
+    }
+
+    #[test]
+    fn skeleton_plan_needs_qpos_that_fits_the_body() {
+        let mut s = seg(1, &[&[0.0], &[0.0]]);
+        let hint = RenderHint::Skeleton {
+            body: crate::bodies::BodyRef::Named("hopper".into()),
+        };
+        assert!(matches!(
+            plan(&hint, std::slice::from_ref(&s)),
+            Plan::Series { .. }
+        ));
+        s.qpos_dim = 6;
+        s.qpos = vec![0.0, 1.25, 0.0, 0.0, 0.0, 0.0, 0.5, 1.5, 0.0, 0.0, 0.0, 0.0];
+        match plan(&hint, &[s]) {
+            Plan::Skeleton { height, .. } => {
+                // Ground (and the foot's radius under it) to the torso top at 1.5 + 0.2 + r.
+                assert!(
+                    height.0 < 0.0 && height.1 > 1.75 && height.1 < 1.9,
+                    "{height:?}"
+                );
+            }
+            other => panic!("{other:?}"),
+        }
+        let unknown = RenderHint::Skeleton {
+            body: crate::bodies::BodyRef::Named("ant".into()),
+        };
+        assert!(matches!(
+            plan(&unknown, &[seg(1, &[&[0.0]])]),
+            Plan::Series { .. }
+        ));
+    }
+
+    #[test]
+    fn grid_plan_checks_dims() {
+        let s = [seg(2, &[&[0.0, 1.0]])];
+        let hint = |row| RenderHint::Grid {
+            row,
+            col: 1,
+            rows: 4,
+            cols: 4,
+            goal: Some([0, 9]),
+            walls: vec![],
+        };
+        assert!(matches!(plan(&hint(0), &s), Plan::Grid { goal: None, .. }));
+        assert!(matches!(plan(&hint(2), &s), Plan::Series { .. }));
     }
 
     #[test]

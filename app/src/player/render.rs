@@ -1,23 +1,29 @@
-//! Canvas 2D renderers of a segment at one step. Only this module touches the drawing API, so a
-//! GPU renderer can replace it behind the same `Renderer::draw`.
+//! The 2D-canvas backend: draws a [`Scene`] with the canvas API. It is the whole player where no
+//! GPU adapter exists, the text layer over the GPU canvas otherwise, and the keypoint thumbnails.
 
 use std::f64::consts::TAU;
 
 use wasm_bindgen::{Clamped, JsCast, JsValue};
 use web_sys::{CanvasRenderingContext2d as Ctx, HtmlCanvasElement, ImageData};
 
-use super::geometry::{Fit, Plan, fit_rect, map_range, to_rgba, trail_alpha};
+use super::geometry::{Plan, to_rgba};
+use super::scene::{self, Align, Rgba, Scene, Shape};
 use super::segment::DecodedSegment;
 
 /// Height over width when the canvas has no laid-out height yet.
 const FALLBACK_ASPECT: f64 = 0.75;
-/// Line colours of the plotted dims (colour-blind-friendly, Okabe–Ito order).
-const PALETTE: [&str; 8] = [
-    "#0072b2", "#d55e00", "#009e73", "#cc79a7", "#e69f00", "#56b4e9", "#000000", "#f0e442",
-];
 const FONT: &str = "12px system-ui, -apple-system, 'Segoe UI', sans-serif";
 
-/// Draws segments on one canvas; keeps what is worth keeping between frames.
+/// What of a scene a 2D canvas draws.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Layer {
+    /// Everything: this canvas is the player.
+    All,
+    /// Only text, on a transparent canvas over the GPU one.
+    Text,
+}
+
+/// Draws scenes on one canvas; keeps the frame's offscreen canvas between steps.
 #[derive(Default)]
 pub struct Renderer {
     /// Holds the frame at its native size, so it can be scaled with `drawImage`.
@@ -25,7 +31,7 @@ pub struct Renderer {
 }
 
 impl Renderer {
-    /// Draws `segment` at step `frame` (clamped to the segment) as `plan` says.
+    /// Draws `segment` at step `frame` as `plan` says, on the whole canvas.
     pub fn draw(
         &mut self,
         canvas: &HtmlCanvasElement,
@@ -33,37 +39,142 @@ impl Renderer {
         plan: &Plan,
         frame: usize,
     ) -> Result<(), JsValue> {
-        let (ctx, w, h) = prepare(canvas)?;
-        if segment.length == 0 {
-            clear(&ctx, w, h, "#f1f5f9");
-            return message(&ctx, w, h, "No steps in this segment");
-        }
-        let frame = frame.min(segment.length - 1);
-        match plan {
-            Plan::Point2d { x, y, goal, bounds } => {
-                draw_point2d(&ctx, w, h, segment, frame, (*x, *y), *goal, *bounds)
-            }
-            Plan::Series { dims, range, steps } => {
-                draw_series(&ctx, w, h, segment, frame, dims, *range, *steps)
-            }
-            Plan::Frames => self.draw_frame(&ctx, w, h, segment, frame),
-        }
+        let size = Size::of(canvas);
+        let scene = scene::build(plan, segment, frame, size.css.0 as f32, size.css.1 as f32);
+        self.draw_scene(canvas, &size, &scene, segment, frame, Layer::All)
     }
 
-    fn draw_frame(
+    /// Draws `layer` of a scene already built for `size`.
+    pub fn draw_scene(
+        &mut self,
+        canvas: &HtmlCanvasElement,
+        size: &Size,
+        scene: &Scene,
+        segment: &DecodedSegment,
+        frame: usize,
+        layer: Layer,
+    ) -> Result<(), JsValue> {
+        let ctx = size.apply(canvas)?;
+        let (w, h) = size.css;
+        match layer {
+            Layer::All => {
+                ctx.set_fill_style_str(&css(scene.background));
+                ctx.fill_rect(0.0, 0.0, w, h);
+            }
+            Layer::Text => ctx.clear_rect(0.0, 0.0, w, h),
+        }
+        ctx.set_line_cap("round");
+        ctx.set_line_join("round");
+        ctx.set_font(FONT);
+        for shape in &scene.shapes {
+            if layer == Layer::Text && !matches!(shape, Shape::Text { .. }) {
+                continue;
+            }
+            self.shape(&ctx, shape, segment, frame)?;
+        }
+        Ok(())
+    }
+
+    fn shape(
         &mut self,
         ctx: &Ctx,
-        w: f64,
-        h: f64,
+        shape: &Shape,
         segment: &DecodedSegment,
         frame: usize,
     ) -> Result<(), JsValue> {
-        clear(ctx, w, h, "#0f172a");
+        let f = f64::from;
+        match shape {
+            Shape::Rect { x, y, w, h, fill } => {
+                ctx.set_fill_style_str(&css(*fill));
+                ctx.fill_rect(f(*x), f(*y), f(*w), f(*h));
+            }
+            Shape::Outline {
+                x,
+                y,
+                w,
+                h,
+                width,
+                color,
+            } => {
+                ctx.set_stroke_style_str(&css(*color));
+                ctx.set_line_width(f(*width));
+                ctx.stroke_rect(f(*x), f(*y), f(*w), f(*h));
+            }
+            Shape::Line {
+                points,
+                width,
+                color,
+                dash,
+            } => {
+                let Some(first) = points.first() else {
+                    return Ok(());
+                };
+                ctx.set_stroke_style_str(&css(*color));
+                ctx.set_line_width(f(*width));
+                match dash {
+                    Some(d) => {
+                        ctx.set_line_dash(&js_sys::Array::of2(&f(*d).into(), &f(*d).into()))?;
+                        ctx.set_line_cap("butt");
+                    }
+                    None => ctx.set_line_dash(&js_sys::Array::new())?,
+                }
+                ctx.begin_path();
+                ctx.move_to(f(first[0]), f(first[1]));
+                for p in &points[1..] {
+                    ctx.line_to(f(p[0]), f(p[1]));
+                }
+                ctx.stroke();
+                if dash.is_some() {
+                    ctx.set_line_dash(&js_sys::Array::new())?;
+                    ctx.set_line_cap("round");
+                }
+            }
+            Shape::Disc { c, r, color } => {
+                ctx.begin_path();
+                ctx.arc(f(c[0]), f(c[1]), f(*r), 0.0, TAU)?;
+                ctx.set_fill_style_str(&css(*color));
+                ctx.fill();
+            }
+            Shape::Ring { c, r, width, color } => {
+                ctx.begin_path();
+                ctx.arc(f(c[0]), f(c[1]), f(*r), 0.0, TAU)?;
+                ctx.set_stroke_style_str(&css(*color));
+                ctx.set_line_width(f(*width));
+                ctx.stroke();
+            }
+            Shape::Image { x, y, w, h } => self.image(ctx, segment, frame, [*x, *y, *w, *h])?,
+            Shape::Text {
+                x,
+                y,
+                text,
+                align,
+                color,
+            } => {
+                ctx.set_fill_style_str(&css(*color));
+                ctx.set_text_align(match align {
+                    Align::Left => "left",
+                    Align::Center => "center",
+                    Align::Right => "right",
+                });
+                ctx.set_text_baseline("middle");
+                ctx.fill_text(text, f(*x), f(*y))?;
+            }
+        }
+        Ok(())
+    }
+
+    fn image(
+        &mut self,
+        ctx: &Ctx,
+        segment: &DecodedSegment,
+        frame: usize,
+        [x, y, w, h]: [f32; 4],
+    ) -> Result<(), JsValue> {
         let Some(frames) = &segment.frames else {
-            return message(ctx, w, h, "No frames");
+            return Ok(());
         };
-        let Some(pixels) = frames.frame(frame) else {
-            return message(ctx, w, h, "Frame missing");
+        let Some(pixels) = frames.frame(frame.min(segment.length.saturating_sub(1))) else {
+            return Ok(());
         };
         let (fw, fh) = (frames.width as u32, frames.height as u32);
         let rgba = to_rgba(pixels, frames.channels);
@@ -80,13 +191,29 @@ impl Renderer {
             }
         };
         context(&offscreen)?.put_image_data(&image, 0.0, 0.0)?;
-        // Dataset frames are tiny (e.g. 64×64): show crisp pixels, not a blur.
         ctx.set_image_smoothing_enabled(false);
-        let (x, y, dw, dh) = fit_rect(f64::from(fw), f64::from(fh), w, h);
-        ctx.draw_image_with_html_canvas_element_and_dw_and_dh(&offscreen, x, y, dw, dh)?;
+        ctx.draw_image_with_html_canvas_element_and_dw_and_dh(
+            &offscreen,
+            f64::from(x),
+            f64::from(y),
+            f64::from(w),
+            f64::from(h),
+        )?;
         self.offscreen = Some(offscreen);
         Ok(())
     }
+}
+
+/// `rgba(…)` for a straight-alpha colour.
+fn css(c: Rgba) -> String {
+    let b = |v: f32| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
+    format!(
+        "rgba({},{},{},{})",
+        b(c[0]),
+        b(c[1]),
+        b(c[2]),
+        c[3].clamp(0.0, 1.0)
+    )
 }
 
 fn context(canvas: &HtmlCanvasElement) -> Result<Ctx, JsValue> {
@@ -97,237 +224,49 @@ fn context(canvas: &HtmlCanvasElement) -> Result<Ctx, JsValue> {
         .map_err(JsValue::from)
 }
 
-/// Sizes the backing store to the displayed size × device pixel ratio (sharp lines on phones) and
-/// returns the context scaled so drawing happens in CSS pixels. The stylesheet owns the displayed
-/// size (its aspect ratio may differ per screen size); before layout, the attributes' 4:3 is used.
-fn prepare(canvas: &HtmlCanvasElement) -> Result<(Ctx, f64, f64), JsValue> {
-    let dpr = leptos::prelude::window()
-        .device_pixel_ratio()
-        .clamp(1.0, 3.0);
-    let (css_w, css_h) = match (canvas.client_width(), canvas.client_height()) {
-        (w, h) if w > 0 && h > 0 => (f64::from(w), f64::from(h)),
-        (w, _) if w > 0 => (f64::from(w), (f64::from(w) * FALLBACK_ASPECT).round()),
-        _ => (
-            f64::from(canvas.width()) / dpr,
-            f64::from(canvas.height()) / dpr,
-        ),
-    };
-    let (pw, ph) = ((css_w * dpr).round() as u32, (css_h * dpr).round() as u32);
-    if canvas.width() != pw {
-        canvas.set_width(pw);
+/// A canvas's displayed size (CSS pixels) and backing-store size (× device pixel ratio, for sharp
+/// lines on phones). The stylesheet owns the displayed size; before layout, the canvas
+/// attributes' 4:3 is used.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Size {
+    pub css: (f64, f64),
+    pub px: (u32, u32),
+    pub dpr: f64,
+}
+
+impl Size {
+    pub fn of(canvas: &HtmlCanvasElement) -> Self {
+        let dpr = leptos::prelude::window()
+            .device_pixel_ratio()
+            .clamp(1.0, 3.0);
+        let css = match (canvas.client_width(), canvas.client_height()) {
+            (w, h) if w > 0 && h > 0 => (f64::from(w), f64::from(h)),
+            (w, _) if w > 0 => (f64::from(w), (f64::from(w) * FALLBACK_ASPECT).round()),
+            _ => (
+                f64::from(canvas.width()) / dpr,
+                f64::from(canvas.height()) / dpr,
+            ),
+        };
+        let px = ((css.0 * dpr).round() as u32, (css.1 * dpr).round() as u32);
+        Self { css, px, dpr }
     }
-    if canvas.height() != ph {
-        canvas.set_height(ph);
-    }
-    let ctx = context(canvas)?;
-    ctx.set_transform(dpr, 0.0, 0.0, dpr, 0.0, 0.0)?;
-    ctx.set_global_alpha(1.0);
-    Ok((ctx, css_w, css_h))
-}
 
-fn clear(ctx: &Ctx, w: f64, h: f64, color: &str) {
-    ctx.set_fill_style_str(color);
-    ctx.fill_rect(0.0, 0.0, w, h);
-}
-
-fn message(ctx: &Ctx, w: f64, h: f64, text: &str) -> Result<(), JsValue> {
-    ctx.set_fill_style_str("#64748b");
-    ctx.set_font(FONT);
-    ctx.set_text_align("center");
-    ctx.set_text_baseline("middle");
-    ctx.fill_text(text, w / 2.0, h / 2.0)
-}
-
-fn circle(ctx: &Ctx, x: f64, y: f64, r: f64) -> Result<(), JsValue> {
-    ctx.begin_path();
-    ctx.arc(x, y, r, 0.0, TAU)
-}
-
-#[allow(clippy::too_many_arguments)]
-fn draw_point2d(
-    ctx: &Ctx,
-    w: f64,
-    h: f64,
-    seg: &DecodedSegment,
-    frame: usize,
-    (dx, dy): (usize, usize),
-    goal: Option<[usize; 2]>,
-    bounds: [f32; 4],
-) -> Result<(), JsValue> {
-    clear(ctx, w, h, "#e8edf3");
-    let fit = Fit::new(bounds, w, h, 14.0);
-    let (ax, ay, aw, ah) = fit.rect(bounds);
-    ctx.set_fill_style_str("#ffffff");
-    ctx.fill_rect(ax, ay, aw, ah);
-
-    ctx.set_stroke_style_str("#e2e8f0");
-    ctx.set_line_width(1.0);
-    for i in 1..4 {
-        let f = f64::from(i) / 4.0;
-        ctx.begin_path();
-        ctx.move_to(ax + aw * f, ay);
-        ctx.line_to(ax + aw * f, ay + ah);
-        ctx.move_to(ax, ay + ah * f);
-        ctx.line_to(ax + aw, ay + ah * f);
-        ctx.stroke();
-    }
-    ctx.set_stroke_style_str("#94a3b8");
-    ctx.set_line_width(1.5);
-    ctx.stroke_rect(ax, ay, aw, ah);
-
-    let at = |t: usize| match (seg.obs(t, dx), seg.obs(t, dy)) {
-        (Some(x), Some(y)) if x.is_finite() && y.is_finite() => Some(fit.point(x, y)),
-        _ => None,
-    };
-
-    if let Some([gx, gy]) = goal
-        && let (Some(x), Some(y)) = (seg.obs(frame, gx), seg.obs(frame, gy))
-        && x.is_finite()
-        && y.is_finite()
-    {
-        let (px, py) = fit.point(x, y);
-        for (r, color) in [(13.0, "#dc2626"), (9.0, "#ffffff"), (5.0, "#dc2626")] {
-            circle(ctx, px, py, r)?;
-            ctx.set_fill_style_str(color);
-            ctx.fill();
+    /// Sizes `canvas`'s backing store (for any context kind).
+    pub fn resize(&self, canvas: &HtmlCanvasElement) {
+        if canvas.width() != self.px.0 {
+            canvas.set_width(self.px.0);
+        }
+        if canvas.height() != self.px.1 {
+            canvas.set_height(self.px.1);
         }
     }
 
-    // The path so far: old steps faint, recent ones solid, so direction is readable at a glance.
-    ctx.set_stroke_style_str("#2563eb");
-    ctx.set_line_width(2.5);
-    ctx.set_line_cap("round");
-    for t in 1..=frame {
-        if let (Some((x0, y0)), Some((x1, y1))) = (at(t - 1), at(t)) {
-            ctx.set_global_alpha(trail_alpha(t, frame, seg.length));
-            ctx.begin_path();
-            ctx.move_to(x0, y0);
-            ctx.line_to(x1, y1);
-            ctx.stroke();
-        }
-    }
-    ctx.set_global_alpha(1.0);
-
-    if let Some((x, y)) = at(0) {
-        circle(ctx, x, y, 4.0)?;
-        ctx.set_stroke_style_str("#475569");
-        ctx.set_line_width(1.5);
-        ctx.stroke();
-    }
-    if let Some((x, y)) = at(frame) {
-        circle(ctx, x, y, 7.5)?;
-        ctx.set_fill_style_str("#1e3a8a");
-        ctx.fill();
-        ctx.set_stroke_style_str("#ffffff");
-        ctx.set_line_width(2.0);
-        ctx.stroke();
-    }
-    Ok(())
-}
-
-#[allow(clippy::too_many_arguments)]
-fn draw_series(
-    ctx: &Ctx,
-    w: f64,
-    h: f64,
-    seg: &DecodedSegment,
-    frame: usize,
-    dims: &[usize],
-    range: (f32, f32),
-    steps: usize,
-) -> Result<(), JsValue> {
-    clear(ctx, w, h, "#ffffff");
-    if dims.is_empty() {
-        return message(ctx, w, h, "Nothing to plot");
-    }
-    let (left, right, top, bottom) = (48.0, w - 12.0, 12.0, h - 24.0);
-    let range = (f64::from(range.0), f64::from(range.1));
-    let last = steps.max(seg.length).saturating_sub(1).max(1) as f64;
-    let sx = |t: usize| map_range(t as f64, (0.0, last), (left, right));
-    let sy = |v: f32| map_range(f64::from(v), range, (bottom, top));
-
-    ctx.set_stroke_style_str("#cbd5e1");
-    ctx.set_line_width(1.0);
-    ctx.stroke_rect(left, top, right - left, bottom - top);
-    if range.0 < 0.0 && range.1 > 0.0 {
-        ctx.set_line_dash(&js_sys::Array::of2(&4.0.into(), &4.0.into()))?;
-        ctx.begin_path();
-        ctx.move_to(left, sy(0.0));
-        ctx.line_to(right, sy(0.0));
-        ctx.stroke();
-        ctx.set_line_dash(&js_sys::Array::new())?;
-    }
-
-    ctx.set_fill_style_str("#475569");
-    ctx.set_font(FONT);
-    ctx.set_text_align("right");
-    ctx.set_text_baseline("middle");
-    ctx.fill_text(&tick_label(range.1), left - 6.0, top + 6.0)?;
-    ctx.fill_text(&tick_label(range.0), left - 6.0, bottom - 6.0)?;
-    ctx.set_text_align("center");
-    ctx.set_text_baseline("top");
-    ctx.fill_text("step", (left + right) / 2.0, bottom + 6.0)?;
-
-    ctx.set_line_width(1.8);
-    ctx.set_line_join("round");
-    for (i, &d) in dims.iter().enumerate() {
-        ctx.set_stroke_style_str(PALETTE[i % PALETTE.len()]);
-        ctx.begin_path();
-        let mut pen_down = false;
-        for t in 0..seg.length {
-            match seg.obs(t, d).filter(|v| v.is_finite()) {
-                Some(v) if pen_down => ctx.line_to(sx(t), sy(v)),
-                Some(v) => {
-                    ctx.move_to(sx(t), sy(v));
-                    pen_down = true;
-                }
-                None => pen_down = false,
-            }
-        }
-        ctx.stroke();
-    }
-
-    let cx = sx(frame);
-    ctx.set_stroke_style_str("#dc2626");
-    ctx.set_line_width(1.5);
-    ctx.begin_path();
-    ctx.move_to(cx, top);
-    ctx.line_to(cx, bottom);
-    ctx.stroke();
-    for (i, &d) in dims.iter().enumerate() {
-        if let Some(v) = seg.obs(frame, d).filter(|v| v.is_finite()) {
-            circle(ctx, cx, sy(v), 4.0)?;
-            ctx.set_fill_style_str(PALETTE[i % PALETTE.len()]);
-            ctx.fill();
-        }
-    }
-
-    // Legend along the top of the plot.
-    ctx.set_text_align("left");
-    ctx.set_text_baseline("middle");
-    let mut lx = left + 8.0;
-    for (i, &d) in dims.iter().enumerate() {
-        let label = format!("obs[{d}]");
-        let width = 14.0 + ctx.measure_text(&label)?.width();
-        // A light backing keeps the legend readable where lines pass under it.
-        ctx.set_fill_style_str("rgba(255,255,255,0.85)");
-        ctx.fill_rect(lx - 3.0, top + 2.0, width + 6.0, 16.0);
-        ctx.set_fill_style_str(PALETTE[i % PALETTE.len()]);
-        ctx.fill_rect(lx, top + 8.0, 10.0, 4.0);
-        ctx.set_fill_style_str("#334155");
-        ctx.fill_text(&label, lx + 14.0, top + 10.0)?;
-        lx += width + 12.0;
-        if lx > right - 40.0 {
-            break;
-        }
-    }
-    Ok(())
-}
-
-fn tick_label(v: f64) -> String {
-    if v.abs() >= 1000.0 || (v != 0.0 && v.abs() < 0.01) {
-        format!("{v:.1e}")
-    } else {
-        format!("{v:.2}")
+    /// Sizes the backing store and returns a 2D context scaled to draw in CSS pixels.
+    fn apply(&self, canvas: &HtmlCanvasElement) -> Result<Ctx, JsValue> {
+        self.resize(canvas);
+        let ctx = context(canvas)?;
+        ctx.set_transform(self.dpr, 0.0, 0.0, self.dpr, 0.0, 0.0)?;
+        ctx.set_global_alpha(1.0);
+        Ok(ctx)
     }
 }

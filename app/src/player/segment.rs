@@ -32,6 +32,10 @@ pub struct DecodedSegment {
     pub obs_dim: usize,
     /// Row-major `[length, obs_dim]`.
     pub obs: Vec<f32>,
+    /// 0 when the dataset has no `infos/qpos`.
+    pub qpos_dim: usize,
+    /// Row-major `[length, qpos_dim]`.
+    pub qpos: Vec<f32>,
     pub frames: Option<Frames>,
 }
 
@@ -47,6 +51,20 @@ impl DecodedSegment {
                 seg.obs_dim
             ));
         }
+        let qpos = match &seg.qpos {
+            Some(b64) if seg.qpos_dim > 0 => {
+                let q = decode_f32(b64).map_err(|e| format!("qpos: {e}"))?;
+                if q.len() != length * seg.qpos_dim {
+                    return Err(format!(
+                        "qpos holds {} values, expected {length} × {}",
+                        q.len(),
+                        seg.qpos_dim
+                    ));
+                }
+                q
+            }
+            _ => Vec::new(),
+        };
         let frames = match (&seg.frame_shape, &seg.frames) {
             (Some(shape), Some(b64)) => Some(decode_frames(shape, b64, length)?),
             _ => None,
@@ -56,8 +74,18 @@ impl DecodedSegment {
             length,
             obs_dim: seg.obs_dim,
             obs,
+            qpos_dim: if qpos.is_empty() { 0 } else { seg.qpos_dim },
+            qpos,
             frames,
         })
+    }
+
+    /// The qpos of step `t`, if the segment has qpos.
+    pub fn qpos_row(&self, t: usize) -> Option<&[f32]> {
+        if self.qpos_dim == 0 || t >= self.length {
+            return None;
+        }
+        self.qpos.get(t * self.qpos_dim..(t + 1) * self.qpos_dim)
     }
 
     /// Observation dim `dim` at step `t`.
@@ -122,6 +150,18 @@ mod tests {
         assert_eq!(seg.obs(0, 1), Some(1.0));
         assert_eq!(seg.obs(2, 0), None);
         assert_eq!(seg.obs(0, 3), None);
+    }
+
+    #[test]
+    fn decodes_qpos_rows() {
+        let mut d = data(2, 1, &[0., 1.]);
+        d.qpos_dim = 2;
+        d.qpos = Some(encode_f32(&[1., 2., 3., 4.]));
+        let seg = DecodedSegment::decode(&d).unwrap();
+        assert_eq!(seg.qpos_row(1), Some(&[3.0, 4.0][..]));
+        assert_eq!(seg.qpos_row(2), None);
+        d.qpos = Some(encode_f32(&[1., 2., 3.]));
+        assert!(DecodedSegment::decode(&d).is_err());
     }
 
     #[test]

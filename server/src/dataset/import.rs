@@ -3,6 +3,7 @@
 
 use super::{Observations, RawDataset, source};
 use crate::store::{self, StoreError, datasets};
+use app::bodies::{self, BodyRef};
 use app::wire::RenderHint;
 use sea_orm::DatabaseConnection;
 use std::path::{Path, PathBuf};
@@ -29,14 +30,23 @@ pub struct ImportRequest {
     pub render: Option<RenderHint>,
 }
 
-/// The player's default view of a dataset: images when it has them, else a plot of the first
-/// few observation dimensions.
-pub fn default_render(raw: &RawDataset) -> RenderHint {
+/// The player's default view of a dataset: images when it has them; the side view of a planar
+/// MuJoCo body when `env` names one (hopper, walker2d, halfcheetah) and `infos/qpos` fits it;
+/// else a plot of the first few observation dimensions.
+pub fn default_render(raw: &RawDataset, env: &str) -> RenderHint {
     match &raw.observations {
         Observations::Image { .. } => RenderHint::Frames,
-        Observations::Vector { dim, .. } => RenderHint::TimeSeries {
-            dims: (0..(*dim).min(4)).collect(),
-        },
+        Observations::Vector { dim, .. } => {
+            let qpos_dim = if raw.qpos.is_some() { raw.qpos_dim } else { 0 };
+            match bodies::builtin(env) {
+                Some(body) if body.check(qpos_dim).is_ok() => RenderHint::Skeleton {
+                    body: BodyRef::Named(env.to_ascii_lowercase()),
+                },
+                _ => RenderHint::TimeSeries {
+                    dims: (0..(*dim).min(4)).collect(),
+                },
+            }
+        }
     }
 }
 
@@ -45,12 +55,37 @@ fn check_render(render: &RenderHint, raw: &RawDataset) -> Result<(), String> {
         Observations::Vector { dim, .. } => *dim,
         Observations::Image { .. } => 0,
     };
+    let qpos_dim = if raw.qpos.is_some() { raw.qpos_dim } else { 0 };
     let ok = match render {
         RenderHint::Point2d { x, y, goal, .. } => {
             *x < dim && *y < dim && goal.is_none_or(|g| g[0] < dim && g[1] < dim)
         }
         RenderHint::TimeSeries { dims } => !dims.is_empty() && dims.iter().all(|d| *d < dim),
         RenderHint::Frames => matches!(raw.observations, Observations::Image { .. }),
+        RenderHint::Skeleton { body } => {
+            let spec = body.resolve().ok_or_else(|| {
+                format!(
+                    "render: unknown body {body:?}; use one of {} or give a body spec",
+                    bodies::BUILTIN.join(", ")
+                )
+            })?;
+            spec.check(qpos_dim)
+                .map_err(|e| format!("render: the body does not fit infos/qpos: {e}"))?;
+            true
+        }
+        RenderHint::Grid {
+            row,
+            col,
+            rows,
+            cols,
+            goal,
+            walls,
+        } => {
+            if *rows == 0 || *cols == 0 || walls.iter().any(|[r, c]| r >= rows || c >= cols) {
+                return Err("render: the grid needs rows, cols > 0 and walls inside it".into());
+            }
+            *row < dim && *col < dim && goal.is_none_or(|g| g[0] < dim && g[1] < dim)
+        }
     };
     if ok {
         Ok(())
@@ -91,9 +126,9 @@ pub async fn import_file(
     for w in &raw.warnings {
         tracing::warn!(dataset = name.as_str(), "{w}");
     }
-    let render = req.render.unwrap_or_else(|| default_render(&raw));
-    check_render(&render, &raw).map_err(ImportFileError::Invalid)?;
     let env = req.env.unwrap_or_else(|| guess_env(&req.source));
+    let render = req.render.unwrap_or_else(|| default_render(&raw, &env));
+    check_render(&render, &raw).map_err(ImportFileError::Invalid)?;
     let domain = req.domain.unwrap_or_else(|| "custom".into());
     let model = datasets::insert(
         db,

@@ -4,7 +4,7 @@
 
 use leptos::prelude::*;
 
-use super::task::{PairPlayers, SubmitError, TaskFrame, Widget};
+use super::task::{PairPlayers, ShortcutList, SubmitError, SubmitStatus, TaskFrame, Widget};
 use super::{Annotator, Choice, History, Phase, track_choice};
 use crate::player::PlaybackControls;
 use crate::wire::AttributeDef;
@@ -175,34 +175,12 @@ pub fn AttributeLayout(ann: Annotator, attributes: Vec<AttributeDef>) -> impl In
             <button type="button" id="skip" class="button button-quiet" disabled=disabled on:click=move |_| ann.skip()>
                 "Skip " <kbd>"S"</kbd>
             </button>
-            <span class="status" id="submit-status" aria-live="polite">
-                {move || {
-                    if ann.submitting.get() {
-                        "Saving…"
-                    } else if ann.phase.with(|p| matches!(p, Phase::Loading)) {
-                        "Loading the next query…"
-                    } else if !all_set() {
-                        "Set every attribute to submit."
-                    } else {
-                        ""
-                    }
-                }}
-            </span>
+            <SubmitStatus
+                ann
+                idle=Signal::derive(move || if all_set() { "" } else { "Set every attribute to submit." })
+            />
         </div>
         <SubmitError ann/>
-        <section class="shortcuts" id="shortcuts" aria-labelledby="shortcuts-heading">
-            <h2 id="shortcuts-heading">"Keyboard shortcuts"</h2>
-            <dl>
-                {SHORTCUTS
-                    .iter()
-                    .map(|(keys, what)| view! {
-                        <div class="shortcut">
-                            <dt>{keys.iter().map(|k| view! { <kbd>{*k}</kbd> }).collect_view()}</dt>
-                            <dd>{*what}</dd>
-                        </div>
-                    })
-                    .collect_view()}
-            </dl>
-        </section>
+        <ShortcutList rows=&SHORTCUTS/>
     }
 }

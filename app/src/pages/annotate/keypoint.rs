@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use leptos::prelude::*;
 
-use super::task::{SubmitError, TaskFrame, Widget};
+use super::task::{ShortcutList, SubmitError, SubmitStatus, TaskFrame, Widget};
 use super::{Annotator, Phase};
 use crate::player::{DecodedSegment, Plan, PlaybackControls, PlayerPlaceholder, SegmentPlayer};
 
@@ -173,32 +173,9 @@ pub fn KeypointLayout(ann: Annotator) -> impl IntoView {
             <button type="button" id="skip" class="button button-quiet" disabled=disabled on:click=move |_| ann.skip()>
                 "Skip " <kbd>"S"</kbd>
             </button>
-            <span class="status" id="submit-status" aria-live="polite">
-                {move || {
-                    if ann.submitting.get() {
-                        "Saving…"
-                    } else if ann.phase.with(|p| matches!(p, Phase::Loading)) {
-                        "Loading the next query…"
-                    } else {
-                        ""
-                    }
-                }}
-            </span>
+            <SubmitStatus ann/>
         </div>
         <SubmitError ann/>
-        <section class="shortcuts" id="shortcuts" aria-labelledby="shortcuts-heading">
-            <h2 id="shortcuts-heading">"Keyboard shortcuts"</h2>
-            <dl>
-                {SHORTCUTS
-                    .iter()
-                    .map(|(keys, what)| view! {
-                        <div class="shortcut">
-                            <dt>{keys.iter().map(|k| view! { <kbd>{*k}</kbd> }).collect_view()}</dt>
-                            <dd>{*what}</dd>
-                        </div>
-                    })
-                    .collect_view()}
-            </dl>
-        </section>
+        <ShortcutList rows=&SHORTCUTS/>
     }
 }

@@ -165,37 +165,15 @@ fn RatingLayout(ann: Annotator, levels: Vec<String>) -> impl IntoView {
             <button type="button" id="skip" class="button button-quiet" disabled=disabled on:click=move |_| ann.skip()>
                 "Skip " <kbd>"S"</kbd>
             </button>
-            <span class="status" id="submit-status" aria-live="polite">
-                {move || {
-                    if ann.submitting.get() {
-                        "Saving…"
-                    } else if ann.phase.with(|p| matches!(p, Phase::Loading)) {
-                        "Loading the next query…"
-                    } else {
-                        ""
-                    }
-                }}
-            </span>
+            <SubmitStatus ann/>
         </div>
         <SubmitError ann/>
-        <section class="shortcuts" id="shortcuts" aria-labelledby="shortcuts-heading">
-            <h2 id="shortcuts-heading">"Keyboard shortcuts"</h2>
-            <dl>
-                <div class="shortcut">
-                    <dt><kbd>"1"</kbd>" … "<kbd>{keyed.to_string()}</kbd></dt>
-                    <dd>{format!("Rate: {} levels, worst first", n)}</dd>
-                </div>
-                {RATING_SHORTCUTS
-                    .iter()
-                    .map(|(keys, what)| view! {
-                        <div class="shortcut">
-                            <dt>{keys.iter().map(|k| view! { <kbd>{*k}</kbd> }).collect_view()}</dt>
-                            <dd>{*what}</dd>
-                        </div>
-                    })
-                    .collect_view()}
-            </dl>
-        </section>
+        <ShortcutList rows=&RATING_SHORTCUTS>
+            <div class="shortcut">
+                <dt><kbd>"1"</kbd>" … "<kbd>{keyed.to_string()}</kbd></dt>
+                <dd>{format!("Rate: {} levels, worst first", n)}</dd>
+            </div>
+        </ShortcutList>
     }
 }
 
@@ -369,17 +347,7 @@ fn ChoiceBar(ann: Annotator) -> impl IntoView {
             <button type="button" id="skip" class="button button-quiet" disabled=disabled on:click=move |_| ann.skip()>
                 "Skip " <kbd>"S"</kbd>
             </button>
-            <span class="status" id="submit-status" aria-live="polite">
-                {move || {
-                    if ann.submitting.get() {
-                        "Saving…"
-                    } else if ann.phase.with(|p| matches!(p, Phase::Loading)) {
-                        "Loading the next query…"
-                    } else {
-                        ""
-                    }
-                }}
-            </span>
+            <SubmitStatus ann/>
         </div>
     }
 }
@@ -409,26 +377,53 @@ pub(super) fn SubmitError(ann: Annotator) -> impl IntoView {
     }
 }
 
+/// The keyboard shortcut list under a task; `children` are extra rows put first.
 #[component]
-fn Shortcuts() -> impl IntoView {
+pub(super) fn ShortcutList(
+    rows: &'static [(&'static [&'static str], &'static str)],
+    #[prop(optional)] children: Option<Children>,
+) -> impl IntoView {
     view! {
         <section class="shortcuts" id="shortcuts" aria-labelledby="shortcuts-heading">
             <h2 id="shortcuts-heading">"Keyboard shortcuts"</h2>
             <dl>
-                {SHORTCUTS
+                {children.map(|c| c())}
+                {rows
                     .iter()
-                    .map(|(keys, what)| {
-                        view! {
-                            <div class="shortcut">
-                                <dt>
-                                    {keys.iter().map(|k| view! { <kbd>{*k}</kbd> }).collect_view()}
-                                </dt>
-                                <dd>{*what}</dd>
-                            </div>
-                        }
+                    .map(|(keys, what)| view! {
+                        <div class="shortcut">
+                            <dt>{keys.iter().map(|k| view! { <kbd>{*k}</kbd> }).collect_view()}</dt>
+                            <dd>{*what}</dd>
+                        </div>
                     })
                     .collect_view()}
             </dl>
         </section>
     }
+}
+
+/// "Saving…" while a label is sent, "Loading the next query…" while one loads, else `idle`.
+#[component]
+pub(super) fn SubmitStatus(
+    ann: Annotator,
+    #[prop(optional, into)] idle: Option<Signal<&'static str>>,
+) -> impl IntoView {
+    view! {
+        <span class="status" id="submit-status" aria-live="polite">
+            {move || {
+                if ann.submitting.get() {
+                    "Saving…"
+                } else if ann.phase.with(|p| matches!(p, Phase::Loading)) {
+                    "Loading the next query…"
+                } else {
+                    idle.map_or("", |s| s.get())
+                }
+            }}
+        </span>
+    }
+}
+
+#[component]
+fn Shortcuts() -> impl IntoView {
+    view! { <ShortcutList rows=&SHORTCUTS/> }
 }

@@ -7,7 +7,7 @@ use leptos::prelude::*;
 
 use super::attribute::UndoRedo;
 use super::boxes::{Grab, ImgBox, drag, hit, span, to_image};
-use super::task::{SubmitError, TaskFrame, Widget};
+use super::task::{ShortcutList, SubmitError, SubmitStatus, TaskFrame, Widget};
 use super::{Annotator, Phase};
 use crate::player::{PlaybackControls, PlayerPlaceholder, SegmentPlayer};
 
@@ -349,23 +349,11 @@ pub fn VisualLayout(ann: Annotator, classes: Vec<String>) -> impl IntoView {
             <button type="button" id="skip" class="button button-quiet" disabled=disabled on:click=move |_| ann.skip()>
                 "Skip " <kbd>"S"</kbd>
             </button>
+            <SubmitStatus ann/>
         </div>
         <UndoRedo ann/>
         <p class="status" id="box-help">"Drag on the frame to draw a box; drag a box to move it, a corner to resize it."</p>
         <SubmitError ann/>
-        <section class="shortcuts" id="shortcuts" aria-labelledby="shortcuts-heading">
-            <h2 id="shortcuts-heading">"Keyboard shortcuts"</h2>
-            <dl>
-                {SHORTCUTS
-                    .iter()
-                    .map(|(keys, what)| view! {
-                        <div class="shortcut">
-                            <dt>{keys.iter().map(|k| view! { <kbd>{*k}</kbd> }).collect_view()}</dt>
-                            <dd>{*what}</dd>
-                        </div>
-                    })
-                    .collect_view()}
-            </dl>
-        </section>
+        <ShortcutList rows=&SHORTCUTS/>
     }
 }
