@@ -60,7 +60,8 @@ export async function apiSession(url, name, password) {
 }
 
 /// Headless Debian Chromium with a fresh profile, with the flags this network needs.
-export async function launchBrowser(options = {}) {
+/// `extraArgs` are appended to the flags (e.g. `--enable-unsafe-webgpu`).
+export async function launchBrowser(options = {}, extraArgs = []) {
   const { chromium } = await import('playwright-core');
   const { mkdtempSync: mkdtemp } = await import('node:fs');
   return chromium.launchPersistentContext(mkdtemp(path.join(tmpdir(), 'unirlhf-chromium-')), {
@@ -70,6 +71,7 @@ export async function launchBrowser(options = {}) {
     args: [
       '--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
       '--disable-background-networking', '--disable-component-update', '--disable-sync',
+      ...extraArgs,
     ],
     ...options,
   });

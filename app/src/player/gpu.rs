@@ -82,6 +82,8 @@ pub struct FrameImage<'a> {
 
 pub struct Gpu {
     backend: Backend,
+    /// Why faster paths were not taken, e.g. "WebGPU: its self-test failed (…)".
+    notes: String,
     surface: wgpu::Surface<'static>,
     device: wgpu::Device,
     queue: wgpu::Queue,
@@ -104,25 +106,41 @@ pub struct Gpu {
 impl Gpu {
     /// Opens a GPU context on `canvas`: WebGPU first, then WebGL2. On error the canvas may have
     /// been claimed by a context, so the caller draws on a different canvas.
-    pub async fn new(canvas: &HtmlCanvasElement) -> Result<Self, String> {
+    /// `on_fail` is called when the device is lost or reports an error between draws.
+    pub async fn new(
+        canvas: &HtmlCanvasElement,
+        allow_webgpu: bool,
+        on_fail: impl Fn() + Send + Sync + Clone + 'static,
+    ) -> Result<Self, String> {
         let width = canvas.width().max(1);
         let height = canvas.height().max(1);
         let mut reasons = Vec::new();
-        if has_navigator_gpu() {
-            match open(canvas, wgpu::Backends::BROWSER_WEBGPU, width, height).await {
+        if !allow_webgpu {
+            // An earlier failure already said why.
+        } else if has_navigator_gpu() {
+            let webgpu = wgpu::Backends::BROWSER_WEBGPU;
+            match open(canvas, webgpu, width, height, on_fail.clone()).await {
                 Ok(g) => return Ok(g),
                 Err(e) => reasons.push(format!("WebGPU: {e}")),
             }
         } else {
             reasons.push("WebGPU: not offered by this browser".into());
         }
-        match open(canvas, wgpu::Backends::GL, width, height).await {
-            Ok(g) => Ok(g),
+        match open(canvas, wgpu::Backends::GL, width, height, on_fail).await {
+            Ok(mut g) => {
+                g.notes = reasons.join("; ");
+                Ok(g)
+            }
             Err(e) => {
                 reasons.push(format!("WebGL2: {e}"));
                 Err(reasons.join("; "))
             }
         }
+    }
+
+    /// Why a faster backend was not used (empty when none was skipped).
+    pub fn notes(&self) -> &str {
+        &self.notes
     }
 
     pub fn backend(&self) -> Backend {
@@ -310,6 +328,7 @@ async fn open(
     backends: wgpu::Backends,
     width: u32,
     height: u32,
+    on_fail: impl Fn() + Send + Sync + Clone + 'static,
 ) -> Result<Gpu, String> {
     let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
         backends,
@@ -322,7 +341,7 @@ async fn open(
         let adapter = instance
             .request_adapter(&wgpu::RequestAdapterOptions::default())
             .await
-            .map_err(|e| e.to_string())?;
+            .map_err(|_| "the browser offers no adapter".to_string())?;
         let surface = instance
             .create_surface(wgpu::SurfaceTarget::Canvas(canvas.clone()))
             .map_err(|e| e.to_string())?;
@@ -330,7 +349,7 @@ async fn open(
     } else {
         let surface = instance
             .create_surface(wgpu::SurfaceTarget::Canvas(canvas.clone()))
-            .map_err(|e| e.to_string())?;
+            .map_err(|_| "the browser gives no WebGL2 context".to_string())?;
         let adapter = instance
             .request_adapter(&wgpu::RequestAdapterOptions {
                 compatible_surface: Some(&surface),
@@ -354,14 +373,31 @@ async fn open(
         })
         .await
         .map_err(|e| e.to_string())?;
+    if webgpu {
+        // Some browsers hand out a WebGPU adapter that cannot run work (headless Chromium's
+        // software adapter loses its instance on the first submit). Prove a round trip before
+        // claiming the canvas, which could then no longer fall back to WebGL2.
+        self_test(&device, &queue)
+            .await
+            .map_err(|e| format!("its self-test failed ({e})"))?;
+    }
     let failed = Arc::new(std::sync::atomic::AtomicBool::new(false));
     {
-        let failed = failed.clone();
+        let (failed, on_fail) = (failed.clone(), on_fail.clone());
         // The default handler panics, and a panic aborts the whole app in WASM.
         device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
             leptos::logging::error!("player GPU error: {e}");
             failed.store(true, std::sync::atomic::Ordering::Relaxed);
+            on_fail();
         }));
+    }
+    {
+        let failed = failed.clone();
+        device.set_device_lost_callback(move |_, message| {
+            leptos::logging::warn!("player GPU device lost: {message}");
+            failed.store(true, std::sync::atomic::Ordering::Relaxed);
+            on_fail();
+        });
     }
 
     let caps = surface.get_capabilities(&adapter);
@@ -519,6 +555,7 @@ async fn open(
     };
     Ok(Gpu {
         backend,
+        notes: String::new(),
         surface,
         device,
         queue,
@@ -534,6 +571,106 @@ async fn open(
         vertices: None,
         failed,
     })
+}
+
+/// Clears a 1×1 texture to red on the GPU and reads it back.
+async fn self_test(device: &wgpu::Device, queue: &wgpu::Queue) -> Result<(), String> {
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("self-test"),
+        size: wgpu::Extent3d {
+            width: 1,
+            height: 1,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba8Unorm,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("self-test"),
+        size: 256,
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+        label: Some("self-test"),
+    });
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("self-test"),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view: &view,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Clear(wgpu::Color::RED),
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment: None,
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    });
+    encoder.copy_texture_to_buffer(
+        wgpu::TexelCopyTextureInfo {
+            texture: &texture,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect: wgpu::TextureAspect::All,
+        },
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(256),
+                rows_per_image: Some(1),
+            },
+        },
+        wgpu::Extent3d {
+            width: 1,
+            height: 1,
+            depth_or_array_layers: 1,
+        },
+    );
+    queue.submit([encoder.finish()]);
+    let done = std::rc::Rc::new(std::cell::RefCell::new(None));
+    {
+        let done = done.clone();
+        buffer.map_async(wgpu::MapMode::Read, .., move |r| {
+            *done.borrow_mut() = Some(r);
+        });
+    }
+    // A working adapter answers within a frame or two; a broken one may never answer.
+    for _ in 0..40 {
+        sleep_ms(50).await;
+        let Some(result) = done.borrow_mut().take() else {
+            continue;
+        };
+        result.map_err(|e| e.to_string())?;
+        let pixel = buffer
+            .get_mapped_range(0..4)
+            .map_err(|e| e.to_string())?
+            .to_vec();
+        buffer.unmap();
+        return if pixel == [255, 0, 0, 255] {
+            Ok(())
+        } else {
+            Err(format!("read back {pixel:?} instead of red"))
+        };
+    }
+    Err("no answer in 2 s".into())
+}
+
+async fn sleep_ms(ms: i32) {
+    let promise = js_sys::Promise::new(&mut |resolve, _| {
+        let _ = leptos::prelude::window()
+            .set_timeout_with_callback_and_timeout_and_arguments_0(&resolve, ms);
+    });
+    let _ = wasm_bindgen_futures::JsFuture::from(promise).await;
 }
 
 fn frame_texture(device: &wgpu::Device, width: u32, height: u32) -> wgpu::Texture {

@@ -74,6 +74,8 @@ pub fn SegmentPlayer(
     let canvas = NodeRef::<leptos::html::Canvas>::new();
     let gpu_canvas = NodeRef::<leptos::html::Canvas>::new();
     let drawing = RwSignal::new(Drawing::Starting);
+    // Why the player is not on a faster path, for the backend tag's tooltip.
+    let drawing_notes = RwSignal::new(String::new());
     let caption = format!(
         "steps {}–{}",
         segment.start,
@@ -83,22 +85,26 @@ pub fn SegmentPlayer(
     #[cfg(feature = "hydrate")]
     {
         let gpu = StoredValue::new_local(None::<gpu::Gpu>);
+        // The canvas the GPU draws on: the one in the view, or a fresh copy after a WebGPU
+        // failure (a canvas that had a "webgpu" context cannot get a "webgl2" one).
+        let gpu_el = StoredValue::new_local(None::<web_sys::HtmlCanvasElement>);
         let renderer = StoredValue::new_local(render::Renderer::default());
-        let started = StoredValue::new(false);
         let first = StoredValue::new(true);
-        Effect::new(move || {
-            let Some(el) = gpu_canvas.get() else { return };
-            if started.get_value() {
-                return;
-            }
-            started.set_value(true);
+        // Bumped by the GPU when it fails between frames, so a paused player notices too.
+        let gpu_poke = RwSignal::new(0u32);
+        let start = move |el: web_sys::HtmlCanvasElement, allow_webgpu: bool| {
+            gpu_el.set_value(Some(el.clone()));
             leptos::task::spawn_local(async move {
-                match gpu::Gpu::new(&el).await {
+                let poke = move || gpu_poke.update(|n| *n += 1);
+                match gpu::Gpu::new(&el, allow_webgpu, poke).await {
                     Ok(g) => {
                         let d = match g.backend() {
                             gpu::Backend::WebGpu => Drawing::WebGpu,
                             _ => Drawing::WebGl2,
                         };
+                        if !g.notes().is_empty() {
+                            drawing_notes.update(|n| join_note(n, g.notes()));
+                        }
                         gpu.set_value(Some(g));
                         drawing.set(d);
                     }
@@ -106,10 +112,20 @@ pub fn SegmentPlayer(
                         leptos::logging::warn!(
                             "{slug} player: no GPU ({e}); drawing on a 2D canvas"
                         );
+                        drawing_notes.update(|n| join_note(n, &e));
+                        el.set_hidden(true);
                         drawing.set(Drawing::Canvas2d);
                     }
                 }
             });
+        };
+        let started = StoredValue::new(false);
+        Effect::new(move || {
+            let Some(el) = gpu_canvas.get() else { return };
+            if !started.get_value() {
+                started.set_value(true);
+                start(el, true);
+            }
         });
         // Canvas size follows layout, so redraw when the window changes size even while paused.
         let resized = RwSignal::new(0u32);
@@ -120,6 +136,7 @@ pub fn SegmentPlayer(
         Effect::new(move || {
             let frame = playback.frame.get();
             resized.track();
+            gpu_poke.track();
             let mode = drawing.get();
             if mode == Drawing::Starting {
                 return;
@@ -130,29 +147,43 @@ pub fn SegmentPlayer(
             let scene = scene::build(&plan, &segment, frame, w, h);
             let mut layer = render::Layer::All;
             if mode.on_gpu() {
-                let drew =
-                    gpu.try_update_value(|g| match (g.as_mut(), gpu_canvas.get_untracked()) {
-                        (Some(g), Some(el)) => {
-                            size.resize(&el);
-                            let rgba = frame_rgba(&segment, frame, &scene);
-                            let image = rgba.as_ref().map(|(px, fw, fh)| gpu::FrameImage {
-                                key: (segment.start, frame.min(segment.length.saturating_sub(1))),
-                                rgba: px,
-                                width: *fw,
-                                height: *fh,
-                            });
-                            g.draw(&scene, image, (w, h), size.px)
-                        }
-                        _ => Err("the GPU context is gone".into()),
-                    });
+                let drew = gpu.try_update_value(|g| match (g.as_mut(), gpu_el.get_value()) {
+                    (Some(g), Some(el)) => {
+                        size.resize(&el);
+                        let rgba = frame_rgba(&segment, frame, &scene);
+                        let image = rgba.as_ref().map(|(px, fw, fh)| gpu::FrameImage {
+                            key: (segment.start, frame.min(segment.length.saturating_sub(1))),
+                            rgba: px,
+                            width: *fw,
+                            height: *fh,
+                        });
+                        g.draw(&scene, image, (w, h), size.px)
+                    }
+                    _ => Err("the GPU context is gone".into()),
+                });
                 match drew {
                     Some(Ok(())) => layer = render::Layer::Text,
                     Some(Err(e)) => {
-                        // A lost device or a driver error: keep labelling on the 2D canvas
-                        // (the rerun this triggers draws there).
-                        leptos::logging::warn!("{slug} player: GPU failed ({e}); using 2D canvas");
+                        // A lost device or a driver error: WebGPU falls back to WebGL2 on a
+                        // fresh canvas, WebGL2 to the 2D canvas (the rerun this triggers draws).
+                        leptos::logging::warn!("{slug} player: {} failed ({e})", mode.label());
                         gpu.set_value(None);
-                        drawing.set(Drawing::Canvas2d);
+                        drawing_notes.update(|n| join_note(n, &format!("{}: {e}", mode.label())));
+                        let fresh = (mode == Drawing::WebGpu)
+                            .then(|| gpu_el.get_value().and_then(|el| fresh_canvas(&el)))
+                            .flatten();
+                        match fresh {
+                            Some(el) => {
+                                drawing.set(Drawing::Starting);
+                                start(el, false);
+                            }
+                            None => {
+                                if let Some(el) = gpu_el.get_value() {
+                                    el.set_hidden(true);
+                                }
+                                drawing.set(Drawing::Canvas2d);
+                            }
+                        }
                         return;
                     }
                     None => {}
@@ -186,7 +217,11 @@ pub fn SegmentPlayer(
                     <span
                         class="backend-tag"
                         id=format!("backend-{slug}")
-                        title="How this player draws"
+                        title=move || {
+                            let notes = drawing_notes.get();
+                            let how = format!("This player draws with {}", drawing.get().label());
+                            if notes.is_empty() { how } else { format!("{how}. {notes}") }
+                        }
                     >
                         {move || drawing.get().label()}
                     </span>
@@ -200,7 +235,6 @@ pub fn SegmentPlayer(
                     width=CANVAS_W
                     height=CANVAS_H
                     aria-hidden="true"
-                    hidden=move || drawing.get() == Drawing::Canvas2d
                 ></canvas>
                 <canvas
                     node_ref=canvas
@@ -214,6 +248,28 @@ pub fn SegmentPlayer(
             </div>
         </figure>
     }
+}
+
+/// Appends `note` to the "why not faster" text.
+#[cfg(feature = "hydrate")]
+fn join_note(notes: &mut String, note: &str) {
+    if !notes.is_empty() {
+        notes.push_str("; ");
+    }
+    notes.push_str(note);
+}
+
+/// Swaps `old` for an attribute-for-attribute copy without its rendering context.
+#[cfg(feature = "hydrate")]
+fn fresh_canvas(old: &web_sys::HtmlCanvasElement) -> Option<web_sys::HtmlCanvasElement> {
+    use wasm_bindgen::JsCast;
+    let copy = old
+        .clone_node()
+        .ok()?
+        .dyn_into::<web_sys::HtmlCanvasElement>()
+        .ok()?;
+    old.replace_with_with_node_1(&copy).ok()?;
+    Some(copy)
 }
 
 /// The step's frame as RGBA, when the scene shows it.

@@ -1,0 +1,157 @@
+// End to end: the segment player's drawing paths on a hopper dataset (planar skeleton from
+// infos/qpos). Headless Chromium gives WebGL2 by default and neither WebGPU nor WebGL with
+// --disable-3d-apis, where the 2D canvas must take over. With --enable-unsafe-webgpu it offers a
+// software WebGPU adapter that cannot run work here (its instance is lost on the first submit):
+// the player must notice (self-test), fall back to WebGL2 and say why — or, on a Chromium whose
+// adapter works, draw with WebGPU. Each path must name itself on the player, draw the skeleton
+// (its limb colour on screen), move when stepped, and keep both players on the same step.
+// Screenshots: end2end/artifacts/60-player-{webgl2,webgpu-flag,canvas2d}.png.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { mkdirSync, mkdtempSync, readFileSync } from 'node:fs';
+import { execFileSync } from 'node:child_process';
+import { tmpdir } from 'node:os';
+import path from 'node:path';
+import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD } from './server.mjs';
+
+const artifacts = path.join(repo, 'end2end', 'artifacts');
+mkdirSync(artifacts, { recursive: true });
+
+let server;
+let admin;
+let projectId;
+
+before(async () => {
+  server = await startServer();
+  admin = await apiSession(server.url, 'admin', ADMIN_PASSWORD);
+  const file = path.join(mkdtempSync(path.join(tmpdir(), 'unirlhf-hopper-')), 'hopper-synthetic-v2.hdf5');
+  // A hopper that walks forward, pitching its thigh and leg: qpos = [x, z, pitch, thigh, leg, foot].
+  execFileSync('python3', ['-c', `
+import h5py, numpy as np
+n = 400
+t = np.arange(n, dtype=np.float32)
+qpos = np.zeros((n, 6), dtype=np.float32)
+qpos[:, 0] = 0.02 * t
+qpos[:, 1] = 1.25 + 0.05 * np.sin(t / 5)
+qpos[:, 3] = 0.6 * np.sin(t / 7)
+qpos[:, 4] = -0.5 * np.abs(np.sin(t / 7))
+qpos[:, 5] = 0.3 * np.cos(t / 7)
+tmo = np.zeros(n, dtype=bool); tmo[[99, 199, 299, 399]] = True
+with h5py.File(r"${file}", "w") as f:
+    f["observations"] = np.concatenate([qpos[:, 1:], np.zeros((n, 6), np.float32)], axis=1)
+    f["actions"] = np.zeros((n, 3), dtype=np.float32)
+    f["rewards"] = np.full(n, 1.0, dtype=np.float32)
+    f["terminals"] = np.zeros(n, dtype=bool)
+    f["timeouts"] = tmo
+    f["infos/qpos"] = qpos
+`]);
+  const login = await fetch(`${server.url}/api/v1/auth/login`, {
+    method: 'POST', headers: { 'content-type': 'application/json' },
+    body: JSON.stringify({ name: 'admin', password: ADMIN_PASSWORD }),
+  });
+  const cookie = login.headers.get('set-cookie').split(';')[0];
+  const form = new FormData();
+  form.append('name', 'hopper');
+  form.append('file', new Blob([readFileSync(file)]), 'hopper-synthetic-v2.hdf5');
+  const up = await fetch(`${server.url}/api/v1/datasets`, { method: 'POST', headers: { cookie }, body: form });
+  const ds = await up.json();
+  assert.equal(up.status, 201, JSON.stringify(ds));
+  // The env is guessed from the file name and has a built-in body, so the skeleton is the default.
+  assert.deepEqual(ds.render, { kind: 'skeleton', body: 'hopper' });
+  const p = await admin('POST', '/api/v1/projects', {
+    name: 'hopping', dataset_id: ds.id, feedback_type: 'comparative', segment_length: 40, num_queries: 4,
+  });
+  assert.equal(p.status, 201, JSON.stringify(p.body));
+  projectId = p.body.id;
+  const u = await admin('POST', '/api/v1/users', {
+    name: 'watcher', password: 'watcher-password', role: 'annotator', projects: [projectId],
+  });
+  assert.equal(u.status, 201, JSON.stringify(u.body));
+});
+
+after(() => server?.stop());
+
+/// Counts pixels of a PNG (decoded by the page itself) within `tol` of each RGB colour.
+async function countColours(page, png, colours, tol = 40) {
+  return page.evaluate(async ({ b64, colours, tol }) => {
+    const img = new Image();
+    img.src = `data:image/png;base64,${b64}`;
+    await img.decode();
+    const c = document.createElement('canvas');
+    c.width = img.width;
+    c.height = img.height;
+    const ctx = c.getContext('2d');
+    ctx.drawImage(img, 0, 0);
+    const d = ctx.getImageData(0, 0, c.width, c.height).data;
+    return colours.map(([r, g, b]) => {
+      let n = 0;
+      for (let i = 0; i < d.length; i += 4) {
+        if (Math.abs(d[i] - r) < tol && Math.abs(d[i + 1] - g) < tol && Math.abs(d[i + 2] - b) < tol) n++;
+      }
+      return n;
+    });
+  }, { b64: png.toString('base64'), colours, tol });
+}
+
+const LIMB_BLUE = [0x00, 0x72, 0xb2];
+const TRUNK = [0x1e, 0x29, 0x3b];
+
+for (const [name, extraArgs, allowed] of [
+  ['webgl2', [], ['webgl2']],
+  ['webgpu-flag', ['--enable-unsafe-webgpu'], ['webgpu', 'webgl2']],
+  ['canvas2d', ['--disable-3d-apis', '--disable-webgl'], ['canvas2d']],
+]) {
+  test(`the player draws the hopper (${name})`, async () => {
+    const context = await launchBrowser({}, extraArgs);
+    try {
+      const page = await context.newPage();
+      const errors = [];
+      page.on('pageerror', (e) => errors.push(e.message));
+      page.on('console', (m) => { if (m.type() === 'error' || m.type() === 'warning') console.log(`[${name}] ${m.text()}`); });
+      await page.goto(`${server.url}/login`);
+      await page.fill('input[name="name"]', 'watcher');
+      await page.fill('input[name="password"]', 'watcher-password');
+      await Promise.all([page.waitForURL((u) => !u.pathname.startsWith('/login')), page.click('button[type="submit"]')]);
+      await page.goto(`${server.url}/projects/${projectId}/annotate`);
+      for (const side of ['left', 'right']) {
+        await page.waitForSelector(`.player[data-side="${side}"][data-backend]:not([data-backend="starting"])`, { timeout: 20_000 });
+      }
+      const backend = await page.getAttribute('.player[data-side="left"]', 'data-backend');
+      assert.ok(allowed.includes(backend), `${name}: got ${backend}`);
+      assert.equal(await page.getAttribute('.player[data-side="right"]', 'data-backend'), backend);
+      const why = await page.getAttribute('#backend-left', 'title');
+      if (name === 'webgpu-flag' && backend === 'webgl2') assert.match(why, /WebGPU: /);
+      if (name === 'canvas2d') assert.match(why, /WebGL2: /);
+      console.log(`${name}: ${backend} — ${why}`);
+      const label = { webgl2: 'WebGL2', webgpu: 'WebGPU', canvas2d: '2D canvas' }[backend];
+      assert.equal((await page.textContent('#backend-left')).trim(), label);
+      assert.equal(await page.locator('#gpu-left').isVisible(), backend !== 'canvas2d');
+
+      // Pause, go to the start, then step: both players follow the one playback.
+      if ((await page.getAttribute('#play', 'aria-pressed')) === 'true') await page.click('#play');
+      assert.equal(await page.getAttribute('#play', 'aria-pressed'), 'false');
+      await page.$eval('#scrub', (el) => {
+        el.value = '0';
+        el.dispatchEvent(new Event('input', { bubbles: true }));
+      });
+      await page.waitForTimeout(150);
+      assert.equal((await page.textContent('#frame-label')).trim(), '1 / 40');
+      const shot = () => page.locator('.player[data-side="left"] .player-stage').screenshot();
+      const before = await shot();
+      for (let i = 0; i < 10; i++) await page.click('#step-forward');
+      await page.waitForTimeout(150);
+      assert.equal((await page.textContent('#frame-label')).trim(), '11 / 40');
+      const after = await shot();
+      assert.notDeepEqual(before, after, 'stepping must change the picture');
+
+      await page.screenshot({ path: path.join(artifacts, `60-player-${name}.png`) });
+      const [blue, trunk] = await countColours(page, after, [LIMB_BLUE, TRUNK]);
+      assert.ok(blue > 150, `the leg is drawn in its colour (${blue} px)`);
+      assert.ok(trunk > 100, `the torso is drawn (${trunk} px)`);
+      assert.match(await page.textContent('.player[data-side="left"] .player-meta'), /steps \d+–\d+/);
+      assert.deepEqual(errors, []);
+    } finally {
+      await context.close();
+    }
+  });
+}
