@@ -245,6 +245,32 @@ pub struct NextQuery {
     pub progress: ProjectProgress,
 }
 
+/// A proposal box supplied with a visual dataset for one frame: `[xmin, ymin, xmax, ymax]` in
+/// pixels of the frame, an optional class (one of the project's box classes, else the annotator's
+/// current class applies) and an optional detector score.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct ProposalBox {
+    #[serde(rename = "box")]
+    pub bbox: [f32; 4],
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub class: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub score: Option<f32>,
+}
+
+/// The proposals of one frame, at a global step.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct FrameProposals {
+    pub step: i64,
+    pub boxes: Vec<ProposalBox>,
+}
+
+/// Body of `PUT /api/v1/datasets/{id}/proposals`: replaces the proposals of the frames named.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct PutProposals {
+    pub proposals: Vec<FrameProposals>,
+}
+
 /// Step data of one segment. Arrays are flat, row-major, little-endian, base64-encoded
 /// (`encoding = "f32le-base64"`; frames are `u8` base64) so a segment of images stays compact.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
@@ -260,6 +286,9 @@ pub struct SegmentData {
     pub rewards: Option<String>,
     pub qpos_dim: usize,
     pub qpos: Option<String>,
+    /// Proposal boxes of frames in this segment (global steps), if the dataset has any.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub proposals: Vec<FrameProposals>,
     /// `[H, W, C]` of each frame when the dataset has image observations.
     pub frame_shape: Option<Vec<usize>>,
     pub frames: Option<String>,

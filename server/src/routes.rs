@@ -18,7 +18,7 @@ use crate::state::AppState;
 use app::{App, shell};
 use axum::Router;
 use axum::extract::DefaultBodyLimit;
-use axum::routing::{get, post};
+use axum::routing::{get, post, put};
 use leptos_axum::{LeptosRoutes, generate_route_list};
 use tower_http::trace::TraceLayer;
 
@@ -44,6 +44,7 @@ pub fn api_router(state: &AppState) -> Router<AppState> {
             get(datasets::get_dataset).delete(datasets::delete_dataset),
         )
         .route("/datasets/{id}/segments", get(datasets::get_segment))
+        .route("/datasets/{id}/proposals", put(datasets::put_proposals))
         .route(
             "/projects",
             get(projects::list_projects).post(projects::create_project),

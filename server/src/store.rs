@@ -6,6 +6,7 @@ pub mod datasets;
 pub mod entities;
 pub mod labels;
 pub mod projects;
+pub mod proposals;
 pub mod queries;
 pub mod reward_models;
 pub mod users;

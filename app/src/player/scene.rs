@@ -638,6 +638,7 @@ mod tests {
             qpos_dim: 0,
             qpos: Vec::new(),
             frames: None,
+            proposals: Vec::new(),
         }
     }
 

@@ -2,7 +2,7 @@
 
 use base64::Engine;
 
-use crate::wire::{SegmentData, decode_f32};
+use crate::wire::{ProposalBox, SegmentData, decode_f32};
 
 /// Image observations: `length` frames of `height × width × channels` bytes, row-major.
 #[derive(Clone, Debug, PartialEq)]
@@ -37,6 +37,8 @@ pub struct DecodedSegment {
     /// Row-major `[length, qpos_dim]`.
     pub qpos: Vec<f32>,
     pub frames: Option<Frames>,
+    /// Proposal boxes supplied with the dataset, by step within the segment.
+    pub proposals: Vec<(usize, Vec<ProposalBox>)>,
 }
 
 impl DecodedSegment {
@@ -77,6 +79,14 @@ impl DecodedSegment {
             qpos_dim: if qpos.is_empty() { 0 } else { seg.qpos_dim },
             qpos,
             frames,
+            proposals: seg
+                .proposals
+                .iter()
+                .filter_map(|f| {
+                    let t = usize::try_from(f.step - seg.start).ok()?;
+                    (t < length).then(|| (t, f.boxes.clone()))
+                })
+                .collect(),
         })
     }
 
@@ -140,6 +150,7 @@ mod tests {
             qpos: None,
             frame_shape: None,
             frames: None,
+            proposals: Vec::new(),
         }
     }
 

@@ -11,6 +11,7 @@ pub fn segment_data(
     length: i32,
     steps: &Steps,
     with_rewards: bool,
+    proposals: Vec<app::wire::FrameProposals>,
 ) -> SegmentData {
     let layout = crate::store::datasets::layout(d);
     let frame_shape: Option<Vec<usize>> = d
@@ -32,5 +33,6 @@ pub fn segment_data(
             .is_some()
             .then(|| base64::engine::general_purpose::STANDARD.encode(&steps.frames)),
         frame_shape,
+        proposals,
     }
 }

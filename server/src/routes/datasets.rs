@@ -1,13 +1,13 @@
-//! Datasets: upload (multipart), list, metadata, delete, and raw segment data.
+//! Datasets: upload (multipart), list, metadata, delete, raw segment data, proposal boxes.
 
-use super::{ApiPath, ApiQuery};
+use super::{ApiJson, ApiPath, ApiQuery};
 use crate::auth::{Admin, CurrentUser};
 use crate::dataset::import::{ImportFileError, ImportRequest, import_file};
 use crate::dataset::segment::segment_data;
 use crate::error::{ApiError, ApiResult};
 use crate::state::AppState;
-use crate::store::{StoreError, datasets, projects};
-use app::wire::{DatasetInfo, RenderHint, SegmentData};
+use crate::store::{StoreError, datasets, projects, proposals};
+use app::wire::{DatasetInfo, PutProposals, RenderHint, SegmentData};
 use axum::Json;
 use axum::extract::{Multipart, State};
 use axum::http::StatusCode;
@@ -162,11 +162,27 @@ pub async fn get_segment(
             StoreError::Invalid(m) => ApiError::Unprocessable(m),
             other => other.into(),
         })?;
+    let proposals = proposals::for_segment(&state.db, &d, params.start, params.length).await?;
     Ok(Json(segment_data(
         &d,
         params.start,
         params.length as i32,
         &steps,
         user.is_admin(),
+        proposals,
     )))
+}
+
+/// `PUT /api/v1/datasets/{id}/proposals` (admin): proposal boxes per frame for the visual
+/// widget, e.g. from an object detector. Replaces the proposals of the frames named; a frame
+/// with an empty list loses its proposals. All or nothing: one bad box stores none.
+pub async fn put_proposals(
+    State(state): State<AppState>,
+    _admin: Admin,
+    ApiPath(id): ApiPath<i32>,
+    ApiJson(body): ApiJson<PutProposals>,
+) -> ApiResult<Json<serde_json::Value>> {
+    let d = datasets::by_id(&state.db, id).await?;
+    let frames = proposals::put(&state.db, &d, body.proposals).await?;
+    Ok(Json(serde_json::json!({ "frames": frames })))
 }

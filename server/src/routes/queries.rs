@@ -7,7 +7,7 @@ use crate::dataset::segment::segment_data;
 use crate::error::ApiResult;
 use crate::state::AppState;
 use crate::store::entities::{project, query};
-use crate::store::{datasets, projects, queries};
+use crate::store::{datasets, projects, proposals, queries};
 use app::wire::{NextQuery, QueryInfo, QuerySegments};
 use axum::Json;
 use axum::extract::State;
@@ -65,7 +65,15 @@ pub async fn get_query_segments(
     let mut segments = Vec::with_capacity(2);
     for start in queries::starts(&q) {
         let steps = datasets::read_steps(&state.db, &d, start, i64::from(q.length)).await?;
-        segments.push(segment_data(&d, start, q.length, &steps, user.is_admin()));
+        let proposals = proposals::for_segment(&state.db, &d, start, i64::from(q.length)).await?;
+        segments.push(segment_data(
+            &d,
+            start,
+            q.length,
+            &steps,
+            user.is_admin(),
+            proposals,
+        ));
     }
     Ok(Json(QuerySegments {
         query_id: q.id,

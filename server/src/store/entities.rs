@@ -4,6 +4,7 @@ pub mod api_token;
 pub mod assignment;
 pub mod dataset;
 pub mod dataset_block;
+pub mod dataset_proposal;
 pub mod episode;
 pub mod label;
 pub mod project;

@@ -400,3 +400,140 @@ with h5py.File(r"{}", "w") as f:
         .unwrap();
     assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
 }
+
+/// Proposal boxes supplied with a visual dataset: admins store them per frame (validated, all or
+/// nothing), annotators receive them with the segment's data, datasets without frames refuse them.
+#[tokio::test]
+async fn proposal_boxes_are_validated_stored_and_served_with_segments() {
+    let Some(app) = spawn(Backend::Sqlite).await else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("frames.hdf5");
+    python(&format!(
+        r#"
+import h5py, numpy as np
+n = 40
+tmo = np.zeros(n, dtype=bool); tmo[[19, 39]] = True
+with h5py.File(r"{}", "w") as f:
+    f["observations"] = np.zeros((n, 12, 16, 3), dtype=np.uint8)
+    f["actions"] = np.zeros((n, 2), dtype=np.float32)
+    f["rewards"] = np.zeros(n, dtype=np.float32)
+    f["terminals"] = np.zeros(n, dtype=bool)
+    f["timeouts"] = tmo
+"#,
+        path.display()
+    ));
+    let (s, d) = upload(&app, &path, "frames").await;
+    assert_eq!(s, StatusCode::CREATED, "{d}");
+    let did = d["id"].as_i64().unwrap();
+    let put = |c: &reqwest::Client, id: i64, body: Value| {
+        let req = c
+            .put(app.at(&format!("/api/v1/datasets/{id}/proposals")))
+            .json(&body);
+        async move {
+            let r = req.send().await.unwrap();
+            let s = r.status();
+            (s, r.json::<Value>().await.unwrap_or(Value::Null))
+        }
+    };
+    let frames = |boxes: Vec<(i64, Value)>| json!({"proposals": boxes.into_iter().map(|(step, b)| json!({"step": step, "boxes": b})).collect::<Vec<_>>()});
+    for (body, needle) in [
+        (
+            frames(vec![(40, json!([{"box": [0, 0, 4, 4]}]))]),
+            "outside the dataset",
+        ),
+        (
+            frames(vec![(3, json!([{"box": [0, 0, 17, 4]}]))]),
+            "inside the 16×12 frame",
+        ),
+        (
+            frames(vec![(3, json!([{"box": [5, 0, 5, 4]}]))]),
+            "xmin < xmax",
+        ),
+        (
+            frames(vec![(3, json!([{"box": [0, 0, 4, 4], "score": 2}]))]),
+            "between 0 and 1",
+        ),
+    ] {
+        let (s, e) = put(&app.admin, did, body).await;
+        assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{e}");
+        assert!(
+            e["error"].as_str().unwrap().contains(needle),
+            "{e} lacks {needle}"
+        );
+    }
+    // One bad frame among good ones stores nothing.
+    let (s, _) = put(
+        &app.admin,
+        did,
+        frames(vec![
+            (1, json!([{"box": [0, 0, 4, 4]}])),
+            (99, json!([{"box": [0, 0, 4, 4]}])),
+        ]),
+    )
+    .await;
+    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY);
+    let (s, seg) = get(
+        &app.admin,
+        app.at(&format!(
+            "/api/v1/datasets/{did}/segments?start=0&length=20"
+        )),
+    )
+    .await;
+    assert_eq!(s, StatusCode::OK);
+    assert!(seg.get("proposals").is_none(), "{seg}");
+
+    let (s, r) = put(
+        &app.admin,
+        did,
+        frames(vec![
+            (2, json!([{"box": [1, 2, 6, 8], "class": "agent", "score": 0.9}, {"box": [10, 4, 12.5, 6]}])),
+            (25, json!([{"box": [0, 0, 16, 12]}])),
+        ]),
+    )
+    .await;
+    assert_eq!(s, StatusCode::OK, "{r}");
+    assert_eq!(r["frames"], 2);
+    // Replacing a frame's list, and clearing another's.
+    let (s, _) = put(&app.admin, did, frames(vec![(25, json!([]))])).await;
+    assert_eq!(s, StatusCode::OK);
+    let (_, seg) = get(
+        &app.admin,
+        app.at(&format!(
+            "/api/v1/datasets/{did}/segments?start=0&length=40"
+        )),
+    )
+    .await;
+    assert_eq!(
+        seg["proposals"],
+        json!([{"step": 2, "boxes": [{"box": [1.0, 2.0, 6.0, 8.0], "class": "agent", "score": 0.9}, {"box": [10.0, 4.0, 12.5, 6.0]}]}])
+    );
+
+    // Annotators see them with the query's segment; they may not change them.
+    let (s, p) = create(&app, json!({"name": "boxes", "dataset_id": did, "segment_length": 10,
+        "num_queries": 3, "feedback_type": "visual", "feedback_config": {"box_classes": ["agent", "goal"]}})).await;
+    assert_eq!(s, StatusCode::CREATED, "{p}");
+    let pid = p["id"].as_i64().unwrap();
+    let a = app.annotator("ann", &[pid]).await;
+    let (s, _) = put(&a, did, frames(vec![(2, json!([]))])).await;
+    assert_eq!(s, StatusCode::FORBIDDEN);
+    let (_, segs) = get(
+        &a,
+        app.at(&format!(
+            "/api/v1/datasets/{did}/segments?start=0&length=10"
+        )),
+    )
+    .await;
+    assert_eq!(segs["proposals"][0]["step"], 2);
+
+    // A dataset of vectors has no frames to put boxes on.
+    let (s, e) = put(
+        &app.admin,
+        1,
+        frames(vec![(0, json!([{"box": [0, 0, 1, 1]}]))]),
+    )
+    .await;
+    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY);
+    assert!(e["error"].as_str().unwrap().contains("image frames"), "{e}");
+}

@@ -4,7 +4,7 @@
 use serde_json::{Value, json};
 
 /// A box on frame `t` of the segment, `[x0, x1) × [y0, y1)` in image pixels.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct ImgBox {
     pub t: usize,
     pub class: String,
@@ -12,6 +12,46 @@ pub struct ImgBox {
     pub y0: f64,
     pub x1: f64,
     pub y1: f64,
+    /// Supplied with the dataset rather than drawn by the annotator.
+    pub proposal: bool,
+    /// A proposal the annotator deselected: shown faded, not submitted.
+    pub off: bool,
+}
+
+/// The dataset's proposals for a segment as boxes, all selected. A proposal's class is kept when
+/// the project has it, else `fallback` (the class new boxes get) applies.
+pub fn from_proposals(
+    proposals: &[(usize, Vec<crate::wire::ProposalBox>)],
+    classes: &[String],
+    fallback: &str,
+) -> Vec<ImgBox> {
+    proposals
+        .iter()
+        .flat_map(|(t, boxes)| {
+            boxes.iter().map(move |p| {
+                let [x0, y0, x1, y1] = p.bbox.map(f64::from);
+                ImgBox {
+                    t: *t,
+                    class: p
+                        .class
+                        .clone()
+                        .filter(|c| classes.contains(c))
+                        .unwrap_or_else(|| fallback.to_string()),
+                    x0,
+                    y0,
+                    x1,
+                    y1,
+                    proposal: true,
+                    off: false,
+                }
+            })
+        })
+        .collect()
+}
+
+/// What is submitted: every box but the deselected proposals.
+pub fn submitted(boxes: &[ImgBox]) -> Vec<ImgBox> {
+    boxes.iter().filter(|b| !b.off).cloned().collect()
 }
 
 impl ImgBox {
@@ -116,9 +156,42 @@ mod tests {
             y0,
             x1,
             y1,
+            ..Default::default()
         }
     }
 
+    #[test]
+    fn proposals_become_selected_boxes_with_known_classes() {
+        use crate::wire::ProposalBox;
+        let p = |class: Option<&str>| ProposalBox {
+            bbox: [1.0, 2.0, 3.0, 4.0],
+            class: class.map(String::from),
+            score: Some(0.5),
+        };
+        let classes = vec!["agent".to_string(), "goal".to_string()];
+        let mut boxes = from_proposals(
+            &[
+                (3, vec![p(Some("goal")), p(Some("tree"))]),
+                (5, vec![p(None)]),
+            ],
+            &classes,
+            "agent",
+        );
+        assert_eq!(boxes.len(), 3);
+        assert!(boxes.iter().all(|b| b.proposal && !b.off));
+        assert_eq!(
+            boxes
+                .iter()
+                .map(|b| (b.t, b.class.as_str()))
+                .collect::<Vec<_>>(),
+            vec![(3, "goal"), (3, "agent"), (5, "agent")]
+        );
+        assert_eq!((boxes[0].x0, boxes[0].y1), (1.0, 4.0));
+        boxes[1].off = true;
+        let kept = submitted(&boxes);
+        assert_eq!(kept.len(), 2);
+        assert!(kept.iter().all(|b| !b.off));
+    }
     #[test]
     fn layer_points_map_to_image_pixels() {
         // A 16×12 image drawn at (40, 0) scaled ×20 (320×240).

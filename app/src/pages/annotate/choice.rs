@@ -162,6 +162,8 @@ pub enum KeyAction {
     RowDown,
     /// Visual: delete the selected box.
     DeleteBox,
+    /// Visual: deselect (or keep again) the selected proposal box.
+    ToggleProposal,
     TogglePlay,
     StepBack,
     StepForward,
@@ -242,6 +244,7 @@ pub fn visual_key_action(key: &str) -> Option<KeyAction> {
     match key {
         "Delete" | "Backspace" => Some(KeyAction::DeleteBox),
         "Enter" => Some(KeyAction::Submit),
+        "x" | "X" => Some(KeyAction::ToggleProposal),
         _ => match key_action(key)? {
             KeyAction::Choose(_) => None,
             other => Some(other),

@@ -94,6 +94,8 @@ pub struct Annotator {
     pub vboxes: RwSignal<Vec<ImgBox>>,
     pub selected: RwSignal<Option<usize>>,
     pub box_class: RwSignal<String>,
+    /// The project's box classes (proposal classes outside them are replaced).
+    pub box_classes: StoredValue<Vec<String>>,
     /// The project's feedback type and, for evaluative feedback, its number of levels.
     #[cfg_attr(not(feature = "hydrate"), allow(dead_code))]
     mode: StoredValue<(FeedbackType, usize)>,
@@ -123,6 +125,7 @@ impl Annotator {
             vboxes: RwSignal::new(Vec::new()),
             selected: RwSignal::new(None),
             box_class: RwSignal::new(String::new()),
+            box_classes: StoredValue::new(Vec::new()),
             mode: StoredValue::new((FeedbackType::Comparative, 0)),
             drawn: RwSignal::new(0),
             playback: Playback::new(),
@@ -170,6 +173,11 @@ impl Annotator {
                 _ => self.submit_keypoints(),
             },
             KeyAction::DeleteBox => self.delete_selected(),
+            KeyAction::ToggleProposal => {
+                if let Some(i) = self.selected.get_untracked() {
+                    self.toggle_proposal(i);
+                }
+            }
             KeyAction::SetAttribute(c) => {
                 let row = self.attr_row.get_untracked();
                 self.set_attribute(row, c);
@@ -233,9 +241,21 @@ impl Annotator {
 
     /// Visual: posts the boxes, if any.
     pub fn submit_boxes(self) {
-        let boxes = self.vboxes.get_untracked();
+        let boxes = boxes::submitted(&self.vboxes.get_untracked());
         if !boxes.is_empty() {
             self.submit(Answer::Boxes(boxes));
+        }
+    }
+
+    /// Visual: selects box `index`; a proposal is also deselected, or kept again if it was off.
+    pub fn toggle_proposal(self, index: usize) {
+        self.selected.set(Some(index));
+        if self
+            .vboxes
+            .with_untracked(|b| b.get(index).is_some_and(|b| b.proposal))
+        {
+            self.remember();
+            self.vboxes.update(|b| b[index].off = !b[index].off);
         }
     }
 
@@ -468,6 +488,17 @@ impl Annotator {
                             let length =
                                 current.segments.iter().map(|s| s.length).max().unwrap_or(0);
                             self.playback.load(length);
+                            if self.mode.get_value().0 == FeedbackType::Visual
+                                && let Some(seg) = current.segments.first()
+                            {
+                                let classes = self.box_classes.get_value();
+                                let fallback = self.box_class.get_untracked();
+                                self.vboxes.set(boxes::from_proposals(
+                                    &seg.proposals,
+                                    &classes,
+                                    &fallback,
+                                ));
+                            }
                             self.phase.set(Phase::Ready(Arc::new(current)));
                         }
                     }
@@ -660,6 +691,8 @@ pub fn AnnotatePage() -> impl IntoView {
                     if let Some(c) = p.feedback_config.box_classes.first() {
                         ann.box_class.set(c.clone());
                     }
+                    ann.box_classes
+                        .set_value(p.feedback_config.box_classes.clone());
                     project.set(Some(Ok(p)));
                     if supported {
                         ann.project_id.set(Some(id));

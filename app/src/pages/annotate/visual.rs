@@ -11,10 +11,11 @@ use super::task::{ShortcutList, SubmitError, SubmitStatus, TaskFrame, Widget};
 use super::{Annotator, Phase};
 use crate::player::{PlaybackControls, PlayerPlaceholder, SegmentPlayer};
 
-const SHORTCUTS: [(&[&str], &str); 7] = [
+const SHORTCUTS: [(&[&str], &str); 8] = [
     (&[",", "."], "Previous / next frame"),
     (&["P"], "Play / pause"),
     (&["Delete", "Backspace"], "Delete the selected box"),
+    (&["X"], "Deselect / keep the selected proposed box"),
     (&["Enter"], "Submit the boxes"),
     (&["Ctrl+Z"], "Undo"),
     (&["Ctrl+Shift+Z"], "Redo"),
@@ -225,6 +226,18 @@ pub fn VisualLayout(ann: Annotator, classes: Vec<String>) -> impl IntoView {
         let g = gesture.get_value();
         gesture.set_value(None);
         rubber.set(None);
+        // A click (no drag) on a proposal selects or deselects it.
+        if let Some(Gesture::Edit {
+            pointer,
+            index,
+            changed: false,
+            ..
+        }) = g
+            && pointer == ev.pointer_id()
+        {
+            ann.toggle_proposal(index);
+            return;
+        }
         if let Some(Gesture::Draw { pointer, from }) = g
             && pointer == ev.pointer_id()
             && let Some(p) = point(&ev)
@@ -241,6 +254,7 @@ pub fn VisualLayout(ann: Annotator, classes: Vec<String>) -> impl IntoView {
                     y0,
                     x1,
                     y1,
+                    ..Default::default()
                 })
             });
             ann.selected
@@ -270,8 +284,13 @@ pub fn VisualLayout(ann: Annotator, classes: Vec<String>) -> impl IntoView {
             .enumerate()
             .filter(|(_, b)| b.t == t)
             .map(|(i, b)| view! {
-                <div class="vbox" class:selected=selected == Some(i) style=g.css(&b) data-index=i.to_string()>
-                    <span class="vbox-class">{b.class.clone()}</span>
+                <div class="vbox" class:selected=selected == Some(i) class:proposal=b.proposal
+                    class:off=b.off class:tag-inside=b.y0 * g.scale() < 20.0
+                    style=g.css(&b) data-index=i.to_string()
+                    title=if b.proposal { "Proposed box: click to deselect or keep it (X)" } else { "" }>
+                    <span class="vbox-class">
+                        {if b.off { format!("{} · off", b.class) } else { b.class.clone() }}
+                    </span>
                     {(selected == Some(i)).then(|| view! {
                         <span class="handle nw"></span><span class="handle ne"></span>
                         <span class="handle sw"></span><span class="handle se"></span>
@@ -286,12 +305,11 @@ pub fn VisualLayout(ann: Annotator, classes: Vec<String>) -> impl IntoView {
             return None;
         };
         let b = ImgBox {
-            t: 0,
-            class: String::new(),
             x0,
             y0,
             x1,
             y1,
+            ..Default::default()
         };
         Some(view! { <div class="vbox rubber" style=g.css(&b)></div> })
     };
@@ -308,7 +326,8 @@ pub fn VisualLayout(ann: Annotator, classes: Vec<String>) -> impl IntoView {
             ann.vboxes.update(|b| b[i].class = v);
         }
     };
-    let count = move || ann.vboxes.with(Vec::len);
+    let count = move || ann.vboxes.with(|b| b.iter().filter(|b| !b.off).count());
+    let has_proposals = move || ann.vboxes.with(|b| b.iter().any(|b| b.proposal));
     view! {
         <div class="players players-single">
             <div class="visual-stage">
@@ -353,6 +372,12 @@ pub fn VisualLayout(ann: Annotator, classes: Vec<String>) -> impl IntoView {
         </div>
         <UndoRedo ann/>
         <p class="status" id="box-help">"Drag on the frame to draw a box; drag a box to move it, a corner to resize it."</p>
+        <Show when=has_proposals>
+            <p class="status" id="proposal-help">
+                "Dashed boxes were proposed with the data and are kept unless you click one to \
+                 deselect it (click again, or X, to keep it). Deselect every one that does not matter."
+            </p>
+        </Show>
         <SubmitError ann/>
         <ShortcutList rows=&SHORTCUTS/>
     }
