@@ -56,6 +56,14 @@ test('an annotator rates single segments by key and by button', async () => {
   const page = await context.newPage();
   const errors = [];
   page.on('pageerror', (e) => errors.push(String(e)));
+  // The API calls in order, to check that the next query is prefetched.
+  const calls = [];
+  page.on('request', (r) => {
+    const u = new URL(r.url());
+    if (u.pathname.startsWith('/api/v1/projects/') || u.pathname.startsWith('/api/v1/queries/')) {
+      calls.push(`${r.method()} ${u.pathname}${u.search.replace(/&$/, '')}`);
+    }
+  });
   await page.goto(`${server.url}/login`);
   await page.fill('input[name="name"]', 'rater');
   await page.fill('input[name="password"]', 'rater-password');
@@ -73,9 +81,24 @@ test('an annotator rates single segments by key and by button', async () => {
   await page.screenshot({ path: path.join(artifacts, '20-evaluative.png'), fullPage: true });
 
   const expected = new Map();
+  // While q is on screen the one after it is loaded (lease, then its segments).
+  await page.waitForFunction(
+    (after) => performance.getEntriesByType('resource').some((e) => e.name.includes(`/next?after=${after}`)),
+    q,
+  );
+  await page.waitForTimeout(300);
+  const before = calls.length;
   await page.keyboard.press('3'); // good
   expected.set(q, 2);
+  const first = q;
   q = await readyQuery(page, q);
+  // It is shown without asking the server for it again: the only /next after the label is the
+  // prefetch of the query after the new one.
+  await page.waitForTimeout(300);
+  const later = calls.slice(before);
+  assert.equal(later[0], `POST /api/v1/queries/${first}/labels`, later.join('\n'));
+  assert.deepEqual(later.filter((c) => c.includes('/next')), [`GET /api/v1/projects/${projectId}/next?after=${q}`], later.join('\n'));
+  assert.ok(calls.includes(`GET /api/v1/queries/${q}/segments`), 'the new query\'s data came with the prefetch');
   await page.click('#rating-0'); // bad
   expected.set(q, 0);
   q = await readyQuery(page, q);

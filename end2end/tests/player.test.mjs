@@ -1,9 +1,9 @@
 // End to end: the segment player's drawing paths on a hopper dataset (planar skeleton from
 // infos/qpos). Headless Chromium gives WebGL2 by default and neither WebGPU nor WebGL with
 // --disable-3d-apis, where the 2D canvas must take over. With --enable-unsafe-webgpu it offers a
-// software WebGPU adapter that cannot run work here (its instance is lost on the first submit):
-// the player must notice (self-test), fall back to WebGL2 and say why — or, on a Chromium whose
-// adapter works, draw with WebGPU. Each path must name itself on the player, draw the skeleton
+// software WebGPU adapter that cannot present here (its instance is lost after the first frame):
+// the player must notice, fall back to WebGL2 on a fresh canvas (or to 2D when the lost GPU
+// process took WebGL2 with it) and say why — or, on a Chromium whose adapter works, use WebGPU. Each path must name itself on the player, draw the skeleton
 // (its limb colour on screen), move when stepped, and keep both players on the same step.
 // Screenshots: end2end/artifacts/60-player-{webgl2,webgpu-flag,canvas2d}.png.
 import { test, before, after } from 'node:test';
@@ -98,7 +98,8 @@ const TRUNK = [0x1e, 0x29, 0x3b];
 
 for (const [name, extraArgs, allowed] of [
   ['webgl2', [], ['webgl2']],
-  ['webgpu-flag', ['--enable-unsafe-webgpu'], ['webgpu', 'webgl2']],
+  // Losing the GPU process can take WebGL2 down with it: then the 2D canvas must take over.
+  ['webgpu-flag', ['--enable-unsafe-webgpu'], ['webgpu', 'webgl2', 'canvas2d']],
   ['canvas2d', ['--disable-3d-apis', '--disable-webgl'], ['canvas2d']],
 ]) {
   test(`the player draws the hopper (${name})`, async () => {
@@ -118,9 +119,11 @@ for (const [name, extraArgs, allowed] of [
       }
       const backend = await page.getAttribute('.player[data-side="left"]', 'data-backend');
       assert.ok(allowed.includes(backend), `${name}: got ${backend}`);
-      assert.equal(await page.getAttribute('.player[data-side="right"]', 'data-backend'), backend);
+      const right = await page.getAttribute('.player[data-side="right"]', 'data-backend');
+      if (name === 'webgpu-flag') assert.ok(allowed.includes(right), `right: ${right}`);
+      else assert.equal(right, backend);
       const why = await page.getAttribute('#backend-left', 'title');
-      if (name === 'webgpu-flag' && backend === 'webgl2') assert.match(why, /WebGPU: /);
+      if (name === 'webgpu-flag' && backend !== 'webgpu') assert.match(why, /WebGPU: /);
       if (name === 'canvas2d') assert.match(why, /WebGL2: /);
       console.log(`${name}: ${backend} — ${why}`);
       const label = { webgl2: 'WebGL2', webgpu: 'WebGPU', canvas2d: '2D canvas' }[backend];

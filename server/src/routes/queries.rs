@@ -1,7 +1,7 @@
 //! The annotator's queue: the next query, a query's segments, skipping.
 
-use super::ApiPath;
 use super::projects::accessible;
+use super::{ApiPath, ApiQuery};
 use crate::auth::CurrentUser;
 use crate::dataset::segment::segment_data;
 use crate::error::ApiResult;
@@ -12,6 +12,7 @@ use app::wire::{NextQuery, QueryInfo, QuerySegments};
 use axum::Json;
 use axum::extract::State;
 use axum::http::StatusCode;
+use serde::Deserialize;
 
 /// The query and its project, if the caller may work on it.
 pub(super) async fn accessible_query(
@@ -24,17 +25,25 @@ pub(super) async fn accessible_query(
     Ok((q, p))
 }
 
-/// `GET /api/v1/projects/{id}/next`.
+#[derive(Deserialize)]
+pub struct NextParams {
+    /// A query the caller holds and is still working on: give the one after it (prefetch).
+    after: Option<i32>,
+}
+
+/// `GET /api/v1/projects/{id}/next[?after=QUERY]`: the caller's current query (leased to them),
+/// or with `after`, the one to show after that one, so a browser can load it in advance.
 pub async fn get_next_query(
     State(state): State<AppState>,
     user: CurrentUser,
     ApiPath(id): ApiPath<i32>,
+    ApiQuery(params): ApiQuery<NextParams>,
 ) -> ApiResult<Json<NextQuery>> {
     let p = accessible(&state, &user, id).await?;
     let lease_ms = state.settings.lease_ttl.as_millis() as i64;
     let next = {
         let _guard = state.assign_lock.lock().await;
-        queries::next_for(&state.db, &p, user.id, lease_ms).await?
+        queries::next_for(&state.db, &p, user.id, lease_ms, params.after).await?
     };
     let progress = projects::progress(&state.db, &p, user.id).await?;
     Ok(Json(NextQuery {

@@ -54,22 +54,31 @@ pub async fn next_for(
     p: &project::Model,
     user_id: i32,
     lease_ms: i64,
+    after: Option<i32>,
 ) -> StoreResult<Option<query::Model>> {
     let now = now_ms();
     let backend = db.get_database_backend();
+    // The query the caller already holds, unless it is the one `after` names (the one on screen
+    // while the browser prefetches the next). A fresh query is never one the caller holds.
     let held = format!(
         "SELECT q.id AS id FROM queries q JOIN assignments a ON a.query_id = q.id \
          WHERE q.project_id = {p1} AND a.user_id = {p2} AND a.status = '{LEASED}' AND a.expires_at > {p3} \
-         ORDER BY q.ordinal LIMIT 1",
+         AND q.id <> {p4} ORDER BY q.ordinal LIMIT 1",
         p1 = ph(backend, 1),
         p2 = ph(backend, 2),
-        p3 = ph(backend, 3)
+        p3 = ph(backend, 3),
+        p4 = ph(backend, 4)
     );
     let held = db
         .query_one_raw(Statement::from_sql_and_values(
             backend,
             held,
-            [p.id.into(), user_id.into(), now.into()],
+            [
+                p.id.into(),
+                user_id.into(),
+                now.into(),
+                after.unwrap_or(-1).into(),
+            ],
         ))
         .await?;
     let id = match held {

@@ -142,6 +142,51 @@ async fn leases_keep_annotators_apart_and_skips_count() {
     assert_ne!(qa2, qb);
 }
 
+/// `next?after=Q` (the browser's prefetch) gives the query after the one on screen, the same one
+/// on every call, and that one becomes the caller's current query once Q is labelled.
+#[tokio::test]
+async fn next_after_prefetches_the_following_query() {
+    let app = spawn(Backend::Sqlite).await.unwrap();
+    let pid = app.demo_project().await["id"].as_i64().unwrap();
+    let a = app.annotator("a1", &[pid]).await;
+    let b = app.annotator("b1", &[pid]).await;
+    let next = |c: &reqwest::Client, after: Option<i64>| {
+        let url = app.at(&match after {
+            Some(q) => format!("/api/v1/projects/{pid}/next?after={q}"),
+            None => format!("/api/v1/projects/{pid}/next"),
+        });
+        let c = c.clone();
+        async move { get(&c, url).await.1["query"]["id"].as_i64().unwrap() }
+    };
+    let q1 = next(&a, None).await;
+    assert_eq!(next(&a, None).await, q1, "the current query stays current");
+    let q2 = next(&a, Some(q1)).await;
+    assert_ne!(q2, q1);
+    assert_eq!(
+        next(&a, Some(q1)).await,
+        q2,
+        "prefetching twice gives the same query"
+    );
+    assert_eq!(
+        next(&a, None).await,
+        q1,
+        "prefetching does not change the current query"
+    );
+    // Both are held by a, so b gets neither.
+    let qb = next(&b, None).await;
+    assert!(qb != q1 && qb != q2);
+    let (s, _) = post(
+        &a,
+        app.at(&format!("/api/v1/queries/{q1}/labels")),
+        serde_json::json!({"label": [1, 0]}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED);
+    assert_eq!(next(&a, None).await, q2, "the prefetched query comes next");
+    let (s, e) = get(&a, app.at(&format!("/api/v1/projects/{pid}/next?after=x"))).await;
+    assert_eq!(s, StatusCode::BAD_REQUEST, "{e}");
+}
+
 #[tokio::test]
 async fn projects_validate_their_settings() {
     let app = spawn(Backend::Sqlite).await.unwrap();

@@ -61,6 +61,19 @@ pub struct Current {
     pub plan: Arc<Plan>,
 }
 
+/// The query to show after the one on screen, fetched while the annotator works on that one.
+#[cfg_attr(not(feature = "hydrate"), allow(dead_code))]
+struct Prefetched {
+    after: i32,
+    /// `Date.now()` when fetched: an old one may have lost its lease.
+    at_ms: f64,
+    next: Result<Current, (i32, String)>,
+}
+
+/// Older prefetched queries are fetched again (leases last 15 minutes by default).
+#[cfg(feature = "hydrate")]
+const PREFETCH_MAX_AGE_MS: f64 = 5.0 * 60.0 * 1000.0;
+
 /// A label being submitted: kept until it is stored, so a retry after a network error sends the
 /// same idempotency key and the server cannot store it twice.
 #[derive(Clone)]
@@ -103,6 +116,7 @@ pub struct Annotator {
     pub drawn: RwSignal<usize>,
     pub playback: Playback,
     pending: StoredValue<Option<Pending>>,
+    prefetched: StoredValue<Option<Prefetched>>,
     /// Bumped per load so a late answer for an older load is dropped.
     epoch: StoredValue<u64>,
     flash_seq: StoredValue<u64>,
@@ -130,6 +144,7 @@ impl Annotator {
             drawn: RwSignal::new(0),
             playback: Playback::new(),
             pending: StoredValue::new(None),
+            prefetched: StoredValue::new(None),
             epoch: StoredValue::new(0),
             flash_seq: StoredValue::new(0),
         }
@@ -450,11 +465,13 @@ impl Annotator {
         let _ = query_id;
     }
 
-    /// Fetches the next query for this annotator and its segments.
+    /// Shows the next query for this annotator: the prefetched one when it follows the query
+    /// just finished, else fetched now.
     pub fn load_next(self) {
         let Some(project_id) = self.project_id.get_untracked() else {
             return;
         };
+        let finished = untrack(|| self.query_id());
         let epoch = self.epoch.get_value() + 1;
         self.epoch.set_value(epoch);
         self.phase.set(Phase::Loading);
@@ -469,9 +486,20 @@ impl Annotator {
         }
         self.drawn.set(0);
         self.playback.playing.set(false);
+        let prefetched = self.prefetched.try_update_value(Option::take).flatten();
+        #[cfg(feature = "hydrate")]
+        if let Some(pre) = prefetched
+            && Some(pre.after) == finished
+            && js_sys::Date::now() - pre.at_ms < PREFETCH_MAX_AGE_MS
+        {
+            self.show(pre.next);
+            return;
+        }
+        #[cfg(not(feature = "hydrate"))]
+        let _ = (prefetched, finished);
         #[cfg(feature = "hydrate")]
         leptos::task::spawn_local(async move {
-            let result = fetch_next(project_id).await;
+            let result = fetch_next(project_id, None).await;
             if self.epoch.try_get_value() != Some(epoch) {
                 return;
             }
@@ -480,27 +508,7 @@ impl Annotator {
                     self.progress.set(Some(progress));
                     match next {
                         None => self.phase.set(Phase::Done),
-                        Some(Err((query_id, message))) => self.phase.set(Phase::Failed {
-                            message,
-                            query_id: Some(query_id),
-                        }),
-                        Some(Ok(current)) => {
-                            let length =
-                                current.segments.iter().map(|s| s.length).max().unwrap_or(0);
-                            self.playback.load(length);
-                            if self.mode.get_value().0 == FeedbackType::Visual
-                                && let Some(seg) = current.segments.first()
-                            {
-                                let classes = self.box_classes.get_value();
-                                let fallback = self.box_class.get_untracked();
-                                self.vboxes.set(boxes::from_proposals(
-                                    &seg.proposals,
-                                    &classes,
-                                    &fallback,
-                                ));
-                            }
-                            self.phase.set(Phase::Ready(Arc::new(current)));
-                        }
+                        Some(next) => self.show(next),
                     }
                 }
                 Err(crate::api::ApiError::Unauthorized) => {}
@@ -512,6 +520,58 @@ impl Annotator {
         });
         #[cfg(not(feature = "hydrate"))]
         let _ = (project_id, epoch);
+    }
+
+    /// Puts a loaded query on screen (or its error), then prefetches the one after it.
+    #[cfg_attr(not(feature = "hydrate"), allow(dead_code))]
+    fn show(self, next: Result<Current, (i32, String)>) {
+        let current = match next {
+            Ok(c) => c,
+            Err((query_id, message)) => {
+                self.phase.set(Phase::Failed {
+                    message,
+                    query_id: Some(query_id),
+                });
+                return;
+            }
+        };
+        let length = current.segments.iter().map(|s| s.length).max().unwrap_or(0);
+        self.playback.load(length);
+        if self.mode.get_value().0 == FeedbackType::Visual
+            && let Some(seg) = current.segments.first()
+        {
+            let classes = self.box_classes.get_value();
+            let fallback = self.box_class.get_untracked();
+            self.vboxes
+                .set(boxes::from_proposals(&seg.proposals, &classes, &fallback));
+        }
+        let query_id = current.query.id;
+        self.phase.set(Phase::Ready(Arc::new(current)));
+        self.prefetch(query_id);
+    }
+
+    /// Loads the query after `after` in the background, so the next one appears at once.
+    fn prefetch(self, after: i32) {
+        #[cfg(feature = "hydrate")]
+        if let Some(project_id) = self.project_id.get_untracked() {
+            leptos::task::spawn_local(async move {
+                // A failed prefetch costs nothing: the query is fetched when it is needed.
+                let Ok((_, Some(next))) = fetch_next(project_id, Some(after)).await else {
+                    return;
+                };
+                if self.epoch.try_get_value().is_some()
+                    && untrack(|| self.query_id()) == Some(after)
+                {
+                    self.prefetched.set_value(Some(Prefetched {
+                        after,
+                        at_ms: js_sys::Date::now(),
+                        next,
+                    }));
+                }
+            });
+        }
+        #[cfg(not(feature = "hydrate"))]
+        let _ = after;
     }
 
     fn show_flash(self, choice: Choice) {
@@ -609,10 +669,15 @@ fn new_key() -> String {
 #[cfg(feature = "hydrate")]
 async fn fetch_next(
     project_id: i32,
+    after: Option<i32>,
 ) -> Result<(ProjectProgress, Option<Result<Current, (i32, String)>>), crate::api::ApiError> {
     use crate::api::get_json;
     use crate::wire::{NextQuery, QuerySegments};
-    let next: NextQuery = get_json(&format!("/api/v1/projects/{project_id}/next")).await?;
+    let url = match after {
+        Some(q) => format!("/api/v1/projects/{project_id}/next?after={q}"),
+        None => format!("/api/v1/projects/{project_id}/next"),
+    };
+    let next: NextQuery = get_json(&url).await?;
     let Some(query) = next.query else {
         return Ok((next.progress, None));
     };
