@@ -89,6 +89,12 @@ test('an annotator sets attributes by drag, touch, keys and button', async () =>
   // directness: a touch drag to the left end.
   await touchDrag(page, '#attr-1-track', 0.6, 0.02);
   assert.equal(await marker(page, 1), '0');
+  // The drag passed the middle stop on its way, yet it is one undo step.
+  await page.keyboard.press('Control+z');
+  assert.equal(await page.locator('#attr-1-left.chosen, #attr-1-equal.chosen').count(), 0);
+  assert.equal(await marker(page, 0), '2', 'the earlier drag stays');
+  await page.keyboard.press('Control+Shift+z');
+  assert.equal(await marker(page, 1), '0');
   // smoothness: keys (the current row follows the last one touched: move down, then "2").
   await page.keyboard.press('ArrowDown');
   await page.keyboard.press('2');

@@ -58,6 +58,8 @@ fn position(c: Option<Choice>) -> &'static str {
 fn Track(ann: Annotator, row: usize, name: String) -> impl IntoView {
     let track = NodeRef::<leptos::html::Div>::new();
     let dragging = StoredValue::new(None::<i32>);
+    // One drag is one undo step, however many stops it passes.
+    let moved_in_drag = StoredValue::new(false);
     let value = move || ann.attrs.with(|a| a.get(row).copied().flatten());
     // Layout is only known in the browser; on the server the handlers never run.
     let set_from = move |x: f64| {
@@ -65,7 +67,10 @@ fn Track(ann: Annotator, row: usize, name: String) -> impl IntoView {
         if let Some(el) = track.get_untracked() {
             let r = el.get_bounding_client_rect();
             ann.attr_row.set(row);
-            ann.set_attribute(row, track_choice(x, r.left(), r.width()));
+            let first = !moved_in_drag.get_value();
+            if ann.set_attribute_step(row, track_choice(x, r.left(), r.width()), first) {
+                moved_in_drag.set_value(true);
+            }
         }
         #[cfg(not(feature = "hydrate"))]
         let _ = (x, track_choice);
@@ -86,6 +91,7 @@ fn Track(ann: Annotator, row: usize, name: String) -> impl IntoView {
                 }
                 ev.prevent_default();
                 dragging.set_value(Some(ev.pointer_id()));
+                moved_in_drag.set_value(false);
                 if let Some(el) = track.get_untracked() {
                     let _ = el.set_pointer_capture(ev.pointer_id());
                 }

@@ -323,18 +323,27 @@ impl Annotator {
         }
     }
 
-    /// Sets attribute `row` to `choice` (attribute).
+    /// Sets attribute `row` to `choice` (attribute), as one undo step.
     pub fn set_attribute(self, row: usize, choice: Choice) {
+        self.set_attribute_step(row, choice, true);
+    }
+
+    /// Sets attribute `row` to `choice`; `new_step` false folds the change into the last undo
+    /// step (the rest of a drag). Returns whether anything changed.
+    pub fn set_attribute_step(self, row: usize, choice: Choice, new_step: bool) -> bool {
         if !self.ready_untracked() {
-            return;
+            return false;
         }
-        if self
+        let changes = self
             .attrs
-            .with_untracked(|a| a.get(row).is_some_and(|v| *v != Some(choice)))
-        {
-            self.remember();
+            .with_untracked(|a| a.get(row).is_some_and(|v| *v != Some(choice)));
+        if changes {
+            if new_step {
+                self.remember();
+            }
             self.attrs.update(|a| a[row] = Some(choice));
         }
+        changes
     }
 
     /// Posts the attribute choices once every attribute has one.
