@@ -69,6 +69,16 @@ pub async fn post_json<B: Serialize, T: DeserializeOwned>(
     decode(check(response).await?).await
 }
 
+/// A DELETE whose answer has no content we need.
+pub async fn delete(url: &str) -> Result<(), ApiError> {
+    let response = gloo_net::http::Request::delete(url)
+        .header("accept", "application/json")
+        .send()
+        .await
+        .map_err(|e| ApiError::Network(e.to_string()))?;
+    check(response).await.map(|_| ())
+}
+
 /// A POST without a body whose answer has no content we need.
 pub async fn post_empty(url: &str) -> Result<(), ApiError> {
     let response = gloo_net::http::Request::post(url)

@@ -118,8 +118,24 @@ test('an annotator labels comparative queries by key, swipe, button and touch', 
   expected.set(q, [1, 0]);
   q = await nextQueryAfter(page, q);
 
+  // 5. A wrong key, taken back with Ctrl+Z: the query returns and is answered again (right);
+  // then the query that was on screen comes next.
+  const wrong = q;
+  await page.keyboard.press('ArrowLeft');
+  q = await nextQueryAfter(page, q);
+  const after = q;
+  await page.keyboard.press('Control+z');
+  q = await nextQueryAfter(page, q);
+  assert.equal(q, wrong, 'the withdrawn query is back');
+  assert.match(await page.textContent('#progress'), /4\s*\/\s*100/);
+  assert.equal(await page.locator('#undo-answer').isDisabled(), true);
+  await page.keyboard.press('ArrowRight');
+  expected.set(q, [0, 1]);
+  q = await nextQueryAfter(page, q);
+  assert.equal(q, after, 'then the one that was on screen');
+
   const progress = await page.textContent('#progress');
-  assert.match(progress, /4\s*\/\s*100/);
+  assert.match(progress, /5\s*\/\s*100/);
   await page.screenshot({ path: path.join(artifacts, '03-after-four-labels.png'), fullPage: true });
 
   // What the API stored, seen by the annotator's own session.
@@ -131,7 +147,7 @@ test('an annotator labels comparative queries by key, swipe, button and touch', 
   });
   assert.equal(r.status, 200);
   const labels = await r.json();
-  assert.equal(labels.length, 4, JSON.stringify(labels));
+  assert.equal(labels.length, 5, JSON.stringify(labels));
   for (const l of labels) {
     assert.equal(l.annotator, 'crowd-worker');
     assert.equal(l.feedback_type, 'comparative');

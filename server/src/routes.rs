@@ -18,7 +18,7 @@ use crate::state::AppState;
 use app::{App, shell};
 use axum::Router;
 use axum::extract::DefaultBodyLimit;
-use axum::routing::{get, post, put};
+use axum::routing::{delete, get, post, put};
 use leptos_axum::{LeptosRoutes, generate_route_list};
 use tower_http::trace::TraceLayer;
 
@@ -58,6 +58,7 @@ pub fn api_router(state: &AppState) -> Router<AppState> {
         .route("/queries/{id}", get(queries::get_query))
         .route("/queries/{id}/segments", get(queries::get_query_segments))
         .route("/queries/{id}/labels", post(labels::create_label))
+        .route("/labels/{id}", delete(labels::delete_label))
         .route("/queries/{id}/skip", post(queries::skip_query))
         .route(
             "/reward-models",

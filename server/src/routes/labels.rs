@@ -1,4 +1,4 @@
-//! Labels: submit, list, export, import.
+//! Labels: submit, withdraw, list, export, import.
 
 use super::projects::accessible;
 use super::queries::accessible_query;
@@ -59,6 +59,19 @@ pub async fn create_label(
         StatusCode::OK
     };
     Ok((status, Json(labels::info(&label, &user.name, created))))
+}
+
+/// `DELETE /api/v1/labels/{id}`: the annotator withdraws their own recent label (the undo of an
+/// answer that was submitted at once); the query is theirs to answer again.
+pub async fn delete_label(
+    State(state): State<AppState>,
+    user: CurrentUser,
+    ApiPath(id): ApiPath<i32>,
+) -> ApiResult<StatusCode> {
+    let lease_ms = state.settings.lease_ttl.as_millis() as i64;
+    let _guard = state.assign_lock.lock().await;
+    labels::withdraw(&state.db, id, user.id, lease_ms).await?;
+    Ok(StatusCode::NO_CONTENT)
 }
 
 /// `GET /api/v1/projects/{id}/labels`: admins see all, annotators their own.

@@ -151,6 +151,43 @@ async fn insert_in(
     Ok((l, true))
 }
 
+/// How long after giving a label its annotator may withdraw it ("undo" of an instant answer).
+pub const WITHDRAW_WINDOW_MS: i64 = 10 * 60 * 1000;
+
+/// Withdraws `user_id`'s own label `label_id` (recent ones only) and gives the query back to
+/// them under a fresh lease, so their next query is that one again.
+pub async fn withdraw(
+    db: &DatabaseConnection,
+    label_id: i32,
+    user_id: i32,
+    lease_ms: i64,
+) -> StoreResult<()> {
+    let txn = db.begin().await?;
+    let l = label::Entity::find_by_id(label_id)
+        .one(&txn)
+        .await?
+        .filter(|l| l.user_id == user_id)
+        .ok_or_else(|| StoreError::NotFound(format!("you have no label {label_id}")))?;
+    let now = now_ms();
+    if now - l.created_at > WITHDRAW_WINDOW_MS {
+        return Err(StoreError::Conflict(
+            "a label can be withdrawn only in the 10 minutes after it was given".into(),
+        ));
+    }
+    label::Entity::delete_by_id(l.id).exec(&txn).await?;
+    queries::set_assignment(
+        &txn,
+        l.query_id,
+        user_id,
+        queries::LEASED,
+        now,
+        now.saturating_add(lease_ms),
+    )
+    .await?;
+    txn.commit().await?;
+    Ok(())
+}
+
 /// A label with what exports need to describe it.
 pub struct LabelRow {
     pub label: label::Model,

@@ -187,6 +187,61 @@ async fn next_after_prefetches_the_following_query() {
     assert_eq!(s, StatusCode::BAD_REQUEST, "{e}");
 }
 
+/// An annotator withdraws their own recent label (undo of an instant answer): the query comes
+/// back to them, can be answered again, and nobody else can withdraw it.
+#[tokio::test]
+async fn annotators_withdraw_their_own_recent_labels() {
+    let app = spawn(Backend::Sqlite).await.unwrap();
+    let pid = app.demo_project().await["id"].as_i64().unwrap();
+    let a = app.annotator("a1", &[pid]).await;
+    let b = app.annotator("b1", &[pid]).await;
+    let next = |c: &reqwest::Client| {
+        let (c, url) = (c.clone(), app.at(&format!("/api/v1/projects/{pid}/next")));
+        async move { get(&c, url).await.1["query"]["id"].as_i64().unwrap() }
+    };
+    let q1 = next(&a).await;
+    let (s, l) = post(
+        &a,
+        app.at(&format!("/api/v1/queries/{q1}/labels")),
+        serde_json::json!({"label": [1, 0]}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED);
+    let lid = l["id"].as_i64().unwrap();
+    assert_ne!(next(&a).await, q1);
+    let del = |c: &reqwest::Client, id: i64| {
+        let req = c.delete(app.at(&format!("/api/v1/labels/{id}")));
+        async move { req.send().await.unwrap().status() }
+    };
+    assert_eq!(del(&b, lid).await, StatusCode::NOT_FOUND, "not b's label");
+    assert_eq!(
+        client()
+            .delete(app.at(&format!("/api/v1/labels/{lid}")))
+            .send()
+            .await
+            .unwrap()
+            .status(),
+        StatusCode::UNAUTHORIZED
+    );
+    assert_eq!(del(&a, lid).await, StatusCode::NO_CONTENT);
+    assert_eq!(del(&a, lid).await, StatusCode::NOT_FOUND, "gone");
+    let (_, mine) = get(&a, app.at(&format!("/api/v1/projects/{pid}/labels"))).await;
+    assert_eq!(mine.as_array().unwrap().len(), 0);
+    assert_eq!(
+        next(&a).await,
+        q1,
+        "the withdrawn query is a's current one again"
+    );
+    let (s, l) = post(
+        &a,
+        app.at(&format!("/api/v1/queries/{q1}/labels")),
+        serde_json::json!({"label": [0, 1]}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED, "{l}");
+    assert_eq!(l["label"], serde_json::json!([0.0, 1.0]));
+}
+
 #[tokio::test]
 async fn projects_validate_their_settings() {
     let app = spawn(Backend::Sqlite).await.unwrap();

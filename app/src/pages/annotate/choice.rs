@@ -171,13 +171,14 @@ pub enum KeyAction {
 }
 
 /// Shortcut table, in the order the page lists it: (keys as shown, what they do).
-pub const SHORTCUTS: [(&[&str], &str); 6] = [
+pub const SHORTCUTS: [(&[&str], &str); 7] = [
     (&["←", "1"], "Left is better"),
     (&["↓", "2", "Space"], "Equal"),
     (&["→", "3"], "Right is better"),
     (&["P"], "Play / pause"),
     (&[",", "."], "Step back / forward"),
     (&["S"], "Skip this query"),
+    (&["Ctrl+Z"], "Undo the last answer (answer it again)"),
 ];
 
 /// Maps `KeyboardEvent.key` to an action.

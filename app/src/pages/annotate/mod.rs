@@ -67,7 +67,7 @@ struct Prefetched {
     after: i32,
     /// `Date.now()` when fetched: an old one may have lost its lease.
     at_ms: f64,
-    next: Result<Current, (i32, String)>,
+    next: Result<Arc<Current>, (i32, String)>,
 }
 
 /// Older prefetched queries are fetched again (leases last 15 minutes by default).
@@ -117,6 +117,9 @@ pub struct Annotator {
     pub playback: Playback,
     pending: StoredValue<Option<Pending>>,
     prefetched: StoredValue<Option<Prefetched>>,
+    /// The last label given in this page and the query it answered, for "undo last answer".
+    last_label: StoredValue<Option<(i32, Arc<Current>)>>,
+    pub can_withdraw: RwSignal<bool>,
     /// Bumped per load so a late answer for an older load is dropped.
     epoch: StoredValue<u64>,
     flash_seq: StoredValue<u64>,
@@ -145,6 +148,8 @@ impl Annotator {
             playback: Playback::new(),
             pending: StoredValue::new(None),
             prefetched: StoredValue::new(None),
+            last_label: StoredValue::new(None),
+            can_withdraw: RwSignal::new(false),
             epoch: StoredValue::new(0),
             flash_seq: StoredValue::new(0),
         }
@@ -382,6 +387,10 @@ impl Annotator {
             },
         };
         self.pending.set_value(Some(pending.clone()));
+        let shown = self.phase.with_untracked(|p| match p {
+            Phase::Ready(c) if c.query.id == query_id => Some(c.clone()),
+            _ => None,
+        });
         self.submitting.set(true);
         self.error.set(None);
         match answer {
@@ -405,6 +414,8 @@ impl Annotator {
             match result {
                 Ok(info) => {
                     self.pending.set_value(None);
+                    self.can_withdraw.set(shown.is_some());
+                    self.last_label.set_value(shown.map(|c| (info.id, c)));
                     if info.created {
                         self.progress.update(|p| {
                             if let Some(p) = p {
@@ -429,6 +440,57 @@ impl Annotator {
                 }
             }
         });
+    }
+
+    /// Takes back the last label given here and shows its query again; the query that was on
+    /// screen comes right after it.
+    pub fn withdraw_last(self) {
+        if self.submitting.get_untracked() {
+            return;
+        }
+        let Some((label_id, previous)) = self.last_label.get_value() else {
+            return;
+        };
+        self.submitting.set(true);
+        self.error.set(None);
+        #[cfg(feature = "hydrate")]
+        leptos::task::spawn_local(async move {
+            let result = crate::api::delete(&format!("/api/v1/labels/{label_id}")).await;
+            if self.epoch.try_get_value().is_none() {
+                return;
+            }
+            self.submitting.set(false);
+            match result {
+                Ok(()) => {
+                    self.last_label.set_value(None);
+                    self.can_withdraw.set(false);
+                    self.progress.update(|p| {
+                        if let Some(p) = p {
+                            p.labelled_by_me = (p.labelled_by_me - 1).max(0);
+                        }
+                    });
+                    let on_screen = self.phase.with_untracked(|p| match p {
+                        Phase::Ready(c) => Some(c.clone()),
+                        _ => None,
+                    });
+                    self.reset_for_query();
+                    self.show(Ok(previous.clone()));
+                    if let Some(c) = on_screen {
+                        self.prefetched.set_value(Some(Prefetched {
+                            after: previous.query.id,
+                            at_ms: js_sys::Date::now(),
+                            next: Ok(c),
+                        }));
+                    }
+                }
+                Err(crate::api::ApiError::Unauthorized) => {}
+                Err(e) => self
+                    .error
+                    .set(Some(format!("Could not undo: {}", e.message()))),
+            }
+        });
+        #[cfg(not(feature = "hydrate"))]
+        let _ = (label_id, previous);
     }
 
     /// Sends the failed submission again, with its idempotency key.
@@ -481,20 +543,7 @@ impl Annotator {
             return;
         };
         let finished = untrack(|| self.query_id());
-        let epoch = self.epoch.get_value() + 1;
-        self.epoch.set_value(epoch);
-        self.phase.set(Phase::Loading);
-        self.rated.set(None);
-        self.keys.set(Vec::new());
-        self.history.set(History::default());
-        self.vboxes.set(Vec::new());
-        self.selected.set(None);
-        if let (FeedbackType::Attribute, k) = self.mode.get_value() {
-            self.attrs.set(vec![None; k]);
-            self.attr_row.set(0);
-        }
-        self.drawn.set(0);
-        self.playback.playing.set(false);
+        let epoch = self.reset_for_query();
         let prefetched = self.prefetched.try_update_value(Option::take).flatten();
         #[cfg(feature = "hydrate")]
         if let Some(pre) = prefetched
@@ -517,7 +566,7 @@ impl Annotator {
                     self.progress.set(Some(progress));
                     match next {
                         None => self.phase.set(Phase::Done),
-                        Some(next) => self.show(next),
+                        Some(next) => self.show(next.map(Arc::new)),
                     }
                 }
                 Err(crate::api::ApiError::Unauthorized) => {}
@@ -531,9 +580,29 @@ impl Annotator {
         let _ = (project_id, epoch);
     }
 
+    /// Leaves the query on screen: loading state, drafts cleared; earlier loads are made stale.
+    /// Returns the new load epoch.
+    fn reset_for_query(self) -> u64 {
+        let epoch = self.epoch.get_value() + 1;
+        self.epoch.set_value(epoch);
+        self.phase.set(Phase::Loading);
+        self.rated.set(None);
+        self.keys.set(Vec::new());
+        self.history.set(History::default());
+        self.vboxes.set(Vec::new());
+        self.selected.set(None);
+        if let (FeedbackType::Attribute, k) = self.mode.get_value() {
+            self.attrs.set(vec![None; k]);
+            self.attr_row.set(0);
+        }
+        self.drawn.set(0);
+        self.playback.playing.set(false);
+        epoch
+    }
+
     /// Puts a loaded query on screen (or its error), then prefetches the one after it.
     #[cfg_attr(not(feature = "hydrate"), allow(dead_code))]
-    fn show(self, next: Result<Current, (i32, String)>) {
+    fn show(self, next: Result<Arc<Current>, (i32, String)>) {
         let current = match next {
             Ok(c) => c,
             Err((query_id, message)) => {
@@ -555,7 +624,7 @@ impl Annotator {
                 .set(boxes::from_proposals(&seg.proposals, &classes, &fallback));
         }
         let query_id = current.query.id;
-        self.phase.set(Phase::Ready(Arc::new(current)));
+        self.phase.set(Phase::Ready(current));
         self.prefetch(query_id);
     }
 
@@ -574,7 +643,7 @@ impl Annotator {
                     self.prefetched.set_value(Some(Prefetched {
                         after,
                         at_ms: js_sys::Date::now(),
-                        next,
+                        next: next.map(Arc::new),
                     }));
                 }
             });
@@ -610,9 +679,17 @@ impl Annotator {
                 self.mode.get_value().0,
                 FeedbackType::Keypoint | FeedbackType::Attribute | FeedbackType::Visual
             );
-            if let (true, Some(undo)) = (drafts, undo_key(&ev.key(), true, ev.shift_key())) {
-                ev.prevent_default();
-                self.undo_redo(undo);
+            match undo_key(&ev.key(), true, ev.shift_key()) {
+                Some(undo) if drafts => {
+                    ev.prevent_default();
+                    self.undo_redo(undo);
+                }
+                // Instant answers have no draft: undo takes back the last answer.
+                Some(true) => {
+                    ev.prevent_default();
+                    self.withdraw_last();
+                }
+                _ => {}
             }
             return;
         }

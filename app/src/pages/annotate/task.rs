@@ -7,10 +7,11 @@ use leptos::prelude::*;
 use super::{Annotator, Choice, Phase, SHORTCUTS, classify_swipe};
 
 /// Rows of the evaluative shortcut list after the rating keys.
-const RATING_SHORTCUTS: [(&[&str], &str); 3] = [
+const RATING_SHORTCUTS: [(&[&str], &str); 4] = [
     (&["P"], "Play / pause"),
     (&[",", "."], "Step back / forward"),
     (&["S"], "Skip this query"),
+    (&["Ctrl+Z"], "Undo the last rating (rate it again)"),
 ];
 use crate::player::{PlaybackControls, PlayerPlaceholder, SegmentPlayer};
 
@@ -165,6 +166,7 @@ fn RatingLayout(ann: Annotator, levels: Vec<String>) -> impl IntoView {
             <button type="button" id="skip" class="button button-quiet" disabled=disabled on:click=move |_| ann.skip()>
                 "Skip " <kbd>"S"</kbd>
             </button>
+            <UndoAnswer ann/>
             <SubmitStatus ann/>
         </div>
         <SubmitError ann/>
@@ -347,8 +349,27 @@ fn ChoiceBar(ann: Annotator) -> impl IntoView {
             <button type="button" id="skip" class="button button-quiet" disabled=disabled on:click=move |_| ann.skip()>
                 "Skip " <kbd>"S"</kbd>
             </button>
+            <UndoAnswer ann/>
             <SubmitStatus ann/>
         </div>
+    }
+}
+
+/// Takes back the answer just given (instant answers have no draft to undo): the server drops
+/// the label and the query comes back to be answered again.
+#[component]
+fn UndoAnswer(ann: Annotator) -> impl IntoView {
+    view! {
+        <button
+            type="button"
+            id="undo-answer"
+            class="button button-quiet"
+            disabled=move || !ann.can_withdraw.get() || ann.submitting.get()
+            title="Take back the last answer and give it again"
+            on:click=move |_| ann.withdraw_last()
+        >
+            "Undo last answer " <kbd>"Ctrl+Z"</kbd>
+        </button>
     }
 }
 
