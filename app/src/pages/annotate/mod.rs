@@ -533,7 +533,7 @@ impl Annotator {
             self.submitting.set(false);
         });
         #[cfg(not(feature = "hydrate"))]
-        let _ = query_id;
+        let _ = (query_id, shown);
     }
 
     /// Shows the next query for this annotator: the prefetched one when it follows the query
