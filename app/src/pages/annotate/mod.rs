@@ -440,6 +440,8 @@ impl Annotator {
                 }
             }
         });
+        #[cfg(not(feature = "hydrate"))]
+        let _ = shown;
     }
 
     /// Takes back the last label given here and shows its query again; the query that was on
@@ -533,7 +535,7 @@ impl Annotator {
             self.submitting.set(false);
         });
         #[cfg(not(feature = "hydrate"))]
-        let _ = (query_id, shown);
+        let _ = query_id;
     }
 
     /// Shows the next query for this annotator: the prefetched one when it follows the query
