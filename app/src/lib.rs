@@ -9,6 +9,7 @@
 pub mod api;
 pub mod bodies;
 pub mod components;
+#[cfg(feature = "ssr")]
 pub mod markdown;
 pub mod pages;
 pub mod player;

@@ -1,4 +1,4 @@
-//! Safe Markdown rendering for project instructions.
+//! Safe Markdown rendering for project instructions, on the server (the browser gets the HTML).
 //!
 //! Instructions are written by admins but shown to every annotator through `inner_html`, so the
 //! output must not be able to run script: raw HTML is shown as text, and link or image targets

@@ -182,6 +182,10 @@ pub struct ProjectInfo {
     pub overlap: i32,
     /// Markdown source.
     pub instructions: String,
+    /// The instructions as sanitized HTML, rendered by the server (keeps the Markdown parser
+    /// out of the browser's WASM).
+    #[serde(default)]
+    pub instructions_html: String,
     pub archived: bool,
     pub render: RenderHint,
     pub progress: ProjectProgress,

@@ -389,6 +389,7 @@ pub async fn info(
         fps: p.fps,
         overlap: p.overlap,
         instructions: p.instructions.clone(),
+        instructions_html: app::markdown::render_markdown(&p.instructions),
         archived: p.archived,
         render: datasets::render_hint(ds),
         progress: progress(db, p, user_id).await?,

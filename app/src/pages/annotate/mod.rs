@@ -32,7 +32,6 @@ pub enum Draft {
 }
 
 use crate::components::TopBar;
-use crate::markdown::render_markdown;
 use crate::player::{DecodedSegment, Plan, Playback};
 use crate::wire::{FeedbackType, ProjectInfo, ProjectProgress, QueryInfo};
 use attribute::AttributeTask;
@@ -906,7 +905,7 @@ fn ProjectView(project: ProjectInfo, ann: Annotator) -> impl IntoView {
             </div>
             <p id="progress" class="progress-line" aria-live="polite">{progress_text}</p>
         </div>
-        <Instructions project_id=project.id markdown=project.instructions.clone()/>
+        <Instructions project_id=project.id html=project.instructions_html.clone()/>
         {match project.feedback_type {
             FeedbackType::Comparative => view! { <ComparativeTask ann/> }.into_any(),
             FeedbackType::Evaluative => {
@@ -927,15 +926,15 @@ fn ProjectView(project: ProjectInfo, ann: Annotator) -> impl IntoView {
     }
 }
 
-/// The project's instructions, rendered from Markdown, in a panel the annotator can fold away.
+/// The project's instructions (Markdown rendered and sanitized by the server), in a panel the
+/// annotator can fold away.
 /// An explicit fold or unfold is remembered per project in this browser; without one the panel
 /// starts open, except on phone-sized screens where it would push the players off screen.
 #[component]
-fn Instructions(project_id: i32, markdown: String) -> impl IntoView {
-    if markdown.trim().is_empty() {
+fn Instructions(project_id: i32, html: String) -> impl IntoView {
+    if html.trim().is_empty() {
         return ().into_any();
     }
-    let html = render_markdown(&markdown);
     let open = RwSignal::new(true);
     let storage_key = format!("unirlhf.instructions-closed.{project_id}");
     #[cfg(feature = "hydrate")]
