@@ -95,6 +95,9 @@ test('an annotator labels comparative queries by key, swipe, button and touch', 
 
   const expected = new Map();
   let q = await currentQuery(page);
+  // The instructions arrive as HTML the server rendered from the project's Markdown.
+  assert.equal((await page.textContent('.instructions h1, .instructions h2, details h1, details h2')).trim(), 'Task: reach the goal');
+  assert.equal(await page.locator('details strong', { hasText: 'dot' }).count() >= 1, true);
   await page.waitForTimeout(600); // let the players run a little for the screenshot
   await page.screenshot({ path: path.join(artifacts, '02-annotate.png'), fullPage: true });
 
