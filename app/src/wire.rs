@@ -419,3 +419,43 @@ pub struct PredictResponse {
     /// One learned reward per transition (ensemble mean).
     pub rewards: Vec<f32>,
 }
+
+/// Answer of `GET /api/v1/projects/{id}/agreement`: how much the annotators agree, on units
+/// answered at least twice (a query; for attribute feedback a query's attribute).
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+pub struct Agreement {
+    pub categories: Vec<String>,
+    pub labels: usize,
+    /// Units with at least two answers.
+    pub units: usize,
+    /// Share of agreeing pairs of answers on the same unit.
+    pub percent_agreement: Option<f64>,
+    pub fleiss_kappa: Option<f64>,
+    pub krippendorff_alpha: Option<f64>,
+    /// Cohen's kappa per pair of annotators with shared units.
+    pub pairs: Vec<PairAgreement>,
+    pub annotators: Vec<AnnotatorAgreement>,
+    /// Why nothing was computed (e.g. keypoint labels are not categorical).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct PairAgreement {
+    pub a: String,
+    pub b: String,
+    pub shared: usize,
+    pub agreement: Option<f64>,
+    pub cohen_kappa: Option<f64>,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct AnnotatorAgreement {
+    pub name: String,
+    pub answers: usize,
+    /// Share of answers equal to the other annotators' majority on the unit (where they have
+    /// one).
+    pub with_others_majority: Option<f64>,
+    /// The Dawid–Skene estimate of this annotator's chance of answering right.
+    pub dawid_skene_accuracy: Option<f64>,
+}

@@ -5,6 +5,7 @@ pub mod auth;
 pub mod cli;
 mod cli_reward;
 pub mod config;
+pub mod crowd;
 pub mod dataset;
 pub mod error;
 pub mod export;

@@ -6,12 +6,12 @@ use super::{ApiJson, ApiPath, ApiQuery};
 use crate::auth::{Admin, CurrentUser};
 use crate::error::{ApiError, ApiResult};
 use crate::export::{clean_offline, jsonl};
-use crate::feedback;
 use crate::sampler::segment_fits;
 use crate::state::AppState;
 use crate::store::labels::{IdempotencyKey, ImportItem, ImportSummary};
 use crate::store::{datasets, labels, projects};
-use app::wire::{FeedbackType, LabelInfo, LabelRequest};
+use crate::{crowd, feedback};
+use app::wire::{Agreement, FeedbackType, LabelInfo, LabelRequest};
 use axum::Json;
 use axum::extract::State;
 use axum::http::header::{CONTENT_DISPOSITION, CONTENT_TYPE};
@@ -72,6 +72,35 @@ pub async fn delete_label(
     let _guard = state.assign_lock.lock().await;
     labels::withdraw(&state.db, id, user.id, lease_ms).await?;
     Ok(StatusCode::NO_CONTENT)
+}
+
+/// `GET /api/v1/projects/{id}/agreement` (admin): inter-annotator agreement on the project's
+/// labels — percent agreement, Fleiss' kappa, Krippendorff's alpha, Cohen's kappa per pair,
+/// and per annotator their agreement with the others' majority and a Dawid–Skene accuracy.
+pub async fn get_agreement(
+    State(state): State<AppState>,
+    _admin: Admin,
+    ApiPath(id): ApiPath<i32>,
+) -> ApiResult<Json<Agreement>> {
+    let p = projects::by_id(&state.db, id).await?;
+    let kind = projects::feedback_type(&p);
+    let names = match kind {
+        FeedbackType::Evaluative => projects::feedback_config(&p).rating_levels,
+        _ => crowd::COMPARATIVE_CATEGORIES.map(String::from).to_vec(),
+    };
+    let rows = labels::rows(&state.db, p.id, None).await?;
+    let labels: Vec<(i32, String, serde_json::Value)> = rows
+        .into_iter()
+        .map(|r| {
+            let v = serde_json::from_str(&r.label.value).unwrap_or(serde_json::Value::Null);
+            (r.query.id, r.annotator, v)
+        })
+        .collect();
+    // Dawid–Skene is a few dense passes over every answer: off the async executor.
+    let summary = tokio::task::spawn_blocking(move || crowd::summarize(kind, names, &labels))
+        .await
+        .map_err(|e| ApiError::Internal(e.into()))?;
+    Ok(Json(summary))
 }
 
 /// `GET /api/v1/projects/{id}/labels`: admins see all, annotators their own.

@@ -278,3 +278,141 @@ async fn projects_validate_their_settings() {
     let (s, _) = post(&app.admin, app.at("/api/v1/projects"), base).await;
     assert_eq!(s, StatusCode::CONFLICT);
 }
+
+/// Three annotators answer the same four queries (overlap 3): two always agree, the third
+/// always takes the other side. The agreement report says so; annotators may not read it.
+#[tokio::test]
+async fn agreement_report_measures_annotators() {
+    let app = spawn(Backend::Sqlite).await.unwrap();
+    let (s, p) = post(
+        &app.admin,
+        app.at("/api/v1/projects"),
+        serde_json::json!({"name": "triple", "dataset_id": 1, "segment_length": 20,
+            "num_queries": 10, "overlap": 3}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED, "{p}");
+    let pid = p["id"].as_i64().unwrap();
+    let people = [
+        app.annotator("ann-a", &[pid]).await,
+        app.annotator("ann-b", &[pid]).await,
+        app.annotator("ann-c", &[pid]).await,
+    ];
+    let (left, right, equal) = (
+        serde_json::json!([1, 0]),
+        serde_json::json!([0, 1]),
+        serde_json::json!([0.5, 0.5]),
+    );
+    for (ab, c) in [
+        (&left, &right),
+        (&right, &left),
+        (&left, &right),
+        (&equal, &equal),
+    ] {
+        let mut shown = Vec::new();
+        for (who, v) in people.iter().zip([ab, ab, c]) {
+            let (_, n) = get(who, app.at(&format!("/api/v1/projects/{pid}/next"))).await;
+            let q = n["query"]["id"].as_i64().unwrap();
+            shown.push(q);
+            let (s, l) = post(
+                who,
+                app.at(&format!("/api/v1/queries/{q}/labels")),
+                serde_json::json!({"label": v}),
+            )
+            .await;
+            assert_eq!(s, StatusCode::CREATED, "{l}");
+        }
+        assert!(
+            shown.windows(2).all(|w| w[0] == w[1]),
+            "overlap 3: the same query for all"
+        );
+    }
+    let url = app.at(&format!("/api/v1/projects/{pid}/agreement"));
+    let (s, _) = get(&people[0], url.clone()).await;
+    assert_eq!(s, StatusCode::FORBIDDEN);
+    let (s, r) = get(&app.admin, url).await;
+    assert_eq!(s, StatusCode::OK, "{r}");
+    assert_eq!(r["labels"], 12);
+    assert_eq!(r["units"], 4);
+    assert_eq!(r["percent_agreement"], 0.5);
+    assert_eq!(
+        r["categories"],
+        serde_json::json!(["left", "equal", "right"])
+    );
+    let pair = |a: &str, b: &str| {
+        r["pairs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|p| p["a"] == a && p["b"] == b)
+            .cloned()
+            .unwrap()
+    };
+    assert_eq!(pair("ann-a", "ann-b")["cohen_kappa"], 1.0);
+    assert!(pair("ann-a", "ann-c")["cohen_kappa"].as_f64().unwrap() < 0.0);
+    let c = r["annotators"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|a| a["name"] == "ann-c")
+        .unwrap();
+    assert_eq!(c["with_others_majority"], 0.25);
+    assert!(r["fleiss_kappa"].is_number() && r["krippendorff_alpha"].is_number());
+}
+
+/// Twelve annotators work a project of 20 queries with overlap 2 at the same time against the
+/// real server: every query ends with exactly 2 labels, from 2 different annotators.
+#[tokio::test]
+async fn concurrent_annotators_never_push_a_query_past_its_overlap() {
+    let app = spawn(Backend::Sqlite).await.unwrap();
+    let (s, p) = post(
+        &app.admin,
+        app.at("/api/v1/projects"),
+        serde_json::json!({"name": "crowd", "dataset_id": 1, "segment_length": 10,
+            "num_queries": 20, "overlap": 2}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED, "{p}");
+    let pid = p["id"].as_i64().unwrap();
+    let mut workers = Vec::new();
+    for i in 0..12 {
+        let c = app.annotator(&format!("w{i}"), &[pid]).await;
+        let base = app.at("");
+        workers.push(tokio::spawn(async move {
+            let mut done = Vec::new();
+            loop {
+                let (s, n) = get(&c, format!("{base}/api/v1/projects/{pid}/next")).await;
+                assert_eq!(s, StatusCode::OK);
+                let Some(q) = n["query"]["id"].as_i64() else {
+                    break;
+                };
+                let (s, l) = post(
+                    &c,
+                    format!("{base}/api/v1/queries/{q}/labels"),
+                    serde_json::json!({"label": [1, 0]}),
+                )
+                .await;
+                assert_eq!(s, StatusCode::CREATED, "{l}");
+                done.push(q);
+            }
+            done
+        }));
+    }
+    let mut per_query = std::collections::HashMap::<i64, usize>::new();
+    for w in workers {
+        let done = w.await.unwrap();
+        let unique: std::collections::HashSet<_> = done.iter().collect();
+        assert_eq!(unique.len(), done.len(), "an annotator saw a query twice");
+        for q in done {
+            *per_query.entry(q).or_default() += 1;
+        }
+    }
+    assert_eq!(per_query.len(), 20);
+    assert!(per_query.values().all(|&n| n == 2), "{per_query:?}");
+    let (_, labels) = get(
+        &app.admin,
+        app.at(&format!("/api/v1/projects/{pid}/labels")),
+    )
+    .await;
+    assert_eq!(labels.as_array().unwrap().len(), 40);
+}
