@@ -186,6 +186,8 @@ pub struct ProjectInfo {
     /// out of the browser's WASM).
     #[serde(default)]
     pub instructions_html: String,
+    #[serde(default)]
+    pub quality: QualitySettings,
     pub archived: bool,
     pub render: RenderHint,
     pub progress: ProjectProgress,
@@ -211,6 +213,74 @@ pub struct CreateProject {
     pub seed: Option<i64>,
     #[serde(default)]
     pub instructions: String,
+    #[serde(default)]
+    pub quality: QualitySettings,
+}
+
+/// The ex-ante filter of a project (the paper's expert validation set): how often gold queries
+/// appear, and what accuracy on them an annotator needs.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(default)]
+pub struct QualitySettings {
+    /// Share of an annotator's queries that are gold (when gold queries they have not answered
+    /// remain), `0..=1`.
+    pub gold_rate: f64,
+    /// Accuracy on gold below which an annotator is flagged and their labels leave exports and
+    /// training.
+    pub accuracy_threshold: f64,
+    /// Gold answers needed before an annotator is judged.
+    pub min_gold: u32,
+    /// Flagged annotators also get no more queries.
+    pub pause_below: bool,
+}
+
+impl Default for QualitySettings {
+    fn default() -> Self {
+        Self {
+            gold_rate: 0.1,
+            accuracy_threshold: 0.7,
+            min_gold: 3,
+            pause_below: false,
+        }
+    }
+}
+
+/// One gold query: its expert answer in the feedback type's encoding.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct GoldItem {
+    pub query_id: i32,
+    pub label: serde_json::Value,
+}
+
+/// Body of `PUT /api/v1/projects/{id}/gold`; a `null` label removes a query from the gold set.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct PutGold {
+    pub gold: Vec<GoldItem>,
+}
+
+/// One annotator against the gold set.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct AnnotatorQuality {
+    pub user_id: i32,
+    pub name: String,
+    pub labels: usize,
+    pub gold_answered: usize,
+    /// Ties count: an "equal" answer is right only where the expert said equal.
+    pub gold_correct: f64,
+    pub accuracy: Option<f64>,
+    pub flagged: bool,
+    pub paused: bool,
+}
+
+/// Answer of `GET /api/v1/projects/{id}/quality`.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct QualityReport {
+    pub settings: QualitySettings,
+    pub gold_queries: usize,
+    pub annotators: Vec<AnnotatorQuality>,
+    /// Accuracy on gold of every annotator's answers, and of the unflagged annotators' only.
+    pub accuracy_all: Option<f64>,
+    pub accuracy_kept: Option<f64>,
 }
 
 fn default_feedback() -> FeedbackType {
@@ -247,6 +317,9 @@ pub struct QueryInfo {
 pub struct NextQuery {
     pub query: Option<QueryInfo>,
     pub progress: ProjectProgress,
+    /// The caller is paused in this project (accuracy on gold below the threshold).
+    #[serde(default)]
+    pub paused: bool,
 }
 
 /// A proposal box supplied with a visual dataset for one frame: `[xmin, ymin, xmax, ymax]` in

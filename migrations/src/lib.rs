@@ -10,6 +10,7 @@ mod m20261212_000001_init;
 mod m20261212_000002_reward_models;
 mod m20261212_000003_feedback_types;
 mod m20261216_000004_proposals;
+mod m20261216_000005_gold;
 
 /// A foreign key `from_table.from_col -> to_table.id` that cascades deletes.
 pub(crate) fn fk(
@@ -35,6 +36,7 @@ impl MigratorTrait for Migrator {
             Box::new(m20261212_000002_reward_models::Migration),
             Box::new(m20261212_000003_feedback_types::Migration),
             Box::new(m20261216_000004_proposals::Migration),
+            Box::new(m20261216_000005_gold::Migration),
         ]
     }
 }

@@ -210,7 +210,7 @@ async fn run(cli: Cli) -> anyhow::Result<()> {
                     out,
                 }) => {
                     let p = find_project(&db, &project).await?;
-                    let rows = store::labels::rows(&db, p.id, None).await?;
+                    let rows = store::gold::usable_rows(&db, &p).await?;
                     let bytes = match format.as_str() {
                         "jsonl" => crate::export::jsonl::write(&rows).into_bytes(),
                         "clean-offline-rlhf" => {

@@ -54,6 +54,12 @@ pub fn api_router(state: &AppState) -> Router<AppState> {
         .route("/projects/{id}/next", get(queries::get_next_query))
         .route("/projects/{id}/labels", get(labels::list_labels))
         .route("/projects/{id}/agreement", get(labels::get_agreement))
+        .route("/projects/{id}/quality", get(labels::get_quality))
+        .route(
+            "/projects/{id}/gold",
+            get(labels::list_gold).put(labels::put_gold),
+        )
+        .route("/projects/{id}/gold/import", post(labels::import_gold))
         .route("/projects/{id}/labels/import", post(labels::import_labels))
         .route("/projects/{id}/export", get(labels::export_labels))
         .route("/queries/{id}", get(queries::get_query))

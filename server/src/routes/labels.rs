@@ -9,9 +9,11 @@ use crate::export::{clean_offline, jsonl};
 use crate::sampler::segment_fits;
 use crate::state::AppState;
 use crate::store::labels::{IdempotencyKey, ImportItem, ImportSummary};
-use crate::store::{datasets, labels, projects};
+use crate::store::{datasets, gold, labels, projects};
 use crate::{crowd, feedback};
-use app::wire::{Agreement, FeedbackType, LabelInfo, LabelRequest};
+use app::wire::{
+    Agreement, FeedbackType, GoldItem, LabelInfo, LabelRequest, PutGold, QualityReport,
+};
 use axum::Json;
 use axum::extract::State;
 use axum::http::header::{CONTENT_DISPOSITION, CONTENT_TYPE};
@@ -74,6 +76,79 @@ pub async fn delete_label(
     Ok(StatusCode::NO_CONTENT)
 }
 
+/// `PUT /api/v1/projects/{id}/gold` (admin): expert answers for gold queries (a `null` label
+/// takes a query out of the gold set). Validated like labels; all or nothing.
+pub async fn put_gold(
+    State(state): State<AppState>,
+    admin: Admin,
+    ApiPath(id): ApiPath<i32>,
+    ApiJson(body): ApiJson<PutGold>,
+) -> ApiResult<Json<serde_json::Value>> {
+    let p = projects::by_id(&state.db, id).await?;
+    let stored = gold::put(&state.db, &p, body.gold, admin.0.id).await?;
+    Ok(Json(serde_json::json!({ "stored": stored })))
+}
+
+/// `POST /api/v1/projects/{id}/gold/import` (admin): the same as JSONL, one
+/// `{"query_id": …, "label": …}` per line (a label export with `query` works too).
+pub async fn import_gold(
+    State(state): State<AppState>,
+    admin: Admin,
+    ApiPath(id): ApiPath<i32>,
+    body: String,
+) -> ApiResult<Json<serde_json::Value>> {
+    let p = projects::by_id(&state.db, id).await?;
+    let mut items = Vec::new();
+    for (n, line) in body
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty())
+    {
+        let v: serde_json::Value = serde_json::from_str(line)
+            .map_err(|e| ApiError::Unprocessable(format!("line {}: {e}", n + 1)))?;
+        let query_id = v
+            .get("query_id")
+            .or_else(|| v.get("query"))
+            .and_then(serde_json::Value::as_i64)
+            .and_then(|q| i32::try_from(q).ok())
+            .ok_or_else(|| ApiError::Unprocessable(format!("line {}: needs query_id", n + 1)))?;
+        let label = v
+            .get("label")
+            .cloned()
+            .ok_or_else(|| ApiError::Unprocessable(format!("line {}: needs label", n + 1)))?;
+        items.push(GoldItem { query_id, label });
+    }
+    let stored = gold::put(&state.db, &p, items, admin.0.id).await?;
+    Ok(Json(serde_json::json!({ "stored": stored })))
+}
+
+/// `GET /api/v1/projects/{id}/gold` (admin): the gold set.
+pub async fn list_gold(
+    State(state): State<AppState>,
+    _admin: Admin,
+    ApiPath(id): ApiPath<i32>,
+) -> ApiResult<Json<Vec<GoldItem>>> {
+    let p = projects::by_id(&state.db, id).await?;
+    let answers = gold::answers(&state.db, p.id).await?;
+    let mut items: Vec<GoldItem> = answers
+        .into_iter()
+        .map(|(query_id, label)| GoldItem { query_id, label })
+        .collect();
+    items.sort_by_key(|g| g.query_id);
+    Ok(Json(items))
+}
+
+/// `GET /api/v1/projects/{id}/quality` (admin): each annotator's accuracy on gold against the
+/// threshold, who is flagged or paused, and gold accuracy of all answers vs. the kept ones.
+pub async fn get_quality(
+    State(state): State<AppState>,
+    _admin: Admin,
+    ApiPath(id): ApiPath<i32>,
+) -> ApiResult<Json<QualityReport>> {
+    let p = projects::by_id(&state.db, id).await?;
+    Ok(Json(gold::report(&state.db, &p).await?))
+}
+
 /// `GET /api/v1/projects/{id}/agreement` (admin): inter-annotator agreement on the project's
 /// labels — percent agreement, Fleiss' kappa, Krippendorff's alpha, Cohen's kappa per pair,
 /// and per annotator their agreement with the others' majority and a Dawid–Skene accuracy.
@@ -123,6 +198,9 @@ pub async fn list_labels(
 pub struct ExportParams {
     #[serde(default = "jsonl_format")]
     format: String,
+    /// Also the labels of annotators flagged by the gold filter.
+    #[serde(default)]
+    include_flagged: bool,
 }
 
 fn jsonl_format() -> String {
@@ -137,7 +215,12 @@ pub async fn export_labels(
     ApiQuery(params): ApiQuery<ExportParams>,
 ) -> ApiResult<Response> {
     let p = projects::by_id(&state.db, id).await?;
-    let rows = labels::rows(&state.db, p.id, None).await?;
+    // Flagged annotators' labels stay in the store but leave exports unless asked for.
+    let rows = if params.include_flagged {
+        labels::rows(&state.db, p.id, None).await?
+    } else {
+        gold::usable_rows(&state.db, &p).await?
+    };
     match params.format.as_str() {
         "jsonl" => {
             let body = jsonl::write(&rows);

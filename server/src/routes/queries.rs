@@ -7,7 +7,7 @@ use crate::dataset::segment::segment_data;
 use crate::error::ApiResult;
 use crate::state::AppState;
 use crate::store::entities::{project, query};
-use crate::store::{datasets, projects, proposals, queries};
+use crate::store::{datasets, gold, projects, proposals, queries};
 use app::wire::{NextQuery, QueryInfo, QuerySegments};
 use axum::Json;
 use axum::extract::State;
@@ -41,7 +41,10 @@ pub async fn get_next_query(
 ) -> ApiResult<Json<NextQuery>> {
     let p = accessible(&state, &user, id).await?;
     let lease_ms = state.settings.lease_ttl.as_millis() as i64;
-    let next = {
+    let paused = gold::is_paused(&state.db, &p, user.id).await?;
+    let next = if paused {
+        None
+    } else {
         let _guard = state.assign_lock.lock().await;
         queries::next_for(&state.db, &p, user.id, lease_ms, params.after).await?
     };
@@ -49,6 +52,7 @@ pub async fn get_next_query(
     Ok(Json(NextQuery {
         query: next.map(|q| queries::info(&q, &p)),
         progress,
+        paused,
     }))
 }
 

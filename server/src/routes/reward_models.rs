@@ -9,7 +9,7 @@ use crate::reward::config::{ModelKind, TrainConfig};
 use crate::reward::data::Steps;
 use crate::reward::predict::predict_rewards;
 use crate::state::AppState;
-use crate::store::{datasets, labels, projects, reward_models};
+use crate::store::{datasets, gold, projects, reward_models};
 use crate::training::sets::{self, PREDICT_BATCH};
 use crate::training::worker::write_artifact;
 use app::wire::{CreateRewardModel, PredictRequest, PredictResponse, RewardModelInfo};
@@ -48,7 +48,7 @@ pub async fn create_reward_model(
             "this dataset has image observations: use the CNN".into()
         }));
     }
-    let n = labels::rows(&state.db, p.id, None).await?.len();
+    let n = gold::usable_rows(&state.db, &p).await?.len();
     if n < 2 {
         return Err(ApiError::Unprocessable(format!(
             "the project has {n} labels; training needs at least 2"

@@ -83,6 +83,7 @@ pub async fn ensure_demo(db: &DatabaseConnection) -> anyhow::Result<()> {
         overlap: 1,
         seed: Some(0),
         instructions: demo::INSTRUCTIONS.into(),
+        quality: Default::default(),
     })
     .map_err(anyhow::Error::msg)?;
     projects::create(db, project)

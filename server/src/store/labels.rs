@@ -115,7 +115,8 @@ async fn insert_in(
             "you have already labelled this query".into(),
         ));
     }
-    if enforce_overlap {
+    // Gold queries are answered by everyone: no overlap limit.
+    if enforce_overlap && !super::gold::is_gold(txn, q.id).await? {
         let count = label::Entity::find()
             .filter(label::Column::QueryId.eq(q.id))
             .all(txn)

@@ -7,6 +7,7 @@ use crate::now_ms;
 use crate::sampler::{self, EpisodeSpan};
 use app::wire::{
     AttributeDef, CreateProject, FeedbackConfig, FeedbackType, ProjectInfo, ProjectProgress,
+    QualitySettings,
 };
 use sea_orm::{
     ActiveModelTrait, ColumnTrait, ConnectionTrait, DatabaseConnection, EntityTrait,
@@ -26,6 +27,7 @@ pub struct ValidProject {
     pub overlap: i32,
     pub seed: i64,
     pub instructions: String,
+    pub quality: QualitySettings,
 }
 
 /// Checks the settings of `kind` and fills in defaults; other types' settings are dropped.
@@ -109,6 +111,24 @@ pub fn feedback_config(p: &project::Model) -> FeedbackConfig {
     serde_json::from_str(&p.feedback_config).unwrap_or_default()
 }
 
+/// A project's quality settings (defaults if the column predates them).
+pub fn quality(p: &project::Model) -> QualitySettings {
+    serde_json::from_str(&p.quality).unwrap_or_default()
+}
+
+fn validate_quality(q: &QualitySettings) -> Result<(), String> {
+    if !(0.0..=1.0).contains(&q.gold_rate) {
+        return Err("quality.gold_rate must be between 0 and 1".into());
+    }
+    if !(0.0..=1.0).contains(&q.accuracy_threshold) {
+        return Err("quality.accuracy_threshold must be between 0 and 1".into());
+    }
+    if q.min_gold > 10_000 {
+        return Err("quality.min_gold must be at most 10000".into());
+    }
+    Ok(())
+}
+
 pub fn feedback_type(p: &project::Model) -> FeedbackType {
     FeedbackType::parse(&p.feedback_type).unwrap_or(FeedbackType::Comparative)
 }
@@ -136,6 +156,7 @@ impl ValidProject {
             return Err("instructions are limited to 200 kB".into());
         }
         sampler::by_name(&req.sampler).map_err(|e| e.to_string())?;
+        validate_quality(&req.quality)?;
         Ok(ValidProject {
             name,
             dataset_id: req.dataset_id,
@@ -148,6 +169,7 @@ impl ValidProject {
             overlap: req.overlap,
             seed: req.seed.unwrap_or_else(|| now_ms() & 0xFFFF_FFFF),
             instructions: req.instructions,
+            quality: req.quality,
         })
     }
 }
@@ -210,6 +232,9 @@ pub async fn create(db: &DatabaseConnection, p: ValidProject) -> StoreResult<pro
         created_at: Set(now),
         feedback_config: Set(serde_json::to_string(&p.feedback_config)
             .map_err(|e| StoreError::Invalid(e.to_string()))?),
+        quality: Set(
+            serde_json::to_string(&p.quality).map_err(|e| StoreError::Invalid(e.to_string()))?
+        ),
         ..Default::default()
     }
     .insert(&txn)
@@ -390,6 +415,7 @@ pub async fn info(
         overlap: p.overlap,
         instructions: p.instructions.clone(),
         instructions_html: app::markdown::render_markdown(&p.instructions),
+        quality: quality(p),
         archived: p.archived,
         render: datasets::render_hint(ds),
         progress: progress(db, p, user_id).await?,

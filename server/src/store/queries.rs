@@ -83,36 +83,116 @@ pub async fn next_for(
         .await?;
     let id = match held {
         Some(row) => Some(row.try_get::<i32>("", "id")?),
-        None => {
-            let sql = format!(
-                "SELECT q.id AS id FROM queries q WHERE q.project_id = {p1} \
-                 AND NOT EXISTS (SELECT 1 FROM assignments a WHERE a.query_id = q.id AND a.user_id = {p2} \
-                     AND (a.status <> '{LEASED}' OR a.expires_at > {p3})) \
-                 AND (SELECT COUNT(*) FROM labels l WHERE l.query_id = q.id) \
-                   + (SELECT COUNT(*) FROM assignments a WHERE a.query_id = q.id AND a.status = '{LEASED}' \
-                      AND a.expires_at > {p3} AND a.user_id <> {p2}) < {p4} \
-                 ORDER BY q.ordinal LIMIT 1",
-                p1 = ph(backend, 1),
-                p2 = ph(backend, 2),
-                p3 = ph(backend, 3),
-                p4 = ph(backend, 4)
-            );
-            let row = db
-                .query_one_raw(Statement::from_sql_and_values(
-                    backend,
-                    sql,
-                    [p.id.into(), user_id.into(), now.into(), p.overlap.into()],
-                ))
-                .await?;
-            match row {
-                Some(r) => Some(r.try_get::<i32>("", "id")?),
-                None => None,
+        None if gold_turn(db, p, user_id).await? => {
+            match unanswered_gold(db, p, user_id, now).await? {
+                Some(g) => Some(g),
+                None => fresh(db, p, user_id, now).await?,
             }
         }
+        // Gold also fills in once the ordinary queries are done, so everyone meets all of it.
+        None => match fresh(db, p, user_id, now).await? {
+            Some(q) => Some(q),
+            None => unanswered_gold(db, p, user_id, now).await?,
+        },
     };
     let Some(id) = id else { return Ok(None) };
     set_assignment(db, id, user_id, LEASED, now, now.saturating_add(lease_ms)).await?;
     Ok(Some(by_id(db, id).await?))
+}
+
+/// Whether the caller's next query should be gold: every `round(1 / gold_rate)`-th one they
+/// get, so the mix is steady and the same for everyone.
+async fn gold_turn(
+    db: &impl ConnectionTrait,
+    p: &project::Model,
+    user_id: i32,
+) -> StoreResult<bool> {
+    let rate = super::projects::quality(p).gold_rate;
+    if rate <= 0.0 {
+        return Ok(false);
+    }
+    let period = (1.0 / rate).round().max(1.0) as i64;
+    let backend = db.get_database_backend();
+    let sql = format!(
+        "SELECT COUNT(*) AS n FROM assignments a JOIN queries q ON q.id = a.query_id \
+         WHERE q.project_id = {p1} AND a.user_id = {p2} AND a.status <> '{LEASED}'",
+        p1 = ph(backend, 1),
+        p2 = ph(backend, 2)
+    );
+    let row = db
+        .query_one_raw(Statement::from_sql_and_values(
+            backend,
+            sql,
+            [p.id.into(), user_id.into()],
+        ))
+        .await?;
+    let done = row
+        .map(|r| r.try_get::<i64>("", "n"))
+        .transpose()?
+        .unwrap_or(0);
+    Ok((done + 1) % period == 0)
+}
+
+/// The first gold query the caller has not answered or skipped (gold is for everyone: no
+/// overlap limit).
+async fn unanswered_gold(
+    db: &impl ConnectionTrait,
+    p: &project::Model,
+    user_id: i32,
+    now: i64,
+) -> StoreResult<Option<i32>> {
+    let backend = db.get_database_backend();
+    let sql = format!(
+        "SELECT q.id AS id FROM queries q JOIN gold_answers g ON g.query_id = q.id \
+         WHERE q.project_id = {p1} \
+         AND NOT EXISTS (SELECT 1 FROM assignments a WHERE a.query_id = q.id AND a.user_id = {p2} \
+             AND (a.status <> '{LEASED}' OR a.expires_at > {p3})) \
+         ORDER BY q.ordinal LIMIT 1",
+        p1 = ph(backend, 1),
+        p2 = ph(backend, 2),
+        p3 = ph(backend, 3)
+    );
+    let row = db
+        .query_one_raw(Statement::from_sql_and_values(
+            backend,
+            sql,
+            [p.id.into(), user_id.into(), now.into()],
+        ))
+        .await?;
+    Ok(row.map(|r| r.try_get::<i32>("", "id")).transpose()?)
+}
+
+/// The first ordinary (not gold) query the caller has not seen, still short of the project's
+/// overlap counting labels and others' live leases.
+async fn fresh(
+    db: &impl ConnectionTrait,
+    p: &project::Model,
+    user_id: i32,
+    now: i64,
+) -> StoreResult<Option<i32>> {
+    let backend = db.get_database_backend();
+    let sql = format!(
+        "SELECT q.id AS id FROM queries q WHERE q.project_id = {p1} \
+         AND NOT EXISTS (SELECT 1 FROM gold_answers g WHERE g.query_id = q.id) \
+         AND NOT EXISTS (SELECT 1 FROM assignments a WHERE a.query_id = q.id AND a.user_id = {p2} \
+             AND (a.status <> '{LEASED}' OR a.expires_at > {p3})) \
+         AND (SELECT COUNT(*) FROM labels l WHERE l.query_id = q.id) \
+           + (SELECT COUNT(*) FROM assignments a WHERE a.query_id = q.id AND a.status = '{LEASED}' \
+              AND a.expires_at > {p3} AND a.user_id <> {p2}) < {p4} \
+         ORDER BY q.ordinal LIMIT 1",
+        p1 = ph(backend, 1),
+        p2 = ph(backend, 2),
+        p3 = ph(backend, 3),
+        p4 = ph(backend, 4)
+    );
+    let row = db
+        .query_one_raw(Statement::from_sql_and_values(
+            backend,
+            sql,
+            [p.id.into(), user_id.into(), now.into(), p.overlap.into()],
+        ))
+        .await?;
+    Ok(row.map(|r| r.try_get::<i32>("", "id")).transpose()?)
 }
 
 /// Inserts or updates the (query, user) assignment row.

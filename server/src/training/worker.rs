@@ -9,7 +9,7 @@ use crate::reward::config::{ModelKind, TrainConfig};
 use crate::reward::error::RewardError;
 use crate::reward::train::{EpochReport, train_cancellable};
 use crate::store::entities::reward_model;
-use crate::store::{datasets, labels, projects, reward_models};
+use crate::store::{datasets, gold, projects, reward_models};
 use app::wire::{EpochInfo, RewardReport};
 use sea_orm::DatabaseConnection;
 use std::ops::ControlFlow;
@@ -71,9 +71,8 @@ async fn prepare(db: &DatabaseConnection, run: &reward_model::Model) -> Result<P
     let d = datasets::by_id(db, run.dataset_id)
         .await
         .map_err(|e| e.to_string())?;
-    let rows = labels::rows(db, p.id, None)
-        .await
-        .map_err(|e| e.to_string())?;
+    // Labels of annotators flagged by the gold filter do not train.
+    let rows = gold::usable_rows(db, &p).await.map_err(|e| e.to_string())?;
     let mut specs = Vec::with_capacity(rows.len());
     for r in &rows {
         let value: serde_json::Value =

@@ -2,6 +2,7 @@
 //! PostgreSQL where a server answers on 127.0.0.1:5432), run through the real migrations.
 
 mod auth;
+mod crowd;
 mod datasets;
 mod export;
 mod feedback;

@@ -24,6 +24,9 @@ pub struct Model {
     /// JSON [`app::wire::FeedbackConfig`].
     #[sea_orm(column_type = "Text")]
     pub feedback_config: String,
+    /// JSON [`app::wire::QualitySettings`].
+    #[sea_orm(column_type = "Text")]
+    pub quality: String,
 }
 
 #[derive(Copy, Clone, Debug, EnumIter, DeriveRelation)]

@@ -1,0 +1,215 @@
+//! The paper's ex-ante filter end to end: gold queries with expert (script teacher) answers are
+//! mixed into the queues; careful and careless simulated annotators label; the careless ones fall
+//! under the accuracy threshold, are paused, and their labels leave the export, so agreement
+//! with gold rises — printed as the paper's naive / +filter comparison.
+
+use crate::helpers::*;
+use rand::{Rng, SeedableRng};
+use reqwest::StatusCode;
+use serde_json::{Value, json};
+
+/// The script teacher: the segment with the larger true return is better.
+async fn teacher(app: &TestApp, q: i64) -> Value {
+    let (s, segs) = get(&app.admin, app.at(&format!("/api/v1/queries/{q}/segments"))).await;
+    assert_eq!(s, StatusCode::OK);
+    let ret = |i: usize| -> f32 { f32s(&segs["segments"][i]["rewards"]).iter().sum() };
+    let (a, b) = (ret(0), ret(1));
+    if (a - b).abs() < 1e-6 {
+        json!([0.5, 0.5])
+    } else if a > b {
+        json!([1, 0])
+    } else {
+        json!([0, 1])
+    }
+}
+
+fn flip(v: &Value) -> Value {
+    if v == &json!([1, 0]) {
+        json!([0, 1])
+    } else {
+        json!([1, 0])
+    }
+}
+
+#[tokio::test]
+async fn gold_filter_flags_careless_annotators_and_cleans_the_export() {
+    let app = spawn(Backend::Sqlite).await.unwrap();
+    let (s, p) = post(
+        &app.admin,
+        app.at("/api/v1/projects"),
+        json!({"name": "filtered", "dataset_id": 1, "segment_length": 25, "num_queries": 40,
+            "overlap": 2, "quality": {"gold_rate": 0.25, "accuracy_threshold": 0.7,
+            "min_gold": 5, "pause_below": true}}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED, "{p}");
+    let pid = p["id"].as_i64().unwrap();
+    assert_eq!(p["quality"]["min_gold"], 5);
+    let (s, e) = post(
+        &app.admin,
+        app.at("/api/v1/projects"),
+        json!({"name": "bad", "dataset_id": 1, "segment_length": 25, "num_queries": 4,
+            "quality": {"gold_rate": 2.0}}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{e}");
+
+    // Ten gold queries answered by the teacher, the expert stand-in.
+    let first = get(&app.admin, app.at(&format!("/api/v1/projects/{pid}/next")))
+        .await
+        .1["query"]["id"]
+        .as_i64()
+        .unwrap();
+    let r = app
+        .admin
+        .post(app.at(&format!("/api/v1/queries/{first}/skip")))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::NO_CONTENT);
+    let mut gold = Vec::new();
+    for q in first..first + 10 {
+        gold.push(json!({"query_id": q, "label": teacher(&app, q).await}));
+    }
+    let put = |body: Value| {
+        let req = app
+            .admin
+            .put(app.at(&format!("/api/v1/projects/{pid}/gold")))
+            .json(&body);
+        async move {
+            let r = req.send().await.unwrap();
+            (r.status(), r.json::<Value>().await.unwrap_or(Value::Null))
+        }
+    };
+    let (s, e) = put(json!({"gold": [{"query_id": first, "label": [2, 0]}]})).await;
+    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{e}");
+    let (s, r) = put(json!({"gold": gold})).await;
+    assert_eq!(s, StatusCode::OK, "{r}");
+    assert_eq!(r["stored"], 10);
+    // One more by JSONL import, then taken out again.
+    let r = app
+        .admin
+        .post(app.at(&format!("/api/v1/projects/{pid}/gold/import")))
+        .body(format!(
+            "{{\"query_id\": {}, \"label\": [1, 0]}}\n",
+            first + 10
+        ))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::OK);
+    let (s, _) = put(json!({"gold": [{"query_id": first + 10, "label": null}]})).await;
+    assert_eq!(s, StatusCode::OK);
+    let (_, list) = get(&app.admin, app.at(&format!("/api/v1/projects/{pid}/gold"))).await;
+    assert_eq!(list.as_array().unwrap().len(), 10);
+
+    // Three careful annotators (10 % wrong) and two careless ones (60 % wrong).
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+    let crowd: Vec<(String, f64)> = [
+        ("careful-1", 0.1),
+        ("careful-2", 0.1),
+        ("careful-3", 0.1),
+        ("careless-1", 0.6),
+        ("careless-2", 0.6),
+    ]
+    .iter()
+    .map(|(n, e)| (n.to_string(), *e))
+    .collect();
+    let mut gold_seen = std::collections::HashMap::<String, usize>::new();
+    let gold_ids: std::collections::HashSet<i64> = (first..first + 10).collect();
+    let mut paused = std::collections::HashMap::<String, bool>::new();
+    for (name, noise) in &crowd {
+        let c = app.annotator(name, &[pid]).await;
+        loop {
+            let (s, n) = get(&c, app.at(&format!("/api/v1/projects/{pid}/next"))).await;
+            assert_eq!(s, StatusCode::OK);
+            if n["paused"] == true {
+                paused.insert(name.clone(), true);
+                break;
+            }
+            let Some(q) = n["query"]["id"].as_i64() else {
+                break;
+            };
+            *gold_seen.entry(name.clone()).or_default() += usize::from(gold_ids.contains(&q));
+            let truth = teacher(&app, q).await;
+            let answer = if rng.gen_bool(*noise) {
+                flip(&truth)
+            } else {
+                truth
+            };
+            let (s, l) = post(
+                &c,
+                app.at(&format!("/api/v1/queries/{q}/labels")),
+                json!({"label": answer}),
+            )
+            .await;
+            assert_eq!(s, StatusCode::CREATED, "{l}");
+        }
+    }
+    // Every careful annotator met all of the gold, mixed in along the way.
+    for n in ["careful-1", "careful-2", "careful-3"] {
+        assert_eq!(gold_seen[n], 10, "{n}: {gold_seen:?}");
+    }
+
+    let (s, report) = get(
+        &app.admin,
+        app.at(&format!("/api/v1/projects/{pid}/quality")),
+    )
+    .await;
+    assert_eq!(s, StatusCode::OK, "{report}");
+    let by = |n: &str| {
+        report["annotators"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|a| a["name"] == n)
+            .cloned()
+            .unwrap()
+    };
+    for (name, noise) in &crowd {
+        let a = by(name);
+        let careless = *noise > 0.5;
+        assert_eq!(a["flagged"], careless, "{a}");
+        assert_eq!(a["paused"], careless, "{a}");
+        assert_eq!(
+            paused.get(name).copied().unwrap_or(false),
+            careless,
+            "{name}"
+        );
+    }
+    let (all, kept) = (
+        report["accuracy_all"].as_f64().unwrap(),
+        report["accuracy_kept"].as_f64().unwrap(),
+    );
+    println!(
+        "agreement with gold (script teacher): naive {:.1} % → with the ex-ante filter {:.1} %",
+        100.0 * all,
+        100.0 * kept
+    );
+    assert!(
+        kept > all + 0.1,
+        "filtering must raise agreement: {all} → {kept}"
+    );
+
+    // The export leaves the flagged annotators out unless asked for them.
+    let export = |q: &str| {
+        let req = app
+            .admin
+            .get(app.at(&format!("/api/v1/projects/{pid}/export?format=jsonl{q}")));
+        async move { req.send().await.unwrap().text().await.unwrap() }
+    };
+    let clean = export("").await;
+    assert!(
+        !clean.contains("careless"),
+        "flagged labels left in the export"
+    );
+    assert!(clean.contains("careful-1"));
+    let everything = export("&include_flagged=true").await;
+    assert!(everything.contains("careless-1") && everything.contains("careless-2"));
+    // Annotators may not read the gold set or the report.
+    let c = app.annotator("peeker", &[pid]).await;
+    let (s, _) = get(&c, app.at(&format!("/api/v1/projects/{pid}/gold"))).await;
+    assert_eq!(s, StatusCode::FORBIDDEN);
+    let (s, _) = get(&c, app.at(&format!("/api/v1/projects/{pid}/quality"))).await;
+    assert_eq!(s, StatusCode::FORBIDDEN);
+}
