@@ -60,6 +60,12 @@ pub struct Current {
     pub plan: Arc<Plan>,
 }
 
+/// Shown to an annotator the gold filter has paused.
+#[cfg(feature = "hydrate")]
+const PAUSED: &str = "This project is paused for you: too many of your answers to its check \
+     questions differed from the experts'. Please read the instructions again and contact the \
+     project's admin.";
+
 /// The query to show after the one on screen, fetched while the annotator works on that one.
 #[cfg_attr(not(feature = "hydrate"), allow(dead_code))]
 struct Prefetched {
@@ -563,9 +569,13 @@ impl Annotator {
                 return;
             }
             match result {
-                Ok((progress, next)) => {
+                Ok((progress, paused, next)) => {
                     self.progress.set(Some(progress));
                     match next {
+                        None if paused => self.phase.set(Phase::Failed {
+                            message: PAUSED.into(),
+                            query_id: None,
+                        }),
                         None => self.phase.set(Phase::Done),
                         Some(next) => self.show(next.map(Arc::new)),
                     }
@@ -635,7 +645,7 @@ impl Annotator {
         if let Some(project_id) = self.project_id.get_untracked() {
             leptos::task::spawn_local(async move {
                 // A failed prefetch costs nothing: the query is fetched when it is needed.
-                let Ok((_, Some(next))) = fetch_next(project_id, Some(after)).await else {
+                let Ok((_, _, Some(next))) = fetch_next(project_id, Some(after)).await else {
                     return;
                 };
                 if self.epoch.try_get_value().is_some()
@@ -757,7 +767,14 @@ fn new_key() -> String {
 async fn fetch_next(
     project_id: i32,
     after: Option<i32>,
-) -> Result<(ProjectProgress, Option<Result<Current, (i32, String)>>), crate::api::ApiError> {
+) -> Result<
+    (
+        ProjectProgress,
+        bool,
+        Option<Result<Current, (i32, String)>>,
+    ),
+    crate::api::ApiError,
+> {
     use crate::api::get_json;
     use crate::wire::{NextQuery, QuerySegments};
     let url = match after {
@@ -766,13 +783,14 @@ async fn fetch_next(
     };
     let next: NextQuery = get_json(&url).await?;
     let Some(query) = next.query else {
-        return Ok((next.progress, None));
+        return Ok((next.progress, next.paused, None));
     };
     let segments: QuerySegments =
         get_json(&format!("/api/v1/queries/{}/segments", query.id)).await?;
     let query_id = query.id;
     Ok((
         next.progress,
+        false,
         Some(prepare(query, segments).map_err(|m| (query_id, m))),
     ))
 }
