@@ -62,12 +62,18 @@ fn rand_suffix() -> String {
 }
 
 pub async fn spawn(backend: Backend) -> Option<TestApp> {
+    spawn_with(backend, |_| {}).await
+}
+
+/// `spawn` with settings changed by `tweak` (e.g. a short lease).
+pub async fn spawn_with(backend: Backend, tweak: impl FnOnce(&mut Settings)) -> Option<TestApp> {
     let dir = tempfile::tempdir().unwrap();
     let db_url = fresh_database(backend, dir.path()).await?;
     let mut settings = Settings::new(db_url.clone());
     settings.addr = "127.0.0.1:0".parse().unwrap();
     settings.admin_password = Some(ADMIN_PASSWORD.into());
     settings.site_root = dir.path().join("site");
+    tweak(&mut settings);
     let app = Application::build(settings).await.expect("build app");
     let url = format!("http://{}", app.addr());
     tokio::spawn(app.run_until_stopped());

@@ -416,3 +416,42 @@ async fn concurrent_annotators_never_push_a_query_past_its_overlap() {
     .await;
     assert_eq!(labels.as_array().unwrap().len(), 40);
 }
+
+/// A lease that runs out gives the query back: someone else gets it, and the one who abandoned
+/// it cannot push it past its overlap afterwards.
+#[tokio::test]
+async fn expired_leases_return_abandoned_queries() {
+    let app = spawn_with(Backend::Sqlite, |s| {
+        s.lease_ttl = std::time::Duration::from_millis(800)
+    })
+    .await
+    .unwrap();
+    let pid = app.demo_project().await["id"].as_i64().unwrap();
+    let next = |c: &reqwest::Client| {
+        let (c, url) = (c.clone(), app.at(&format!("/api/v1/projects/{pid}/next")));
+        async move { get(&c, url).await.1["query"]["id"].as_i64().unwrap() }
+    };
+    let (a, b, c) = (
+        app.annotator("a1", &[pid]).await,
+        app.annotator("b1", &[pid]).await,
+        app.annotator("c1", &[pid]).await,
+    );
+    let q = next(&a).await;
+    assert_ne!(next(&b).await, q, "held by a");
+    tokio::time::sleep(std::time::Duration::from_millis(1000)).await;
+    assert_eq!(next(&c).await, q, "a's lease ran out: the query is back");
+    let (s, _) = post(
+        &c,
+        app.at(&format!("/api/v1/queries/{q}/labels")),
+        serde_json::json!({"label": [1, 0]}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED);
+    let (s, e) = post(
+        &a,
+        app.at(&format!("/api/v1/queries/{q}/labels")),
+        serde_json::json!({"label": [0, 1]}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::CONFLICT, "{e}");
+}
