@@ -5,7 +5,7 @@ use super::queries::accessible_query;
 use super::{ApiJson, ApiPath, ApiQuery};
 use crate::auth::{Admin, CurrentUser};
 use crate::error::{ApiError, ApiResult};
-use crate::export::{clean_offline, jsonl};
+use crate::export::{aggregated, clean_offline, jsonl};
 use crate::sampler::segment_fits;
 use crate::state::AppState;
 use crate::store::labels::{IdempotencyKey, ImportItem, ImportSummary};
@@ -201,6 +201,9 @@ pub struct ExportParams {
     /// Also the labels of annotators flagged by the gold filter.
     #[serde(default)]
     include_flagged: bool,
+    /// `majority` or `dawid-skene`: one line per query instead of one per label (JSONL).
+    #[serde(default)]
+    aggregate: Option<String>,
 }
 
 fn jsonl_format() -> String {
@@ -223,7 +226,20 @@ pub async fn export_labels(
     };
     match params.format.as_str() {
         "jsonl" => {
-            let body = jsonl::write(&rows);
+            let body = match &params.aggregate {
+                None => jsonl::write(&rows),
+                Some(m) => {
+                    let method = aggregated::Method::parse(m).map_err(ApiError::Unprocessable)?;
+                    let kind = projects::feedback_type(&p);
+                    let k = match kind {
+                        FeedbackType::Evaluative => {
+                            projects::feedback_config(&p).rating_levels.len()
+                        }
+                        _ => 3,
+                    };
+                    aggregated::write(kind, k, method, &rows).map_err(ApiError::Unprocessable)?
+                }
+            };
             let disposition = format!("attachment; filename=\"project_{}_labels.jsonl\"", p.id);
             Ok((
                 [

@@ -358,6 +358,45 @@ async fn agreement_report_measures_annotators() {
         .unwrap();
     assert_eq!(c["with_others_majority"], 0.25);
     assert!(r["fleiss_kappa"].is_number() && r["krippendorff_alpha"].is_number());
+
+    // Aggregated exports: one line per query.
+    for method in ["majority", "dawid-skene"] {
+        let r = app
+            .admin
+            .get(app.at(&format!(
+                "/api/v1/projects/{pid}/export?format=jsonl&aggregate={method}"
+            )))
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(r.status(), StatusCode::OK);
+        let lines: Vec<serde_json::Value> = r
+            .text()
+            .await
+            .unwrap()
+            .lines()
+            .map(|l| serde_json::from_str(l).unwrap())
+            .collect();
+        assert_eq!(lines.len(), 4, "{lines:?}");
+        let want = [[1.0, 0.0], [0.0, 1.0], [1.0, 0.0], [0.5, 0.5]];
+        for (l, w) in lines.iter().zip(want) {
+            assert_eq!(l["label"], serde_json::json!(w), "{method}: {l}");
+            assert_eq!(l["votes"], 3);
+            assert_eq!(l["aggregate"], method);
+            assert!(l["start_1"].is_number());
+        }
+        assert_eq!(lines[0]["agreement"], 0.667);
+        assert_eq!(lines[3]["agreement"], 1.0);
+    }
+    let r = app
+        .admin
+        .get(app.at(&format!(
+            "/api/v1/projects/{pid}/export?format=jsonl&aggregate=mean"
+        )))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
 }
 
 /// Twelve annotators work a project of 20 queries with overlap 2 at the same time against the
