@@ -498,6 +498,9 @@ pub struct PredictResponse {
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
 pub struct Agreement {
     pub categories: Vec<String>,
+    /// Answers per category over every unit (how often ties are used, say).
+    #[serde(default)]
+    pub distribution: Vec<usize>,
     pub labels: usize,
     /// Units with at least two answers.
     pub units: usize,

@@ -82,6 +82,7 @@ pub fn summarize(
         .iter()
         .filter(|c| c.iter().sum::<usize>() >= 2)
         .count();
+    out.distribution = (0..k).map(|c| counts.iter().map(|u| u[c]).sum()).collect();
     out.percent_agreement = agreement::percent_agreement(&counts);
     out.fleiss_kappa = agreement::fleiss_kappa(&counts);
     out.krippendorff_alpha = agreement::krippendorff_alpha(&counts);
@@ -177,6 +178,7 @@ mod tests {
         let cats = COMPARATIVE_CATEGORIES.map(String::from).to_vec();
         let s = summarize(FeedbackType::Comparative, cats, &labels);
         assert_eq!((s.labels, s.units), (13, 4));
+        assert_eq!(s.distribution, vec![6, 3, 4]);
         assert_eq!(s.percent_agreement, Some(0.5));
         let ab = s.pairs.iter().find(|p| p.a == "a" && p.b == "b").unwrap();
         assert_eq!((ab.shared, ab.cohen_kappa), (4, Some(1.0)));

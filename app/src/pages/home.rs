@@ -109,6 +109,8 @@ fn ProjectCard(project: ProjectInfo, is_admin: Signal<bool>) -> impl IntoView {
                         <a download id=format!("export-clean-{id}") href=format!("/api/v1/projects/{id}/export?format=clean-offline-rlhf")>
                             "Clean Offline RLHF (zip)"
                         </a>
+                        " · "
+                        <a id=format!("crowd-{id}") href=format!("/projects/{id}/crowd")>"Crowd quality"</a>
                     </p>
                 </div>
             </Show>

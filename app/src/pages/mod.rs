@@ -1,11 +1,13 @@
 //! The routed pages.
 
 pub mod annotate;
+pub mod crowd;
 pub mod home;
 pub mod login;
 pub mod models;
 
 pub use annotate::AnnotatePage;
+pub use crowd::CrowdPage;
 pub use home::HomePage;
 pub use login::{LoginPage, safe_next};
 pub use models::{ModelPage, ModelsPage};

@@ -1,0 +1,253 @@
+//! `/projects/:id/crowd`: the crowd's quality for admins — each annotator's accuracy on the gold
+//! queries against the project's threshold (a bar chart and a table), who is flagged or paused,
+//! how much the ex-ante filter raises agreement with the experts, and inter-annotator agreement
+//! with the label distribution.
+
+use leptos::prelude::*;
+use leptos_meta::Title;
+use leptos_router::hooks::use_params_map;
+
+use super::models::{Access, AccessNotice, access};
+use crate::components::{CurrentUser, TopBar};
+use crate::wire::{Agreement, ProjectInfo, QualityReport};
+
+type Loaded<T> = RwSignal<Option<Result<T, String>>>;
+
+/// `12.3 %`, or a dash when there is nothing to show.
+pub fn percent(v: Option<f64>) -> String {
+    v.map_or_else(|| "—".into(), |v| format!("{:.1} %", 100.0 * v))
+}
+
+fn number(v: Option<f64>) -> String {
+    v.map_or_else(|| "—".into(), |v| format!("{v:.3}"))
+}
+
+#[component]
+pub fn CrowdPage() -> impl IntoView {
+    let current = CurrentUser::use_context();
+    let params = use_params_map();
+    let id = move || params.with(|p| p.get("id").and_then(|v| v.parse::<i32>().ok()));
+    let project: Loaded<ProjectInfo> = RwSignal::new(None);
+    let quality: Loaded<QualityReport> = RwSignal::new(None);
+    let agreement: Loaded<Agreement> = RwSignal::new(None);
+    let started = StoredValue::new(false);
+    Effect::new(move || {
+        let Some(pid) = id() else { return };
+        if !current.is_admin() || started.get_value() {
+            return;
+        }
+        started.set_value(true);
+        #[cfg(feature = "hydrate")]
+        {
+            use crate::api::get_json;
+            leptos::task::spawn_local(async move {
+                let r = get_json::<ProjectInfo>(&format!("/api/v1/projects/{pid}")).await;
+                project.try_set(Some(r.map_err(|e| e.message())));
+            });
+            leptos::task::spawn_local(async move {
+                let r = get_json::<QualityReport>(&format!("/api/v1/projects/{pid}/quality")).await;
+                quality.try_set(Some(r.map_err(|e| e.message())));
+            });
+            leptos::task::spawn_local(async move {
+                let r = get_json::<Agreement>(&format!("/api/v1/projects/{pid}/agreement")).await;
+                agreement.try_set(Some(r.map_err(|e| e.message())));
+            });
+        }
+        #[cfg(not(feature = "hydrate"))]
+        let _ = pid;
+    });
+    let name = move || {
+        project.with(|p| match p {
+            Some(Ok(p)) => p.name.clone(),
+            _ => String::new(),
+        })
+    };
+    view! {
+        <Title text="Crowd quality · Uni-RLHF"/>
+        <TopBar/>
+        <main class="page" id="crowd">
+            <p class="crumbs"><a href="/">"Projects"</a>" / "{name}</p>
+            <h1>"Crowd quality"</h1>
+            {move || match access(current) {
+                Access::Admin => view! {
+                    <QualitySection quality/>
+                    <AgreementSection agreement/>
+                }
+                .into_any(),
+                other => view! { <AccessNotice access=other/> }.into_any(),
+            }}
+        </main>
+    }
+}
+
+#[component]
+fn QualitySection(quality: Loaded<QualityReport>) -> impl IntoView {
+    move || match quality.get() {
+        None => view! { <p class="muted">"Loading…"</p> }.into_any(),
+        Some(Err(e)) => view! { <p class="error">{e}</p> }.into_any(),
+        Some(Ok(q)) => {
+            let threshold = q.settings.accuracy_threshold;
+            let summary = if q.gold_queries == 0 {
+                "No gold queries yet: mark some with expert answers (PUT /api/v1/projects/{id}/gold) \
+                 to measure the annotators."
+                    .to_string()
+            } else {
+                format!(
+                    "{} gold queries, {} of an annotator's queries. Agreement with the experts: {} for every answer, {} after the filter.",
+                    q.gold_queries,
+                    if q.settings.gold_rate > 0.0 {
+                        format!("1 in {}", (1.0 / q.settings.gold_rate).round() as i64)
+                    } else {
+                        "none".to_string()
+                    },
+                    percent(q.accuracy_all),
+                    percent(q.accuracy_kept),
+                )
+            };
+            let rows = q.annotators.clone();
+            view! {
+                <section class="panel" id="quality">
+                    <h2>"Accuracy on gold"</h2>
+                    <p id="quality-summary">{summary}</p>
+                    <AccuracyChart report=q.clone()/>
+                    <table class="table" id="quality-table">
+                        <thead>
+                            <tr>
+                                <th>"Annotator"</th><th>"Labels"</th><th>"Gold answered"</th>
+                                <th>"Accuracy"</th><th>"Status"</th>
+                            </tr>
+                        </thead>
+                        <tbody>
+                            {rows.into_iter().map(|a| {
+                                let status = if a.paused {
+                                    "paused"
+                                } else if a.flagged {
+                                    "flagged: labels excluded"
+                                } else if (a.gold_answered as u32) < q.settings.min_gold {
+                                    "not judged yet"
+                                } else {
+                                    "ok"
+                                };
+                                view! {
+                                    <tr class:flagged=a.flagged data-annotator=a.name.clone()>
+                                        <td>{a.name.clone()}</td>
+                                        <td>{a.labels}</td>
+                                        <td>{a.gold_answered}</td>
+                                        <td>{percent(a.accuracy)}</td>
+                                        <td class="status-cell">{status}</td>
+                                    </tr>
+                                }
+                            }).collect_view()}
+                        </tbody>
+                    </table>
+                    <p class="muted">{format!(
+                        "Threshold {:.0} % after {} gold answers{}.",
+                        100.0 * threshold,
+                        q.settings.min_gold,
+                        if q.settings.pause_below { "; flagged annotators are paused" } else { "" }
+                    )}</p>
+                </section>
+            }
+            .into_any()
+        }
+    }
+}
+
+/// Horizontal bars of accuracy on gold per annotator, with the threshold as a line: the ones
+/// left of it are flagged.
+#[component]
+fn AccuracyChart(report: QualityReport) -> impl IntoView {
+    let rows: Vec<_> = report
+        .annotators
+        .iter()
+        .filter(|a| a.accuracy.is_some())
+        .cloned()
+        .collect();
+    if rows.is_empty() {
+        return ().into_any();
+    }
+    let (label_w, bar_w, row_h) = (140.0, 420.0, 26.0);
+    let height = rows.len() as f64 * row_h + 34.0;
+    let x = move |v: f64| label_w + v.clamp(0.0, 1.0) * bar_w;
+    let t = report.settings.accuracy_threshold;
+    view! {
+        <svg class="chart" id="accuracy-chart" viewBox=format!("0 0 {} {height}", label_w + bar_w + 60.0)
+            role="img" aria-labelledby="accuracy-chart-title">
+            {leptos::svg::title().id("accuracy-chart-title").child("Accuracy on gold per annotator, with the threshold")}
+            {rows.into_iter().enumerate().map(|(i, a)| {
+                let y = 8.0 + i as f64 * row_h;
+                let acc = a.accuracy.unwrap_or(0.0);
+                view! {
+                    <g class:flagged=a.flagged>
+                        <text x=label_w - 8.0 y=y + 15.0 text-anchor="end" class="bar-label">{a.name.clone()}</text>
+                        <rect x=label_w y=y width=(x(acc) - label_w).max(1.0) height=row_h - 8.0
+                            class=if a.flagged { "bar bar-bad" } else { "bar bar-good" }></rect>
+                        <text x=x(acc) + 6.0 y=y + 15.0 class="bar-value">{percent(Some(acc))}</text>
+                    </g>
+                }
+            }).collect_view()}
+            <line x1=x(t) x2=x(t) y1="2" y2=height - 22.0 class="threshold"></line>
+            <text x=x(t) y=height - 8.0 text-anchor="middle" class="bar-label">
+                {format!("threshold {:.0} %", 100.0 * t)}
+            </text>
+        </svg>
+    }
+    .into_any()
+}
+
+#[component]
+fn AgreementSection(agreement: Loaded<Agreement>) -> impl IntoView {
+    move || match agreement.get() {
+        None => ().into_any(),
+        Some(Err(e)) => view! { <p class="error">{e}</p> }.into_any(),
+        Some(Ok(a)) => {
+            let total: usize = a.distribution.iter().sum::<usize>().max(1);
+            let bars: Vec<(String, usize)> = a
+                .categories
+                .iter()
+                .cloned()
+                .zip(a.distribution.iter().copied())
+                .collect();
+            view! {
+                <section class="panel" id="agreement">
+                    <h2>"Agreement between annotators"</h2>
+                    {a.note.clone().map(|n| view! { <p class="muted">{n}</p> })}
+                    <dl class="facts">
+                        <div><dt>"Units answered twice or more"</dt><dd>{a.units}</dd></div>
+                        <div><dt>"Percent agreement"</dt><dd id="percent-agreement">{percent(a.percent_agreement)}</dd></div>
+                        <div><dt>"Fleiss' κ"</dt><dd id="fleiss">{number(a.fleiss_kappa)}</dd></div>
+                        <div><dt>"Krippendorff's α"</dt><dd id="alpha">{number(a.krippendorff_alpha)}</dd></div>
+                    </dl>
+                    <h3>"Answers"</h3>
+                    <svg class="chart" id="distribution-chart" viewBox="0 0 560 120" role="img"
+                        aria-label="How often each answer was given">
+                        {bars.iter().enumerate().map(|(i, (name, n))| {
+                            let w = 440.0 * *n as f64 / total as f64;
+                            let y = 6.0 + i as f64 * 26.0;
+                            view! {
+                                <text x="92" y=y + 15.0 text-anchor="end" class="bar-label">{name.clone()}</text>
+                                <rect x="100" y=y width=w.max(1.0) height="18" class="bar bar-good"></rect>
+                                <text x=106.0 + w y=y + 15.0 class="bar-value">{n.to_string()}</text>
+                            }
+                        }).collect_view()}
+                    </svg>
+                    <h3>"Pairs (Cohen's κ)"</h3>
+                    <table class="table" id="pairs-table">
+                        <thead><tr><th>"Annotators"</th><th>"Shared"</th><th>"Agree"</th><th>"κ"</th></tr></thead>
+                        <tbody>
+                            {a.pairs.iter().map(|p| view! {
+                                <tr>
+                                    <td>{format!("{} · {}", p.a, p.b)}</td>
+                                    <td>{p.shared}</td>
+                                    <td>{percent(p.agreement)}</td>
+                                    <td>{number(p.cohen_kappa)}</td>
+                                </tr>
+                            }).collect_view()}
+                        </tbody>
+                    </table>
+                </section>
+            }
+            .into_any()
+        }
+    }
+}
