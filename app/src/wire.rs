@@ -535,3 +535,29 @@ pub struct AnnotatorAgreement {
     /// The Dawid–Skene estimate of this annotator's chance of answering right.
     pub dawid_skene_accuracy: Option<f64>,
 }
+
+/// One expert example as an admin sets it: a query of the project, the expert's answer (in the
+/// type's encoding) and why (Markdown).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct ExampleItem {
+    pub query_id: i32,
+    pub label: serde_json::Value,
+    #[serde(default)]
+    pub analysis: String,
+}
+
+/// Body of `PUT /api/v1/projects/{id}/examples`: the whole list, in the order to show it.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct PutExamples {
+    pub examples: Vec<ExampleItem>,
+}
+
+/// An expert example as annotators see it (`GET /api/v1/projects/{id}/examples`).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct ExpertExample {
+    pub query: QueryInfo,
+    pub label: serde_json::Value,
+    pub analysis: String,
+    /// The analysis as sanitized HTML, rendered by the server.
+    pub analysis_html: String,
+}

@@ -60,6 +60,10 @@ pub fn api_router(state: &AppState) -> Router<AppState> {
             get(labels::list_gold).put(labels::put_gold),
         )
         .route("/projects/{id}/gold/import", post(labels::import_gold))
+        .route(
+            "/projects/{id}/examples",
+            get(labels::list_examples).put(labels::put_examples),
+        )
         .route("/projects/{id}/labels/import", post(labels::import_labels))
         .route("/projects/{id}/export", get(labels::export_labels))
         .route("/queries/{id}", get(queries::get_query))

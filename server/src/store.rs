@@ -4,6 +4,7 @@
 pub mod bootstrap;
 pub mod datasets;
 pub mod entities;
+pub mod examples;
 pub mod gold;
 pub mod labels;
 pub mod projects;

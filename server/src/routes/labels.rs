@@ -9,10 +9,11 @@ use crate::export::{aggregated, clean_offline, jsonl};
 use crate::sampler::segment_fits;
 use crate::state::AppState;
 use crate::store::labels::{IdempotencyKey, ImportItem, ImportSummary};
-use crate::store::{datasets, gold, labels, projects};
+use crate::store::{datasets, examples, gold, labels, projects};
 use crate::{crowd, feedback};
 use app::wire::{
-    Agreement, FeedbackType, GoldItem, LabelInfo, LabelRequest, PutGold, QualityReport,
+    Agreement, ExpertExample, FeedbackType, GoldItem, LabelInfo, LabelRequest, PutExamples,
+    PutGold, QualityReport,
 };
 use axum::Json;
 use axum::extract::State;
@@ -136,6 +137,29 @@ pub async fn list_gold(
         .collect();
     items.sort_by_key(|g| g.query_id);
     Ok(Json(items))
+}
+
+/// `PUT /api/v1/projects/{id}/examples` (admin): the expert examples annotators see with the
+/// instructions (replaces the list; examples never come up as queries to label).
+pub async fn put_examples(
+    State(state): State<AppState>,
+    _admin: Admin,
+    ApiPath(id): ApiPath<i32>,
+    ApiJson(body): ApiJson<PutExamples>,
+) -> ApiResult<Json<serde_json::Value>> {
+    let p = projects::by_id(&state.db, id).await?;
+    let stored = examples::put(&state.db, &p, body.examples).await?;
+    Ok(Json(serde_json::json!({ "stored": stored })))
+}
+
+/// `GET /api/v1/projects/{id}/examples` (admin, members).
+pub async fn list_examples(
+    State(state): State<AppState>,
+    user: CurrentUser,
+    ApiPath(id): ApiPath<i32>,
+) -> ApiResult<Json<Vec<ExpertExample>>> {
+    let p = accessible(&state, &user, id).await?;
+    Ok(Json(examples::list(&state.db, &p).await?))
 }
 
 /// `GET /api/v1/projects/{id}/quality` (admin): each annotator's accuracy on gold against the

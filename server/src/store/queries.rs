@@ -174,6 +174,7 @@ async fn fresh(
     let sql = format!(
         "SELECT q.id AS id FROM queries q WHERE q.project_id = {p1} \
          AND NOT EXISTS (SELECT 1 FROM gold_answers g WHERE g.query_id = q.id) \
+         AND NOT EXISTS (SELECT 1 FROM expert_examples e WHERE e.query_id = q.id) \
          AND NOT EXISTS (SELECT 1 FROM assignments a WHERE a.query_id = q.id AND a.user_id = {p2} \
              AND (a.status <> '{LEASED}' OR a.expires_at > {p3})) \
          AND (SELECT COUNT(*) FROM labels l WHERE l.query_id = q.id) \

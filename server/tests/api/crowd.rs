@@ -213,3 +213,75 @@ async fn gold_filter_flags_careless_annotators_and_cleans_the_export() {
     let (s, _) = get(&c, app.at(&format!("/api/v1/projects/{pid}/quality"))).await;
     assert_eq!(s, StatusCode::FORBIDDEN);
 }
+
+/// Expert examples: the admin answers and explains two queries; annotators read them (analysis
+/// rendered safely) and never get them to label.
+#[tokio::test]
+async fn expert_examples_are_shown_and_kept_out_of_queues() {
+    let app = spawn(Backend::Sqlite).await.unwrap();
+    let (s, p) = post(
+        &app.admin,
+        app.at("/api/v1/projects"),
+        json!({"name": "taught", "dataset_id": 1, "segment_length": 20, "num_queries": 5}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED, "{p}");
+    let pid = p["id"].as_i64().unwrap();
+    let (_, n) = get(&app.admin, app.at(&format!("/api/v1/projects/{pid}/next"))).await;
+    let first = n["query"]["id"].as_i64().unwrap();
+    let put = |c: &reqwest::Client, body: Value| {
+        let req = c
+            .put(app.at(&format!("/api/v1/projects/{pid}/examples")))
+            .json(&body);
+        async move {
+            let r = req.send().await.unwrap();
+            (r.status(), r.json::<Value>().await.unwrap_or(Value::Null))
+        }
+    };
+    let (s, e) = put(
+        &app.admin,
+        json!({"examples": [{"query_id": first, "label": [3, 0]}]}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{e}");
+    let (s, r) = put(
+        &app.admin,
+        json!({"examples": [
+            {"query_id": first, "label": [1, 0], "analysis": "The **left** dot reaches the ring. <script>x()</script>"},
+            {"query_id": first + 1, "label": [0.5, 0.5], "analysis": "Both stop short: *equal*."},
+        ]}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::OK, "{r}");
+    let a = app.annotator("learner", &[pid]).await;
+    let (s, _) = put(&a, json!({"examples": []})).await;
+    assert_eq!(s, StatusCode::FORBIDDEN);
+    let (s, list) = get(&a, app.at(&format!("/api/v1/projects/{pid}/examples"))).await;
+    assert_eq!(s, StatusCode::OK);
+    let list = list.as_array().unwrap();
+    assert_eq!(list.len(), 2);
+    assert_eq!(list[0]["query"]["id"], first);
+    assert_eq!(list[0]["label"], json!([1.0, 0.0]));
+    let html = list[0]["analysis_html"].as_str().unwrap();
+    assert!(
+        html.contains("<strong>left</strong>") && !html.contains("<script>"),
+        "{html}"
+    );
+    let mut seen = Vec::new();
+    loop {
+        let (_, n) = get(&a, app.at(&format!("/api/v1/projects/{pid}/next"))).await;
+        let Some(q) = n["query"]["id"].as_i64() else {
+            break;
+        };
+        seen.push(q);
+        let (s, _) = post(
+            &a,
+            app.at(&format!("/api/v1/queries/{q}/labels")),
+            json!({"label": [1, 0]}),
+        )
+        .await;
+        assert_eq!(s, StatusCode::CREATED);
+    }
+    assert_eq!(seen.len(), 3, "{seen:?}");
+    assert!(!seen.contains(&first) && !seen.contains(&(first + 1)));
+}

@@ -5,6 +5,7 @@
 mod attribute;
 pub mod boxes;
 pub mod choice;
+mod examples;
 mod keypoint;
 mod task;
 mod visual;
@@ -924,6 +925,8 @@ fn ProjectView(project: ProjectInfo, ann: Annotator) -> impl IntoView {
             <p id="progress" class="progress-line" aria-live="polite">{progress_text}</p>
         </div>
         <Instructions project_id=project.id html=project.instructions_html.clone()/>
+        <examples::ExpertExamples project_id=project.id kind=project.feedback_type
+            config=project.feedback_config.clone()/>
         {match project.feedback_type {
             FeedbackType::Comparative => view! { <ComparativeTask ann/> }.into_any(),
             FeedbackType::Evaluative => {

@@ -1,0 +1,103 @@
+//! Expert examples of a project: a few queries with the expert's answer and an analysis
+//! (Markdown), shown to annotators beside the instructions and kept out of their queues.
+
+use app::wire::{ExampleItem, ExpertExample};
+use sea_orm::{
+    ActiveValue::Set, ColumnTrait, ConnectionTrait, DatabaseConnection, EntityTrait, QueryFilter,
+    QueryOrder, TransactionTrait,
+};
+
+use super::entities::{expert_example, project};
+use super::{StoreError, StoreResult, datasets, projects, queries};
+use crate::{feedback, now_ms};
+
+/// Most examples a project shows; more is a training course, not a task description.
+pub const MAX_EXAMPLES: usize = 20;
+
+/// Replaces the project's examples with `items`, in order, validated like labels.
+pub async fn put(
+    db: &DatabaseConnection,
+    p: &project::Model,
+    items: Vec<ExampleItem>,
+) -> StoreResult<usize> {
+    if items.len() > MAX_EXAMPLES {
+        return Err(StoreError::Invalid(format!(
+            "at most {MAX_EXAMPLES} expert examples"
+        )));
+    }
+    let kind = projects::feedback_type(p);
+    let config = projects::feedback_config(p);
+    let d = datasets::by_id(db, p.dataset_id).await?;
+    let txn = db.begin().await?;
+    expert_example::Entity::delete_many()
+        .filter(expert_example::Column::ProjectId.eq(p.id))
+        .exec(&txn)
+        .await?;
+    for (i, item) in items.iter().enumerate() {
+        let q = queries::by_id(&txn, item.query_id)
+            .await
+            .ok()
+            .filter(|q| q.project_id == p.id)
+            .ok_or_else(|| {
+                StoreError::Invalid(format!(
+                    "examples[{i}]: query {} is not in this project",
+                    item.query_id
+                ))
+            })?;
+        let ctx = feedback::LabelContext {
+            config: &config,
+            segment_length: i64::from(q.length),
+            frame_size: datasets::frame_size(&d),
+        };
+        let label = feedback::normalize(kind, &ctx, &item.label)
+            .map_err(|e| StoreError::Invalid(format!("examples[{i}].label: {e}")))?;
+        if item.analysis.len() > 20_000 {
+            return Err(StoreError::Invalid(format!(
+                "examples[{i}].analysis: at most 20 kB"
+            )));
+        }
+        expert_example::Entity::insert(expert_example::ActiveModel {
+            project_id: Set(p.id),
+            query_id: Set(q.id),
+            ordinal: Set(i as i32),
+            label: Set(label.to_string()),
+            analysis: Set(item.analysis.clone()),
+            created_at: Set(now_ms()),
+            ..Default::default()
+        })
+        .exec(&txn)
+        .await
+        .map_err(|e| {
+            if super::is_unique_violation(&e) {
+                StoreError::Invalid(format!("examples[{i}]: query {} is listed twice", q.id))
+            } else {
+                e.into()
+            }
+        })?;
+    }
+    txn.commit().await?;
+    Ok(items.len())
+}
+
+/// The project's examples in order, with the analysis rendered to safe HTML.
+pub async fn list(
+    db: &impl ConnectionTrait,
+    p: &project::Model,
+) -> StoreResult<Vec<ExpertExample>> {
+    let rows = expert_example::Entity::find()
+        .filter(expert_example::Column::ProjectId.eq(p.id))
+        .order_by_asc(expert_example::Column::Ordinal)
+        .all(db)
+        .await?;
+    let mut out = Vec::with_capacity(rows.len());
+    for r in rows {
+        let q = queries::by_id(db, r.query_id).await?;
+        out.push(ExpertExample {
+            query: queries::info(&q, p),
+            label: serde_json::from_str(&r.label).unwrap_or(serde_json::Value::Null),
+            analysis_html: app::markdown::render_markdown(&r.analysis),
+            analysis: r.analysis,
+        });
+    }
+    Ok(out)
+}
