@@ -7,7 +7,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
 import path from 'node:path';
-import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD } from './server.mjs';
+import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD, logIn } from './server.mjs';
 
 const artifacts = path.join(repo, 'end2end', 'artifacts');
 mkdirSync(artifacts, { recursive: true });
@@ -55,10 +55,7 @@ test('an admin sees who passes the gold check and how much the crowd agrees', as
   const page = await context.newPage();
   const errors = [];
   page.on('pageerror', (e) => errors.push(String(e)));
-  await page.goto(`${server.url}/login`);
-  await page.fill('input[name="name"]', 'admin');
-  await page.fill('input[name="password"]', ADMIN_PASSWORD);
-  await Promise.all([page.waitForURL((u) => !u.pathname.startsWith('/login')), page.click('button[type="submit"]')]);
+  await logIn(page, server.url, 'admin', ADMIN_PASSWORD);
   await page.click(`#crowd-${projectId}`);
   await page.waitForSelector('#quality-table tbody tr');
   const rows = await page.$$eval('#quality-table tbody tr', (trs) => trs.map((tr) => ({

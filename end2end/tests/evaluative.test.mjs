@@ -5,7 +5,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
 import path from 'node:path';
-import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD } from './server.mjs';
+import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD, logIn } from './server.mjs';
 
 const artifacts = path.join(repo, 'end2end', 'artifacts');
 mkdirSync(artifacts, { recursive: true });
@@ -64,10 +64,7 @@ test('an annotator rates single segments by key and by button', async () => {
       calls.push(`${r.method()} ${u.pathname}${u.search.replace(/&$/, '')}`);
     }
   });
-  await page.goto(`${server.url}/login`);
-  await page.fill('input[name="name"]', 'rater');
-  await page.fill('input[name="password"]', 'rater-password');
-  await Promise.all([page.waitForURL((u) => !u.pathname.startsWith('/login')), page.click('button[type="submit"]')]);
+  await logIn(page, server.url, 'rater', 'rater-password');
   await page.goto(`${server.url}/projects/${projectId}/annotate`);
   await page.waitForSelector('[data-hydrated="true"]', { timeout: 20_000 });
 

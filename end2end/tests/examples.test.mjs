@@ -6,7 +6,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
 import path from 'node:path';
-import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD } from './server.mjs';
+import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD, logIn } from './server.mjs';
 
 const artifacts = path.join(repo, 'end2end', 'artifacts');
 mkdirSync(artifacts, { recursive: true });
@@ -43,10 +43,7 @@ test('an annotator replays expert examples, then labels', async () => {
   const page = await context.newPage();
   const errors = [];
   page.on('pageerror', (e) => errors.push(String(e)));
-  await page.goto(`${server.url}/login`);
-  await page.fill('input[name="name"]', 'learner');
-  await page.fill('input[name="password"]', 'learner-password');
-  await Promise.all([page.waitForURL((u) => !u.pathname.startsWith('/login')), page.click('button[type="submit"]')]);
+  await logIn(page, server.url, 'learner', 'learner-password');
   await page.goto(`${server.url}/projects/1/annotate`);
   await page.waitForSelector('[data-ready="true"][data-query-id]:not([data-query-id=""])', { timeout: 20_000 });
   const q = Number(await page.getAttribute('[data-query-id]', 'data-query-id'));

@@ -8,11 +8,9 @@
 // Screenshots: end2end/artifacts/60-player-{webgl2,webgpu-flag,canvas2d}.png.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdirSync, mkdtempSync, readFileSync } from 'node:fs';
-import { execFileSync } from 'node:child_process';
-import { tmpdir } from 'node:os';
+import { mkdirSync } from 'node:fs';
 import path from 'node:path';
-import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD } from './server.mjs';
+import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD, logIn, uploadDataset } from './server.mjs';
 
 const artifacts = path.join(repo, 'end2end', 'artifacts');
 mkdirSync(artifacts, { recursive: true });
@@ -24,9 +22,7 @@ let projectId;
 before(async () => {
   server = await startServer();
   admin = await apiSession(server.url, 'admin', ADMIN_PASSWORD);
-  const file = path.join(mkdtempSync(path.join(tmpdir(), 'unirlhf-hopper-')), 'hopper-synthetic-v2.hdf5');
-  // A hopper that walks forward, pitching its thigh and leg: qpos = [x, z, pitch, thigh, leg, foot].
-  execFileSync('python3', ['-c', `
+  const ds = await uploadDataset(server.url, 'hopper', 'hopper-synthetic-v2.hdf5', `
 import h5py, numpy as np
 n = 400
 t = np.arange(n, dtype=np.float32)
@@ -37,25 +33,14 @@ qpos[:, 3] = 0.6 * np.sin(t / 7)
 qpos[:, 4] = -0.5 * np.abs(np.sin(t / 7))
 qpos[:, 5] = 0.3 * np.cos(t / 7)
 tmo = np.zeros(n, dtype=bool); tmo[[99, 199, 299, 399]] = True
-with h5py.File(r"${file}", "w") as f:
+with h5py.File(FILE, "w") as f:
     f["observations"] = np.concatenate([qpos[:, 1:], np.zeros((n, 6), np.float32)], axis=1)
     f["actions"] = np.zeros((n, 3), dtype=np.float32)
     f["rewards"] = np.full(n, 1.0, dtype=np.float32)
     f["terminals"] = np.zeros(n, dtype=bool)
     f["timeouts"] = tmo
     f["infos/qpos"] = qpos
-`]);
-  const login = await fetch(`${server.url}/api/v1/auth/login`, {
-    method: 'POST', headers: { 'content-type': 'application/json' },
-    body: JSON.stringify({ name: 'admin', password: ADMIN_PASSWORD }),
-  });
-  const cookie = login.headers.get('set-cookie').split(';')[0];
-  const form = new FormData();
-  form.append('name', 'hopper');
-  form.append('file', new Blob([readFileSync(file)]), 'hopper-synthetic-v2.hdf5');
-  const up = await fetch(`${server.url}/api/v1/datasets`, { method: 'POST', headers: { cookie }, body: form });
-  const ds = await up.json();
-  assert.equal(up.status, 201, JSON.stringify(ds));
+`);
   // The env is guessed from the file name and has a built-in body, so the skeleton is the default.
   assert.deepEqual(ds.render, { kind: 'skeleton', body: 'hopper' });
   const p = await admin('POST', '/api/v1/projects', {
@@ -109,10 +94,7 @@ for (const [name, extraArgs, allowed] of [
       const errors = [];
       page.on('pageerror', (e) => errors.push(e.message));
       page.on('console', (m) => { if (m.type() === 'error' || m.type() === 'warning') console.log(`[${name}] ${m.text()}`); });
-      await page.goto(`${server.url}/login`);
-      await page.fill('input[name="name"]', 'watcher');
-      await page.fill('input[name="password"]', 'watcher-password');
-      await Promise.all([page.waitForURL((u) => !u.pathname.startsWith('/login')), page.click('button[type="submit"]')]);
+      await logIn(page, server.url, 'watcher', 'watcher-password');
       await page.goto(`${server.url}/projects/${projectId}/annotate`);
       for (const side of ['left', 'right']) {
         await page.waitForSelector(`.player[data-side="${side}"][data-backend]:not([data-backend="starting"])`, { timeout: 20_000 });

@@ -5,11 +5,9 @@
 // Screenshot: end2end/artifacts/55-proposals.png.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdirSync, mkdtempSync, readFileSync } from 'node:fs';
-import { execFileSync } from 'node:child_process';
-import { tmpdir } from 'node:os';
+import { mkdirSync } from 'node:fs';
 import path from 'node:path';
-import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD } from './server.mjs';
+import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD, logIn, uploadDataset } from './server.mjs';
 
 const artifacts = path.join(repo, 'end2end', 'artifacts');
 mkdirSync(artifacts, { recursive: true });
@@ -22,32 +20,20 @@ let projectId;
 before(async () => {
   server = await startServer();
   admin = await apiSession(server.url, 'admin', ADMIN_PASSWORD);
-  const file = path.join(mkdtempSync(path.join(tmpdir(), 'unirlhf-prop-')), 'frames.hdf5');
-  execFileSync('python3', ['-c', `
+  const ds = await uploadDataset(server.url, 'frames', 'frames.hdf5', `
 import h5py, numpy as np
 n = 30
 obs = np.zeros((n, 12, 16, 3), dtype=np.uint8)
 obs[:, :, :, 2] = 90
 obs[:, 4:8, 4:8, 0] = 250
 tmo = np.zeros(n, dtype=bool); tmo[[14, 29]] = True
-with h5py.File(r"${file}", "w") as f:
+with h5py.File(FILE, "w") as f:
     f["observations"] = obs
     f["actions"] = np.zeros((n, 2), dtype=np.float32)
     f["rewards"] = np.zeros(n, dtype=np.float32)
     f["terminals"] = np.zeros(n, dtype=bool)
     f["timeouts"] = tmo
-`]);
-  const login = await fetch(`${server.url}/api/v1/auth/login`, {
-    method: 'POST', headers: { 'content-type': 'application/json' },
-    body: JSON.stringify({ name: 'admin', password: ADMIN_PASSWORD }),
-  });
-  const cookie = login.headers.get('set-cookie').split(';')[0];
-  const form = new FormData();
-  form.append('name', 'frames');
-  form.append('file', new Blob([readFileSync(file)]), 'frames.hdf5');
-  const up = await fetch(`${server.url}/api/v1/datasets`, { method: 'POST', headers: { cookie }, body: form });
-  const ds = await up.json();
-  assert.equal(up.status, 201, JSON.stringify(ds));
+`);
   // Every frame: the red square (relevant, class goal) and a corner box (irrelevant, no class).
   const proposals = [];
   for (let step = 0; step < 30; step++) {
@@ -92,10 +78,7 @@ test('an annotator keeps the relevant proposals and deselects the rest', async (
   const page = await context.newPage();
   const errors = [];
   page.on('pageerror', (e) => errors.push(String(e)));
-  await page.goto(`${server.url}/login`);
-  await page.fill('input[name="name"]', 'reviewer');
-  await page.fill('input[name="password"]', 'reviewer-password');
-  await Promise.all([page.waitForURL((u) => !u.pathname.startsWith('/login')), page.click('button[type="submit"]')]);
+  await logIn(page, server.url, 'reviewer', 'reviewer-password');
   await page.goto(`${server.url}/projects/${projectId}/annotate`);
   await page.waitForSelector('[data-ready="true"][data-query-id]:not([data-query-id=""])', { timeout: 20_000 });
   const q = Number(await page.getAttribute('[data-query-id]', 'data-query-id'));

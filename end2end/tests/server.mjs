@@ -76,3 +76,32 @@ export async function launchBrowser(options = {}, extraArgs = []) {
     ...options,
   });
 }
+
+/// Logs in through the real login form and waits to leave it.
+export async function logIn(page, url, name, password) {
+  await page.goto(`${url}/login`);
+  await page.fill('input[name="name"]', name);
+  await page.fill('input[name="password"]', password);
+  await Promise.all([page.waitForURL((u) => !u.pathname.startsWith('/login')), page.click('button[type="submit"]')]);
+}
+
+/// Writes an HDF5 file with `python` (which writes to the path in `FILE`), uploads it as dataset
+/// `name` under `fileName` and returns the dataset's JSON.
+export async function uploadDataset(url, name, fileName, python) {
+  const { execFileSync } = await import('node:child_process');
+  const { mkdtempSync, readFileSync } = await import('node:fs');
+  const file = path.join(mkdtempSync(path.join(tmpdir(), 'unirlhf-data-')), fileName);
+  execFileSync('python3', ['-c', `FILE = r"${file}"\n${python}`]);
+  const login = await fetch(`${url}/api/v1/auth/login`, {
+    method: 'POST', headers: { 'content-type': 'application/json' },
+    body: JSON.stringify({ name: 'admin', password: ADMIN_PASSWORD }),
+  });
+  const cookie = login.headers.get('set-cookie').split(';')[0];
+  const form = new FormData();
+  form.append('name', name);
+  form.append('file', new Blob([readFileSync(file)]), fileName);
+  const up = await fetch(`${url}/api/v1/datasets`, { method: 'POST', headers: { cookie }, body: form });
+  const ds = await up.json();
+  if (up.status !== 201) throw new Error(`upload ${fileName}: ${up.status} ${JSON.stringify(ds)}`);
+  return ds;
+}

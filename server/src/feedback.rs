@@ -24,6 +24,21 @@ pub struct LabelContext<'a> {
     pub frame_size: Option<(u32, u32)>,
 }
 
+impl<'a> LabelContext<'a> {
+    /// The context of a label on query `q` of a project with settings `config` on dataset `d`.
+    pub fn for_query(
+        config: &'a FeedbackConfig,
+        q: &crate::store::entities::query::Model,
+        d: &crate::store::entities::dataset::Model,
+    ) -> Self {
+        Self {
+            config,
+            segment_length: i64::from(q.length),
+            frame_size: crate::store::datasets::frame_size(d),
+        }
+    }
+}
+
 /// Validates `value` for `feedback` and returns its standardized form, or a reason for a 422.
 pub fn normalize(
     feedback: FeedbackType,

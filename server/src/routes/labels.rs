@@ -34,11 +34,7 @@ pub async fn create_label(
     let (q, p) = accessible_query(&state, &user, id).await?;
     let d = datasets::by_id(&state.db, p.dataset_id).await?;
     let config = projects::feedback_config(&p);
-    let ctx = feedback::LabelContext {
-        config: &config,
-        segment_length: i64::from(q.length),
-        frame_size: datasets::frame_size(&d),
-    };
+    let ctx = feedback::LabelContext::for_query(&config, &q, &d);
     let value = feedback::normalize(projects::feedback_type(&p), &ctx, &req.label)
         .map_err(ApiError::Unprocessable)?;
     let key = req

@@ -9,7 +9,7 @@ use crate::{now_ms, rfc3339};
 use app::wire::{DatasetInfo, RenderHint};
 use sea_orm::{
     ActiveModelTrait, ColumnTrait, ConnectionTrait, DatabaseConnection, EntityTrait, QueryFilter,
-    QueryOrder, Set, TransactionTrait,
+    QueryOrder, Set,
 };
 
 /// A validated dataset name: 1-128 printable characters.
@@ -47,7 +47,7 @@ pub async fn insert(
     let layout = Layout::of(raw);
     let block_steps = layout.block_steps();
     let episodes = files::split_episodes(raw);
-    let txn = db.begin().await?;
+    let txn = super::begin_write(db).await?;
     let frame_shape = files::frame_shape(raw).map(|s| serde_json::json!(s).to_string());
     let model = dataset::ActiveModel {
         name: Set(new.name.as_str().to_owned()),

@@ -4,7 +4,7 @@
 use app::wire::{ExampleItem, ExpertExample};
 use sea_orm::{
     ActiveValue::Set, ColumnTrait, ConnectionTrait, DatabaseConnection, EntityTrait, QueryFilter,
-    QueryOrder, TransactionTrait,
+    QueryOrder,
 };
 
 use super::entities::{expert_example, project};
@@ -28,27 +28,14 @@ pub async fn put(
     let kind = projects::feedback_type(p);
     let config = projects::feedback_config(p);
     let d = datasets::by_id(db, p.dataset_id).await?;
-    let txn = db.begin().await?;
+    let txn = super::begin_write(db).await?;
     expert_example::Entity::delete_many()
         .filter(expert_example::Column::ProjectId.eq(p.id))
         .exec(&txn)
         .await?;
     for (i, item) in items.iter().enumerate() {
-        let q = queries::by_id(&txn, item.query_id)
-            .await
-            .ok()
-            .filter(|q| q.project_id == p.id)
-            .ok_or_else(|| {
-                StoreError::Invalid(format!(
-                    "examples[{i}]: query {} is not in this project",
-                    item.query_id
-                ))
-            })?;
-        let ctx = feedback::LabelContext {
-            config: &config,
-            segment_length: i64::from(q.length),
-            frame_size: datasets::frame_size(&d),
-        };
+        let q = queries::in_project(&txn, p, item.query_id, &format!("examples[{i}]")).await?;
+        let ctx = feedback::LabelContext::for_query(&config, &q, &d);
         let label = feedback::normalize(kind, &ctx, &item.label)
             .map_err(|e| StoreError::Invalid(format!("examples[{i}].label: {e}")))?;
         if item.analysis.len() > 20_000 {

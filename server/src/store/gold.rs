@@ -7,7 +7,7 @@ use std::collections::{HashMap, HashSet};
 use app::wire::{AnnotatorQuality, FeedbackType, GoldItem, QualityReport};
 use sea_orm::{
     ActiveValue::Set, ColumnTrait, ConnectionTrait, DatabaseConnection, EntityTrait, QueryFilter,
-    QueryOrder, TransactionTrait,
+    QueryOrder,
 };
 use serde_json::Value;
 
@@ -26,19 +26,10 @@ pub async fn put(
     let kind = projects::feedback_type(p);
     let config = projects::feedback_config(p);
     let d = datasets::by_id(db, p.dataset_id).await?;
-    let txn = db.begin().await?;
+    let txn = super::begin_write(db).await?;
     let mut stored = 0;
     for (i, item) in items.into_iter().enumerate() {
-        let q = queries::by_id(&txn, item.query_id)
-            .await
-            .ok()
-            .filter(|q| q.project_id == p.id)
-            .ok_or_else(|| {
-                StoreError::Invalid(format!(
-                    "gold[{i}]: query {} is not in this project",
-                    item.query_id
-                ))
-            })?;
+        let q = queries::in_project(&txn, p, item.query_id, &format!("gold[{i}]")).await?;
         gold_answer::Entity::delete_many()
             .filter(gold_answer::Column::QueryId.eq(q.id))
             .exec(&txn)
@@ -46,11 +37,7 @@ pub async fn put(
         if item.label.is_null() {
             continue;
         }
-        let ctx = feedback::LabelContext {
-            config: &config,
-            segment_length: i64::from(q.length),
-            frame_size: datasets::frame_size(&d),
-        };
+        let ctx = feedback::LabelContext::for_query(&config, &q, &d);
         let value = feedback::normalize(kind, &ctx, &item.label)
             .map_err(|e| StoreError::Invalid(format!("gold[{i}].label: {e}")))?;
         gold_answer::Entity::insert(gold_answer::ActiveModel {

@@ -8,7 +8,7 @@ use crate::{now_ms, rfc3339};
 use app::wire::{FeedbackType, LabelInfo};
 use sea_orm::{
     ActiveModelTrait, ColumnTrait, ConnectionTrait, DatabaseConnection, DatabaseTransaction,
-    EntityTrait, QueryFilter, QueryOrder, Set, TransactionTrait,
+    EntityTrait, QueryFilter, QueryOrder, Set,
 };
 
 /// A validated idempotency key: 1-128 visible ASCII characters.
@@ -46,7 +46,7 @@ pub async fn submit(
     value: &serde_json::Value,
     key: Option<&IdempotencyKey>,
 ) -> StoreResult<(label::Model, bool)> {
-    let txn = db.begin().await?;
+    let txn = super::begin_write(db).await?;
     match insert_in(&txn, p, q, user_id, value, key, now_ms(), true).await {
         Ok(out) => {
             txn.commit().await?;
@@ -163,7 +163,7 @@ pub async fn withdraw(
     user_id: i32,
     lease_ms: i64,
 ) -> StoreResult<()> {
-    let txn = db.begin().await?;
+    let txn = super::begin_write(db).await?;
     let l = label::Entity::find_by_id(label_id)
         .one(&txn)
         .await?
@@ -262,7 +262,7 @@ pub async fn import(
     items: Vec<ImportItem>,
     default_annotator: &str,
 ) -> StoreResult<ImportSummary> {
-    let txn = db.begin().await?;
+    let txn = super::begin_write(db).await?;
     let mut summary = ImportSummary::default();
     let mut users: std::collections::HashMap<String, i32> = std::collections::HashMap::new();
     let mut next_ordinal = query::Entity::find()

@@ -11,7 +11,7 @@ use app::wire::{
 };
 use sea_orm::{
     ActiveModelTrait, ColumnTrait, ConnectionTrait, DatabaseConnection, EntityTrait,
-    PaginatorTrait, QueryFilter, QueryOrder, Set, Statement, TransactionTrait,
+    PaginatorTrait, QueryFilter, QueryOrder, Set, Statement,
 };
 
 /// A project request whose fields were checked.
@@ -190,7 +190,7 @@ pub async fn episode_spans(
 
 /// Creates the project and its queries, all or nothing.
 pub async fn create(db: &DatabaseConnection, p: ValidProject) -> StoreResult<project::Model> {
-    let txn = db.begin().await?;
+    let txn = super::begin_write(db).await?;
     let ds = datasets::by_id(&txn, p.dataset_id)
         .await
         .map_err(|_| StoreError::Invalid(format!("no dataset {}", p.dataset_id)))?;

@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use app::wire::{FrameProposals, ProposalBox};
 use sea_orm::{
     ActiveValue::Set, ColumnTrait, ConnectionTrait, DatabaseConnection, EntityTrait, QueryFilter,
-    QueryOrder, TransactionTrait,
+    QueryOrder,
 };
 
 use super::entities::{dataset, dataset_proposal};
@@ -73,7 +73,7 @@ pub async fn put(
     // The last entry for a step wins, as a later line of a file would.
     let by_step: BTreeMap<i64, Vec<ProposalBox>> =
         proposals.into_iter().map(|f| (f.step, f.boxes)).collect();
-    let txn = db.begin().await?;
+    let txn = super::begin_write(db).await?;
     let steps: Vec<i64> = by_step.keys().copied().collect();
     for chunk in steps.chunks(500) {
         dataset_proposal::Entity::delete_many()

@@ -69,20 +69,19 @@ pub async fn next_for(
         p3 = ph(backend, 3),
         p4 = ph(backend, 4)
     );
-    let held = db
-        .query_one_raw(Statement::from_sql_and_values(
-            backend,
-            held,
-            [
-                p.id.into(),
-                user_id.into(),
-                now.into(),
-                after.unwrap_or(-1).into(),
-            ],
-        ))
-        .await?;
+    let held = first_id(
+        db,
+        held,
+        [
+            p.id.into(),
+            user_id.into(),
+            now.into(),
+            after.unwrap_or(-1).into(),
+        ],
+    )
+    .await?;
     let id = match held {
-        Some(row) => Some(row.try_get::<i32>("", "id")?),
+        Some(id) => Some(id),
         None if gold_turn(db, p, user_id).await? => {
             match unanswered_gold(db, p, user_id, now).await? {
                 Some(g) => Some(g),
@@ -152,14 +151,7 @@ async fn unanswered_gold(
         p2 = ph(backend, 2),
         p3 = ph(backend, 3)
     );
-    let row = db
-        .query_one_raw(Statement::from_sql_and_values(
-            backend,
-            sql,
-            [p.id.into(), user_id.into(), now.into()],
-        ))
-        .await?;
-    Ok(row.map(|r| r.try_get::<i32>("", "id")).transpose()?)
+    first_id(db, sql, [p.id.into(), user_id.into(), now.into()]).await
 }
 
 /// The first ordinary (not gold) query the caller has not seen, still short of the project's
@@ -186,14 +178,43 @@ async fn fresh(
         p3 = ph(backend, 3),
         p4 = ph(backend, 4)
     );
+    first_id(
+        db,
+        sql,
+        [p.id.into(), user_id.into(), now.into(), p.overlap.into()],
+    )
+    .await
+}
+
+/// The `id` column of the first row `sql` returns.
+async fn first_id<const N: usize>(
+    db: &impl ConnectionTrait,
+    sql: String,
+    values: [sea_orm::Value; N],
+) -> StoreResult<Option<i32>> {
     let row = db
         .query_one_raw(Statement::from_sql_and_values(
-            backend,
+            db.get_database_backend(),
             sql,
-            [p.id.into(), user_id.into(), now.into(), p.overlap.into()],
+            values,
         ))
         .await?;
     Ok(row.map(|r| r.try_get::<i32>("", "id")).transpose()?)
+}
+
+/// Query `id` if it belongs to project `p`; `what` names the input for the error
+/// (e.g. `gold[3]`).
+pub async fn in_project(
+    db: &impl ConnectionTrait,
+    p: &project::Model,
+    id: i32,
+    what: &str,
+) -> StoreResult<query::Model> {
+    by_id(db, id)
+        .await
+        .ok()
+        .filter(|q| q.project_id == p.id)
+        .ok_or_else(|| StoreError::Invalid(format!("{what}: query {id} is not in this project")))
 }
 
 /// Inserts or updates the (query, user) assignment row.

@@ -10,7 +10,7 @@ use app::wire::{EpochInfo, RewardModelInfo, RewardReport};
 use sea_orm::sea_query::Expr;
 use sea_orm::{
     ActiveModelTrait, ColumnTrait, ConnectionTrait, DatabaseConnection, EntityTrait, QueryFilter,
-    QueryOrder, QuerySelect, Set, TransactionTrait,
+    QueryOrder, QuerySelect, Set,
 };
 
 pub const QUEUED: &str = "queued";
@@ -219,7 +219,7 @@ pub async fn succeed(
     weights: Vec<u8>,
     report: &RewardReport,
 ) -> StoreResult<()> {
-    let txn = db.begin().await?;
+    let txn = super::begin_write(db).await?;
     reward_artifact::ActiveModel {
         model_id: Set(id),
         config: Set(config.to_owned()),
