@@ -16,6 +16,7 @@ let server;
 let context;
 let admin;
 let projectId;
+let strictId;
 
 before(async () => {
   server = await startServer();
@@ -42,6 +43,26 @@ before(async () => {
       const l = await me('POST', `/api/v1/queries/${n.body.query.id}/labels`, { label: answer });
       assert.equal(l.status, 201, JSON.stringify(l.body));
     }
+  }
+  // A second project pauses those under the threshold.
+  const strict = await admin('POST', '/api/v1/projects', {
+    name: 'strict', dataset_id: 1, segment_length: 20, num_queries: 6, overlap: 1,
+    quality: { gold_rate: 1.0, accuracy_threshold: 0.7, min_gold: 2, pause_below: true },
+  });
+  assert.equal(strict.status, 201, JSON.stringify(strict.body));
+  strictId = strict.body.id;
+  const f = (await admin('GET', `/api/v1/projects/${strictId}/next`)).body.query.id;
+  await admin('POST', `/api/v1/queries/${f}/skip`);
+  const sg = await admin('PUT', `/api/v1/projects/${strictId}/gold`, {
+    gold: [f, f + 1, f + 2].map((q) => ({ query_id: q, label: [1, 0] })),
+  });
+  assert.equal(sg.status, 200, JSON.stringify(sg.body));
+  const m = await admin('POST', `/api/v1/projects/${strictId}/members`, { name: 'careless-ann' });
+  assert.ok(m.status < 300, JSON.stringify(m.body));
+  const careless = await apiSession(server.url, 'careless-ann', 'careless-ann-password');
+  for (let i = 0; i < 2; i++) {
+    const n = await careless('GET', `/api/v1/projects/${strictId}/next`);
+    await careless('POST', `/api/v1/queries/${n.body.query.id}/labels`, { label: [0, 1] });
   }
   context = await launchBrowser();
 });
@@ -79,4 +100,13 @@ test('an admin sees who passes the gold check and how much the crowd agrees', as
   assert.ok(await page.locator('#pairs-table tbody tr').count() >= 2);
   await page.screenshot({ path: path.join(artifacts, '70-crowd.png'), fullPage: true });
   assert.deepEqual(errors, []);
+});
+
+test('a paused annotator is told why instead of getting queries', async () => {
+  const page = await context.newPage();
+  await logIn(page, server.url, 'careless-ann', 'careless-ann-password');
+  await page.goto(`${server.url}/projects/${strictId}/annotate`);
+  await page.waitForSelector('text=This project is paused for you', { timeout: 20_000 });
+  assert.equal(await page.locator('.player').count(), 0);
+  await page.screenshot({ path: path.join(artifacts, '71-paused.png'), fullPage: true });
 });
