@@ -561,3 +561,26 @@ pub struct ExpertExample {
     /// The analysis as sanitized HTML, rendered by the server.
     pub analysis_html: String,
 }
+
+/// One person of a project (`GET /api/v1/projects/{id}/people`).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct PersonProgress {
+    pub user_id: i32,
+    pub name: String,
+    /// Deactivated accounts cannot log in or use their tokens.
+    pub active: bool,
+    /// Still assigned to the project (someone removed keeps their labels).
+    pub member: bool,
+    pub labels: usize,
+    pub skipped: usize,
+    pub last_label_at: Option<String>,
+    pub gold_accuracy: Option<f64>,
+    pub flagged: bool,
+}
+
+/// Body of `PATCH /api/v1/users/{id}`.
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+pub struct PatchUser {
+    #[serde(default)]
+    pub active: Option<bool>,
+}

@@ -18,7 +18,7 @@ use crate::state::AppState;
 use app::{App, shell};
 use axum::Router;
 use axum::extract::DefaultBodyLimit;
-use axum::routing::{delete, get, post, put};
+use axum::routing::{delete, get, patch, post, put};
 use leptos_axum::{LeptosRoutes, generate_route_list};
 use tower_http::trace::TraceLayer;
 
@@ -33,6 +33,7 @@ pub fn api_router(state: &AppState) -> Router<AppState> {
         .route("/me", get(auth::get_me))
         .route("/tokens", post(auth::create_token))
         .route("/users", get(auth::list_users).post(auth::create_user))
+        .route("/users/{id}", patch(auth::patch_user))
         .route(
             "/datasets",
             get(datasets::list_datasets)
@@ -51,6 +52,11 @@ pub fn api_router(state: &AppState) -> Router<AppState> {
         )
         .route("/projects/{id}", get(projects::get_project))
         .route("/projects/{id}/members", post(projects::add_member))
+        .route(
+            "/projects/{id}/members/{user_id}",
+            delete(projects::delete_member),
+        )
+        .route("/projects/{id}/people", get(projects::list_people))
         .route("/projects/{id}/next", get(queries::get_next_query))
         .route("/projects/{id}/labels", get(labels::list_labels))
         .route("/projects/{id}/agreement", get(labels::get_agreement))

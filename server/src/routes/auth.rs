@@ -1,11 +1,11 @@
 //! Logging in and out (form and JSON), the caller's identity, API tokens, and user management.
 
-use super::ApiJson;
+use super::{ApiJson, ApiPath};
 use crate::auth::{self, Admin, CurrentUser, password, token};
 use crate::error::{ApiError, ApiResult};
 use crate::state::AppState;
 use crate::store::{projects, users};
-use app::wire::{LoginRequest, Role, UserInfo};
+use app::wire::{LoginRequest, PatchUser, Role, UserInfo};
 use axum::Form;
 use axum::Json;
 use axum::extract::State;
@@ -228,6 +228,28 @@ pub async fn create_user(
         projects::add_member(&state.db, p, user.id).await?;
     }
     Ok((StatusCode::CREATED, Json(users::info(&user))))
+}
+
+/// `PATCH /api/v1/users/{id}` (admin) `{"active": false}`: deactivates (or reactivates) an
+/// account; a deactivated one is logged out everywhere and cannot log in or use its tokens.
+pub async fn patch_user(
+    State(state): State<AppState>,
+    admin: Admin,
+    ApiPath(id): ApiPath<i32>,
+    ApiJson(req): ApiJson<PatchUser>,
+) -> ApiResult<Json<UserInfo>> {
+    let mut u = users::by_id(&state.db, id)
+        .await?
+        .ok_or_else(|| ApiError::NotFound(format!("no user {id}")))?;
+    if let Some(active) = req.active {
+        if !active && id == admin.0.id {
+            return Err(ApiError::Unprocessable(
+                "you cannot deactivate yourself".into(),
+            ));
+        }
+        u = users::set_active(&state.db, id, active).await?;
+    }
+    Ok(Json(users::info(&u)))
 }
 
 #[cfg(test)]

@@ -5,7 +5,7 @@ use crate::auth::{Admin, CurrentUser};
 use crate::error::{ApiError, ApiResult};
 use crate::state::AppState;
 use crate::store::entities::project;
-use crate::store::{datasets, projects, users};
+use crate::store::{datasets, people, projects, users};
 use app::wire::{CreateProject, ProjectInfo};
 use axum::Json;
 use axum::extract::State;
@@ -93,4 +93,32 @@ pub async fn add_member(
     .ok_or_else(|| ApiError::NotFound("no such user".into()))?;
     projects::add_member(&state.db, p.id, user.id).await?;
     Ok(StatusCode::NO_CONTENT)
+}
+
+/// `DELETE /api/v1/projects/{id}/members/{user_id}` (admin): takes an annotator off the project;
+/// their labels stay.
+pub async fn delete_member(
+    State(state): State<AppState>,
+    _admin: Admin,
+    ApiPath((id, user_id)): ApiPath<(i32, i32)>,
+) -> ApiResult<StatusCode> {
+    let p = projects::by_id(&state.db, id).await?;
+    if people::remove_member(&state.db, p.id, user_id).await? {
+        Ok(StatusCode::NO_CONTENT)
+    } else {
+        Err(ApiError::NotFound(format!(
+            "user {user_id} is not in this project"
+        )))
+    }
+}
+
+/// `GET /api/v1/projects/{id}/people` (admin): each member's labels, skips, last activity and
+/// standing on gold.
+pub async fn list_people(
+    State(state): State<AppState>,
+    _admin: Admin,
+    ApiPath(id): ApiPath<i32>,
+) -> ApiResult<Json<Vec<app::wire::PersonProgress>>> {
+    let p = projects::by_id(&state.db, id).await?;
+    Ok(Json(people::progress(&state.db, &p).await?))
 }

@@ -105,6 +105,28 @@ pub async fn set_password(db: &impl ConnectionTrait, id: i32, hash: String) -> S
     Ok(())
 }
 
+/// Activates or deactivates a user; a deactivated one loses their sessions at once (their API
+/// tokens stop working because every request checks `active`).
+pub async fn set_active(
+    db: &impl ConnectionTrait,
+    id: i32,
+    active: bool,
+) -> StoreResult<user::Model> {
+    let u = by_id(db, id)
+        .await?
+        .ok_or_else(|| StoreError::NotFound(format!("no user {id}")))?;
+    let mut m: user::ActiveModel = u.into();
+    m.active = Set(active);
+    let u = m.update(db).await?;
+    if !active {
+        session::Entity::delete_many()
+            .filter(session::Column::UserId.eq(id))
+            .exec(db)
+            .await?;
+    }
+    Ok(u)
+}
+
 /// The user an unexpired session belongs to.
 pub async fn user_for_session(
     db: &impl ConnectionTrait,

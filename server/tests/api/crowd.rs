@@ -285,3 +285,102 @@ async fn expert_examples_are_shown_and_kept_out_of_queues() {
     assert_eq!(seen.len(), 3, "{seen:?}");
     assert!(!seen.contains(&first) && !seen.contains(&(first + 1)));
 }
+
+/// People: the admin sees each member's progress, deactivates an account (logged out at once,
+/// login refused, back when reactivated) and takes someone off a project.
+#[tokio::test]
+async fn admins_manage_people_and_see_their_progress() {
+    let app = spawn(Backend::Sqlite).await.unwrap();
+    let pid = app.demo_project().await["id"].as_i64().unwrap();
+    let a = app.annotator("worker-a", &[pid]).await;
+    let _b = app.annotator("worker-b", &[pid]).await;
+    for _ in 0..2 {
+        let (_, n) = get(&a, app.at(&format!("/api/v1/projects/{pid}/next"))).await;
+        let q = n["query"]["id"].as_i64().unwrap();
+        let (s, _) = post(
+            &a,
+            app.at(&format!("/api/v1/queries/{q}/labels")),
+            json!({"label": [1, 0]}),
+        )
+        .await;
+        assert_eq!(s, StatusCode::CREATED);
+    }
+    let (_, n) = get(&a, app.at(&format!("/api/v1/projects/{pid}/next"))).await;
+    let q = n["query"]["id"].as_i64().unwrap();
+    let r = a
+        .post(app.at(&format!("/api/v1/queries/{q}/skip")))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::NO_CONTENT);
+
+    let people_url = app.at(&format!("/api/v1/projects/{pid}/people"));
+    let (s, _) = get(&a, people_url.clone()).await;
+    assert_eq!(s, StatusCode::FORBIDDEN);
+    let (s, people) = get(&app.admin, people_url.clone()).await;
+    assert_eq!(s, StatusCode::OK, "{people}");
+    let find = |p: &Value, n: &str| {
+        p.as_array()
+            .unwrap()
+            .iter()
+            .find(|x| x["name"] == n)
+            .cloned()
+            .unwrap()
+    };
+    let wa = find(&people, "worker-a");
+    assert_eq!(
+        (wa["labels"].as_i64(), wa["skipped"].as_i64()),
+        (Some(2), Some(1))
+    );
+    assert!(wa["last_label_at"].is_string() && wa["member"] == true && wa["active"] == true);
+    assert_eq!(find(&people, "worker-b")["labels"], 0);
+
+    // Deactivate: the session dies, login is refused; reactivate: login works again.
+    let uid = wa["user_id"].as_i64().unwrap();
+    let patch = |id: i64, body: Value| {
+        let req = app
+            .admin
+            .patch(app.at(&format!("/api/v1/users/{id}")))
+            .json(&body);
+        async move {
+            let r = req.send().await.unwrap();
+            (r.status(), r.json::<Value>().await.unwrap_or(Value::Null))
+        }
+    };
+    let (s, u) = patch(uid, json!({"active": false})).await;
+    assert_eq!((s, u["active"].as_bool()), (StatusCode::OK, Some(false)));
+    let (s, _) = get(&a, app.at("/api/v1/me")).await;
+    assert_eq!(s, StatusCode::UNAUTHORIZED);
+    let r = client()
+        .post(app.at("/api/v1/auth/login"))
+        .json(&json!({"name": "worker-a", "password": "annotator-pw"}))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::UNAUTHORIZED);
+    let (s, _) = patch(uid, json!({"active": true})).await;
+    assert_eq!(s, StatusCode::OK);
+    let again = login(&app.url, "worker-a", "annotator-pw").await;
+    let (s, _) = get(&again, app.at("/api/v1/me")).await;
+    assert_eq!(s, StatusCode::OK);
+    let (_, me) = get(&app.admin, app.at("/api/v1/me")).await;
+    let (s, e) = patch(me["id"].as_i64().unwrap(), json!({"active": false})).await;
+    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{e}");
+
+    // Off the project: no more access, labels stay in the people list.
+    let r = app
+        .admin
+        .delete(app.at(&format!("/api/v1/projects/{pid}/members/{uid}")))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::NO_CONTENT);
+    let (s, _) = get(&again, app.at(&format!("/api/v1/projects/{pid}/next"))).await;
+    assert_eq!(s, StatusCode::FORBIDDEN);
+    let (_, people) = get(&app.admin, people_url).await;
+    let wa = find(&people, "worker-a");
+    assert_eq!(
+        (wa["member"].as_bool(), wa["labels"].as_i64()),
+        (Some(false), Some(2))
+    );
+}
