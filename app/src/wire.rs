@@ -188,6 +188,9 @@ pub struct ProjectInfo {
     pub instructions_html: String,
     #[serde(default)]
     pub quality: QualitySettings,
+    /// RFC 3339, when the admin set one.
+    #[serde(default)]
+    pub due: Option<String>,
     pub archived: bool,
     pub render: RenderHint,
     pub progress: ProjectProgress,
@@ -583,4 +586,18 @@ pub struct PersonProgress {
 pub struct PatchUser {
     #[serde(default)]
     pub active: Option<bool>,
+}
+
+/// Body of `PATCH /api/v1/projects/{id}`: the settings that can change once queries exist
+/// (each optional). `due` is RFC 3339 or `""` to clear it.
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[serde(default)]
+pub struct PatchProject {
+    pub name: Option<String>,
+    pub instructions: Option<String>,
+    pub fps: Option<i32>,
+    pub overlap: Option<i32>,
+    pub quality: Option<QualitySettings>,
+    pub archived: Option<bool>,
+    pub due: Option<String>,
 }

@@ -12,6 +12,7 @@ mod m20261212_000003_feedback_types;
 mod m20261216_000004_proposals;
 mod m20261216_000005_gold;
 mod m20261216_000006_examples;
+mod m20261216_000007_project_due;
 
 /// A foreign key `from_table.from_col -> to_table.id` that cascades deletes.
 pub(crate) fn fk(
@@ -39,6 +40,7 @@ impl MigratorTrait for Migrator {
             Box::new(m20261216_000004_proposals::Migration),
             Box::new(m20261216_000005_gold::Migration),
             Box::new(m20261216_000006_examples::Migration),
+            Box::new(m20261216_000007_project_due::Migration),
         ]
     }
 }

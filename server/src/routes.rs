@@ -50,7 +50,10 @@ pub fn api_router(state: &AppState) -> Router<AppState> {
             "/projects",
             get(projects::list_projects).post(projects::create_project),
         )
-        .route("/projects/{id}", get(projects::get_project))
+        .route(
+            "/projects/{id}",
+            get(projects::get_project).patch(projects::patch_project),
+        )
         .route("/projects/{id}/members", post(projects::add_member))
         .route(
             "/projects/{id}/members/{user_id}",

@@ -122,3 +122,15 @@ pub async fn list_people(
     let p = projects::by_id(&state.db, id).await?;
     Ok(Json(people::progress(&state.db, &p).await?))
 }
+
+/// `PATCH /api/v1/projects/{id}` (admin): rename, instructions, fps, overlap, quality settings,
+/// due date, archive (archived projects disappear for annotators; nothing is deleted).
+pub async fn patch_project(
+    State(state): State<AppState>,
+    Admin(user): Admin,
+    ApiPath(id): ApiPath<i32>,
+    ApiJson(req): ApiJson<app::wire::PatchProject>,
+) -> ApiResult<Json<ProjectInfo>> {
+    let p = projects::update(&state.db, id, req).await?;
+    Ok(Json(info(&state, &p, &user).await?))
+}

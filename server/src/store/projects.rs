@@ -111,6 +111,77 @@ pub fn feedback_config(p: &project::Model) -> FeedbackConfig {
     serde_json::from_str(&p.feedback_config).unwrap_or_default()
 }
 
+/// Applies `patch` to project `id`, validated like creation; returns the updated project.
+pub async fn update(
+    db: &impl ConnectionTrait,
+    id: i32,
+    patch: app::wire::PatchProject,
+) -> StoreResult<project::Model> {
+    let p = by_id(db, id).await?;
+    let name = p.name.clone();
+    let mut m: project::ActiveModel = p.into();
+    let bad = |m: String| StoreError::Invalid(m);
+    if let Some(n) = patch.name {
+        let n = n.trim().to_owned();
+        if n.is_empty() || n.chars().count() > 128 {
+            return Err(bad("project name must have 1 to 128 characters".into()));
+        }
+        m.name = Set(n);
+    }
+    if let Some(i) = patch.instructions {
+        if i.len() > 200_000 {
+            return Err(bad("instructions are limited to 200 kB".into()));
+        }
+        m.instructions = Set(i);
+    }
+    if let Some(f) = patch.fps {
+        if !(1..=240).contains(&f) {
+            return Err(bad("fps must be between 1 and 240".into()));
+        }
+        m.fps = Set(f);
+    }
+    if let Some(o) = patch.overlap {
+        if !(1..=1000).contains(&o) {
+            return Err(bad(
+                "overlap (labels wanted per query) must be between 1 and 1000".into(),
+            ));
+        }
+        m.overlap = Set(o);
+    }
+    if let Some(q) = patch.quality {
+        validate_quality(&q).map_err(bad)?;
+        m.quality = Set(serde_json::to_string(&q).map_err(|e| bad(e.to_string()))?);
+    }
+    if let Some(a) = patch.archived {
+        m.archived = Set(a);
+    }
+    if let Some(d) = patch.due {
+        m.due_at = Set(if d.trim().is_empty() {
+            None
+        } else {
+            let t = time::OffsetDateTime::parse(
+                d.trim(),
+                &time::format_description::well_known::Rfc3339,
+            )
+            .map_err(|e| {
+                bad(format!(
+                    "due: {e} (use RFC 3339, e.g. 2027-01-31T18:00:00Z)"
+                ))
+            })?;
+            Some((t.unix_timestamp_nanos() / 1_000_000) as i64)
+        });
+    }
+    m.update(db).await.map_err(|e| {
+        if super::is_unique_violation(&e) {
+            StoreError::Conflict(format!(
+                "another project already has this name (was `{name}`)"
+            ))
+        } else {
+            e.into()
+        }
+    })
+}
+
 /// A project's quality settings (defaults if the column predates them).
 pub fn quality(p: &project::Model) -> QualitySettings {
     serde_json::from_str(&p.quality).unwrap_or_default()
@@ -416,6 +487,7 @@ pub async fn info(
         instructions: p.instructions.clone(),
         instructions_html: app::markdown::render_markdown(&p.instructions),
         quality: quality(p),
+        due: p.due_at.map(crate::rfc3339),
         archived: p.archived,
         render: datasets::render_hint(ds),
         progress: progress(db, p, user_id).await?,

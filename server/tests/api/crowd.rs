@@ -384,3 +384,67 @@ async fn admins_manage_people_and_see_their_progress() {
         (Some(false), Some(2))
     );
 }
+
+/// Editing a project: settings change, bad values are refused with reasons and change nothing,
+/// archiving hides it from annotators.
+#[tokio::test]
+async fn admins_edit_and_archive_projects() {
+    let app = spawn(Backend::Sqlite).await.unwrap();
+    let pid = app.demo_project().await["id"].as_i64().unwrap();
+    let a = app.annotator("member", &[pid]).await;
+    let url = app.at(&format!("/api/v1/projects/{pid}"));
+    let patch = |c: &reqwest::Client, body: Value| {
+        let req = c.patch(url.clone()).json(&body);
+        async move {
+            let r = req.send().await.unwrap();
+            (r.status(), r.json::<Value>().await.unwrap_or(Value::Null))
+        }
+    };
+    let (s, _) = patch(&a, json!({"name": "mine"})).await;
+    assert_eq!(s, StatusCode::FORBIDDEN);
+    let (s, p) = patch(
+        &app.admin,
+        json!({"name": "Reaching, round 2", "instructions": "# New\\n\\nRead *this*.", "fps": 30,
+            "overlap": 3, "due": "2027-01-31T18:00:00Z",
+            "quality": {"gold_rate": 0.2, "accuracy_threshold": 0.8, "min_gold": 4, "pause_below": true}}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::OK, "{p}");
+    assert_eq!(p["name"], "Reaching, round 2");
+    assert_eq!(
+        (p["fps"].as_i64(), p["overlap"].as_i64()),
+        (Some(30), Some(3))
+    );
+    assert!(
+        p["instructions_html"]
+            .as_str()
+            .unwrap()
+            .contains("<em>this</em>")
+    );
+    assert_eq!(p["due"], "2027-01-31T18:00:00Z");
+    assert_eq!(p["quality"]["min_gold"], 4);
+    for (body, needle) in [
+        (json!({"fps": 0}), "fps"),
+        (json!({"due": "tomorrow"}), "RFC 3339"),
+        (json!({"quality": {"gold_rate": 3}}), "gold_rate"),
+        (json!({"name": "  "}), "name"),
+    ] {
+        let (s, e) = patch(&app.admin, body).await;
+        assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{e}");
+        assert!(e["error"].as_str().unwrap().contains(needle), "{e}");
+    }
+    let (_, p) = get(&app.admin, url.clone()).await;
+    assert_eq!(p["fps"], 30, "a refused edit changes nothing");
+    let (s, _) = patch(&app.admin, json!({"due": ""})).await;
+    assert_eq!(s, StatusCode::OK);
+    let (_, p) = get(&a, url.clone()).await;
+    assert!(p["due"].is_null());
+    let (s, _) = patch(&app.admin, json!({"archived": true})).await;
+    assert_eq!(s, StatusCode::OK);
+    let (s, _) = get(&a, url.clone()).await;
+    assert_eq!(s, StatusCode::FORBIDDEN, "archived: gone for annotators");
+    let (_, list) = get(&a, app.at("/api/v1/projects")).await;
+    assert!(list.as_array().unwrap().iter().all(|p| p["id"] != pid));
+    let (s, p) = patch(&app.admin, json!({"archived": false})).await;
+    assert_eq!((s, p["archived"].as_bool()), (StatusCode::OK, Some(false)));
+}

@@ -27,6 +27,7 @@ pub struct Model {
     /// JSON [`app::wire::QualitySettings`].
     #[sea_orm(column_type = "Text")]
     pub quality: String,
+    pub due_at: Option<i64>,
 }
 
 #[derive(Copy, Clone, Debug, EnumIter, DeriveRelation)]
