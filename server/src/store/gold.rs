@@ -165,13 +165,22 @@ fn iou(a: &[f64; 4], b: &[f64; 4]) -> f64 {
 
 /// Every annotator of the project against the gold set.
 pub async fn report(db: &impl ConnectionTrait, p: &project::Model) -> StoreResult<QualityReport> {
+    let rows = labels::rows(db, p.id, None).await?;
+    report_on(db, p, &rows).await
+}
+
+/// The report over `rows` (all of the project's labels, or one annotator's).
+async fn report_on(
+    db: &impl ConnectionTrait,
+    p: &project::Model,
+    rows: &[labels::LabelRow],
+) -> StoreResult<QualityReport> {
     let settings = projects::quality(p);
     let kind = projects::feedback_type(p);
     let gold = answers(db, p.id).await?;
-    let rows = labels::rows(db, p.id, None).await?;
     // user -> (name, labels, gold answered, correct)
     let mut per: HashMap<i32, (String, usize, usize, f64)> = HashMap::new();
-    for r in &rows {
+    for r in rows {
         let e = per
             .entry(r.label.user_id)
             .or_insert_with(|| (r.annotator.clone(), 0, 0, 0.0));
@@ -222,32 +231,24 @@ pub async fn report(db: &impl ConnectionTrait, p: &project::Model) -> StoreResul
     })
 }
 
-/// Annotators whose labels are left out of exports and training.
-pub async fn flagged_users(
-    db: &impl ConnectionTrait,
-    p: &project::Model,
-) -> StoreResult<HashSet<i32>> {
-    Ok(report(db, p)
-        .await?
-        .annotators
-        .into_iter()
-        .filter(|a| a.flagged)
-        .map(|a| a.user_id)
-        .collect())
-}
-
 /// The labels that count (exports, training): those of unflagged annotators.
 pub async fn usable_rows(
     db: &impl ConnectionTrait,
     p: &project::Model,
 ) -> StoreResult<Vec<labels::LabelRow>> {
-    let flagged = flagged_users(db, p).await?;
     let mut rows = labels::rows(db, p.id, None).await?;
+    let flagged: HashSet<i32> = report_on(db, p, &rows)
+        .await?
+        .annotators
+        .into_iter()
+        .filter(|a| a.flagged)
+        .map(|a| a.user_id)
+        .collect();
     rows.retain(|r| !flagged.contains(&r.label.user_id));
     Ok(rows)
 }
 
-/// Whether `user_id` is paused in `p`.
+/// Whether `user_id` is paused in `p`; on every `next`, so only their own labels are read.
 pub async fn is_paused(
     db: &impl ConnectionTrait,
     p: &project::Model,
@@ -256,7 +257,8 @@ pub async fn is_paused(
     if !projects::quality(p).pause_below {
         return Ok(false);
     }
-    Ok(report(db, p)
+    let mine = labels::rows(db, p.id, Some(user_id)).await?;
+    Ok(report_on(db, p, &mine)
         .await?
         .annotators
         .iter()
