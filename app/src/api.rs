@@ -69,6 +69,56 @@ pub async fn post_json<B: Serialize, T: DeserializeOwned>(
     decode(check(response).await?).await
 }
 
+/// A JSON request with another method (`PUT`, `PATCH`).
+pub async fn send_json<B: Serialize, T: DeserializeOwned>(
+    method: gloo_net::http::Method,
+    url: &str,
+    body: &B,
+) -> Result<T, ApiError> {
+    let request = gloo_net::http::RequestBuilder::new(url)
+        .method(method)
+        .header("accept", "application/json")
+        .json(body)
+        .map_err(|e| ApiError::Decode(e.to_string()))?;
+    let response = request
+        .send()
+        .await
+        .map_err(|e| ApiError::Network(e.to_string()))?;
+    decode(check(response).await?).await
+}
+
+/// A JSON request whose answer has no content we need.
+pub async fn send_ok<B: Serialize>(
+    method: gloo_net::http::Method,
+    url: &str,
+    body: &B,
+) -> Result<(), ApiError> {
+    let request = gloo_net::http::RequestBuilder::new(url)
+        .method(method)
+        .header("accept", "application/json")
+        .json(body)
+        .map_err(|e| ApiError::Decode(e.to_string()))?;
+    let response = request
+        .send()
+        .await
+        .map_err(|e| ApiError::Network(e.to_string()))?;
+    check(response).await.map(|_| ())
+}
+
+/// A POST of plain text (JSONL imports).
+pub async fn post_text<T: DeserializeOwned>(url: &str, body: String) -> Result<T, ApiError> {
+    let request = gloo_net::http::Request::post(url)
+        .header("accept", "application/json")
+        .header("content-type", "application/x-ndjson")
+        .body(body)
+        .map_err(|e| ApiError::Decode(e.to_string()))?;
+    let response = request
+        .send()
+        .await
+        .map_err(|e| ApiError::Network(e.to_string()))?;
+    decode(check(response).await?).await
+}
+
 /// A DELETE whose answer has no content we need.
 pub async fn delete(url: &str) -> Result<(), ApiError> {
     let response = gloo_net::http::Request::delete(url)

@@ -23,7 +23,10 @@ use leptos_router::{
 };
 
 use crate::components::CurrentUser;
-use crate::pages::{AnnotatePage, CrowdPage, HomePage, LoginPage, ModelPage, ModelsPage, NotFound};
+use crate::pages::{
+    AnnotatePage, CrowdPage, ExpertPage, HomePage, LoginPage, ModelPage, ModelsPage,
+    NewProjectPage, NotFound, PeoplePage, ProjectSettingsPage,
+};
 
 /// The whole HTML document; the server renders it for every page route.
 pub fn shell(options: LeptosOptions) -> impl IntoView {
@@ -67,6 +70,10 @@ pub fn App() -> impl IntoView {
                 <Route path=path!("/login") view=LoginPage/>
                 <Route path=path!("/") view=HomePage/>
                 <Route path=path!("/projects/:id/annotate") view=AnnotatePage/>
+                <Route path=path!("/projects/new") view=NewProjectPage/>
+                <Route path=path!("/projects/:id/settings") view=ProjectSettingsPage/>
+                <Route path=path!("/projects/:id/expert") view=ExpertPage/>
+                <Route path=path!("/projects/:id/people") view=PeoplePage/>
                 <Route path=path!("/projects/:id/crowd") view=CrowdPage/>
                 <Route path=path!("/models") view=ModelsPage/>
                 <Route path=path!("/models/:id") view=ModelPage/>

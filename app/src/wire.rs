@@ -218,6 +218,9 @@ pub struct CreateProject {
     pub instructions: String,
     #[serde(default)]
     pub quality: QualitySettings,
+    /// RFC 3339; none by default.
+    #[serde(default)]
+    pub due: Option<String>,
 }
 
 /// The ex-ante filter of a project (the paper's expert validation set): how often gold queries
@@ -600,4 +603,37 @@ pub struct PatchProject {
     pub quality: Option<QualitySettings>,
     pub archived: Option<bool>,
     pub due: Option<String>,
+    /// Attributes, rating levels or box classes; only while the project has no labels, gold
+    /// answers or examples (they are encoded against these).
+    pub feedback_config: Option<FeedbackConfig>,
+}
+
+/// A project's labels over time (`GET /api/v1/projects/{id}/timeline`): cumulative counts at
+/// up to 200 instants from the first label to now.
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+pub struct Timeline {
+    pub points: Vec<TimelinePoint>,
+    pub total_queries: i64,
+}
+
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+pub struct TimelinePoint {
+    /// Unix milliseconds.
+    pub t_ms: i64,
+    /// Labels given up to `t_ms`.
+    pub labels: i64,
+    /// Queries that had all the labels they want by `t_ms`.
+    pub complete: i64,
+}
+
+/// Body of `POST /api/v1/markdown` (admin): Markdown to preview.
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+pub struct MarkdownPreview {
+    pub markdown: String,
+}
+
+/// Answer of `POST /api/v1/markdown`: the sanitized HTML annotators would see.
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+pub struct RenderedMarkdown {
+    pub html: String,
 }

@@ -105,3 +105,14 @@ export async function uploadDataset(url, name, fileName, python) {
   if (up.status !== 201) throw new Error(`upload ${fileName}: ${up.status} ${JSON.stringify(ds)}`);
   return ds;
 }
+
+/// Waits until the annotation page shows a query ready for input, other than `previous` when
+/// given, and returns its id.
+export async function waitForQuery(page, previous) {
+  await page.waitForFunction((prev) => {
+    const el = document.querySelector('[data-ready="true"][data-query-id]');
+    const id = el ? Number(el.dataset.queryId) : 0;
+    return id > 0 && id !== prev;
+  }, previous ?? null, { timeout: 20_000 });
+  return Number(await page.getAttribute('[data-query-id]', 'data-query-id'));
+}

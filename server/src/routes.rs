@@ -60,6 +60,12 @@ pub fn api_router(state: &AppState) -> Router<AppState> {
             delete(projects::delete_member),
         )
         .route("/projects/{id}/people", get(projects::list_people))
+        .route("/projects/{id}/timeline", get(projects::get_timeline))
+        .route(
+            "/projects/{id}/expert-queue",
+            get(queries::get_expert_queue),
+        )
+        .route("/markdown", post(projects::render_markdown))
         .route("/projects/{id}/next", get(queries::get_next_query))
         .route("/projects/{id}/labels", get(labels::list_labels))
         .route("/projects/{id}/agreement", get(labels::get_agreement))
@@ -71,7 +77,9 @@ pub fn api_router(state: &AppState) -> Router<AppState> {
         .route("/projects/{id}/gold/import", post(labels::import_gold))
         .route(
             "/projects/{id}/examples",
-            get(labels::list_examples).put(labels::put_examples),
+            get(labels::list_examples)
+                .put(labels::put_examples)
+                .post(labels::add_example),
         )
         .route("/projects/{id}/labels/import", post(labels::import_labels))
         .route("/projects/{id}/export", get(labels::export_labels))

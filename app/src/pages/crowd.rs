@@ -8,8 +8,9 @@ use leptos_meta::Title;
 use leptos_router::hooks::use_params_map;
 
 use super::models::{Access, AccessNotice, access};
+use crate::components::charts::{LineChart, Series};
 use crate::components::{CurrentUser, TopBar};
-use crate::wire::{Agreement, ProjectInfo, QualityReport};
+use crate::wire::{Agreement, PersonProgress, ProjectInfo, QualityReport, Timeline};
 
 type Loaded<T> = RwSignal<Option<Result<T, String>>>;
 
@@ -30,6 +31,8 @@ pub fn CrowdPage() -> impl IntoView {
     let project: Loaded<ProjectInfo> = RwSignal::new(None);
     let quality: Loaded<QualityReport> = RwSignal::new(None);
     let agreement: Loaded<Agreement> = RwSignal::new(None);
+    let timeline: Loaded<Timeline> = RwSignal::new(None);
+    let people: Loaded<Vec<PersonProgress>> = RwSignal::new(None);
     let started = StoredValue::new(false);
     Effect::new(move || {
         let Some(pid) = id() else { return };
@@ -52,6 +55,14 @@ pub fn CrowdPage() -> impl IntoView {
                 let r = get_json::<Agreement>(&format!("/api/v1/projects/{pid}/agreement")).await;
                 agreement.try_set(Some(r.map_err(|e| e.message())));
             });
+            leptos::task::spawn_local(async move {
+                let r = get_json::<Timeline>(&format!("/api/v1/projects/{pid}/timeline")).await;
+                timeline.try_set(Some(r.map_err(|e| e.message())));
+            });
+            leptos::task::spawn_local(async move {
+                let r = get_json(&format!("/api/v1/projects/{pid}/people")).await;
+                people.try_set(Some(r.map_err(|e| e.message())));
+            });
         }
         #[cfg(not(feature = "hydrate"))]
         let _ = pid;
@@ -70,6 +81,8 @@ pub fn CrowdPage() -> impl IntoView {
             <h1>"Crowd quality"</h1>
             {move || match access(current) {
                 Access::Admin => view! {
+                    {move || id().map(|id| view! { <super::project_form::ProjectLinks id/> })}
+                    <ProgressSection timeline people/>
                     <QualitySection quality/>
                     <AgreementSection agreement/>
                 }
@@ -77,6 +90,72 @@ pub fn CrowdPage() -> impl IntoView {
                 other => view! { <AccessNotice access=other/> }.into_any(),
             }}
         </main>
+    }
+}
+
+/// Labels and completed queries over time, and labels per annotator.
+#[component]
+fn ProgressSection(
+    timeline: Loaded<Timeline>,
+    people: Loaded<Vec<PersonProgress>>,
+) -> impl IntoView {
+    let series = Signal::derive(move || {
+        timeline.with(|t| {
+            let Some(Ok(t)) = t else { return Vec::new() };
+            let t0 = t.points.first().map_or(0, |p| p.t_ms);
+            let hours = |ms: i64| (ms - t0) as f64 / 3_600_000.0;
+            vec![
+                Series::new(
+                    "labels",
+                    t.points
+                        .iter()
+                        .map(|p| (hours(p.t_ms), p.labels as f64))
+                        .collect(),
+                ),
+                Series::new(
+                    "complete queries",
+                    t.points
+                        .iter()
+                        .map(|p| (hours(p.t_ms), p.complete as f64))
+                        .collect(),
+                ),
+            ]
+        })
+    });
+    let title = Signal::derive(move || {
+        timeline.with(|t| match t {
+            Some(Ok(t)) => format!("Progress: {} queries in the project", t.total_queries),
+            _ => "Progress".to_string(),
+        })
+    });
+    let per_annotator = move || {
+        people.with(|p| {
+            let Some(Ok(list)) = p else {
+                return ().into_any();
+            };
+            let max = list.iter().map(|p| p.labels).max().unwrap_or(0).max(1);
+            let bars = list
+                .iter()
+                .filter(|p| p.labels > 0)
+                .map(|p| Bar {
+                    name: p.name.clone(),
+                    value: p.labels as f64 / max as f64,
+                    text: p.labels.to_string(),
+                    bad: p.flagged,
+                })
+                .collect();
+            view! { <BarChart id="labels-chart" title="Labels per annotator".into() bars/> }
+                .into_any()
+        })
+    };
+    view! {
+        <section class="panel" id="progress-panel">
+            <h2>"Progress"</h2>
+            <LineChart id="timeline-chart" title series x_label="hours since the first label"
+                y_label="count" empty_text="No labels yet"/>
+            <h3>"Labels per annotator"</h3>
+            {per_annotator}
+        </section>
     }
 }
 
@@ -153,46 +232,74 @@ fn QualitySection(quality: Loaded<QualityReport>) -> impl IntoView {
     }
 }
 
-/// Horizontal bars of accuracy on gold per annotator, with the threshold as a line: the ones
-/// left of it are flagged.
+/// One bar of a [`BarChart`]: `value` in `0..=1` of the chart's width.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bar {
+    pub name: String,
+    pub value: f64,
+    pub text: String,
+    pub bad: bool,
+}
+
+/// Horizontal bars, one per row, with an optional vertical marker (a threshold) at a value.
 #[component]
-fn AccuracyChart(report: QualityReport) -> impl IntoView {
-    let rows: Vec<_> = report
-        .annotators
-        .iter()
-        .filter(|a| a.accuracy.is_some())
-        .cloned()
-        .collect();
-    if rows.is_empty() {
+pub fn BarChart(
+    id: &'static str,
+    title: String,
+    bars: Vec<Bar>,
+    #[prop(optional)] marker: Option<(f64, String)>,
+) -> impl IntoView {
+    if bars.is_empty() {
         return ().into_any();
     }
     let (label_w, bar_w, row_h) = (140.0, 420.0, 26.0);
-    let height = rows.len() as f64 * row_h + 34.0;
+    let height = bars.len() as f64 * row_h + if marker.is_some() { 34.0 } else { 12.0 };
     let x = move |v: f64| label_w + v.clamp(0.0, 1.0) * bar_w;
-    let t = report.settings.accuracy_threshold;
+    let title_id = format!("{id}-title");
     view! {
-        <svg class="chart" id="accuracy-chart" viewBox=format!("0 0 {} {height}", label_w + bar_w + 60.0)
-            role="img" aria-labelledby="accuracy-chart-title">
-            {leptos::svg::title().id("accuracy-chart-title").child("Accuracy on gold per annotator, with the threshold")}
-            {rows.into_iter().enumerate().map(|(i, a)| {
+        <svg class="chart" id=id viewBox=format!("0 0 {} {height}", label_w + bar_w + 70.0)
+            role="img" aria-labelledby=title_id.clone()>
+            {leptos::svg::title().id(title_id.clone()).child(title)}
+            {bars.into_iter().enumerate().map(|(i, b)| {
                 let y = 8.0 + i as f64 * row_h;
-                let acc = a.accuracy.unwrap_or(0.0);
                 view! {
-                    <g class:flagged=a.flagged>
-                        <text x=label_w - 8.0 y=y + 15.0 text-anchor="end" class="bar-label">{a.name.clone()}</text>
-                        <rect x=label_w y=y width=(x(acc) - label_w).max(1.0) height=row_h - 8.0
-                            class=if a.flagged { "bar bar-bad" } else { "bar bar-good" }></rect>
-                        <text x=x(acc) + 6.0 y=y + 15.0 class="bar-value">{percent(Some(acc))}</text>
+                    <g class:flagged=b.bad>
+                        <text x=label_w - 8.0 y=y + 15.0 text-anchor="end" class="bar-label">{b.name}</text>
+                        <rect x=label_w y=y width=(x(b.value) - label_w).max(1.0) height=row_h - 8.0
+                            class=if b.bad { "bar bar-bad" } else { "bar bar-good" }></rect>
+                        <text x=x(b.value) + 6.0 y=y + 15.0 class="bar-value">{b.text}</text>
                     </g>
                 }
             }).collect_view()}
-            <line x1=x(t) x2=x(t) y1="2" y2=height - 22.0 class="threshold"></line>
-            <text x=x(t) y=height - 8.0 text-anchor="middle" class="bar-label">
-                {format!("threshold {:.0} %", 100.0 * t)}
-            </text>
+            {marker.map(|(t, label)| view! {
+                <line x1=x(t) x2=x(t) y1="2" y2=height - 22.0 class="threshold"></line>
+                <text x=x(t) y=height - 8.0 text-anchor="middle" class="bar-label">{label}</text>
+            })}
         </svg>
     }
     .into_any()
+}
+
+/// Accuracy on gold per annotator with the threshold as a line: the ones left of it are flagged.
+#[component]
+fn AccuracyChart(report: QualityReport) -> impl IntoView {
+    let bars = report
+        .annotators
+        .iter()
+        .filter_map(|a| {
+            a.accuracy.map(|acc| Bar {
+                name: a.name.clone(),
+                value: acc,
+                text: percent(Some(acc)),
+                bad: a.flagged,
+            })
+        })
+        .collect();
+    let t = report.settings.accuracy_threshold;
+    view! {
+        <BarChart id="accuracy-chart" title="Accuracy on gold per annotator, with the threshold".into()
+            bars marker=(t, format!("threshold {:.0} %", 100.0 * t))/>
+    }
 }
 
 #[component]
@@ -219,18 +326,13 @@ fn AgreementSection(agreement: Loaded<Agreement>) -> impl IntoView {
                         <div><dt>"Krippendorff's α"</dt><dd id="alpha">{number(a.krippendorff_alpha)}</dd></div>
                     </dl>
                     <h3>"Answers"</h3>
-                    <svg class="chart" id="distribution-chart" viewBox="0 0 560 120" role="img"
-                        aria-label="How often each answer was given">
-                        {bars.iter().enumerate().map(|(i, (name, n))| {
-                            let w = 440.0 * *n as f64 / total as f64;
-                            let y = 6.0 + i as f64 * 26.0;
-                            view! {
-                                <text x="92" y=y + 15.0 text-anchor="end" class="bar-label">{name.clone()}</text>
-                                <rect x="100" y=y width=w.max(1.0) height="18" class="bar bar-good"></rect>
-                                <text x=106.0 + w y=y + 15.0 class="bar-value">{n.to_string()}</text>
-                            }
-                        }).collect_view()}
-                    </svg>
+                    <BarChart id="distribution-chart" title="How often each answer was given".into()
+                        bars=bars.into_iter().map(|(name, n)| Bar {
+                            name,
+                            value: n as f64 / total as f64,
+                            text: n.to_string(),
+                            bad: false,
+                        }).collect()/>
                     <h3>"Pairs (Cohen's κ)"</h3>
                     <table class="table" id="pairs-table">
                         <thead><tr><th>"Annotators"</th><th>"Shared"</th><th>"Agree"</th><th>"κ"</th></tr></thead>

@@ -41,7 +41,12 @@ pub fn HomePage() -> impl IntoView {
         <TopBar/>
         <main class="page" id="home">
             <section aria-labelledby="projects-heading">
-                <h1 id="projects-heading">"Projects"</h1>
+                <div class="section-head">
+                    <h1 id="projects-heading">"Projects"</h1>
+                    <Show when=move || is_admin.get()>
+                        <a class="button button-primary" id="new-project-link" href="/projects/new">"New project"</a>
+                    </Show>
+                </div>
                 {move || match projects.get() {
                     None => view! { <p class="status" id="projects-loading">"Loading projects…"</p> }.into_any(),
                     Some(Err(e)) => view! { <p class="error" role="alert">{e}</p> }.into_any(),
@@ -109,9 +114,8 @@ fn ProjectCard(project: ProjectInfo, is_admin: Signal<bool>) -> impl IntoView {
                         <a download id=format!("export-clean-{id}") href=format!("/api/v1/projects/{id}/export?format=clean-offline-rlhf")>
                             "Clean Offline RLHF (zip)"
                         </a>
-                        " · "
-                        <a id=format!("crowd-{id}") href=format!("/projects/{id}/crowd")>"Crowd quality"</a>
                     </p>
+                    <super::project_form::ProjectLinks id/>
                 </div>
             </Show>
         </li>

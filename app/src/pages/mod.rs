@@ -2,15 +2,21 @@
 
 pub mod annotate;
 pub mod crowd;
+pub mod expert;
 pub mod home;
 pub mod login;
 pub mod models;
+pub mod people;
+pub mod project_form;
 
 pub use annotate::AnnotatePage;
 pub use crowd::CrowdPage;
+pub use expert::ExpertPage;
 pub use home::HomePage;
 pub use login::{LoginPage, safe_next};
 pub use models::{ModelPage, ModelsPage};
+pub use people::PeoplePage;
+pub use project_form::{NewProjectPage, ProjectSettingsPage};
 
 use leptos::prelude::*;
 use leptos_meta::Title;

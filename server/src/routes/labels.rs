@@ -148,6 +148,22 @@ pub async fn put_examples(
     Ok(Json(serde_json::json!({ "stored": stored })))
 }
 
+/// `POST /api/v1/projects/{id}/examples` (admin): one more expert example (or a new answer and
+/// analysis for a query that is one already).
+pub async fn add_example(
+    State(state): State<AppState>,
+    _admin: Admin,
+    ApiPath(id): ApiPath<i32>,
+    ApiJson(item): ApiJson<app::wire::ExampleItem>,
+) -> ApiResult<(StatusCode, Json<serde_json::Value>)> {
+    let p = projects::by_id(&state.db, id).await?;
+    let stored = examples::add(&state.db, &p, item).await?;
+    Ok((
+        StatusCode::CREATED,
+        Json(serde_json::json!({ "stored": stored })),
+    ))
+}
+
 /// `GET /api/v1/projects/{id}/examples` (admin, members).
 pub async fn list_examples(
     State(state): State<AppState>,

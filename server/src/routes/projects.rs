@@ -134,3 +134,29 @@ pub async fn patch_project(
     let p = projects::update(&state.db, id, req).await?;
     Ok(Json(info(&state, &p, &user).await?))
 }
+
+/// `GET /api/v1/projects/{id}/timeline` (admin): labels and completed queries over time.
+pub async fn get_timeline(
+    State(state): State<AppState>,
+    _admin: Admin,
+    ApiPath(id): ApiPath<i32>,
+) -> ApiResult<Json<app::wire::Timeline>> {
+    let p = projects::by_id(&state.db, id).await?;
+    Ok(Json(crate::store::timeline::timeline(&state.db, &p).await?))
+}
+
+/// `POST /api/v1/markdown` (admin): instructions or an analysis rendered as annotators will see
+/// them (sanitized), for the editors' preview.
+pub async fn render_markdown(
+    _admin: Admin,
+    ApiJson(req): ApiJson<app::wire::MarkdownPreview>,
+) -> ApiResult<Json<app::wire::RenderedMarkdown>> {
+    if req.markdown.len() > 200_000 {
+        return Err(ApiError::Unprocessable(
+            "markdown is limited to 200 kB".into(),
+        ));
+    }
+    Ok(Json(app::wire::RenderedMarkdown {
+        html: app::markdown::render_markdown(&req.markdown),
+    }))
+}

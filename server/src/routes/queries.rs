@@ -2,7 +2,7 @@
 
 use super::projects::accessible;
 use super::{ApiPath, ApiQuery};
-use crate::auth::CurrentUser;
+use crate::auth::{Admin, CurrentUser};
 use crate::dataset::segment::segment_data;
 use crate::error::ApiResult;
 use crate::state::AppState;
@@ -53,6 +53,29 @@ pub async fn get_next_query(
         query: next.map(|q| queries::info(&q, &p)),
         progress,
         paused,
+    }))
+}
+
+#[derive(Deserialize)]
+pub struct ExpertQueueParams {
+    after: Option<i32>,
+}
+
+/// `GET /api/v1/projects/{id}/expert-queue[?after=QUERY]` (admin): the next query that is not
+/// gold or an expert example yet, for the admin to answer as one; nothing is leased.
+pub async fn get_expert_queue(
+    State(state): State<AppState>,
+    Admin(user): Admin,
+    ApiPath(id): ApiPath<i32>,
+    ApiQuery(params): ApiQuery<ExpertQueueParams>,
+) -> ApiResult<Json<NextQuery>> {
+    let p = projects::by_id(&state.db, id).await?;
+    let next = queries::next_unvetted(&state.db, &p, params.after).await?;
+    let progress = projects::progress(&state.db, &p, user.id).await?;
+    Ok(Json(NextQuery {
+        query: next.map(|q| queries::info(&q, &p)),
+        progress,
+        paused: false,
     }))
 }
 

@@ -84,6 +84,7 @@ pub async fn ensure_demo(db: &DatabaseConnection) -> anyhow::Result<()> {
         seed: Some(0),
         instructions: demo::INSTRUCTIONS.into(),
         quality: Default::default(),
+        due: None,
     })
     .map_err(anyhow::Error::msg)?;
     projects::create(db, project)

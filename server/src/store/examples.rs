@@ -66,6 +66,32 @@ pub async fn put(
     Ok(items.len())
 }
 
+/// Adds one example at the end of the list, or replaces the answer and analysis of the query's
+/// example where it is one already.
+pub async fn add(
+    db: &DatabaseConnection,
+    p: &project::Model,
+    item: ExampleItem,
+) -> StoreResult<usize> {
+    let mut items: Vec<ExampleItem> = expert_example::Entity::find()
+        .filter(expert_example::Column::ProjectId.eq(p.id))
+        .order_by_asc(expert_example::Column::Ordinal)
+        .all(db)
+        .await?
+        .into_iter()
+        .map(|r| ExampleItem {
+            query_id: r.query_id,
+            label: serde_json::from_str(&r.label).unwrap_or(serde_json::Value::Null),
+            analysis: r.analysis,
+        })
+        .collect();
+    match items.iter_mut().find(|e| e.query_id == item.query_id) {
+        Some(e) => *e = item,
+        None => items.push(item),
+    }
+    put(db, p, items).await
+}
+
 /// The project's examples in order, with the analysis rendered to safe HTML.
 pub async fn list(
     db: &impl ConnectionTrait,

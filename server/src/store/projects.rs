@@ -28,6 +28,7 @@ pub struct ValidProject {
     pub seed: i64,
     pub instructions: String,
     pub quality: QualitySettings,
+    pub due_at: Option<i64>,
 }
 
 /// Checks the settings of `kind` and fills in defaults; other types' settings are dropped.
@@ -117,9 +118,9 @@ pub async fn update(
     id: i32,
     patch: app::wire::PatchProject,
 ) -> StoreResult<project::Model> {
-    let p = by_id(db, id).await?;
-    let name = p.name.clone();
-    let mut m: project::ActiveModel = p.into();
+    let p0 = by_id(db, id).await?;
+    let name = p0.name.clone();
+    let mut m: project::ActiveModel = p0.clone().into();
     let bad = |m: String| StoreError::Invalid(m);
     if let Some(n) = patch.name {
         let n = n.trim().to_owned();
@@ -156,20 +157,20 @@ pub async fn update(
         m.archived = Set(a);
     }
     if let Some(d) = patch.due {
-        m.due_at = Set(if d.trim().is_empty() {
-            None
-        } else {
-            let t = time::OffsetDateTime::parse(
-                d.trim(),
-                &time::format_description::well_known::Rfc3339,
-            )
-            .map_err(|e| {
-                bad(format!(
-                    "due: {e} (use RFC 3339, e.g. 2027-01-31T18:00:00Z)"
-                ))
-            })?;
-            Some((t.unix_timestamp_nanos() / 1_000_000) as i64)
-        });
+        m.due_at = Set(parse_due(&d).map_err(bad)?);
+    }
+    if let Some(cfg) = patch.feedback_config {
+        let cfg = validate_feedback_config(feedback_type(&p0), cfg).map_err(bad)?;
+        if cfg != feedback_config(&p0) {
+            if has_answers(db, p0.id).await? {
+                return Err(StoreError::Conflict(
+                    "the feedback settings cannot change once the project has labels, gold \
+                     answers or expert examples (they are encoded against them)"
+                        .into(),
+                ));
+            }
+            m.feedback_config = Set(serde_json::to_string(&cfg).map_err(|e| bad(e.to_string()))?);
+        }
     }
     m.update(db).await.map_err(|e| {
         if super::is_unique_violation(&e) {
@@ -180,6 +181,38 @@ pub async fn update(
             e.into()
         }
     })
+}
+
+/// A due date as given (RFC 3339, `""` for none) as Unix milliseconds.
+fn parse_due(d: &str) -> Result<Option<i64>, String> {
+    if d.trim().is_empty() {
+        return Ok(None);
+    }
+    let t = time::OffsetDateTime::parse(d.trim(), &time::format_description::well_known::Rfc3339)
+        .map_err(|e| format!("due: {e} (use RFC 3339, e.g. 2027-01-31T18:00:00Z)"))?;
+    Ok(Some((t.unix_timestamp_nanos() / 1_000_000) as i64))
+}
+
+/// Whether anything is stored in the project's label encoding: labels, gold or examples.
+async fn has_answers(db: &impl ConnectionTrait, project_id: i32) -> StoreResult<bool> {
+    let backend = db.get_database_backend();
+    let sql = format!(
+        "SELECT (EXISTS (SELECT 1 FROM labels WHERE project_id = {p}) \
+           OR EXISTS (SELECT 1 FROM expert_examples WHERE project_id = {p}) \
+           OR EXISTS (SELECT 1 FROM gold_answers WHERE project_id = {p})) AS found",
+        p = ph(backend, 1)
+    );
+    let row = db
+        .query_one_raw(Statement::from_sql_and_values(
+            backend,
+            sql,
+            [project_id.into()],
+        ))
+        .await?;
+    Ok(row
+        .map(|r| r.try_get::<bool>("", "found"))
+        .transpose()?
+        .unwrap_or(false))
 }
 
 /// A project's quality settings (defaults if the column predates them).
@@ -228,6 +261,7 @@ impl ValidProject {
         }
         sampler::by_name(&req.sampler).map_err(|e| e.to_string())?;
         validate_quality(&req.quality)?;
+        let due_at = parse_due(req.due.as_deref().unwrap_or(""))?;
         Ok(ValidProject {
             name,
             dataset_id: req.dataset_id,
@@ -241,6 +275,7 @@ impl ValidProject {
             seed: req.seed.unwrap_or_else(|| now_ms() & 0xFFFF_FFFF),
             instructions: req.instructions,
             quality: req.quality,
+            due_at,
         })
     }
 }
@@ -301,6 +336,7 @@ pub async fn create(db: &DatabaseConnection, p: ValidProject) -> StoreResult<pro
         instructions: Set(p.instructions),
         archived: Set(false),
         created_at: Set(now),
+        due_at: Set(p.due_at),
         feedback_config: Set(serde_json::to_string(&p.feedback_config)
             .map_err(|e| StoreError::Invalid(e.to_string()))?),
         quality: Set(

@@ -186,6 +186,33 @@ async fn fresh(
     .await
 }
 
+/// For an admin choosing gold answers and expert examples: the first query after `after` (by
+/// ordinal; from the start without it) that is neither gold nor an example yet. No lease is
+/// taken: the admin's answers are not crowd labels.
+pub async fn next_unvetted(
+    db: &impl ConnectionTrait,
+    p: &project::Model,
+    after: Option<i32>,
+) -> StoreResult<Option<query::Model>> {
+    let after_ordinal = match after {
+        Some(id) => in_project(db, p, id, "after").await?.ordinal,
+        None => -1,
+    };
+    let backend = db.get_database_backend();
+    let sql = format!(
+        "SELECT q.id AS id FROM queries q WHERE q.project_id = {p1} AND q.ordinal > {p2} \
+         AND NOT EXISTS (SELECT 1 FROM gold_answers g WHERE g.query_id = q.id) \
+         AND NOT EXISTS (SELECT 1 FROM expert_examples e WHERE e.query_id = q.id) \
+         ORDER BY q.ordinal LIMIT 1",
+        p1 = ph(backend, 1),
+        p2 = ph(backend, 2)
+    );
+    match first_id(db, sql, [p.id.into(), after_ordinal.into()]).await? {
+        Some(id) => Ok(Some(by_id(db, id).await?)),
+        None => Ok(None),
+    }
+}
+
 /// The `id` column of the first row `sql` returns.
 async fn first_id<const N: usize>(
     db: &impl ConnectionTrait,

@@ -214,6 +214,175 @@ async fn gold_filter_flags_careless_annotators_and_cleans_the_export() {
     assert_eq!(s, StatusCode::FORBIDDEN);
 }
 
+/// What a simulated annotator can judge a segment by, from what the page shows (observations
+/// `[x, y, vx, vy, goal_x, goal_y]`; no rewards): closeness to the goal over the segment (what
+/// the experts mean), or how much the dot moves (what a naive annotator may think counts).
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Criterion {
+    Closeness,
+    Motion,
+}
+
+fn score(obs: &[f32], c: Criterion) -> f32 {
+    let steps: Vec<&[f32]> = obs.chunks(6).collect();
+    match c {
+        Criterion::Closeness => steps
+            .iter()
+            .map(|o| -((o[0] - o[4]).powi(2) + (o[1] - o[5]).powi(2)).sqrt())
+            .sum(),
+        Criterion::Motion => steps
+            .windows(2)
+            .map(|w| ((w[1][0] - w[0][0]).powi(2) + (w[1][1] - w[0][1]).powi(2)).sqrt())
+            .sum(),
+    }
+}
+
+/// The comparative answer by `c` on query `q`, as annotator `client` sees it.
+async fn judge(app: &TestApp, client: &reqwest::Client, q: i64, c: Criterion) -> Value {
+    let (s, segs) = get(client, app.at(&format!("/api/v1/queries/{q}/segments"))).await;
+    assert_eq!(s, StatusCode::OK, "{segs}");
+    assert!(
+        segs["segments"][0]["rewards"].is_null(),
+        "annotators never see rewards"
+    );
+    let v = |i: usize| score(&f32s(&segs["segments"][i]["observations"]), c);
+    if v(0) >= v(1) {
+        json!([1, 0])
+    } else {
+        json!([0, 1])
+    }
+}
+
+/// The paper's naive / +example / +filter comparison with simulated annotators. Naive ones
+/// judge by the criterion they guess (half of them: motion); with the expert examples each
+/// picks the criterion that agrees with most of the experts' answers there; with the ex-ante
+/// filter the careless ones (60 % noise) are also dropped. Each step must raise agreement with
+/// the experts' gold answers.
+#[tokio::test]
+async fn examples_then_the_filter_raise_agreement_with_experts() {
+    let app = spawn(Backend::Sqlite).await.unwrap();
+    let crowd = [
+        ("guess-closeness", Criterion::Closeness, 0.1),
+        ("guess-motion-1", Criterion::Motion, 0.1),
+        ("guess-motion-2", Criterion::Motion, 0.1),
+        ("careless-closeness", Criterion::Closeness, 0.6),
+        ("careless-motion", Criterion::Motion, 0.6),
+    ];
+    let mut figures = Vec::new();
+    for (stage, with_examples, threshold) in [
+        ("naive", false, 0.0),
+        ("+example", true, 0.0),
+        ("+filter", true, 0.7),
+    ] {
+        let (s, p) = post(
+            &app.admin,
+            app.at("/api/v1/projects"),
+            json!({"name": stage, "dataset_id": 1, "segment_length": 25, "num_queries": 40,
+                "seed": 5, "quality": {"gold_rate": 0.25, "accuracy_threshold": threshold,
+                "min_gold": 4}}),
+        )
+        .await;
+        assert_eq!(s, StatusCode::CREATED, "{p}");
+        let pid = p["id"].as_i64().unwrap();
+        // The expert (script teacher) answers five examples and ten gold queries.
+        let (_, n) = get(
+            &app.admin,
+            app.at(&format!("/api/v1/projects/{pid}/expert-queue")),
+        )
+        .await;
+        let first = n["query"]["id"].as_i64().unwrap();
+        if with_examples {
+            for q in first..first + 5 {
+                let label = teacher(&app, q).await;
+                let (s, r) = post(
+                    &app.admin,
+                    app.at(&format!("/api/v1/projects/{pid}/examples")),
+                    json!({"query_id": q, "label": label, "analysis": "Closer to the ring is better."}),
+                )
+                .await;
+                assert_eq!(s, StatusCode::CREATED, "{r}");
+            }
+        }
+        let mut gold = Vec::new();
+        for q in first + 5..first + 15 {
+            gold.push(json!({"query_id": q, "label": teacher(&app, q).await}));
+        }
+        let r = app
+            .admin
+            .put(app.at(&format!("/api/v1/projects/{pid}/gold")))
+            .json(&json!({ "gold": gold }))
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(r.status(), StatusCode::OK);
+
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for (name, guess, noise) in crowd {
+            let c = app.annotator(&format!("p{pid}-{name}"), &[pid]).await;
+            let mut criterion = guess;
+            if with_examples {
+                // Read the examples and adopt the criterion that explains them best.
+                let (_, ex) = get(&c, app.at(&format!("/api/v1/projects/{pid}/examples"))).await;
+                let ex = ex.as_array().unwrap().clone();
+                assert_eq!(ex.len(), 5);
+                let mut best = (0, guess);
+                for cand in [Criterion::Closeness, Criterion::Motion] {
+                    let mut agree = 0;
+                    for e in &ex {
+                        let q = e["query"]["id"].as_i64().unwrap();
+                        let mine = judge(&app, &c, q, cand).await;
+                        agree += usize::from(mine[0].as_f64() == e["label"][0].as_f64());
+                    }
+                    if agree > best.0 {
+                        best = (agree, cand);
+                    }
+                }
+                criterion = best.1;
+            }
+            loop {
+                let (_, n) = get(&c, app.at(&format!("/api/v1/projects/{pid}/next"))).await;
+                let Some(q) = n["query"]["id"].as_i64() else {
+                    break;
+                };
+                let mut answer = judge(&app, &c, q, criterion).await;
+                if rng.gen_bool(noise) {
+                    answer = flip(&answer);
+                }
+                let (s, l) = post(
+                    &c,
+                    app.at(&format!("/api/v1/queries/{q}/labels")),
+                    json!({ "label": answer }),
+                )
+                .await;
+                assert_eq!(s, StatusCode::CREATED, "{l}");
+            }
+        }
+        let (_, report) = get(
+            &app.admin,
+            app.at(&format!("/api/v1/projects/{pid}/quality")),
+        )
+        .await;
+        let key = if threshold > 0.0 {
+            "accuracy_kept"
+        } else {
+            "accuracy_all"
+        };
+        figures.push((stage, report[key].as_f64().unwrap()));
+    }
+    println!(
+        "agreement with the experts' gold answers (simulated crowd): {}",
+        figures
+            .iter()
+            .map(|(s, a)| format!("{s} {:.1} %", 100.0 * a))
+            .collect::<Vec<_>>()
+            .join(" → ")
+    );
+    assert!(
+        figures.windows(2).all(|w| w[1].1 > w[0].1 + 0.05),
+        "each step must raise agreement: {figures:?}"
+    );
+}
+
 /// Expert examples: the admin answers and explains two queries; annotators read them (analysis
 /// rendered safely) and never get them to label.
 #[tokio::test]
@@ -447,4 +616,192 @@ async fn admins_edit_and_archive_projects() {
     assert!(list.as_array().unwrap().iter().all(|p| p["id"] != pid));
     let (s, p) = patch(&app.admin, json!({"archived": false})).await;
     assert_eq!((s, p["archived"].as_bool()), (StatusCode::OK, Some(false)));
+}
+
+/// What the admin pages need: a project created with a due date and attribute definitions,
+/// whose feedback settings change only while nothing is encoded against them; the expert queue
+/// (neither gold nor example, in order, nothing leased); examples added one at a time; the
+/// timeline; the Markdown preview. None of it is open to annotators.
+#[tokio::test]
+async fn admin_pages_create_vet_and_chart_a_project() {
+    let app = spawn(Backend::Sqlite).await.unwrap();
+    let (s, p) = post(
+        &app.admin,
+        app.at("/api/v1/projects"),
+        json!({"name": "gait", "dataset_id": 1, "feedback_type": "attribute",
+            "feedback_config": {"attributes": [{"name": "speed", "description": "how fast"}]},
+            "segment_length": 20, "num_queries": 12, "overlap": 2,
+            "due": "2027-02-01T12:00:00Z", "instructions": "Compare *speed*."}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED, "{p}");
+    assert_eq!(p["due"], "2027-02-01T12:00:00Z");
+    let pid = p["id"].as_i64().unwrap();
+    let (s, e) = post(
+        &app.admin,
+        app.at("/api/v1/projects"),
+        json!({"name": "late", "dataset_id": 1, "segment_length": 20, "num_queries": 2,
+            "due": "next week"}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{e}");
+    assert!(e["error"].as_str().unwrap().contains("due"), "{e}");
+
+    let url = app.at(&format!("/api/v1/projects/{pid}"));
+    let patch = |body: Value| {
+        let req = app.admin.patch(url.clone()).json(&body);
+        async move {
+            let r = req.send().await.unwrap();
+            (r.status(), r.json::<Value>().await.unwrap_or(Value::Null))
+        }
+    };
+    let two = json!({"attributes": [{"name": "speed", "description": "how fast"},
+        {"name": "height", "description": "torso height"}]});
+    let (s, p) = patch(json!({"feedback_config": two})).await;
+    assert_eq!(s, StatusCode::OK, "{p}");
+    assert_eq!(p["feedback_config"]["attributes"][1]["name"], "height");
+    let (s, e) = patch(json!({"feedback_config": {"attributes": []}})).await;
+    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{e}");
+
+    // The expert queue walks the project in order and skips gold and examples.
+    let queue = |after: Option<i64>| {
+        let q = after.map_or(String::new(), |a| format!("?after={a}"));
+        let url = app.at(&format!("/api/v1/projects/{pid}/expert-queue{q}"));
+        let c = app.admin.clone();
+        async move { get(&c, url).await }
+    };
+    let (s, n) = queue(None).await;
+    assert_eq!(s, StatusCode::OK, "{n}");
+    let q0 = n["query"]["id"].as_i64().unwrap();
+    let label = json!([[1, 0], [0.5, 0.5]]);
+    let (s, r) = post(
+        &app.admin,
+        app.at(&format!("/api/v1/projects/{pid}/examples")),
+        json!({"query_id": q0, "label": label, "analysis": "Faster, same height."}),
+    )
+    .await;
+    assert_eq!(
+        (s, r["stored"].as_i64()),
+        (StatusCode::CREATED, Some(1)),
+        "{r}"
+    );
+    let r = app
+        .admin
+        .put(app.at(&format!("/api/v1/projects/{pid}/gold")))
+        .json(&json!({"gold": [{"query_id": q0 + 1, "label": [[0, 1], [1, 0]]}]}))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::OK);
+    let (_, n) = queue(None).await;
+    assert_eq!(
+        n["query"]["id"].as_i64(),
+        Some(q0 + 2),
+        "gold and examples are vetted"
+    );
+    let (_, n) = queue(Some(q0 + 2)).await;
+    assert_eq!(n["query"]["id"].as_i64(), Some(q0 + 3));
+    let (_, n) = queue(Some(q0 + 11)).await;
+    assert!(n["query"].is_null(), "{n}");
+    // A second answer for the same example replaces it; a wrong-shaped one is refused.
+    let (s, r) = post(
+        &app.admin,
+        app.at(&format!("/api/v1/projects/{pid}/examples")),
+        json!({"query_id": q0, "label": [[0, 1], [0.5, 0.5]], "analysis": "Slower."}),
+    )
+    .await;
+    assert_eq!(
+        (s, r["stored"].as_i64()),
+        (StatusCode::CREATED, Some(1)),
+        "{r}"
+    );
+    let (s, e) = post(
+        &app.admin,
+        app.at(&format!("/api/v1/projects/{pid}/examples")),
+        json!({"query_id": q0 + 3, "label": [1, 0]}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{e}");
+    let (_, ex) = get(
+        &app.admin,
+        app.at(&format!("/api/v1/projects/{pid}/examples")),
+    )
+    .await;
+    assert_eq!(ex.as_array().unwrap().len(), 1);
+    assert_eq!(ex[0]["analysis"], "Slower.");
+    // Now that answers exist the attributes are fixed.
+    let (s, e) = patch(json!({"feedback_config": {"attributes": [{"name": "grace"}]}})).await;
+    assert_eq!(s, StatusCode::CONFLICT, "{e}");
+    let (s, _) = patch(json!({"feedback_config": two})).await;
+    assert_eq!(s, StatusCode::OK, "the same settings again are no change");
+
+    // Two annotators label; the timeline counts labels and completed queries (overlap 2).
+    let (_, t) = get(
+        &app.admin,
+        app.at(&format!("/api/v1/projects/{pid}/timeline")),
+    )
+    .await;
+    assert_eq!(t["points"].as_array().unwrap().len(), 0);
+    for name in ["ann-1", "ann-2"] {
+        let c = app.annotator(name, &[pid]).await;
+        for _ in 0..3 {
+            let (_, n) = get(&c, app.at(&format!("/api/v1/projects/{pid}/next"))).await;
+            let q = n["query"]["id"].as_i64().unwrap();
+            let (s, l) = post(
+                &c,
+                app.at(&format!("/api/v1/queries/{q}/labels")),
+                json!({"label": [[1, 0], [0, 1]]}),
+            )
+            .await;
+            assert_eq!(s, StatusCode::CREATED, "{l}");
+        }
+    }
+    let (s, t) = get(
+        &app.admin,
+        app.at(&format!("/api/v1/projects/{pid}/timeline")),
+    )
+    .await;
+    assert_eq!(s, StatusCode::OK, "{t}");
+    let last = t["points"].as_array().unwrap().last().unwrap().clone();
+    assert_eq!(last["labels"], 6);
+    assert_eq!(last["complete"], 3, "{t}");
+    assert_eq!(t["total_queries"], 12);
+
+    let (s, m) = post(
+        &app.admin,
+        app.at("/api/v1/markdown"),
+        json!({"markdown": "**bold** <script>alert(1)</script>"}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::OK, "{m}");
+    let html = m["html"].as_str().unwrap();
+    assert!(
+        html.contains("<strong>bold</strong>") && !html.contains("<script"),
+        "{html}"
+    );
+
+    let c = app.annotator("nosy", &[pid]).await;
+    for path in [
+        format!("/api/v1/projects/{pid}/timeline"),
+        format!("/api/v1/projects/{pid}/expert-queue"),
+    ] {
+        let (s, _) = get(&c, app.at(&path)).await;
+        assert_eq!(s, StatusCode::FORBIDDEN, "{path}");
+    }
+    for (path, body) in [
+        ("/api/v1/markdown".to_string(), json!({"markdown": "x"})),
+        (
+            format!("/api/v1/projects/{pid}/examples"),
+            json!({"query_id": q0 + 4, "label": label}),
+        ),
+    ] {
+        let (s, _) = post(&c, app.at(&path), body).await;
+        assert_eq!(s, StatusCode::FORBIDDEN, "{path}");
+    }
+    let (s, _) = get(
+        &client(),
+        app.at(&format!("/api/v1/projects/{pid}/timeline")),
+    )
+    .await;
+    assert_eq!(s, StatusCode::UNAUTHORIZED);
 }

@@ -5,7 +5,7 @@
 mod attribute;
 pub mod boxes;
 pub mod choice;
-mod examples;
+pub mod examples;
 mod keypoint;
 mod task;
 mod visual;
@@ -90,6 +90,25 @@ struct Pending {
     answer: Answer,
 }
 
+/// An admin answering queries as the expert (`?expert=gold` or `?expert=example`): answers
+/// become gold answers or expert examples instead of labels, and the queue is the queries that
+/// are neither yet, in order, leasing nothing.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Expert {
+    Gold,
+    Example,
+}
+
+impl Expert {
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "gold" => Some(Expert::Gold),
+            "example" => Some(Expert::Example),
+            _ => None,
+        }
+    }
+}
+
 /// All state of the page, `Copy` so every handler can hold it.
 #[derive(Clone, Copy)]
 pub struct Annotator {
@@ -129,6 +148,9 @@ pub struct Annotator {
     /// Bumped per load so a late answer for an older load is dropped.
     epoch: StoredValue<u64>,
     flash_seq: StoredValue<u64>,
+    pub expert: StoredValue<Option<Expert>>,
+    /// Expert example mode: the analysis stored with the next answer.
+    pub analysis: RwSignal<String>,
 }
 
 impl Annotator {
@@ -158,6 +180,8 @@ impl Annotator {
             can_withdraw: RwSignal::new(false),
             epoch: StoredValue::new(0),
             flash_seq: StoredValue::new(0),
+            expert: StoredValue::new(None),
+            analysis: RwSignal::new(String::new()),
         }
     }
 
@@ -413,12 +437,27 @@ impl Annotator {
                 idempotency_key: Some(pending.key),
             };
             let url = format!("/api/v1/queries/{query_id}/labels");
-            let result = post_json::<_, LabelInfo>(&url, &body).await;
+            let expert = self.expert.get_value();
+            let result = match (expert, self.project_id.get_untracked()) {
+                (Some(mode), Some(pid)) => {
+                    let analysis = self.analysis.get_untracked();
+                    submit_expert(pid, query_id, mode, body.label, analysis)
+                        .await
+                        .map(|()| None)
+                }
+                _ => post_json::<_, LabelInfo>(&url, &body).await.map(Some),
+            };
             if self.epoch.try_get_value().is_none() {
                 return; // the page is gone
             }
             match result {
-                Ok(info) => {
+                Ok(None) => {
+                    self.pending.set_value(None);
+                    self.analysis.set(String::new());
+                    self.load_next();
+                    self.submitting.set(false);
+                }
+                Ok(Some(info)) => {
                     self.pending.set_value(None);
                     self.can_withdraw.set(shown.is_some());
                     self.last_label.set_value(shown.map(|c| (info.id, c)));
@@ -522,8 +561,14 @@ impl Annotator {
             failed_query
         };
         let Some(query_id) = query_id else { return };
-        self.submitting.set(true);
         self.error.set(None);
+        if self.expert.get_value().is_some() {
+            // The expert queue moves past the query on screen; nothing to record.
+            self.pending.set_value(None);
+            self.load_next();
+            return;
+        }
+        self.submitting.set(true);
         #[cfg(feature = "hydrate")]
         leptos::task::spawn_local(async move {
             let result = crate::api::post_empty(&format!("/api/v1/queries/{query_id}/skip")).await;
@@ -565,7 +610,8 @@ impl Annotator {
         let _ = (prefetched, finished);
         #[cfg(feature = "hydrate")]
         leptos::task::spawn_local(async move {
-            let result = fetch_next(project_id, None).await;
+            let after = self.expert.get_value().and(finished);
+            let result = fetch_next(project_id, after, self.expert.get_value()).await;
             if self.epoch.try_get_value() != Some(epoch) {
                 return;
             }
@@ -646,7 +692,9 @@ impl Annotator {
         if let Some(project_id) = self.project_id.get_untracked() {
             leptos::task::spawn_local(async move {
                 // A failed prefetch costs nothing: the query is fetched when it is needed.
-                let Ok((_, _, Some(next))) = fetch_next(project_id, Some(after)).await else {
+                let expert = self.expert.get_value();
+                let Ok((_, _, Some(next))) = fetch_next(project_id, Some(after), expert).await
+                else {
                     return;
                 };
                 if self.epoch.try_get_value().is_some()
@@ -686,6 +734,22 @@ impl Annotator {
         if ev.default_prevented() || ev.alt_key() {
             return;
         }
+        let in_field = ev
+            .target()
+            .and_then(|t| t.dyn_into::<web_sys::Element>().ok())
+            .is_some_and(|el| {
+                let editable = el
+                    .dyn_ref::<web_sys::HtmlElement>()
+                    .is_some_and(|h| h.is_content_editable());
+                keys_belong_to(
+                    &el.tag_name(),
+                    el.get_attribute("type").as_deref(),
+                    editable,
+                )
+            });
+        if in_field {
+            return;
+        }
         if ev.ctrl_key() || ev.meta_key() {
             let drafts = matches!(
                 self.mode.get_value().0,
@@ -715,21 +779,6 @@ impl Annotator {
         let Some(action) = action else {
             return;
         };
-        if let Some(el) = ev
-            .target()
-            .and_then(|t| t.dyn_into::<web_sys::Element>().ok())
-        {
-            let editable = el
-                .dyn_ref::<web_sys::HtmlElement>()
-                .is_some_and(|h| h.is_content_editable());
-            if keys_belong_to(
-                &el.tag_name(),
-                el.get_attribute("type").as_deref(),
-                editable,
-            ) {
-                return;
-            }
-        }
         // Only while a task is on screen: on the "done" page arrows and Space scroll as usual.
         let task_shown = self.phase.with_untracked(|p| {
             matches!(p, Phase::Ready(_) | Phase::Loading | Phase::Failed { .. })
@@ -768,6 +817,7 @@ fn new_key() -> String {
 async fn fetch_next(
     project_id: i32,
     after: Option<i32>,
+    expert: Option<Expert>,
 ) -> Result<
     (
         ProjectProgress,
@@ -778,9 +828,14 @@ async fn fetch_next(
 > {
     use crate::api::get_json;
     use crate::wire::{NextQuery, QuerySegments};
+    let route = if expert.is_some() {
+        "expert-queue"
+    } else {
+        "next"
+    };
     let url = match after {
-        Some(q) => format!("/api/v1/projects/{project_id}/next?after={q}"),
-        None => format!("/api/v1/projects/{project_id}/next"),
+        Some(q) => format!("/api/v1/projects/{project_id}/{route}?after={q}"),
+        None => format!("/api/v1/projects/{project_id}/{route}"),
     };
     let next: NextQuery = get_json(&url).await?;
     let Some(query) = next.query else {
@@ -794,6 +849,38 @@ async fn fetch_next(
         false,
         Some(prepare(query, segments).map_err(|m| (query_id, m))),
     ))
+}
+
+/// Stores an expert's answer: a gold answer, or an expert example with its analysis.
+#[cfg(feature = "hydrate")]
+async fn submit_expert(
+    project_id: i32,
+    query_id: i32,
+    mode: Expert,
+    label: serde_json::Value,
+    analysis: String,
+) -> Result<(), crate::api::ApiError> {
+    use crate::api::send_ok;
+    use crate::wire::{ExampleItem, GoldItem, PutGold};
+    match mode {
+        Expert::Gold => {
+            let body = PutGold {
+                gold: vec![GoldItem { query_id, label }],
+            };
+            let url = format!("/api/v1/projects/{project_id}/gold");
+            send_ok(gloo_net::http::Method::PUT, &url, &body).await?;
+        }
+        Expert::Example => {
+            let body = ExampleItem {
+                query_id,
+                label,
+                analysis,
+            };
+            let url = format!("/api/v1/projects/{project_id}/examples");
+            send_ok(gloo_net::http::Method::POST, &url, &body).await?;
+        }
+    }
+    Ok(())
 }
 
 /// Decodes a query's segments and picks how to draw them.
@@ -827,6 +914,9 @@ pub fn prepare(query: QueryInfo, data: crate::wire::QuerySegments) -> Result<Cur
 pub fn AnnotatePage() -> impl IntoView {
     let params = use_params_map();
     let ann = Annotator::new();
+    let expert = leptos_router::hooks::use_query_map()
+        .with_untracked(|q| q.get("expert").as_deref().and_then(Expert::parse));
+    ann.expert.set_value(expert);
     let project: RwSignal<Option<Result<ProjectInfo, String>>> = RwSignal::new(None);
     ann.playback.drive();
 
@@ -924,6 +1014,7 @@ fn ProjectView(project: ProjectInfo, ann: Annotator) -> impl IntoView {
             </div>
             <p id="progress" class="progress-line" aria-live="polite">{progress_text}</p>
         </div>
+        {ann.expert.get_value().map(|mode| view! { <ExpertBanner ann mode project_id=project.id/> })}
         <Instructions project_id=project.id html=project.instructions_html.clone()/>
         <examples::ExpertExamples project_id=project.id kind=project.feedback_type
             config=project.feedback_config.clone()/>
@@ -944,6 +1035,35 @@ fn ProjectView(project: ProjectInfo, ann: Annotator) -> impl IntoView {
             }
 
         }}
+    }
+}
+
+/// What an admin in expert mode is doing, and for examples the analysis to store with the answer.
+#[component]
+fn ExpertBanner(ann: Annotator, mode: Expert, project_id: i32) -> impl IntoView {
+    let (what, how) = match mode {
+        Expert::Gold => (
+            "Answering gold queries.",
+            "Your answers become the expert answers annotators are checked against; they are \
+             not labels. Skip moves on without recording anything.",
+        ),
+        Expert::Example => (
+            "Adding expert examples.",
+            "Write why first, then answer: the query, your answer and the analysis are shown to \
+             annotators beside the instructions.",
+        ),
+    };
+    view! {
+        <section class="notice expert-banner" id="expert-banner" data-expert=format!("{mode:?}").to_lowercase()>
+            <p><strong>{what}</strong>" "{how}" "
+                <a href=format!("/projects/{project_id}/expert")>"Back to examples & gold"</a></p>
+            {(mode == Expert::Example).then(|| view! {
+                <label for="example-analysis">"Analysis (Markdown)"</label>
+                <textarea id="example-analysis" rows="3" placeholder="What makes the better segment better?"
+                    prop:value=move || ann.analysis.get()
+                    on:input=move |ev| ann.analysis.set(event_target_value(&ev))></textarea>
+            })}
+        </section>
     }
 }
 
