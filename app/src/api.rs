@@ -3,6 +3,8 @@
 //! A 401 anywhere means the session is gone: the page is sent to `/login` with `next` set to where
 //! the user was, so they come back after signing in.
 
+pub use gloo_net::http::Method;
+use gloo_net::http::RequestBuilder;
 use leptos::prelude::*;
 use serde::{Serialize, de::DeserializeOwned};
 
@@ -46,97 +48,64 @@ impl ApiError {
 }
 
 pub async fn get_json<T: DeserializeOwned>(url: &str) -> Result<T, ApiError> {
-    let response = gloo_net::http::Request::get(url)
-        .header("accept", "application/json")
-        .send()
-        .await
-        .map_err(|e| ApiError::Network(e.to_string()))?;
-    decode(check(response).await?).await
+    decode(send(request(Method::GET, url).build()).await?).await
 }
 
 pub async fn post_json<B: Serialize, T: DeserializeOwned>(
     url: &str,
     body: &B,
 ) -> Result<T, ApiError> {
-    let request = gloo_net::http::Request::post(url)
-        .header("accept", "application/json")
-        .json(body)
-        .map_err(|e| ApiError::Decode(e.to_string()))?;
-    let response = request
-        .send()
-        .await
-        .map_err(|e| ApiError::Network(e.to_string()))?;
-    decode(check(response).await?).await
+    send_json(Method::POST, url, body).await
 }
 
-/// A JSON request with another method (`PUT`, `PATCH`).
+/// A JSON request with any method (`PUT`, `PATCH`, …).
 pub async fn send_json<B: Serialize, T: DeserializeOwned>(
-    method: gloo_net::http::Method,
+    method: Method,
     url: &str,
     body: &B,
 ) -> Result<T, ApiError> {
-    let request = gloo_net::http::RequestBuilder::new(url)
-        .method(method)
-        .header("accept", "application/json")
-        .json(body)
-        .map_err(|e| ApiError::Decode(e.to_string()))?;
-    let response = request
-        .send()
-        .await
-        .map_err(|e| ApiError::Network(e.to_string()))?;
-    decode(check(response).await?).await
+    decode(send(request(method, url).json(body)).await?).await
 }
 
 /// A JSON request whose answer has no content we need.
-pub async fn send_ok<B: Serialize>(
-    method: gloo_net::http::Method,
-    url: &str,
-    body: &B,
-) -> Result<(), ApiError> {
-    let request = gloo_net::http::RequestBuilder::new(url)
-        .method(method)
-        .header("accept", "application/json")
-        .json(body)
-        .map_err(|e| ApiError::Decode(e.to_string()))?;
-    let response = request
-        .send()
-        .await
-        .map_err(|e| ApiError::Network(e.to_string()))?;
-    check(response).await.map(|_| ())
+pub async fn send_ok<B: Serialize>(method: Method, url: &str, body: &B) -> Result<(), ApiError> {
+    send(request(method, url).json(body)).await.map(drop)
 }
 
 /// A POST of plain text (JSONL imports).
 pub async fn post_text<T: DeserializeOwned>(url: &str, body: String) -> Result<T, ApiError> {
-    let request = gloo_net::http::Request::post(url)
-        .header("accept", "application/json")
+    let r = request(Method::POST, url)
         .header("content-type", "application/x-ndjson")
-        .body(body)
-        .map_err(|e| ApiError::Decode(e.to_string()))?;
-    let response = request
-        .send()
-        .await
-        .map_err(|e| ApiError::Network(e.to_string()))?;
-    decode(check(response).await?).await
+        .body(body);
+    decode(send(r).await?).await
 }
 
 /// A DELETE whose answer has no content we need.
 pub async fn delete(url: &str) -> Result<(), ApiError> {
-    let response = gloo_net::http::Request::delete(url)
-        .header("accept", "application/json")
-        .send()
-        .await
-        .map_err(|e| ApiError::Network(e.to_string()))?;
-    check(response).await.map(|_| ())
+    send(request(Method::DELETE, url).build()).await.map(drop)
 }
 
 /// A POST without a body whose answer has no content we need.
 pub async fn post_empty(url: &str) -> Result<(), ApiError> {
-    let response = gloo_net::http::Request::post(url)
+    send(request(Method::POST, url).build()).await.map(drop)
+}
+
+fn request(method: Method, url: &str) -> RequestBuilder {
+    RequestBuilder::new(url)
+        .method(method)
         .header("accept", "application/json")
+}
+
+/// Sends a built request; error statuses become `ApiError`s (a 401 also goes to the login page).
+async fn send(
+    request: Result<gloo_net::http::Request, gloo_net::Error>,
+) -> Result<gloo_net::http::Response, ApiError> {
+    let request = request.map_err(|e| ApiError::Decode(e.to_string()))?;
+    let response = request
         .send()
         .await
         .map_err(|e| ApiError::Network(e.to_string()))?;
-    check(response).await.map(|_| ())
+    check(response).await
 }
 
 async fn check(response: gloo_net::http::Response) -> Result<gloo_net::http::Response, ApiError> {

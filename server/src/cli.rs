@@ -49,6 +49,9 @@ enum Command {
     Relabel(crate::cli_reward::RelabelArgs),
     /// Time training and relabeling on the paper-sized workload.
     Bench(crate::cli_reward::BenchArgs),
+    /// Log in N script-teacher annotators who label a comparative project by the true return
+    /// (with a share of flipped answers); prints a JSON report.
+    SimulateAnnotators(crate::simulate::SimulateArgs),
 }
 
 #[derive(Subcommand)]
@@ -134,6 +137,11 @@ async fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Train(args) => crate::cli_reward::train(&cli.database_url, args).await,
         Command::Relabel(args) => crate::cli_reward::relabel(&cli.database_url, args).await,
         Command::Bench(args) => crate::cli_reward::bench(args).await,
+        Command::SimulateAnnotators(args) => {
+            let report = crate::simulate::run(args).await?;
+            println!("{}", serde_json::to_string(&report)?);
+            Ok(())
+        }
         Command::Serve { addr } => {
             let mut settings = Settings::from_env();
             settings.database_url = cli.database_url;
@@ -235,7 +243,8 @@ async fn run(cli: Cli) -> anyhow::Result<()> {
                 Command::Serve { .. }
                 | Command::Train(_)
                 | Command::Relabel(_)
-                | Command::Bench(_) => {
+                | Command::Bench(_)
+                | Command::SimulateAnnotators(_) => {
                     unreachable!("handled above")
                 }
             }

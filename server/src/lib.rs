@@ -13,6 +13,7 @@ pub mod feedback;
 pub mod reward;
 pub mod routes;
 pub mod sampler;
+pub mod simulate;
 pub mod startup;
 pub mod state;
 pub mod store;

@@ -93,66 +93,63 @@ pub fn CrowdPage() -> impl IntoView {
     }
 }
 
+/// The unit of a time axis spanning `span_ms`: its length in ms and its name.
+pub fn time_unit(span_ms: i64) -> (f64, &'static str) {
+    const MINUTE: i64 = 60_000;
+    const HOUR: i64 = 60 * MINUTE;
+    if span_ms < 2 * HOUR {
+        (MINUTE as f64, "minutes")
+    } else if span_ms < 72 * HOUR {
+        (HOUR as f64, "hours")
+    } else {
+        ((24 * HOUR) as f64, "days")
+    }
+}
+
 /// Labels and completed queries over time, and labels per annotator.
 #[component]
 fn ProgressSection(
     timeline: Loaded<Timeline>,
     people: Loaded<Vec<PersonProgress>>,
 ) -> impl IntoView {
-    let series = Signal::derive(move || {
-        timeline.with(|t| {
-            let Some(Ok(t)) = t else { return Vec::new() };
-            let t0 = t.points.first().map_or(0, |p| p.t_ms);
-            let hours = |ms: i64| (ms - t0) as f64 / 3_600_000.0;
-            vec![
-                Series::new(
-                    "labels",
-                    t.points
-                        .iter()
-                        .map(|p| (hours(p.t_ms), p.labels as f64))
-                        .collect(),
-                ),
-                Series::new(
-                    "complete queries",
-                    t.points
-                        .iter()
-                        .map(|p| (hours(p.t_ms), p.complete as f64))
-                        .collect(),
-                ),
-            ]
-        })
-    });
-    let title = Signal::derive(move || {
+    let chart = move || {
         timeline.with(|t| match t {
-            Some(Ok(t)) => format!("Progress: {} queries in the project", t.total_queries),
-            _ => "Progress".to_string(),
-        })
-    });
-    let per_annotator = move || {
-        people.with(|p| {
-            let Some(Ok(list)) = p else {
-                return ().into_any();
-            };
-            let max = list.iter().map(|p| p.labels).max().unwrap_or(0).max(1);
-            let bars = list
-                .iter()
-                .filter(|p| p.labels > 0)
-                .map(|p| Bar {
-                    name: p.name.clone(),
-                    value: p.labels as f64 / max as f64,
-                    text: p.labels.to_string(),
-                    bad: p.flagged,
-                })
-                .collect();
-            view! { <BarChart id="labels-chart" title="Labels per annotator".into() bars/> }
+            None => view! { <p class="muted">"Loading…"</p> }.into_any(),
+            Some(Err(e)) => view! { <p class="error">{e.clone()}</p> }.into_any(),
+            Some(Ok(t)) => {
+                let t0 = t.points.first().map_or(0, |p| p.t_ms);
+                let span = t.points.last().map_or(0, |p| p.t_ms) - t0;
+                let (unit_ms, unit) = time_unit(span);
+                let x = |ms: i64| (ms - t0) as f64 / unit_ms;
+                let series = vec![
+                    Series::new("labels", t.points.iter().map(|p| (x(p.t_ms), p.labels as f64)).collect()),
+                    Series::new(
+                        "complete queries",
+                        t.points.iter().map(|p| (x(p.t_ms), p.complete as f64)).collect(),
+                    ),
+                ];
+                let title = format!("Progress: {} queries in the project", t.total_queries);
+                view! {
+                    <LineChart id="timeline-chart" title series x_label=format!("{unit} since the first label")
+                        y_label="count" empty_text="No labels yet"/>
+                }
                 .into_any()
+            }
+        })
+    };
+    let per_annotator = move || {
+        people.with(|p| match p {
+            Some(Ok(list)) => view! {
+                <BarChart id="labels-chart" title="Labels per annotator".into() bars=label_bars(list)/>
+            }
+            .into_any(),
+            _ => ().into_any(),
         })
     };
     view! {
         <section class="panel" id="progress-panel">
             <h2>"Progress"</h2>
-            <LineChart id="timeline-chart" title series x_label="hours since the first label"
-                y_label="count" empty_text="No labels yet"/>
+            {chart}
             <h3>"Labels per annotator"</h3>
             {per_annotator}
         </section>
@@ -280,6 +277,22 @@ pub fn BarChart(
     .into_any()
 }
 
+/// One bar per person who labelled, as long as their share of the most labels by anyone;
+/// flagged annotators' bars are marked.
+pub fn label_bars(people: &[PersonProgress]) -> Vec<Bar> {
+    let max = people.iter().map(|p| p.labels).max().unwrap_or(0).max(1);
+    people
+        .iter()
+        .filter(|p| p.labels > 0)
+        .map(|p| Bar {
+            name: p.name.clone(),
+            value: p.labels as f64 / max as f64,
+            text: p.labels.to_string(),
+            bad: p.flagged,
+        })
+        .collect()
+}
+
 /// Accuracy on gold per annotator with the threshold as a line: the ones left of it are flagged.
 #[component]
 fn AccuracyChart(report: QualityReport) -> impl IntoView {
@@ -351,5 +364,18 @@ fn AgreementSection(agreement: Loaded<Agreement>) -> impl IntoView {
             }
             .into_any()
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::time_unit;
+
+    #[test]
+    fn time_axes_pick_a_readable_unit() {
+        assert_eq!(time_unit(0).1, "minutes");
+        assert_eq!(time_unit(90 * 60_000).1, "minutes");
+        assert_eq!(time_unit(5 * 3_600_000).1, "hours");
+        assert_eq!(time_unit(10 * 86_400_000), (86_400_000.0, "days"));
     }
 }

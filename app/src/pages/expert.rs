@@ -103,7 +103,7 @@ fn ExpertView(data: Loaded, reload: RwSignal<u32>) -> impl IntoView {
         #[cfg(feature = "hydrate")]
         leptos::task::spawn_local(async move {
             let url = format!("/api/v1/projects/{id}/examples");
-            let method = gloo_net::http::Method::PUT;
+            let method = crate::api::Method::PUT;
             match crate::api::send_ok(method, &url, &body).await {
                 Ok(()) => {
                     status.try_set(Some("Examples saved.".into()));
@@ -127,7 +127,7 @@ fn ExpertView(data: Loaded, reload: RwSignal<u32>) -> impl IntoView {
         #[cfg(feature = "hydrate")]
         leptos::task::spawn_local(async move {
             let url = format!("/api/v1/projects/{id}/gold");
-            let method = gloo_net::http::Method::PUT;
+            let method = crate::api::Method::PUT;
             match crate::api::send_ok(method, &url, &body).await {
                 Ok(()) => {
                     reload.try_update(|n| *n += 1);

@@ -6,7 +6,7 @@ use leptos::prelude::*;
 use leptos_meta::Title;
 use leptos_router::hooks::use_params_map;
 
-use super::crowd::{Bar, BarChart, percent};
+use super::crowd::{BarChart, label_bars, percent};
 use super::models::{Access, AccessNotice, access};
 use super::project_form::ProjectLinks;
 use crate::components::{CurrentUser, TopBar};
@@ -75,8 +75,8 @@ fn AddPerson(pid: i32, reload: RwSignal<u32>) -> impl IntoView {
         done.set(None);
         #[cfg(feature = "hydrate")]
         leptos::task::spawn_local(async move {
+            use crate::api::Method;
             use crate::api::send_ok;
-            use gloo_net::http::Method;
             use serde_json::json;
             let r = if pw.is_empty() {
                 let url = format!("/api/v1/projects/{pid}/members");
@@ -140,8 +140,8 @@ fn PeopleTable(
     let act = move |url: String, method: &'static str, body: serde_json::Value| {
         #[cfg(feature = "hydrate")]
         leptos::task::spawn_local(async move {
+            use crate::api::Method;
             use crate::api::{delete, send_ok};
-            use gloo_net::http::Method;
             let r = match method {
                 "DELETE" => delete(&url).await,
                 "PATCH" => send_ok(Method::PATCH, &url, &body).await,
@@ -163,18 +163,10 @@ fn PeopleTable(
         None => view! { <p class="status">"Loading…"</p> }.into_any(),
         Some(Err(e)) => view! { <p class="error" role="alert">{e}</p> }.into_any(),
         Some(Ok(list)) => {
-            let max = list.iter().map(|p| p.labels).max().unwrap_or(0).max(1);
-            let bars = list
-                .iter()
-                .filter(|p| p.labels > 0)
-                .map(|p| Bar {
-                    name: p.name.clone(),
-                    value: p.labels as f64 / max as f64,
-                    text: p.labels.to_string(),
-                    bad: p.flagged,
-                })
-                .collect();
+            let bars = label_bars(&list);
             view! {
+                <section class="panel" id="people">
+                <h2>"Progress"</h2>
                 {move || error.get().map(|e| view! { <p class="error" role="alert">{e}</p> })}
                 <BarChart id="people-labels-chart" title="Labels per annotator".into() bars/>
                 <table class="table" id="people-table">
@@ -230,6 +222,7 @@ fn PeopleTable(
                         }).collect_view()}
                     </tbody>
                 </table>
+                </section>
             }
             .into_any()
         }

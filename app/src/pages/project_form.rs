@@ -410,7 +410,7 @@ fn ProjectForm(project: Option<ProjectInfo>, datasets: Vec<DatasetInfo>) -> impl
             let result = match editing {
                 Some(id) => {
                     let url = format!("/api/v1/projects/{id}");
-                    send_json::<_, ProjectInfo>(gloo_net::http::Method::PATCH, &url, &body).await
+                    send_json::<_, ProjectInfo>(crate::api::Method::PATCH, &url, &body).await
                 }
                 None => post_json::<_, ProjectInfo>("/api/v1/projects", &body).await,
             };
@@ -466,12 +466,8 @@ fn ProjectForm(project: Option<ProjectInfo>, datasets: Vec<DatasetInfo>) -> impl
                 ..Default::default()
             };
             let url = format!("/api/v1/projects/{id}");
-            match crate::api::send_json::<_, ProjectInfo>(
-                gloo_net::http::Method::PATCH,
-                &url,
-                &body,
-            )
-            .await
+            match crate::api::send_json::<_, ProjectInfo>(crate::api::Method::PATCH, &url, &body)
+                .await
             {
                 Ok(p) => {
                     archived.try_set(p.archived);

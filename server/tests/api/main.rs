@@ -8,5 +8,6 @@ mod export;
 mod feedback;
 mod helpers;
 mod labels;
+mod simulate;
 mod store;
 mod training;

@@ -868,7 +868,7 @@ async fn submit_expert(
                 gold: vec![GoldItem { query_id, label }],
             };
             let url = format!("/api/v1/projects/{project_id}/gold");
-            send_ok(gloo_net::http::Method::PUT, &url, &body).await?;
+            send_ok(crate::api::Method::PUT, &url, &body).await?;
         }
         Expert::Example => {
             let body = ExampleItem {
@@ -877,7 +877,7 @@ async fn submit_expert(
                 analysis,
             };
             let url = format!("/api/v1/projects/{project_id}/examples");
-            send_ok(gloo_net::http::Method::POST, &url, &body).await?;
+            send_ok(crate::api::Method::POST, &url, &body).await?;
         }
     }
     Ok(())
