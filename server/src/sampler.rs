@@ -1,6 +1,7 @@
 //! Query samplers: which pairs of segments annotators are shown. Each sampler is a module; the
 //! project names one. Segments never cross an episode end.
 
+pub mod active;
 pub mod random;
 
 /// An episode as the samplers see it: global start step and length.
