@@ -18,8 +18,10 @@ use crate::state::AppState;
 use app::{App, shell};
 use axum::Router;
 use axum::extract::DefaultBodyLimit;
+use axum::http::{HeaderValue, header};
 use axum::routing::{delete, get, patch, post, put};
 use leptos_axum::{LeptosRoutes, generate_route_list};
+use tower_http::set_header::SetResponseHeaderLayer;
 use tower_http::trace::TraceLayer;
 
 /// Labels and other JSON bodies are small; uploads get their own, larger limit.
@@ -114,6 +116,7 @@ pub fn router(state: AppState) -> Router {
     let routes = generate_route_list(App);
     Router::new()
         .route("/healthz", get(health::get_health))
+        .route("/readyz", get(health::get_ready))
         .route("/auth/login", post(auth::post_login_form))
         .route("/auth/logout", post(auth::post_logout_form))
         .nest("/api/v1", api_router(&state))
@@ -123,6 +126,20 @@ pub fn router(state: AppState) -> Router {
         })
         .fallback(leptos_axum::file_and_error_handler::<AppState, _>(shell))
         .layer(DefaultBodyLimit::max(JSON_BODY_LIMIT))
+        // Every answer: no MIME sniffing, no framing (clickjacking on the annotation page's
+        // one-key answers), no referrer outside the site.
+        .layer(SetResponseHeaderLayer::if_not_present(
+            header::X_CONTENT_TYPE_OPTIONS,
+            HeaderValue::from_static("nosniff"),
+        ))
+        .layer(SetResponseHeaderLayer::if_not_present(
+            header::X_FRAME_OPTIONS,
+            HeaderValue::from_static("DENY"),
+        ))
+        .layer(SetResponseHeaderLayer::if_not_present(
+            header::REFERRER_POLICY,
+            HeaderValue::from_static("same-origin"),
+        ))
         .layer(TraceLayer::new_for_http())
         .with_state(state)
 }

@@ -21,6 +21,27 @@ async fn migrations_round_trip(backend: Backend) {
     };
     let r = client().get(app.at("/healthz")).send().await.unwrap();
     assert_eq!(r.status(), StatusCode::OK);
+    let r = client().get(app.at("/readyz")).send().await.unwrap();
+    assert_eq!(r.status(), StatusCode::OK);
+    // Every answer, page or API, error or not, carries the security headers.
+    for path in ["/", "/api/v1/me", "/login"] {
+        let r = client().get(app.at(path)).send().await.unwrap();
+        let h = r.headers();
+        assert_eq!(h["x-content-type-options"], "nosniff", "{path}");
+        assert_eq!(h["x-frame-options"], "DENY", "{path}");
+        assert_eq!(h["referrer-policy"], "same-origin", "{path}");
+    }
+    // A store that is one migration behind is not ready.
+    let db = server::store::connect(&app.db_url).await.unwrap();
+    Migrator::down(&db, Some(1)).await.unwrap();
+    let r = client().get(app.at("/readyz")).send().await.unwrap();
+    assert_eq!(r.status(), StatusCode::SERVICE_UNAVAILABLE);
+    let body: serde_json::Value = r.json().await.unwrap();
+    assert!(
+        body["error"].as_str().unwrap().contains("pending"),
+        "{body}"
+    );
+    Migrator::up(&db, None).await.unwrap();
     let demo = app.demo_project().await;
     assert_eq!(demo["progress"]["total_queries"], 100);
     assert!(app.db_url.starts_with(match backend {
