@@ -12,15 +12,13 @@ use serde_json::{Value, json};
 async fn teacher(app: &TestApp, q: i64) -> Value {
     let (s, segs) = get(&app.admin, app.at(&format!("/api/v1/queries/{q}/segments"))).await;
     assert_eq!(s, StatusCode::OK);
-    let ret = |i: usize| -> f32 { f32s(&segs["segments"][i]["rewards"]).iter().sum() };
-    let (a, b) = (ret(0), ret(1));
-    if (a - b).abs() < 1e-6 {
-        json!([0.5, 0.5])
-    } else if a > b {
-        json!([1, 0])
-    } else {
-        json!([0, 1])
-    }
+    let ret = |i: usize| -> f64 {
+        f32s(&segs["segments"][i]["rewards"])
+            .iter()
+            .map(|&r| f64::from(r))
+            .sum()
+    };
+    server::simulate::compare(ret(0), ret(1))
 }
 
 fn flip(v: &Value) -> Value {
