@@ -170,7 +170,7 @@ pub async fn report(db: &impl ConnectionTrait, p: &project::Model) -> StoreResul
 }
 
 /// The report over `rows` (all of the project's labels, or one annotator's).
-async fn report_on(
+pub(super) async fn report_on(
     db: &impl ConnectionTrait,
     p: &project::Model,
     rows: &[labels::LabelRow],

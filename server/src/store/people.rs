@@ -6,8 +6,8 @@ use std::collections::HashMap;
 use app::wire::PersonProgress;
 use sea_orm::{ColumnTrait, ConnectionTrait, EntityTrait, QueryFilter};
 
-use super::entities::{assignment, label, project, project_member, user};
-use super::{StoreResult, gold, queries};
+use super::entities::{assignment, project, project_member, user};
+use super::{StoreResult, gold, labels, queries};
 
 /// Every member of `p` (and anyone who labelled it), with progress, by name.
 pub async fn progress(
@@ -21,10 +21,8 @@ pub async fn progress(
         .into_iter()
         .map(|m| m.user_id)
         .collect();
-    let labels = label::Entity::find()
-        .filter(label::Column::ProjectId.eq(p.id))
-        .all(db)
-        .await?;
+    // One read of the labels serves the counts and the gold report.
+    let rows = labels::rows(db, p.id, None).await?;
     let skips = assignment::Entity::find()
         .filter(assignment::Column::Status.eq(queries::SKIPPED))
         .filter(
@@ -41,7 +39,7 @@ pub async fn progress(
     // user -> (labels, last label at, skips)
     let mut per: HashMap<i32, (usize, Option<i64>, usize)> =
         members.iter().map(|&u| (u, (0, None, 0))).collect();
-    for l in &labels {
+    for l in rows.iter().map(|r| &r.label) {
         let e = per.entry(l.user_id).or_insert((0, None, 0));
         e.0 += 1;
         e.1 = Some(e.1.map_or(l.created_at, |t: i64| t.max(l.created_at)));
@@ -49,7 +47,7 @@ pub async fn progress(
     for s in &skips {
         per.entry(s.user_id).or_insert((0, None, 0)).2 += 1;
     }
-    let quality: HashMap<i32, app::wire::AnnotatorQuality> = gold::report(db, p)
+    let quality: HashMap<i32, app::wire::AnnotatorQuality> = gold::report_on(db, p, &rows)
         .await?
         .annotators
         .into_iter()
