@@ -10,6 +10,7 @@ use serde::{Deserialize, Serialize};
 /// A planar body: a root that slides in x and z and pitches, and a tree of rigid links hinged to
 /// it. Lengths in metres, in the x–z plane (x forward, z up).
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct BodySpec {
     /// qpos indices of the root's x slide, z slide and pitch hinge.
     pub root: [usize; 3],
@@ -31,6 +32,7 @@ fn one() -> f32 {
 
 /// One rigid link, drawn as a capsule from `from` to `to`.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct LinkSpec {
     pub name: String,
     /// Index of the link this one hangs from; `None` hangs it from the root.
@@ -53,6 +55,7 @@ pub struct LinkSpec {
 
 /// The body a render hint names: built-in by name, or given in full.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 #[serde(untagged)]
 pub enum BodyRef {
     Named(String),

@@ -6,11 +6,13 @@ use serde::{Deserialize, Serialize};
 
 /// Body of every error response: `{"error": "..."}`.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct ErrorBody {
     pub error: String,
 }
 
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Role {
     Admin,
@@ -35,6 +37,7 @@ impl Role {
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct UserInfo {
     pub id: i32,
     pub name: String,
@@ -43,6 +46,7 @@ pub struct UserInfo {
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct LoginRequest {
     pub name: String,
     pub password: String,
@@ -50,6 +54,7 @@ pub struct LoginRequest {
 
 /// The five feedback types of Uni-RLHF.
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum FeedbackType {
     Comparative,
@@ -84,6 +89,7 @@ impl FeedbackType {
 
 /// How the player draws a vector state. Chosen per dataset.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum RenderHint {
     /// Top-down view of a point in the plane: observation dims `x`, `y`; optional goal dims;
@@ -116,6 +122,7 @@ pub enum RenderHint {
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct DatasetInfo {
     pub id: i32,
     pub name: String,
@@ -134,6 +141,7 @@ pub struct DatasetInfo {
 }
 
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct ProjectProgress {
     /// Queries in the project.
     pub total_queries: i64,
@@ -147,6 +155,7 @@ pub struct ProjectProgress {
 
 /// One attribute of attribute feedback (e.g. speed, stride, torso height).
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct AttributeDef {
     pub name: String,
     #[serde(default)]
@@ -155,6 +164,7 @@ pub struct AttributeDef {
 
 /// A project's settings for its feedback type; the fields of other types stay empty.
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 #[serde(default)]
 pub struct FeedbackConfig {
     /// Attribute feedback: the attributes every pair is compared on.
@@ -167,6 +177,7 @@ pub struct FeedbackConfig {
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct ProjectInfo {
     pub id: i32,
     pub name: String,
@@ -191,12 +202,16 @@ pub struct ProjectInfo {
     /// RFC 3339, when the admin set one.
     #[serde(default)]
     pub due: Option<String>,
+    /// Set for the active samplers.
+    #[serde(default)]
+    pub active: Option<ActiveSettings>,
     pub archived: bool,
     pub render: RenderHint,
     pub progress: ProjectProgress,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct CreateProject {
     pub name: String,
     pub dataset_id: i32,
@@ -221,11 +236,44 @@ pub struct CreateProject {
     /// RFC 3339; none by default.
     #[serde(default)]
     pub due: Option<String>,
+    /// Round settings of the active samplers (`disagreement`, `entropy`); defaults when absent.
+    #[serde(default)]
+    pub active: Option<ActiveSettings>,
+}
+
+/// Active query selection in rounds (the paper's Sec. 4 ablation, after PEBBLE): `initial`
+/// random queries first; then, whenever every query has its labels, a reward ensemble is
+/// trained on them, `pool` random candidate pairs are scored by the sampler's criterion, and
+/// the best `per_round` become new queries, until the project has `num_queries`.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
+#[serde(default)]
+pub struct ActiveSettings {
+    pub initial: i32,
+    pub per_round: i32,
+    /// Candidate pairs drawn at random and scored per round (a large dataset is never scored
+    /// pair by pair).
+    pub pool: i32,
+    /// Training settings of the round model (an MLP ensemble), as for `POST /reward-models`.
+    pub training: serde_json::Value,
+}
+
+impl Default for ActiveSettings {
+    fn default() -> Self {
+        ActiveSettings {
+            initial: 20,
+            per_round: 10,
+            // PEBBLE scores ten candidates per query asked (its `large_batch`).
+            pool: 100,
+            training: serde_json::json!({"ensemble_size": 5, "epochs": 60}),
+        }
+    }
 }
 
 /// The ex-ante filter of a project (the paper's expert validation set): how often gold queries
 /// appear, and what accuracy on them an annotator needs.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 #[serde(default)]
 pub struct QualitySettings {
     /// Share of an annotator's queries that are gold (when gold queries they have not answered
@@ -253,6 +301,7 @@ impl Default for QualitySettings {
 
 /// One gold query: its expert answer in the feedback type's encoding.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct GoldItem {
     pub query_id: i32,
     pub label: serde_json::Value,
@@ -260,12 +309,14 @@ pub struct GoldItem {
 
 /// Body of `PUT /api/v1/projects/{id}/gold`; a `null` label removes a query from the gold set.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct PutGold {
     pub gold: Vec<GoldItem>,
 }
 
 /// One annotator against the gold set.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct AnnotatorQuality {
     pub user_id: i32,
     pub name: String,
@@ -280,6 +331,7 @@ pub struct AnnotatorQuality {
 
 /// Answer of `GET /api/v1/projects/{id}/quality`.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct QualityReport {
     pub settings: QualitySettings,
     pub gold_queries: usize,
@@ -304,12 +356,14 @@ fn default_overlap() -> i32 {
 
 /// One segment of a query: `length` steps from global step `start` (flat dataset order).
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct SegmentRef {
     pub start: i64,
     pub length: i32,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct QueryInfo {
     pub id: i32,
     pub project_id: i32,
@@ -320,18 +374,23 @@ pub struct QueryInfo {
 
 /// Answer of `GET /api/v1/projects/{id}/next`. `query` is `None` when nothing is left for the caller.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct NextQuery {
     pub query: Option<QueryInfo>,
     pub progress: ProjectProgress,
     /// The caller is paused in this project (accuracy on gold below the threshold).
     #[serde(default)]
     pub paused: bool,
+    /// No query now, but an active round is choosing more: ask again shortly.
+    #[serde(default)]
+    pub more_coming: bool,
 }
 
 /// A proposal box supplied with a visual dataset for one frame: `[xmin, ymin, xmax, ymax]` in
 /// pixels of the frame, an optional class (one of the project's box classes, else the annotator's
 /// current class applies) and an optional detector score.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct ProposalBox {
     #[serde(rename = "box")]
     pub bbox: [f32; 4],
@@ -343,6 +402,7 @@ pub struct ProposalBox {
 
 /// The proposals of one frame, at a global step.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct FrameProposals {
     pub step: i64,
     pub boxes: Vec<ProposalBox>,
@@ -350,6 +410,7 @@ pub struct FrameProposals {
 
 /// Body of `PUT /api/v1/datasets/{id}/proposals`: replaces the proposals of the frames named.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct PutProposals {
     pub proposals: Vec<FrameProposals>,
 }
@@ -357,6 +418,7 @@ pub struct PutProposals {
 /// Step data of one segment. Arrays are flat, row-major, little-endian, base64-encoded
 /// (`encoding = "f32le-base64"`; frames are `u8` base64) so a segment of images stays compact.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct SegmentData {
     pub start: i64,
     pub length: i32,
@@ -379,6 +441,7 @@ pub struct SegmentData {
 
 /// Answer of `GET /api/v1/queries/{id}/segments`.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct QuerySegments {
     pub query_id: i32,
     pub render: RenderHint,
@@ -388,6 +451,7 @@ pub struct QuerySegments {
 /// Body of `POST /api/v1/queries/{id}/labels`. `label` is the standardized encoding of the
 /// project's feedback type (comparative: `[1,0]`, `[0,1]`, `[0.5,0.5]` or any pair summing to 1).
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct LabelRequest {
     pub label: serde_json::Value,
     #[serde(default)]
@@ -395,6 +459,7 @@ pub struct LabelRequest {
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct LabelInfo {
     pub id: i32,
     pub query_id: i32,
@@ -434,6 +499,7 @@ pub fn encode_f32(values: &[f32]) -> String {
 
 /// Body of `POST /api/v1/reward-models`: train a reward model on a project's labels.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct CreateRewardModel {
     pub project_id: i32,
     /// `mlp`, `cnn` or `transformer`.
@@ -445,6 +511,7 @@ pub struct CreateRewardModel {
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct EpochInfo {
     pub epoch: i32,
     pub train_loss: f64,
@@ -457,6 +524,7 @@ pub struct EpochInfo {
 
 /// What a finished run says about itself; `pearson` and `scatter` need ground-truth rewards.
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct RewardReport {
     pub train_labels: usize,
     pub val_labels: usize,
@@ -464,11 +532,16 @@ pub struct RewardReport {
     pub val_accuracy_no_ties: Option<f64>,
     /// Pearson correlation of learned and true step rewards.
     pub pearson: Option<f64>,
+    /// Share of random held-out segment pairs that the learned reward orders as the true
+    /// reward does (pairs of equal true return left out); the dataset needs true rewards.
+    #[serde(default)]
+    pub truth_accuracy: Option<f64>,
     /// A sample of `(true, learned)` step rewards for a scatter plot.
     pub scatter: Vec<[f32; 2]>,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct RewardModelInfo {
     pub id: i32,
     pub project_id: i32,
@@ -483,10 +556,14 @@ pub struct RewardModelInfo {
     pub finished_at: Option<String>,
     pub epochs: Vec<EpochInfo>,
     pub report: Option<RewardReport>,
+    /// The active-selection round it was trained for; none for runs started by hand.
+    #[serde(default)]
+    pub round: Option<i32>,
 }
 
 /// Body of `POST /api/v1/reward-models/{id}/predict`: transitions as rows.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct PredictRequest {
     pub observations: Vec<Vec<f32>>,
     #[serde(default)]
@@ -494,6 +571,7 @@ pub struct PredictRequest {
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct PredictResponse {
     /// One learned reward per transition (ensemble mean).
     pub rewards: Vec<f32>,
@@ -502,6 +580,7 @@ pub struct PredictResponse {
 /// Answer of `GET /api/v1/projects/{id}/agreement`: how much the annotators agree, on units
 /// answered at least twice (a query; for attribute feedback a query's attribute).
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct Agreement {
     pub categories: Vec<String>,
     /// Answers per category over every unit (how often ties are used, say).
@@ -523,6 +602,7 @@ pub struct Agreement {
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct PairAgreement {
     pub a: String,
     pub b: String,
@@ -532,6 +612,7 @@ pub struct PairAgreement {
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct AnnotatorAgreement {
     pub name: String,
     pub answers: usize,
@@ -545,6 +626,7 @@ pub struct AnnotatorAgreement {
 /// One expert example as an admin sets it: a query of the project, the expert's answer (in the
 /// type's encoding) and why (Markdown).
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct ExampleItem {
     pub query_id: i32,
     pub label: serde_json::Value,
@@ -554,12 +636,14 @@ pub struct ExampleItem {
 
 /// Body of `PUT /api/v1/projects/{id}/examples`: the whole list, in the order to show it.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct PutExamples {
     pub examples: Vec<ExampleItem>,
 }
 
 /// An expert example as annotators see it (`GET /api/v1/projects/{id}/examples`).
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct ExpertExample {
     pub query: QueryInfo,
     pub label: serde_json::Value,
@@ -570,6 +654,7 @@ pub struct ExpertExample {
 
 /// One person of a project (`GET /api/v1/projects/{id}/people`).
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct PersonProgress {
     pub user_id: i32,
     pub name: String,
@@ -586,6 +671,7 @@ pub struct PersonProgress {
 
 /// Body of `PATCH /api/v1/users/{id}`.
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct PatchUser {
     #[serde(default)]
     pub active: Option<bool>,
@@ -594,6 +680,7 @@ pub struct PatchUser {
 /// Body of `PATCH /api/v1/projects/{id}`: the settings that can change once queries exist
 /// (each optional). `due` is RFC 3339 or `""` to clear it.
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 #[serde(default)]
 pub struct PatchProject {
     pub name: Option<String>,
@@ -611,12 +698,14 @@ pub struct PatchProject {
 /// A project's labels over time (`GET /api/v1/projects/{id}/timeline`): cumulative counts at
 /// up to 200 instants from the first label to now.
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct Timeline {
     pub points: Vec<TimelinePoint>,
     pub total_queries: i64,
 }
 
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct TimelinePoint {
     /// Unix milliseconds.
     pub t_ms: i64,
@@ -628,12 +717,14 @@ pub struct TimelinePoint {
 
 /// Body of `POST /api/v1/markdown` (admin): Markdown to preview.
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct MarkdownPreview {
     pub markdown: String,
 }
 
 /// Answer of `POST /api/v1/markdown`: the sanitized HTML annotators would see.
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct RenderedMarkdown {
     pub html: String,
 }

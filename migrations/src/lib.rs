@@ -13,6 +13,7 @@ mod m20261216_000004_proposals;
 mod m20261216_000005_gold;
 mod m20261216_000006_examples;
 mod m20261216_000007_project_due;
+mod m20261216_000008_active_rounds;
 
 /// A foreign key `from_table.from_col -> to_table.id` that cascades deletes.
 pub(crate) fn fk(
@@ -41,6 +42,7 @@ impl MigratorTrait for Migrator {
             Box::new(m20261216_000005_gold::Migration),
             Box::new(m20261216_000006_examples::Migration),
             Box::new(m20261216_000007_project_due::Migration),
+            Box::new(m20261216_000008_active_rounds::Migration),
         ]
     }
 }

@@ -1,4 +1,5 @@
-//! The `unirlhf` command line: `serve`, `user add`, `dataset import`, `labels import|export`.
+//! The `unirlhf` command line: `serve`, `user add`, `dataset import`, `labels import|export`,
+//! `openapi`, and the reward-model commands.
 
 use crate::auth::{password, token};
 use crate::config::Settings;
@@ -52,6 +53,8 @@ enum Command {
     /// Log in N script-teacher annotators who label a comparative project by the true return
     /// (with a share of flipped answers); prints a JSON report.
     SimulateAnnotators(crate::simulate::SimulateArgs),
+    /// Print the OpenAPI document of the REST API (as served at /api/openapi.json).
+    Openapi,
 }
 
 #[derive(Subcommand)]
@@ -137,6 +140,10 @@ async fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Train(args) => crate::cli_reward::train(&cli.database_url, args).await,
         Command::Relabel(args) => crate::cli_reward::relabel(&cli.database_url, args).await,
         Command::Bench(args) => crate::cli_reward::bench(args).await,
+        Command::Openapi => {
+            println!("{}", crate::routes::api_document_json());
+            Ok(())
+        }
         Command::SimulateAnnotators(args) => {
             let report = crate::simulate::run(args).await?;
             println!("{}", serde_json::to_string(&report)?);
@@ -244,6 +251,7 @@ async fn run(cli: Cli) -> anyhow::Result<()> {
                 | Command::Train(_)
                 | Command::Relabel(_)
                 | Command::Bench(_)
+                | Command::Openapi
                 | Command::SimulateAnnotators(_) => {
                     unreachable!("handled above")
                 }

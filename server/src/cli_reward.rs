@@ -189,8 +189,14 @@ pub async fn train(database_url: &str, args: TrainArgs) -> anyhow::Result<()> {
         trained.save(&out)?;
         {
             let model = trained.model.as_reward();
-            let r = sets::report(model, set.steps(), &true_rewards, &trained.report)
-                .map_err(anyhow::Error::msg)?;
+            let r = sets::report(
+                model,
+                set.steps(),
+                &true_rewards,
+                &trained.report,
+                &sets::Truth::NONE,
+            )
+            .map_err(anyhow::Error::msg)?;
             println!(
                 "validation accuracy {:.3} ({} train / {} validation labels){}",
                 r.val_accuracy,

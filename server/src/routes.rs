@@ -1,11 +1,13 @@
 //! The HTTP surface: `/healthz`, the form login used by the pages, the REST API under
-//! `/api/v1`, and the leptos pages with the static site files.
+//! `/api/v1` with its OpenAPI document at `/api/openapi.json`, and the leptos pages with the
+//! static site files.
 
 mod auth;
 mod datasets;
 mod extract;
 mod health;
 mod labels;
+mod openapi;
 mod projects;
 mod queries;
 mod reward_models;
@@ -19,107 +21,107 @@ use app::{App, shell};
 use axum::Router;
 use axum::extract::DefaultBodyLimit;
 use axum::http::{HeaderValue, header};
-use axum::routing::{delete, get, patch, post, put};
+use axum::routing::{get, post};
 use leptos_axum::{LeptosRoutes, generate_route_list};
 use tower_http::set_header::SetResponseHeaderLayer;
 use tower_http::trace::TraceLayer;
+use utoipa_axum::router::{OpenApiRouter, UtoipaMethodRouterExt};
+use utoipa_axum::routes;
 
 /// Labels and other JSON bodies are small; uploads get their own, larger limit.
 const JSON_BODY_LIMIT: usize = 4 << 20;
 
-pub fn api_router(state: &AppState) -> Router<AppState> {
-    let upload_limit = state.settings.max_upload_bytes;
-    Router::new()
-        .route("/auth/login", post(auth::create_session))
-        .route("/auth/logout", post(auth::delete_session))
-        .route("/me", get(auth::get_me))
-        .route("/tokens", post(auth::create_token))
-        .route("/users", get(auth::list_users).post(auth::create_user))
-        .route("/users/{id}", patch(auth::patch_user))
-        .route(
-            "/datasets",
-            get(datasets::list_datasets)
-                .post(datasets::create_dataset)
+/// The REST API (paths relative to `/api/v1`) and the OpenAPI paths of the same handlers, from
+/// one list: `routes!` both mounts a handler and adds its `#[utoipa::path]` to the document.
+/// Add API routes here only that way (a plain `.route` would be served but undocumented); group
+/// in one `routes!` only handlers of the same path.
+fn api_parts(upload_limit: usize) -> (Router<AppState>, utoipa::openapi::OpenApi) {
+    OpenApiRouter::new()
+        .routes(routes!(auth::create_session))
+        .routes(routes!(auth::delete_session))
+        .routes(routes!(auth::get_me))
+        .routes(routes!(auth::create_token))
+        .routes(routes!(auth::list_users, auth::create_user))
+        .routes(routes!(auth::patch_user))
+        .routes(
+            routes!(datasets::list_datasets, datasets::create_dataset)
                 .layer(DefaultBodyLimit::max(upload_limit)),
         )
-        .route(
-            "/datasets/{id}",
-            get(datasets::get_dataset).delete(datasets::delete_dataset),
-        )
-        .route("/datasets/{id}/segments", get(datasets::get_segment))
-        .route("/datasets/{id}/proposals", put(datasets::put_proposals))
-        .route(
-            "/projects",
-            get(projects::list_projects).post(projects::create_project),
-        )
-        .route(
-            "/projects/{id}",
-            get(projects::get_project).patch(projects::patch_project),
-        )
-        .route("/projects/{id}/members", post(projects::add_member))
-        .route(
-            "/projects/{id}/members/{user_id}",
-            delete(projects::delete_member),
-        )
-        .route("/projects/{id}/people", get(projects::list_people))
-        .route("/projects/{id}/timeline", get(projects::get_timeline))
-        .route(
-            "/projects/{id}/expert-queue",
-            get(queries::get_expert_queue),
-        )
-        .route("/markdown", post(projects::render_markdown))
-        .route("/projects/{id}/next", get(queries::get_next_query))
-        .route("/projects/{id}/labels", get(labels::list_labels))
-        .route("/projects/{id}/agreement", get(labels::get_agreement))
-        .route("/projects/{id}/quality", get(labels::get_quality))
-        .route(
-            "/projects/{id}/gold",
-            get(labels::list_gold).put(labels::put_gold),
-        )
-        .route("/projects/{id}/gold/import", post(labels::import_gold))
-        .route(
-            "/projects/{id}/examples",
-            get(labels::list_examples)
-                .put(labels::put_examples)
-                .post(labels::add_example),
-        )
-        .route("/projects/{id}/labels/import", post(labels::import_labels))
-        .route("/projects/{id}/export", get(labels::export_labels))
-        .route("/queries/{id}", get(queries::get_query))
-        .route("/queries/{id}/segments", get(queries::get_query_segments))
-        .route("/queries/{id}/labels", post(labels::create_label))
-        .route("/labels/{id}", delete(labels::delete_label))
-        .route("/queries/{id}/skip", post(queries::skip_query))
-        .route(
-            "/reward-models",
-            get(reward_models::list_reward_models).post(reward_models::create_reward_model),
-        )
-        .route("/reward-models/{id}", get(reward_models::get_reward_model))
-        .route(
-            "/reward-models/{id}/cancel",
-            post(reward_models::cancel_reward_model),
-        )
-        .route(
-            "/reward-models/{id}/artifact",
-            get(reward_models::get_artifact),
-        )
-        .route("/reward-models/{id}/predict", post(reward_models::predict))
-        .route(
-            "/reward-models/{id}/relabel",
-            get(reward_models::get_relabeled),
-        )
+        .routes(routes!(datasets::get_dataset, datasets::delete_dataset))
+        .routes(routes!(datasets::get_segment))
+        .routes(routes!(datasets::put_proposals))
+        .routes(routes!(projects::list_projects, projects::create_project))
+        .routes(routes!(projects::get_project, projects::patch_project))
+        .routes(routes!(projects::add_member))
+        .routes(routes!(projects::delete_member))
+        .routes(routes!(projects::list_people))
+        .routes(routes!(projects::get_timeline))
+        .routes(routes!(queries::get_expert_queue))
+        .routes(routes!(projects::render_markdown))
+        .routes(routes!(queries::get_next_query))
+        .routes(routes!(labels::list_labels))
+        .routes(routes!(labels::get_agreement))
+        .routes(routes!(labels::get_quality))
+        .routes(routes!(labels::list_gold, labels::put_gold))
+        .routes(routes!(labels::import_gold))
+        .routes(routes!(
+            labels::list_examples,
+            labels::put_examples,
+            labels::add_example
+        ))
+        .routes(routes!(labels::import_labels))
+        .routes(routes!(labels::export_labels))
+        .routes(routes!(queries::get_query))
+        .routes(routes!(queries::get_query_segments))
+        .routes(routes!(labels::create_label))
+        .routes(routes!(labels::delete_label))
+        .routes(routes!(queries::skip_query))
+        .routes(routes!(
+            reward_models::list_reward_models,
+            reward_models::create_reward_model
+        ))
+        .routes(routes!(reward_models::get_reward_model))
+        .routes(routes!(reward_models::cancel_reward_model))
+        .routes(routes!(reward_models::get_artifact))
+        .routes(routes!(reward_models::predict))
+        .routes(routes!(reward_models::get_relabeled))
         .fallback(|| async { ApiError::NotFound("no such API route".into()) })
+        .split_for_parts()
+}
+
+pub fn api_router(state: &AppState) -> Router<AppState> {
+    api_parts(state.settings.max_upload_bytes).0
+}
+
+/// The OpenAPI document of the REST API, as `GET /api/openapi.json` serves it.
+pub fn api_document() -> utoipa::openapi::OpenApi {
+    // The upload limit is a layer, not part of the document.
+    openapi::document(api_parts(0).1)
+}
+
+/// [`api_document`] as JSON, pretty-printed.
+pub fn api_document_json() -> String {
+    openapi::to_json(&api_document())
 }
 
 pub fn router(state: AppState) -> Router {
     let leptos_options = state.leptos.clone();
     let routes = generate_route_list(App);
+    let doc = axum::body::Bytes::from(api_document_json());
     Router::new()
         .route("/healthz", get(health::get_health))
         .route("/readyz", get(health::get_ready))
         .route("/auth/login", post(auth::post_login_form))
         .route("/auth/logout", post(auth::post_logout_form))
-        .nest("/api/v1", api_router(&state))
+        // Public: it documents the API, it opens nothing.
+        .route(
+            "/api/openapi.json",
+            get(move || {
+                let doc = doc.clone();
+                async move { ([(header::CONTENT_TYPE, "application/json")], doc) }
+            }),
+        )
+        .nest(openapi::API_PREFIX, api_router(&state))
         .leptos_routes(&state, routes, {
             let options = leptos_options.clone();
             move || shell(options.clone())

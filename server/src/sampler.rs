@@ -31,7 +31,7 @@ pub enum SamplerError {
         available: u64,
         length: i64,
     },
-    #[error("unknown sampler `{0}` (available: random)")]
+    #[error("unknown sampler `{0}` (available: {NAMES})")]
     Unknown(String),
 }
 
@@ -55,11 +55,21 @@ pub trait Sampler: Send + Sync {
     ) -> Result<Vec<i64>, SamplerError>;
 }
 
+/// The samplers a project may name.
+pub const NAMES: &str = "random, disagreement, entropy";
+
+/// The sampler that draws a project's queries up front. The active samplers draw their first
+/// `initial` queries at random too; their later rounds are chosen by [`criterion`].
 pub fn by_name(name: &str) -> Result<Box<dyn Sampler>, SamplerError> {
     match name {
-        "random" => Ok(Box::new(random::RandomSampler)),
+        "random" | "disagreement" | "entropy" => Ok(Box::new(random::RandomSampler)),
         other => Err(SamplerError::Unknown(other.to_owned())),
     }
+}
+
+/// The active-selection criterion of a sampler that selects in rounds.
+pub fn criterion(name: &str) -> Option<active::Criterion> {
+    active::Criterion::parse(name)
 }
 
 /// True when `[start, start + h)` lies inside one episode.

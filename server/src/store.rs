@@ -12,6 +12,7 @@ pub mod projects;
 pub mod proposals;
 pub mod queries;
 pub mod reward_models;
+pub mod rounds;
 pub mod timeline;
 pub mod users;
 

@@ -809,6 +809,7 @@ mod tests {
             finished_at: None,
             epochs: vec![epoch(1, 0.6), epoch(2, 0.8), epoch(3, 0.7)],
             report: None,
+            round: None,
         };
         assert_eq!(best_accuracy(&m), Some(0.8));
         assert_eq!(planned_epochs(&m.settings), Some(50));

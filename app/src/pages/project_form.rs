@@ -48,6 +48,13 @@ fn rows(items: impl IntoIterator<Item = (String, String)>) -> Vec<Row> {
         .collect()
 }
 
+/// Query selection a project can use: the sampler's name and how the form shows it.
+const SAMPLERS: [(&str, &str); 3] = [
+    ("random", "Random pairs"),
+    ("disagreement", "Active: ensemble disagreement"),
+    ("entropy", "Active: preference entropy"),
+];
+
 /// The form's state: text as typed, parsed on submit.
 #[derive(Clone, Copy)]
 struct Form {
@@ -58,6 +65,10 @@ struct Form {
     segment_length: RwSignal<String>,
     fps: RwSignal<String>,
     overlap: RwSignal<String>,
+    sampler: RwSignal<String>,
+    /// Active samplers: random queries before the first round, and queries per round.
+    initial: RwSignal<String>,
+    per_round: RwSignal<String>,
     instructions: RwSignal<String>,
     /// `datetime-local` value (the browser's local time), empty for none.
     due: RwSignal<String>,
@@ -95,6 +106,15 @@ impl Form {
             segment_length: text(|p| p.segment_length, "50"),
             fps: text(|p| p.fps, "20"),
             overlap: text(|p| p.overlap, "1"),
+            sampler: RwSignal::new(p.map_or("random".into(), |p| p.sampler.clone())),
+            initial: RwSignal::new(
+                p.and_then(|p| p.active.as_ref())
+                    .map_or("20".into(), |a| a.initial.to_string()),
+            ),
+            per_round: RwSignal::new(
+                p.and_then(|p| p.active.as_ref())
+                    .map_or("10".into(), |a| a.per_round.to_string()),
+            ),
             instructions: RwSignal::new(p.map(|p| p.instructions.clone()).unwrap_or_default()),
             due: RwSignal::new(
                 p.and_then(|p| p.due.as_deref())
@@ -385,12 +405,29 @@ fn ProjectForm(project: Option<ProjectInfo>, datasets: Vec<DatasetInfo>) -> impl
                 let Some(dataset_id) = f.dataset_id.get_untracked() else {
                     return error.set(Some("Choose a dataset.".into()));
                 };
+                let sampler = f.sampler.get_untracked();
+                let active = if sampler == "random" {
+                    None
+                } else {
+                    match (
+                        whole(f.initial, "Random queries first"),
+                        whole(f.per_round, "Queries per round"),
+                    ) {
+                        (Ok(initial), Ok(per_round)) => Some(crate::wire::ActiveSettings {
+                            initial,
+                            per_round,
+                            pool: (per_round * 10).clamp(per_round, 100_000),
+                            ..Default::default()
+                        }),
+                        (Err(e), _) | (_, Err(e)) => return error.set(Some(e)),
+                    }
+                };
                 serde_json::to_value(crate::wire::CreateProject {
                     name: f.name.get_untracked(),
                     dataset_id,
                     feedback_type: f.kind.get_untracked(),
                     feedback_config: f.feedback_config(),
-                    sampler: "random".into(),
+                    sampler,
                     segment_length: h,
                     num_queries: n,
                     fps,
@@ -399,6 +436,7 @@ fn ProjectForm(project: Option<ProjectInfo>, datasets: Vec<DatasetInfo>) -> impl
                     instructions: f.instructions.get_untracked(),
                     quality,
                     due: (!due.is_empty()).then_some(due),
+                    active,
                 })
             }
         };
@@ -530,6 +568,20 @@ fn ProjectForm(project: Option<ProjectInfo>, datasets: Vec<DatasetInfo>) -> impl
                 <TextField id="project-queries" label="Queries" value=f.num_queries kind="number" disabled=fixed
                     hint="How many queries to sample; no cap."/>
                 <TextField id="project-length" label="Segment length (steps)" value=f.segment_length kind="number" disabled=fixed/>
+                <div class="field">
+                    <label for="project-sampler">"Query selection"</label>
+                    <select id="project-sampler" disabled=fixed
+                        on:change=move |ev| f.sampler.set(event_target_value(&ev))>
+                        {SAMPLERS.iter().map(|&(name, label)| view! {
+                            <option value=name prop:selected=move || f.sampler.get() == name>{label}</option>
+                        }).collect_view()}
+                    </select>
+                    <p class="field-hint">"Active selection (comparative feedback) trains a reward ensemble between rounds and asks about the pairs it is least sure of."</p>
+                </div>
+                <Show when=move || f.sampler.get() != "random">
+                    <TextField id="project-initial" label="Random queries first" value=f.initial kind="number" disabled=fixed/>
+                    <TextField id="project-per-round" label="Queries per round" value=f.per_round kind="number" disabled=fixed/>
+                </Show>
                 <TextField id="project-fps" label="Frames per second" value=f.fps kind="number"/>
                 <TextField id="project-overlap" label="Labels per query" value=f.overlap kind="number"
                     hint="Overlap k: how many annotators label each query."/>

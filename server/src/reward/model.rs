@@ -432,6 +432,30 @@ impl RewardEnsemble {
         }
     }
 
+    /// Every member's segment scores (`[member][segment]`), evaluation mode, in batches of
+    /// `batch` segments: what active selection needs to see where the members disagree.
+    pub fn member_returns(
+        &self,
+        steps: &Steps,
+        index: &StepIndex,
+        starts: &[usize],
+        batch: usize,
+    ) -> Result<Vec<Vec<f32>>> {
+        let batch = batch.max(1);
+        (0..self.members.len())
+            .map(|i| {
+                let mut out = Vec::with_capacity(starts.len());
+                for chunk in starts.chunks(batch) {
+                    out.extend(
+                        self.member_scores(i, steps, index, chunk, None, None)?
+                            .to_vec1::<f32>()?,
+                    );
+                }
+                Ok(out)
+            })
+            .collect()
+    }
+
     /// Ensemble-mean segment scores, evaluation mode, in batches of `batch` segments.
     pub fn scores(
         &self,

@@ -49,6 +49,21 @@ fn cookie_headers(state: &AppState, secret: &str) -> HeaderMap {
 }
 
 /// `POST /api/v1/auth/login`: JSON login for scripts and the app; sets the session cookie.
+#[utoipa::path(
+    post,
+    path = "/auth/login",
+    tag = "auth",
+    summary = "Log in with a name and password",
+    description = "Public. Opens a session: the answer sets the `unirlhf_session` cookie \
+        (HttpOnly, SameSite=Lax), which authenticates the requests that send it back. Scripts \
+        usually exchange it for an API token at once (`POST /api/v1/tokens`).",
+    request_body = app::wire::LoginRequest,
+    responses(
+        (status = 200, description = "Logged in", body = UserInfo,
+            headers(("set-cookie" = String, description = "`unirlhf_session=...; Path=/; HttpOnly; SameSite=Lax; Max-Age=...`"))),
+        (status = 401, description = "Unknown name, wrong password, or a deactivated account", body = app::wire::ErrorBody),
+    ),
+)]
 pub async fn create_session(
     State(state): State<AppState>,
     ApiJson(req): ApiJson<LoginRequest>,
@@ -58,6 +73,18 @@ pub async fn create_session(
 }
 
 /// `POST /api/v1/auth/logout`.
+#[utoipa::path(
+    post,
+    path = "/auth/logout",
+    tag = "auth",
+    summary = "Log out",
+    description = "Public. Ends the session named by the `unirlhf_session` cookie, if any, and \
+        clears the cookie. API tokens stay valid.",
+    responses(
+        (status = 204, description = "Logged out (also when there was no session)",
+            headers(("set-cookie" = String, description = "Clears `unirlhf_session`"))),
+    ),
+)]
 pub async fn delete_session(
     State(state): State<AppState>,
     headers: HeaderMap,
@@ -132,6 +159,15 @@ fn url_encode(s: &str) -> String {
 }
 
 /// `GET /api/v1/me`.
+#[utoipa::path(
+    get,
+    path = "/me",
+    tag = "auth",
+    summary = "The caller",
+    description = "Any logged-in user.",
+    responses((status = 200, description = "Who is calling", body = UserInfo)),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn get_me(user: CurrentUser) -> Json<UserInfo> {
     Json(UserInfo {
         id: user.id,
@@ -141,13 +177,13 @@ pub async fn get_me(user: CurrentUser) -> Json<UserInfo> {
     })
 }
 
-#[derive(Deserialize)]
+#[derive(Deserialize, utoipa::ToSchema)]
 pub struct CreateToken {
     #[serde(default)]
     name: Option<String>,
 }
 
-#[derive(Serialize, Deserialize)]
+#[derive(Serialize, Deserialize, utoipa::ToSchema)]
 pub struct TokenCreated {
     pub id: i32,
     pub name: String,
@@ -156,6 +192,21 @@ pub struct TokenCreated {
 }
 
 /// `POST /api/v1/tokens`: an API token for the caller.
+#[utoipa::path(
+    post,
+    path = "/tokens",
+    tag = "auth",
+    summary = "Create an API token for the caller",
+    description = "Any logged-in user. The token acts as its owner (`Authorization: Bearer \
+        urlhf_...`) until the account is deactivated; it is shown only in this answer (the \
+        store keeps its hash).",
+    request_body = CreateToken,
+    responses(
+        (status = 201, description = "The new token", body = TokenCreated),
+        (status = 422, description = "The name is empty or longer than 128 characters", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn create_token(
     State(state): State<AppState>,
     user: CurrentUser,
@@ -180,6 +231,18 @@ pub async fn create_token(
 }
 
 /// `GET /api/v1/users` (admin).
+#[utoipa::path(
+    get,
+    path = "/users",
+    tag = "users",
+    summary = "List the accounts",
+    description = "Admin only.",
+    responses(
+        (status = 200, description = "Every account", body = [UserInfo]),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn list_users(
     State(state): State<AppState>,
     _admin: Admin,
@@ -193,7 +256,7 @@ pub async fn list_users(
     ))
 }
 
-#[derive(Deserialize)]
+#[derive(Deserialize, utoipa::ToSchema)]
 pub struct CreateUser {
     name: String,
     password: String,
@@ -209,6 +272,23 @@ fn annotator() -> Role {
 }
 
 /// `POST /api/v1/users` (admin).
+#[utoipa::path(
+    post,
+    path = "/users",
+    tag = "users",
+    summary = "Create an account",
+    description = "Admin only. The new user (an annotator unless `role` says otherwise) joins \
+        the projects listed.",
+    request_body = CreateUser,
+    responses(
+        (status = 201, description = "The new account", body = UserInfo),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 404, description = "A listed project does not exist", body = app::wire::ErrorBody),
+        (status = 409, description = "A user of this name exists", body = app::wire::ErrorBody),
+        (status = 422, description = "Invalid name or a too weak password", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn create_user(
     State(state): State<AppState>,
     _admin: Admin,
@@ -232,6 +312,23 @@ pub async fn create_user(
 
 /// `PATCH /api/v1/users/{id}` (admin) `{"active": false}`: deactivates (or reactivates) an
 /// account; a deactivated one is logged out everywhere and cannot log in or use its tokens.
+#[utoipa::path(
+    patch,
+    path = "/users/{id}",
+    tag = "users",
+    summary = "Deactivate or reactivate an account",
+    description = "Admin only. A deactivated account is logged out everywhere and can neither \
+        log in nor use its tokens; its labels stay.",
+    params(("id" = i32, Path, description = "User id")),
+    request_body = PatchUser,
+    responses(
+        (status = 200, description = "The account as it is now", body = UserInfo),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 404, description = "No such user", body = app::wire::ErrorBody),
+        (status = 422, description = "Admins cannot deactivate themselves", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn patch_user(
     State(state): State<AppState>,
     admin: Admin,

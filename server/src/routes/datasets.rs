@@ -1,5 +1,6 @@
 //! Datasets: upload (multipart), list, metadata, delete, raw segment data, proposal boxes.
 
+use super::openapi::FramesStored;
 use super::{ApiJson, ApiPath, ApiQuery};
 use crate::auth::{Admin, CurrentUser};
 use crate::dataset::import::{ImportFileError, ImportRequest, import_file};
@@ -29,6 +30,18 @@ impl From<ImportFileError> for ApiError {
 }
 
 /// `GET /api/v1/datasets` (admin).
+#[utoipa::path(
+    get,
+    path = "/datasets",
+    tag = "datasets",
+    summary = "List the datasets",
+    description = "Admin only.",
+    responses(
+        (status = 200, description = "Every dataset", body = [DatasetInfo]),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn list_datasets(
     State(state): State<AppState>,
     _admin: Admin,
@@ -44,6 +57,26 @@ pub async fn list_datasets(
 
 /// `POST /api/v1/datasets` (admin), multipart: `file` (HDF5 or NPZ), `name`, optional `domain`,
 /// `env`, `render` (JSON render hint). The file is streamed to a temporary file, not held in memory.
+#[utoipa::path(
+    post,
+    path = "/datasets",
+    tag = "datasets",
+    summary = "Upload a dataset",
+    description = "Admin only. An HDF5 file in the D4RL layout (`observations`, `actions`, \
+        `rewards`, `terminals`, `timeouts`, optional `infos/qpos`, image observations) or an \
+        NPZ with the same arrays, as a multipart form; the file streams to disk, and the \
+        upload limit (2 GiB by default) is far above the 4 MiB of JSON bodies.",
+    request_body(content = inline(super::openapi::DatasetUpload), content_type = "multipart/form-data"),
+    responses(
+        (status = 201, description = "The imported dataset", body = DatasetInfo),
+        (status = 400, description = "Not a multipart form, an unknown field, or no `file`", body = app::wire::ErrorBody),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 409, description = "A dataset of this name exists", body = app::wire::ErrorBody),
+        (status = 413, description = "The upload is larger than the server accepts", body = app::wire::ErrorBody),
+        (status = 422, description = "The file cannot be read as a dataset, or a bad `render` hint", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn create_dataset(
     State(state): State<AppState>,
     _admin: Admin,
@@ -117,6 +150,20 @@ async fn visible_dataset(
 }
 
 /// `GET /api/v1/datasets/{id}`.
+#[utoipa::path(
+    get,
+    path = "/datasets/{id}",
+    tag = "datasets",
+    summary = "A dataset's metadata",
+    description = "Admins, and members of a project on this dataset.",
+    params(("id" = i32, Path, description = "Dataset id")),
+    responses(
+        (status = 200, description = "The dataset", body = DatasetInfo),
+        (status = 403, description = "Not a member of a project on this dataset", body = app::wire::ErrorBody),
+        (status = 404, description = "No such dataset", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn get_dataset(
     State(state): State<AppState>,
     user: CurrentUser,
@@ -128,6 +175,20 @@ pub async fn get_dataset(
 }
 
 /// `DELETE /api/v1/datasets/{id}` (admin); its projects, queries and labels go with it.
+#[utoipa::path(
+    delete,
+    path = "/datasets/{id}",
+    tag = "datasets",
+    summary = "Delete a dataset",
+    description = "Admin only. Its projects, queries, labels and reward models go with it.",
+    params(("id" = i32, Path, description = "Dataset id")),
+    responses(
+        (status = 204, description = "Deleted"),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 404, description = "No such dataset", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn delete_dataset(
     State(state): State<AppState>,
     _admin: Admin,
@@ -137,13 +198,33 @@ pub async fn delete_dataset(
     Ok(StatusCode::NO_CONTENT)
 }
 
-#[derive(Deserialize)]
+#[derive(Deserialize, utoipa::IntoParams)]
+#[into_params(parameter_in = Query)]
 pub struct SegmentParams {
+    /// First global step (flat dataset order, from 0).
     start: i64,
+    /// Steps to read, 1 to 10000.
     length: i64,
 }
 
 /// `GET /api/v1/datasets/{id}/segments?start=S&length=H`: step data; rewards for admins only.
+#[utoipa::path(
+    get,
+    path = "/datasets/{id}/segments",
+    tag = "datasets",
+    summary = "Step data of a segment",
+    description = "Admins, and members of a project on this dataset. `length` steps from global \
+        step `start` (flat dataset order, at most 10000). Arrays are little-endian base64 \
+        (`encoding`); ground-truth rewards only for admins.",
+    params(("id" = i32, Path, description = "Dataset id"), SegmentParams),
+    responses(
+        (status = 200, description = "The segment", body = SegmentData),
+        (status = 403, description = "Not a member of a project on this dataset", body = app::wire::ErrorBody),
+        (status = 404, description = "No such dataset", body = app::wire::ErrorBody),
+        (status = 422, description = "`length` out of range, or the segment leaves the dataset", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn get_segment(
     State(state): State<AppState>,
     user: CurrentUser,
@@ -176,13 +257,31 @@ pub async fn get_segment(
 /// `PUT /api/v1/datasets/{id}/proposals` (admin): proposal boxes per frame for the visual
 /// widget, e.g. from an object detector. Replaces the proposals of the frames named; a frame
 /// with an empty list loses its proposals. All or nothing: one bad box stores none.
+#[utoipa::path(
+    put,
+    path = "/datasets/{id}/proposals",
+    tag = "datasets",
+    summary = "Replace proposal boxes of frames",
+    description = "Admin only. Proposal boxes per frame for the visual widget (e.g. from an \
+        object detector). Replaces the proposals of the frames named; an empty list removes a \
+        frame's. All or nothing.",
+    params(("id" = i32, Path, description = "Dataset id")),
+    request_body = PutProposals,
+    responses(
+        (status = 200, description = "Frames updated", body = super::openapi::FramesStored),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 404, description = "No such dataset", body = app::wire::ErrorBody),
+        (status = 422, description = "A box or step is invalid for this dataset (nothing stored)", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn put_proposals(
     State(state): State<AppState>,
     _admin: Admin,
     ApiPath(id): ApiPath<i32>,
     ApiJson(body): ApiJson<PutProposals>,
-) -> ApiResult<Json<serde_json::Value>> {
+) -> ApiResult<Json<FramesStored>> {
     let d = datasets::by_id(&state.db, id).await?;
     let frames = proposals::put(&state.db, &d, body.proposals).await?;
-    Ok(Json(serde_json::json!({ "frames": frames })))
+    Ok(Json(FramesStored { frames }))
 }

@@ -1,5 +1,6 @@
 //! Labels: submit, withdraw, list, export, import.
 
+use super::openapi::Stored;
 use super::projects::accessible;
 use super::queries::accessible_query;
 use super::{ApiJson, ApiPath, ApiQuery};
@@ -8,8 +9,9 @@ use crate::error::{ApiError, ApiResult};
 use crate::export::{aggregated, clean_offline, jsonl};
 use crate::sampler::segment_fits;
 use crate::state::AppState;
+use crate::store::entities::project;
 use crate::store::labels::{IdempotencyKey, ImportItem, ImportSummary};
-use crate::store::{datasets, examples, gold, labels, projects};
+use crate::store::{datasets, examples, gold, labels, projects, rounds};
 use crate::{crowd, feedback};
 use app::wire::{
     Agreement, ExpertExample, FeedbackType, GoldItem, LabelInfo, LabelRequest, PutExamples,
@@ -24,6 +26,28 @@ use serde::Deserialize;
 
 /// `POST /api/v1/queries/{id}/labels`: the key may come as `idempotency_key` in the body or as
 /// an `Idempotency-Key` header. 201 when stored now, 200 when it answers a retry.
+#[utoipa::path(
+    post,
+    path = "/queries/{id}/labels",
+    tag = "labels",
+    summary = "Submit a label",
+    description = "Members of the query's project and admins. `label` is the project's feedback \
+        type's encoding (comparative: `[1,0]` left better, `[0,1]` right better, `[0.5,0.5]` \
+        equal). Idempotent with a key (`idempotency_key` in the body or an `Idempotency-Key` \
+        header): a retry answers 200 with the stored label.",
+    params(("id" = i32, Path, description = "Query id"),
+        ("Idempotency-Key" = Option<String>, Header, description = "Alternative to `idempotency_key` in the body")),
+    request_body = LabelRequest,
+    responses(
+        (status = 201, description = "Stored now", body = LabelInfo),
+        (status = 200, description = "A retry of a stored submission", body = LabelInfo),
+        (status = 403, description = "Not a member of the query's project", body = app::wire::ErrorBody),
+        (status = 404, description = "No such query", body = app::wire::ErrorBody),
+        (status = 409, description = "Already labelled by the caller (differently), the key was used for another query, or the query has all its labels", body = app::wire::ErrorBody),
+        (status = 422, description = "The label does not fit the feedback type or settings, or a bad key", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn create_label(
     State(state): State<AppState>,
     user: CurrentUser,
@@ -52,6 +76,9 @@ pub async fn create_label(
         let _guard = state.assign_lock.lock().await;
         labels::submit(&state.db, &p, &q, user.id, &value, key.as_ref()).await?
     };
+    if created {
+        start_round(&state, &p, user.id).await;
+    }
     let status = if created {
         StatusCode::CREATED
     } else {
@@ -60,8 +87,36 @@ pub async fn create_label(
     Ok((status, Json(labels::info(&label, &user.name, created))))
 }
 
+/// A label that completes an active project's queries starts its next round. The label
+/// stands whatever becomes of the round (a failed start is retried by the next request).
+pub async fn start_round(state: &AppState, p: &project::Model, user_id: i32) {
+    if rounds::of(p).is_none() {
+        return;
+    }
+    match rounds::maybe_start(&state.db, p.id, user_id).await {
+        Ok(Some(_)) => state.training.notify_one(),
+        Ok(None) => {}
+        Err(e) => tracing::warn!(project = p.id, error = %e, "could not start an active round"),
+    }
+}
+
 /// `DELETE /api/v1/labels/{id}`: the annotator withdraws their own recent label (the undo of an
 /// answer that was submitted at once); the query is theirs to answer again.
+#[utoipa::path(
+    delete,
+    path = "/labels/{id}",
+    tag = "labels",
+    summary = "Withdraw one's own label",
+    description = "The label's annotator, within 10 minutes of giving it; the query is theirs to \
+        answer again.",
+    params(("id" = i32, Path, description = "Label id")),
+    responses(
+        (status = 204, description = "Withdrawn"),
+        (status = 404, description = "The caller has no such label", body = app::wire::ErrorBody),
+        (status = 409, description = "More than 10 minutes old", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn delete_label(
     State(state): State<AppState>,
     user: CurrentUser,
@@ -75,25 +130,59 @@ pub async fn delete_label(
 
 /// `PUT /api/v1/projects/{id}/gold` (admin): expert answers for gold queries (a `null` label
 /// takes a query out of the gold set). Validated like labels; all or nothing.
+#[utoipa::path(
+    put,
+    path = "/projects/{id}/gold",
+    tag = "crowd",
+    summary = "Set expert answers of gold queries",
+    description = "Admin only. Validated like labels; a `null` label takes a query out of the \
+        gold set. All or nothing.",
+    params(("id" = i32, Path, description = "Project id")),
+    request_body = PutGold,
+    responses(
+        (status = 200, description = "Gold answers stored", body = super::openapi::Stored),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 404, description = "No such project", body = app::wire::ErrorBody),
+        (status = 422, description = "A query is not in the project or a label is invalid (nothing stored)", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn put_gold(
     State(state): State<AppState>,
     admin: Admin,
     ApiPath(id): ApiPath<i32>,
     ApiJson(body): ApiJson<PutGold>,
-) -> ApiResult<Json<serde_json::Value>> {
+) -> ApiResult<Json<Stored>> {
     let p = projects::by_id(&state.db, id).await?;
     let stored = gold::put(&state.db, &p, body.gold, admin.0.id).await?;
-    Ok(Json(serde_json::json!({ "stored": stored })))
+    Ok(Json(Stored { stored }))
 }
 
 /// `POST /api/v1/projects/{id}/gold/import` (admin): the same as JSONL, one
 /// `{"query_id": …, "label": …}` per line (a label export with `query` works too).
+#[utoipa::path(
+    post,
+    path = "/projects/{id}/gold/import",
+    tag = "crowd",
+    summary = "Import gold answers as JSONL",
+    description = "Admin only. One `{\"query_id\": ..., \"label\": ...}` per line (lines of a \
+        label export, with `query`, work too). All or nothing.",
+    params(("id" = i32, Path, description = "Project id")),
+    request_body(content = String, content_type = "application/x-ndjson", description = "JSON Lines"),
+    responses(
+        (status = 200, description = "Gold answers stored", body = super::openapi::Stored),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 404, description = "No such project", body = app::wire::ErrorBody),
+        (status = 422, description = "A line does not parse or is invalid (named in the message)", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn import_gold(
     State(state): State<AppState>,
     admin: Admin,
     ApiPath(id): ApiPath<i32>,
     body: String,
-) -> ApiResult<Json<serde_json::Value>> {
+) -> ApiResult<Json<Stored>> {
     let p = projects::by_id(&state.db, id).await?;
     let mut items = Vec::new();
     for (n, line) in body
@@ -116,10 +205,24 @@ pub async fn import_gold(
         items.push(GoldItem { query_id, label });
     }
     let stored = gold::put(&state.db, &p, items, admin.0.id).await?;
-    Ok(Json(serde_json::json!({ "stored": stored })))
+    Ok(Json(Stored { stored }))
 }
 
 /// `GET /api/v1/projects/{id}/gold` (admin): the gold set.
+#[utoipa::path(
+    get,
+    path = "/projects/{id}/gold",
+    tag = "crowd",
+    summary = "The gold set",
+    description = "Admin only.",
+    params(("id" = i32, Path, description = "Project id")),
+    responses(
+        (status = 200, description = "Gold queries and their expert answers", body = [GoldItem]),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 404, description = "No such project", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn list_gold(
     State(state): State<AppState>,
     _admin: Admin,
@@ -137,34 +240,78 @@ pub async fn list_gold(
 
 /// `PUT /api/v1/projects/{id}/examples` (admin): the expert examples annotators see with the
 /// instructions (replaces the list; examples never come up as queries to label).
+#[utoipa::path(
+    put,
+    path = "/projects/{id}/examples",
+    tag = "crowd",
+    summary = "Replace the expert examples",
+    description = "Admin only. The examples annotators see with the instructions, in order; they \
+        never come up as queries to label.",
+    params(("id" = i32, Path, description = "Project id")),
+    request_body = PutExamples,
+    responses(
+        (status = 200, description = "Examples stored", body = super::openapi::Stored),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 404, description = "No such project", body = app::wire::ErrorBody),
+        (status = 422, description = "A query is not in the project, is listed twice, or a label is invalid", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn put_examples(
     State(state): State<AppState>,
     _admin: Admin,
     ApiPath(id): ApiPath<i32>,
     ApiJson(body): ApiJson<PutExamples>,
-) -> ApiResult<Json<serde_json::Value>> {
+) -> ApiResult<Json<Stored>> {
     let p = projects::by_id(&state.db, id).await?;
     let stored = examples::put(&state.db, &p, body.examples).await?;
-    Ok(Json(serde_json::json!({ "stored": stored })))
+    Ok(Json(Stored { stored }))
 }
 
 /// `POST /api/v1/projects/{id}/examples` (admin): one more expert example (or a new answer and
 /// analysis for a query that is one already).
+#[utoipa::path(
+    post,
+    path = "/projects/{id}/examples",
+    tag = "crowd",
+    summary = "Add an expert example",
+    description = "Admin only. Or a new answer and analysis for a query that is one already.",
+    params(("id" = i32, Path, description = "Project id")),
+    request_body = app::wire::ExampleItem,
+    responses(
+        (status = 201, description = "Stored", body = super::openapi::Stored),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 404, description = "No such project", body = app::wire::ErrorBody),
+        (status = 422, description = "The query is not in the project, or the label is invalid", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn add_example(
     State(state): State<AppState>,
     _admin: Admin,
     ApiPath(id): ApiPath<i32>,
     ApiJson(item): ApiJson<app::wire::ExampleItem>,
-) -> ApiResult<(StatusCode, Json<serde_json::Value>)> {
+) -> ApiResult<(StatusCode, Json<Stored>)> {
     let p = projects::by_id(&state.db, id).await?;
     let stored = examples::add(&state.db, &p, item).await?;
-    Ok((
-        StatusCode::CREATED,
-        Json(serde_json::json!({ "stored": stored })),
-    ))
+    Ok((StatusCode::CREATED, Json(Stored { stored })))
 }
 
 /// `GET /api/v1/projects/{id}/examples` (admin, members).
+#[utoipa::path(
+    get,
+    path = "/projects/{id}/examples",
+    tag = "crowd",
+    summary = "The expert examples",
+    description = "Project members and admins.",
+    params(("id" = i32, Path, description = "Project id")),
+    responses(
+        (status = 200, description = "The examples, in order", body = [ExpertExample]),
+        (status = 403, description = "Not a member of this project", body = app::wire::ErrorBody),
+        (status = 404, description = "No such project", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn list_examples(
     State(state): State<AppState>,
     user: CurrentUser,
@@ -176,6 +323,21 @@ pub async fn list_examples(
 
 /// `GET /api/v1/projects/{id}/quality` (admin): each annotator's accuracy on gold against the
 /// threshold, who is flagged or paused, and gold accuracy of all answers vs. the kept ones.
+#[utoipa::path(
+    get,
+    path = "/projects/{id}/quality",
+    tag = "crowd",
+    summary = "Annotators against the gold set",
+    description = "Admin only. Each annotator's accuracy on gold against the threshold, who is \
+        flagged or paused, and the gold accuracy of all answers vs. the kept ones.",
+    params(("id" = i32, Path, description = "Project id")),
+    responses(
+        (status = 200, description = "The report", body = QualityReport),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 404, description = "No such project", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn get_quality(
     State(state): State<AppState>,
     _admin: Admin,
@@ -188,6 +350,22 @@ pub async fn get_quality(
 /// `GET /api/v1/projects/{id}/agreement` (admin): inter-annotator agreement on the project's
 /// labels — percent agreement, Fleiss' kappa, Krippendorff's alpha, Cohen's kappa per pair,
 /// and per annotator their agreement with the others' majority and a Dawid–Skene accuracy.
+#[utoipa::path(
+    get,
+    path = "/projects/{id}/agreement",
+    tag = "crowd",
+    summary = "Inter-annotator agreement",
+    description = "Admin only. Percent agreement, Fleiss' kappa, Krippendorff's alpha, Cohen's \
+        kappa per pair, and per annotator the agreement with the others' majority and a \
+        Dawid-Skene accuracy.",
+    params(("id" = i32, Path, description = "Project id")),
+    responses(
+        (status = 200, description = "The agreement", body = Agreement),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 404, description = "No such project", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn get_agreement(
     State(state): State<AppState>,
     _admin: Admin,
@@ -215,6 +393,20 @@ pub async fn get_agreement(
 }
 
 /// `GET /api/v1/projects/{id}/labels`: admins see all, annotators their own.
+#[utoipa::path(
+    get,
+    path = "/projects/{id}/labels",
+    tag = "labels",
+    summary = "A project's labels",
+    description = "Project members and admins: admins see every label, annotators their own.",
+    params(("id" = i32, Path, description = "Project id")),
+    responses(
+        (status = 200, description = "The labels", body = [LabelInfo]),
+        (status = 403, description = "Not a member of this project", body = app::wire::ErrorBody),
+        (status = 404, description = "No such project", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn list_labels(
     State(state): State<AppState>,
     user: CurrentUser,
@@ -230,8 +422,10 @@ pub async fn list_labels(
     ))
 }
 
-#[derive(Deserialize)]
+#[derive(Deserialize, utoipa::IntoParams)]
+#[into_params(parameter_in = Query)]
 pub struct ExportParams {
+    /// `jsonl` (default), `clean-offline-rlhf` or `voc`.
     #[serde(default = "jsonl_format")]
     format: String,
     /// Also the labels of annotators flagged by the gold filter.
@@ -247,6 +441,26 @@ fn jsonl_format() -> String {
 }
 
 /// `GET /api/v1/projects/{id}/export?format=jsonl|clean-offline-rlhf|voc` (admin).
+#[utoipa::path(
+    get,
+    path = "/projects/{id}/export",
+    tag = "labels",
+    summary = "Export the labels",
+    description = "Admin only. `jsonl` (default): one JSON line per label (with `aggregate`, one \
+        per query); `clean-offline-rlhf`: a zip of Clean-Offline-RLHF pickles (comparative \
+        projects); `voc`: a PASCAL VOC zip (visual projects). Labels of annotators flagged by \
+        the gold filter are left out unless `include_flagged=true`.",
+    params(("id" = i32, Path, description = "Project id"), ExportParams),
+    responses(
+        (status = 200, description = "The export, as an attachment",
+            headers(("content-disposition" = String, description = "`attachment; filename=...`")),
+            content((String = "application/x-ndjson"), ("application/zip"))),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 404, description = "No such project", body = app::wire::ErrorBody),
+        (status = 422, description = "Unknown format or aggregation, or a format the feedback type has no use for", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn export_labels(
     State(state): State<AppState>,
     _admin: Admin,
@@ -447,6 +661,24 @@ pub async fn validate_import_text(
 }
 
 /// `POST /api/v1/projects/{id}/labels/import` (admin): a JSONL body.
+#[utoipa::path(
+    post,
+    path = "/projects/{id}/labels/import",
+    tag = "labels",
+    summary = "Import labels as JSONL",
+    description = "Admin only. Lines in the JSONL export's format; queries are matched by their \
+        segments or created, unknown annotators are created (without a password). All or \
+        nothing; labels already present are counted as duplicates.",
+    params(("id" = i32, Path, description = "Project id")),
+    request_body(content = String, content_type = "application/x-ndjson", description = "JSON Lines"),
+    responses(
+        (status = 200, description = "What was imported", body = ImportSummary),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 404, description = "No such project", body = app::wire::ErrorBody),
+        (status = 422, description = "A line does not parse or does not fit the project (named in the message)", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn import_labels(
     State(state): State<AppState>,
     Admin(admin): Admin,

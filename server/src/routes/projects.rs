@@ -37,6 +37,16 @@ async fn info(state: &AppState, p: &project::Model, user: &CurrentUser) -> ApiRe
 }
 
 /// `GET /api/v1/projects`.
+#[utoipa::path(
+    get,
+    path = "/projects",
+    tag = "projects",
+    summary = "List the projects the caller may see",
+    description = "Any logged-in user: admins see every project, annotators the active projects \
+        they are members of. `progress.labelled_by_me` is the caller's.",
+    responses((status = 200, description = "The projects", body = [ProjectInfo])),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn list_projects(
     State(state): State<AppState>,
     user: CurrentUser,
@@ -49,6 +59,22 @@ pub async fn list_projects(
 }
 
 /// `POST /api/v1/projects` (admin).
+#[utoipa::path(
+    post,
+    path = "/projects",
+    tag = "projects",
+    summary = "Create a project",
+    description = "Admin only. Samples the project's queries from the dataset at once.",
+    request_body = CreateProject,
+    responses(
+        (status = 201, description = "The new project", body = ProjectInfo),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 404, description = "No such dataset", body = app::wire::ErrorBody),
+        (status = 409, description = "A project of this name exists", body = app::wire::ErrorBody),
+        (status = 422, description = "Invalid settings (segment length, sampler, feedback settings, ...)", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn create_project(
     State(state): State<AppState>,
     Admin(user): Admin,
@@ -60,6 +86,20 @@ pub async fn create_project(
 }
 
 /// `GET /api/v1/projects/{id}`.
+#[utoipa::path(
+    get,
+    path = "/projects/{id}",
+    tag = "projects",
+    summary = "A project",
+    description = "Admins, and members of the project while it is not archived.",
+    params(("id" = i32, Path, description = "Project id")),
+    responses(
+        (status = 200, description = "The project", body = ProjectInfo),
+        (status = 403, description = "Not a member of this project", body = app::wire::ErrorBody),
+        (status = 404, description = "No such project", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn get_project(
     State(state): State<AppState>,
     user: CurrentUser,
@@ -69,7 +109,7 @@ pub async fn get_project(
     Ok(Json(info(&state, &p, &user).await?))
 }
 
-#[derive(Deserialize)]
+#[derive(Deserialize, utoipa::ToSchema)]
 pub struct AddMember {
     #[serde(default)]
     user_id: Option<i32>,
@@ -78,6 +118,22 @@ pub struct AddMember {
 }
 
 /// `POST /api/v1/projects/{id}/members` (admin): `{"user_id": N}` or `{"name": "..."}`.
+#[utoipa::path(
+    post,
+    path = "/projects/{id}/members",
+    tag = "projects",
+    summary = "Add a member",
+    description = "Admin only. Name the user by `user_id` or `name`.",
+    params(("id" = i32, Path, description = "Project id")),
+    request_body = AddMember,
+    responses(
+        (status = 204, description = "The user is a member"),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 404, description = "No such project or user", body = app::wire::ErrorBody),
+        (status = 422, description = "Neither `user_id` nor `name`", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn add_member(
     State(state): State<AppState>,
     _admin: Admin,
@@ -97,6 +153,20 @@ pub async fn add_member(
 
 /// `DELETE /api/v1/projects/{id}/members/{user_id}` (admin): takes an annotator off the project;
 /// their labels stay.
+#[utoipa::path(
+    delete,
+    path = "/projects/{id}/members/{user_id}",
+    tag = "projects",
+    summary = "Remove a member",
+    description = "Admin only. Their labels stay.",
+    params(("id" = i32, Path, description = "Project id"), ("user_id" = i32, Path, description = "User id")),
+    responses(
+        (status = 204, description = "Removed"),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 404, description = "No such project, or the user is not a member", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn delete_member(
     State(state): State<AppState>,
     _admin: Admin,
@@ -114,6 +184,21 @@ pub async fn delete_member(
 
 /// `GET /api/v1/projects/{id}/people` (admin): each member's labels, skips, last activity and
 /// standing on gold.
+#[utoipa::path(
+    get,
+    path = "/projects/{id}/people",
+    tag = "crowd",
+    summary = "The project's people and their progress",
+    description = "Admin only. Each member (and former member with labels): labels, skips, last \
+        activity, accuracy on gold.",
+    params(("id" = i32, Path, description = "Project id")),
+    responses(
+        (status = 200, description = "The people", body = [app::wire::PersonProgress]),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 404, description = "No such project", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn list_people(
     State(state): State<AppState>,
     _admin: Admin,
@@ -125,6 +210,25 @@ pub async fn list_people(
 
 /// `PATCH /api/v1/projects/{id}` (admin): rename, instructions, fps, overlap, quality settings,
 /// due date, archive (archived projects disappear for annotators; nothing is deleted).
+#[utoipa::path(
+    patch,
+    path = "/projects/{id}",
+    tag = "projects",
+    summary = "Change a project's settings",
+    description = "Admin only. Each field is optional. `archived: true` hides the project from \
+        annotators (nothing is deleted); `due: \"\"` clears the due date; `feedback_config` may \
+        change only while nothing is encoded against it.",
+    params(("id" = i32, Path, description = "Project id")),
+    request_body = app::wire::PatchProject,
+    responses(
+        (status = 200, description = "The project as it is now", body = ProjectInfo),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 404, description = "No such project", body = app::wire::ErrorBody),
+        (status = 409, description = "Another project has this name, or `feedback_config` cannot change any more", body = app::wire::ErrorBody),
+        (status = 422, description = "An invalid value", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn patch_project(
     State(state): State<AppState>,
     Admin(user): Admin,
@@ -136,6 +240,20 @@ pub async fn patch_project(
 }
 
 /// `GET /api/v1/projects/{id}/timeline` (admin): labels and completed queries over time.
+#[utoipa::path(
+    get,
+    path = "/projects/{id}/timeline",
+    tag = "crowd",
+    summary = "Labels and completed queries over time",
+    description = "Admin only. Cumulative counts at up to 200 instants.",
+    params(("id" = i32, Path, description = "Project id")),
+    responses(
+        (status = 200, description = "The timeline", body = app::wire::Timeline),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 404, description = "No such project", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn get_timeline(
     State(state): State<AppState>,
     _admin: Admin,
@@ -147,6 +265,20 @@ pub async fn get_timeline(
 
 /// `POST /api/v1/markdown` (admin): instructions or an analysis rendered as annotators will see
 /// them (sanitized), for the editors' preview.
+#[utoipa::path(
+    post,
+    path = "/markdown",
+    tag = "projects",
+    summary = "Preview Markdown as annotators will see it",
+    description = "Admin only. Renders and sanitizes instructions or an analysis (at most 200 kB).",
+    request_body = app::wire::MarkdownPreview,
+    responses(
+        (status = 200, description = "The sanitized HTML", body = app::wire::RenderedMarkdown),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 422, description = "Longer than 200 kB", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn render_markdown(
     _admin: Admin,
     ApiJson(req): ApiJson<app::wire::MarkdownPreview>,

@@ -7,7 +7,7 @@ use crate::dataset::segment::segment_data;
 use crate::error::ApiResult;
 use crate::state::AppState;
 use crate::store::entities::{project, query};
-use crate::store::{datasets, gold, projects, proposals, queries};
+use crate::store::{datasets, gold, projects, proposals, queries, rounds};
 use app::wire::{NextQuery, QueryInfo, QuerySegments};
 use axum::Json;
 use axum::extract::State;
@@ -25,7 +25,8 @@ pub(super) async fn accessible_query(
     Ok((q, p))
 }
 
-#[derive(Deserialize)]
+#[derive(Deserialize, utoipa::IntoParams)]
+#[into_params(parameter_in = Query)]
 pub struct NextParams {
     /// A query the caller holds and is still working on: give the one after it (prefetch).
     after: Option<i32>,
@@ -33,6 +34,23 @@ pub struct NextParams {
 
 /// `GET /api/v1/projects/{id}/next[?after=QUERY]`: the caller's current query (leased to them),
 /// or with `after`, the one to show after that one, so a browser can load it in advance.
+#[utoipa::path(
+    get,
+    path = "/projects/{id}/next",
+    tag = "queries",
+    summary = "The caller's next query",
+    description = "Project members and admins. Leases the query to the caller (asking again \
+        gives the same one until it is answered, skipped or the lease ends). With `after`, the \
+        one to show after that query, so a client can load it in advance. `query` is null when \
+        nothing is left for the caller, or while they are paused by the gold filter.",
+    params(("id" = i32, Path, description = "Project id"), NextParams),
+    responses(
+        (status = 200, description = "The next query (or none) and the caller's progress", body = NextQuery),
+        (status = 403, description = "Not a member of this project", body = app::wire::ErrorBody),
+        (status = 404, description = "No such project", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn get_next_query(
     State(state): State<AppState>,
     user: CurrentUser,
@@ -49,20 +67,44 @@ pub async fn get_next_query(
         queries::next_for(&state.db, &p, user.id, lease_ms, params.after).await?
     };
     let progress = projects::progress(&state.db, &p, user.id).await?;
+    let more_coming = if next.is_none() && !paused && rounds::of(&p).is_some() {
+        super::labels::start_round(&state, &p, user.id).await;
+        rounds::pending(&state.db, p.id).await?
+    } else {
+        false
+    };
     Ok(Json(NextQuery {
         query: next.map(|q| queries::info(&q, &p)),
         progress,
         paused,
+        more_coming,
     }))
 }
 
-#[derive(Deserialize)]
+#[derive(Deserialize, utoipa::IntoParams)]
+#[into_params(parameter_in = Query)]
 pub struct ExpertQueueParams {
+    /// A query the caller is answering: give the one after it.
     after: Option<i32>,
 }
 
 /// `GET /api/v1/projects/{id}/expert-queue[?after=QUERY]` (admin): the next query that is not
 /// gold or an expert example yet, for the admin to answer as one; nothing is leased.
+#[utoipa::path(
+    get,
+    path = "/projects/{id}/expert-queue",
+    tag = "crowd",
+    summary = "The next query to answer as an expert",
+    description = "Admin only. The next query that is neither gold nor an expert example; \
+        nothing is leased.",
+    params(("id" = i32, Path, description = "Project id"), ExpertQueueParams),
+    responses(
+        (status = 200, description = "The next query (or none)", body = NextQuery),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 404, description = "No such project", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn get_expert_queue(
     State(state): State<AppState>,
     Admin(user): Admin,
@@ -76,10 +118,25 @@ pub async fn get_expert_queue(
         query: next.map(|q| queries::info(&q, &p)),
         progress,
         paused: false,
+        more_coming: false,
     }))
 }
 
 /// `GET /api/v1/queries/{id}`.
+#[utoipa::path(
+    get,
+    path = "/queries/{id}",
+    tag = "queries",
+    summary = "A query",
+    description = "Members of the query's project and admins.",
+    params(("id" = i32, Path, description = "Query id")),
+    responses(
+        (status = 200, description = "The query", body = QueryInfo),
+        (status = 403, description = "Not a member of the query's project", body = app::wire::ErrorBody),
+        (status = 404, description = "No such query", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn get_query(
     State(state): State<AppState>,
     user: CurrentUser,
@@ -91,6 +148,21 @@ pub async fn get_query(
 
 /// `GET /api/v1/queries/{id}/segments`: the segments' step data (one or two), ready for the
 /// players.
+#[utoipa::path(
+    get,
+    path = "/queries/{id}/segments",
+    tag = "queries",
+    summary = "The step data of a query's segments",
+    description = "Members of the query's project and admins. One segment, or two for paired \
+        feedback; ground-truth rewards only for admins.",
+    params(("id" = i32, Path, description = "Query id")),
+    responses(
+        (status = 200, description = "The segments and how to draw them", body = QuerySegments),
+        (status = 403, description = "Not a member of the query's project", body = app::wire::ErrorBody),
+        (status = 404, description = "No such query", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn get_query_segments(
     State(state): State<AppState>,
     user: CurrentUser,
@@ -119,6 +191,20 @@ pub async fn get_query_segments(
 }
 
 /// `POST /api/v1/queries/{id}/skip`.
+#[utoipa::path(
+    post,
+    path = "/queries/{id}/skip",
+    tag = "queries",
+    summary = "Skip a query",
+    description = "Members of the query's project and admins. The caller is not offered it again.",
+    params(("id" = i32, Path, description = "Query id")),
+    responses(
+        (status = 204, description = "Skipped"),
+        (status = 403, description = "Not a member of the query's project", body = app::wire::ErrorBody),
+        (status = 404, description = "No such query", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn skip_query(
     State(state): State<AppState>,
     user: CurrentUser,

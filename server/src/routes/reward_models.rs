@@ -26,6 +26,22 @@ use std::sync::Arc;
 const MAX_PREDICT_ROWS: usize = 100_000;
 
 /// `POST /api/v1/reward-models` (admin): queue a training run.
+#[utoipa::path(
+    post,
+    path = "/reward-models",
+    tag = "reward-models",
+    summary = "Start training a reward model",
+    description = "Admin only. Queues a run on the project's usable labels (at least 2); follow \
+        it with `GET /api/v1/reward-models/{id}`. `kind` is `mlp`, `cnn` (image datasets) or \
+        `transformer`.",
+    request_body = CreateRewardModel,
+    responses(
+        (status = 202, description = "Queued", body = RewardModelInfo),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 422, description = "Unknown kind or setting, no such project, the wrong kind for the dataset, or too few labels", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn create_reward_model(
     State(state): State<AppState>,
     Admin(admin): Admin,
@@ -65,6 +81,18 @@ pub async fn create_reward_model(
 }
 
 /// `GET /api/v1/reward-models` (admin).
+#[utoipa::path(
+    get,
+    path = "/reward-models",
+    tag = "reward-models",
+    summary = "List the training runs",
+    description = "Admin only.",
+    responses(
+        (status = 200, description = "Every run", body = [RewardModelInfo]),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn list_reward_models(
     State(state): State<AppState>,
     _admin: Admin,
@@ -77,6 +105,20 @@ pub async fn list_reward_models(
 }
 
 /// `GET /api/v1/reward-models/{id}` (admin).
+#[utoipa::path(
+    get,
+    path = "/reward-models/{id}",
+    tag = "reward-models",
+    summary = "A training run",
+    description = "Admin only. Status, epochs so far, and the report once it succeeded.",
+    params(("id" = i32, Path, description = "Reward model id")),
+    responses(
+        (status = 200, description = "The run", body = RewardModelInfo),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 404, description = "No such run", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn get_reward_model(
     State(state): State<AppState>,
     _admin: Admin,
@@ -87,6 +129,22 @@ pub async fn get_reward_model(
 }
 
 /// `POST /api/v1/reward-models/{id}/cancel` (admin).
+#[utoipa::path(
+    post,
+    path = "/reward-models/{id}/cancel",
+    tag = "reward-models",
+    summary = "Cancel a training run",
+    description = "Admin only. A queued run is cancelled at once, a running one after its \
+        current step.",
+    params(("id" = i32, Path, description = "Reward model id")),
+    responses(
+        (status = 200, description = "The run", body = RewardModelInfo),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 404, description = "No such run", body = app::wire::ErrorBody),
+        (status = 409, description = "The run has already ended", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn cancel_reward_model(
     State(state): State<AppState>,
     _admin: Admin,
@@ -98,6 +156,23 @@ pub async fn cancel_reward_model(
 
 /// `GET /api/v1/reward-models/{id}/artifact` (admin): a zip of `config.json` and
 /// `model.safetensors`, which `unirlhf relabel --model DIR` loads once unzipped.
+#[utoipa::path(
+    get,
+    path = "/reward-models/{id}/artifact",
+    tag = "reward-models",
+    summary = "Download the trained model",
+    description = "Admin only. A zip of `config.json` and `model.safetensors`, which `unirlhf \
+        relabel --model DIR` loads once unzipped.",
+    params(("id" = i32, Path, description = "Reward model id")),
+    responses(
+        (status = 200, description = "The artifact, as an attachment",
+            headers(("content-disposition" = String, description = "`attachment; filename=reward_model_ID.zip`")),
+            content(("application/zip"))),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 404, description = "No such run, or it has no trained weights (yet)", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn get_artifact(
     State(state): State<AppState>,
     _admin: Admin,
@@ -171,6 +246,24 @@ fn flatten(rows: &[Vec<f32>], what: &str) -> ApiResult<(Vec<f32>, usize)> {
 
 /// `POST /api/v1/reward-models/{id}/predict` (admin): learned rewards of posted transitions,
 /// taken as consecutive steps of one episode.
+#[utoipa::path(
+    post,
+    path = "/reward-models/{id}/predict",
+    tag = "reward-models",
+    summary = "Predict rewards",
+    description = "Admin only. Learned rewards (ensemble mean) of posted transitions, taken as \
+        consecutive steps of one episode; 1 to 100000 rows. `actions` may be empty for \
+        observation-only models.",
+    params(("id" = i32, Path, description = "Reward model id")),
+    request_body = PredictRequest,
+    responses(
+        (status = 200, description = "One reward per transition", body = PredictResponse),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 404, description = "No such run, or it has no trained weights (yet)", body = app::wire::ErrorBody),
+        (status = 422, description = "Ragged or non-finite rows, wrong dimensions, or too many rows", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn predict(
     State(state): State<AppState>,
     _admin: Admin,
@@ -203,8 +296,10 @@ pub async fn predict(
     Ok(axum::Json(PredictResponse { rewards }))
 }
 
-#[derive(Deserialize)]
+#[derive(Deserialize, utoipa::IntoParams)]
+#[into_params(parameter_in = Query)]
 pub struct RelabelParams {
+    /// `hdf5` (default) or `npz`.
     #[serde(default = "hdf5")]
     format: String,
 }
@@ -215,6 +310,24 @@ fn hdf5() -> String {
 
 /// `GET /api/v1/reward-models/{id}/relabel?format=hdf5|npz` (admin): the run's dataset with
 /// `rewards` replaced by the learned per-step reward (ensemble mean).
+#[utoipa::path(
+    get,
+    path = "/reward-models/{id}/relabel",
+    tag = "reward-models",
+    summary = "Download the dataset relabeled with the learned reward",
+    description = "Admin only. The run's dataset with `rewards` replaced by the learned \
+        per-step reward (ensemble mean), as HDF5 (default) or NPZ.",
+    params(("id" = i32, Path, description = "Reward model id"), RelabelParams),
+    responses(
+        (status = 200, description = "The dataset, as an attachment",
+            headers(("content-disposition" = String, description = "`attachment; filename=NAME_relabeled_ID.hdf5` (or `.npz`)")),
+            content(("application/octet-stream"))),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 404, description = "No such run, or it has no trained weights (yet)", body = app::wire::ErrorBody),
+        (status = 422, description = "Unknown format", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
 pub async fn get_relabeled(
     State(state): State<AppState>,
     _admin: Admin,

@@ -68,6 +68,61 @@ pub fn top_k(scores: &[f64], k: usize) -> Vec<usize> {
     idx
 }
 
+/// The `k` best pairs of a candidate pool. `returns[m][j]` is member `m`'s return of
+/// segment `segments[j]`; every start in `pool` must be among `segments`.
+///
+/// A segment the members dispute makes every pair it is in score high; taking the top `k`
+/// blindly would spend a whole round on that one segment. So a round uses each segment once
+/// while the pool allows (greedy, best first), and only then repeats one.
+pub fn best_pairs(
+    criterion: Criterion,
+    pool: &[(i64, i64)],
+    segments: &[i64],
+    returns: &[Vec<f32>],
+    k: usize,
+) -> Vec<(i64, i64)> {
+    let at: std::collections::HashMap<i64, usize> =
+        segments.iter().enumerate().map(|(j, &s)| (s, j)).collect();
+    let scores: Vec<f64> = pool
+        .iter()
+        .map(|(a, b)| match (at.get(a), at.get(b)) {
+            (Some(&i), Some(&j)) => {
+                let r: Vec<(f64, f64)> = returns
+                    .iter()
+                    .map(|m| (f64::from(m[i]), f64::from(m[j])))
+                    .collect();
+                score(criterion, &r)
+            }
+            _ => f64::NAN,
+        })
+        .collect();
+    let ranked = top_k(&scores, scores.len());
+    let mut used = std::collections::HashSet::new();
+    let mut taken = vec![false; pool.len()];
+    let mut out = Vec::with_capacity(k.min(pool.len()));
+    for &i in &ranked {
+        if out.len() == k {
+            break;
+        }
+        let (a, b) = pool[i];
+        if scores[i].is_finite() && !used.contains(&a) && !used.contains(&b) {
+            used.extend([a, b]);
+            taken[i] = true;
+            out.push(pool[i]);
+        }
+    }
+    for &i in &ranked {
+        if out.len() == k {
+            break;
+        }
+        if !taken[i] {
+            taken[i] = true;
+            out.push(pool[i]);
+        }
+    }
+    out
+}
+
 /// Schedule sampling: candidates ranked by how recent their newer segment is (an online
 /// buffer's steps grow with time), so annotators see near on-policy behaviour first.
 pub fn schedule_scores(pairs: &[(i64, i64)]) -> Vec<f64> {
@@ -126,6 +181,29 @@ mod tests {
         assert_eq!(top_k(&[1.0, f64::NAN, 3.0, 3.0, 0.5], 4), vec![2, 3, 0, 4]);
         assert_eq!(top_k(&[1.0], 5), vec![0]);
         assert!(top_k(&[], 3).is_empty());
+    }
+
+    #[test]
+    fn best_pairs_maps_segments_to_their_members_returns() {
+        // Two members agree on every segment except 30.
+        let segments = [0, 10, 20, 30, 40];
+        let returns = vec![
+            vec![1.0, 2.0, 3.0, 9.0, 5.0],
+            vec![1.0, 2.0, 3.0, -9.0, 5.0],
+        ];
+        let pool = [(0, 10), (10, 30), (20, 30), (0, 40), (20, 99)];
+        let best = best_pairs(Criterion::Disagreement, &pool, &segments, &returns, 2);
+        assert_eq!(
+            best,
+            vec![(10, 30), (0, 40)],
+            "the disputed pair first; (20, 30) scores next but repeats segment 30"
+        );
+        let all = best_pairs(Criterion::Disagreement, &pool, &segments, &returns, 9);
+        assert_eq!(
+            all,
+            vec![(10, 30), (0, 40), (20, 30), (0, 10), (20, 99)],
+            "then the rest by score, the unscored pair last"
+        );
     }
 
     #[test]

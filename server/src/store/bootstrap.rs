@@ -85,6 +85,7 @@ pub async fn ensure_demo(db: &DatabaseConnection) -> anyhow::Result<()> {
         instructions: demo::INSTRUCTIONS.into(),
         quality: Default::default(),
         due: None,
+        active: None,
     })
     .map_err(anyhow::Error::msg)?;
     projects::create(db, project)

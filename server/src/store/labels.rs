@@ -246,7 +246,9 @@ pub struct ImportItem {
     pub created_at: Option<i64>,
 }
 
-#[derive(Debug, Default, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug, Default, Clone, PartialEq, serde::Serialize, serde::Deserialize, utoipa::ToSchema,
+)]
 pub struct ImportSummary {
     pub imported: usize,
     /// Labels already present (same annotator and query).

@@ -6,8 +6,8 @@ use super::{StoreError, StoreResult, datasets, ph};
 use crate::now_ms;
 use crate::sampler::{self, EpisodeSpan};
 use app::wire::{
-    AttributeDef, CreateProject, FeedbackConfig, FeedbackType, ProjectInfo, ProjectProgress,
-    QualitySettings,
+    ActiveSettings, AttributeDef, CreateProject, FeedbackConfig, FeedbackType, ProjectInfo,
+    ProjectProgress, QualitySettings,
 };
 use sea_orm::{
     ActiveModelTrait, ColumnTrait, ConnectionTrait, DatabaseConnection, EntityTrait,
@@ -29,6 +29,8 @@ pub struct ValidProject {
     pub instructions: String,
     pub quality: QualitySettings,
     pub due_at: Option<i64>,
+    /// Round settings; set exactly when the sampler is an active one.
+    pub active: Option<ActiveSettings>,
 }
 
 /// Checks the settings of `kind` and fills in defaults; other types' settings are dropped.
@@ -243,6 +245,7 @@ impl ValidProject {
         if name.is_empty() || name.chars().count() > 128 {
             return Err("project name must have 1 to 128 characters".into());
         }
+        let active = validate_active(&req)?;
         let feedback_config = validate_feedback_config(req.feedback_type, req.feedback_config)?;
         if !(1..=100_000).contains(&req.segment_length) {
             return Err("segment_length must be between 1 and 100000 steps".into());
@@ -276,8 +279,59 @@ impl ValidProject {
             instructions: req.instructions,
             quality: req.quality,
             due_at,
+            active,
         })
     }
+}
+
+/// The round settings of an active sampler, defaults filled in; an error for settings given
+/// to a sampler that has no rounds.
+fn validate_active(req: &CreateProject) -> Result<Option<ActiveSettings>, String> {
+    if sampler::criterion(&req.sampler).is_none() {
+        if req.active.is_some() {
+            return Err(format!(
+                "`active` settings apply to the disagreement and entropy samplers, not `{}`",
+                req.sampler
+            ));
+        }
+        return Ok(None);
+    }
+    if req.feedback_type != FeedbackType::Comparative {
+        return Err(format!(
+            "the {} sampler ranks pairs by a reward ensemble's preferences: it needs comparative \
+             feedback, not {}",
+            req.sampler,
+            req.feedback_type.as_str()
+        ));
+    }
+    let mut a = req.active.clone().unwrap_or_default();
+    a.initial = a.initial.min(req.num_queries);
+    if a.initial < 2 {
+        return Err("active.initial must be at least 2 (the first model needs labels)".into());
+    }
+    if a.per_round < 1 {
+        return Err("active.per_round must be at least 1".into());
+    }
+    if !(a.per_round..=100_000).contains(&a.pool) {
+        return Err("active.pool must be between per_round and 100000 candidate pairs".into());
+    }
+    let defaults = ActiveSettings::default().training;
+    if a.training.is_null() {
+        a.training = defaults;
+    }
+    crate::reward::config::TrainConfig::with_overrides(
+        crate::reward::config::ModelKind::Mlp,
+        &a.training,
+    )
+    .map_err(|e| format!("active.training: {e}"))?;
+    Ok(Some(a))
+}
+
+/// A project's round settings, when its sampler selects in rounds.
+pub fn active_settings(p: &project::Model) -> Option<ActiveSettings> {
+    p.active
+        .as_deref()
+        .and_then(|a| serde_json::from_str(a).ok())
 }
 
 pub async fn episode_spans(
@@ -309,11 +363,9 @@ pub async fn create(db: &DatabaseConnection, p: ValidProject) -> StoreResult<pro
     }
     let sampler = sampler::by_name(&p.sampler).map_err(|e| StoreError::Invalid(e.to_string()))?;
     let arity = crate::feedback::arity(p.feedback_type);
-    let (h, n, seed) = (
-        i64::from(p.segment_length),
-        p.num_queries as u64,
-        p.seed as u64,
-    );
+    // Active samplers start with their random first round; the rest follow from labels.
+    let first = p.active.as_ref().map_or(p.num_queries, |a| a.initial);
+    let (h, n, seed) = (i64::from(p.segment_length), first as u64, p.seed as u64);
     let pairs = if arity == 2 {
         sampler.sample(&spans, h, n, seed)
     } else {
@@ -337,6 +389,12 @@ pub async fn create(db: &DatabaseConnection, p: ValidProject) -> StoreResult<pro
         archived: Set(false),
         created_at: Set(now),
         due_at: Set(p.due_at),
+        active: Set(p
+            .active
+            .as_ref()
+            .map(serde_json::to_string)
+            .transpose()
+            .map_err(|e| StoreError::Invalid(e.to_string()))?),
         feedback_config: Set(serde_json::to_string(&p.feedback_config)
             .map_err(|e| StoreError::Invalid(e.to_string()))?),
         quality: Set(
@@ -524,6 +582,7 @@ pub async fn info(
         instructions_html: app::markdown::render_markdown(&p.instructions),
         quality: quality(p),
         due: p.due_at.map(crate::rfc3339),
+        active: active_settings(p),
         archived: p.archived,
         render: datasets::render_hint(ds),
         progress: progress(db, p, user_id).await?,

@@ -27,7 +27,42 @@ pub async fn create(
     settings: &serde_json::Value,
     created_by: i32,
 ) -> StoreResult<reward_model::Model> {
+    insert(db, project_id, dataset_id, kind, settings, created_by, None).await
+}
+
+/// A run that trains the model of an active-selection round (see `store::rounds`).
+pub async fn create_for_round(
+    db: &impl ConnectionTrait,
+    project_id: i32,
+    dataset_id: i32,
+    kind: &str,
+    settings: &serde_json::Value,
+    created_by: i32,
+    round: i32,
+) -> StoreResult<reward_model::Model> {
+    insert(
+        db,
+        project_id,
+        dataset_id,
+        kind,
+        settings,
+        created_by,
+        Some(round),
+    )
+    .await
+}
+
+async fn insert(
+    db: &impl ConnectionTrait,
+    project_id: i32,
+    dataset_id: i32,
+    kind: &str,
+    settings: &serde_json::Value,
+    created_by: i32,
+    round: Option<i32>,
+) -> StoreResult<reward_model::Model> {
     Ok(reward_model::ActiveModel {
+        round: Set(round),
         project_id: Set(project_id),
         dataset_id: Set(dataset_id),
         kind: Set(kind.to_owned()),
@@ -101,6 +136,7 @@ pub async fn info(
             .report
             .as_deref()
             .and_then(|r| serde_json::from_str::<RewardReport>(r).ok()),
+        round: m.round,
     })
 }
 

@@ -324,11 +324,97 @@ pub fn training_set(
 
 /// Held-out figures from the training report, and the learned-vs-true comparison when the
 /// model gives step rewards and the dataset has ground-truth rewards.
+/// Held-out segment pairs on which a report checks the learned reward against the true one.
+pub struct Truth<'a> {
+    pub pairs: &'a [(i64, i64)],
+    pub seg_len: usize,
+}
+
+impl Truth<'_> {
+    pub const NONE: Truth<'static> = Truth {
+        pairs: &[],
+        seg_len: 0,
+    };
+}
+
+/// How many held-out pairs a report checks.
+const TRUTH_PAIRS: u64 = 2000;
+
+/// Random segment pairs of length `h`, from a seed of their own so that every model of a
+/// dataset is checked on the same ones; empty when the dataset has too few segments.
+pub fn truth_pairs(spans: &[crate::sampler::EpisodeSpan], h: i64) -> Vec<(i64, i64)> {
+    use crate::sampler::{Sampler, random::RandomSampler};
+    const SEED: u64 = 0x7275_7468; // "ruth"
+    RandomSampler
+        .sample(spans, h, TRUTH_PAIRS, SEED)
+        .unwrap_or_default()
+}
+
+/// Share of `pairs` (segments of `len` steps) that `learned` orders as `truth` does; pairs of
+/// equal true return are left out.
+pub fn pair_agreement(
+    truth: &[f32],
+    learned: &[f32],
+    pairs: &[(i64, i64)],
+    len: usize,
+) -> Option<f64> {
+    let sum = |r: &[f32], s: i64| -> Option<f64> {
+        let s = usize::try_from(s).ok()?;
+        Some(r.get(s..s + len)?.iter().map(|&x| f64::from(x)).sum())
+    };
+    let (mut agree, mut n) = (0usize, 0usize);
+    for &(a, b) in pairs {
+        let (Some(ta), Some(tb), Some(la), Some(lb)) = (
+            sum(truth, a),
+            sum(truth, b),
+            sum(learned, a),
+            sum(learned, b),
+        ) else {
+            continue;
+        };
+        if (ta - tb).abs() <= 1e-9 {
+            continue;
+        }
+        n += 1;
+        agree += usize::from((ta > tb) == (la > lb));
+    }
+    (n > 0).then(|| agree as f64 / n as f64)
+}
+
+/// The queries an active round keeps: the `plan.take` best pairs of its pool under the
+/// round's criterion, scored by every member of the just-trained ensemble.
+pub fn select_round(
+    model: &RewardEnsemble,
+    steps: &Steps,
+    plan: &crate::store::rounds::RoundPlan,
+    seg_len: usize,
+) -> Result<Vec<(i64, i64)>, crate::reward::error::RewardError> {
+    let mut segments: Vec<i64> = plan.pool.iter().flat_map(|&(a, b)| [a, b]).collect();
+    segments.sort_unstable();
+    segments.dedup();
+    let starts: Vec<usize> = segments
+        .iter()
+        .filter_map(|&s| usize::try_from(s).ok())
+        .filter(|&s| s + seg_len <= steps.len())
+        .collect();
+    let segments: Vec<i64> = starts.iter().map(|&s| s as i64).collect();
+    let index = crate::reward::model::StepIndex::new(steps);
+    let returns = model.member_returns(steps, &index, &starts, 1024)?;
+    Ok(crate::sampler::active::best_pairs(
+        plan.criterion,
+        &plan.pool,
+        &segments,
+        &returns,
+        plan.take,
+    ))
+}
+
 pub fn report(
     model: Option<&RewardEnsemble>,
     steps: &Steps,
     true_rewards: &[f32],
     train: &TrainReport,
+    truth: &Truth<'_>,
 ) -> Result<RewardReport, String> {
     let last = train.last();
     let mut report = RewardReport {
@@ -337,12 +423,14 @@ pub fn report(
         val_accuracy: last.and_then(|e| e.val_accuracy).unwrap_or(0.0),
         val_accuracy_no_ties: last.and_then(|e| e.val_accuracy_decisive),
         pearson: None,
+        truth_accuracy: None,
         scatter: Vec::new(),
     };
     let has_truth = !true_rewards.is_empty() && true_rewards.iter().any(|&r| r != true_rewards[0]);
     if let (Some(model), true) = (model, has_truth) {
         let learned = predict_rewards(model, steps, PREDICT_BATCH).map_err(|e| e.to_string())?;
         report.pearson = pearson(true_rewards, &learned);
+        report.truth_accuracy = pair_agreement(true_rewards, &learned, truth.pairs, truth.seg_len);
         let stride = (learned.len() / SCATTER_POINTS).max(1);
         report.scatter = true_rewards
             .iter()

@@ -9,7 +9,7 @@ use crate::reward::config::{ModelKind, TrainConfig};
 use crate::reward::error::RewardError;
 use crate::reward::train::{EpochReport, train_cancellable};
 use crate::store::entities::reward_model;
-use crate::store::{datasets, gold, projects, reward_models};
+use crate::store::{datasets, gold, projects, reward_models, rounds};
 use app::wire::{EpochInfo, RewardReport};
 use sea_orm::DatabaseConnection;
 use std::ops::ControlFlow;
@@ -51,6 +51,8 @@ struct Outcome {
     config: String,
     weights: Vec<u8>,
     report: RewardReport,
+    /// An active round's chosen pairs.
+    selected: Vec<(i64, i64)>,
 }
 
 /// Everything a run needs, loaded before the CPU work starts.
@@ -58,6 +60,10 @@ struct Prepared {
     set: sets::OwnedSet,
     cfg: TrainConfig,
     true_rewards: Vec<f32>,
+    round: Option<rounds::RoundPlan>,
+    /// Held-out random pairs for the report's agreement with the true reward.
+    truth_pairs: Vec<(i64, i64)>,
+    seg_len: usize,
 }
 
 async fn prepare(db: &DatabaseConnection, run: &reward_model::Model) -> Result<Prepared, String> {
@@ -93,6 +99,11 @@ async fn prepare(db: &DatabaseConnection, run: &reward_model::Model) -> Result<P
         .await
         .map_err(|e| e.to_string())?;
     let (steps, true_rewards) = sets::steps_from_store(&d, raw)?;
+    let round = rounds::plan(db, run).await.map_err(|e| e.to_string())?;
+    let spans = projects::episode_spans(db, d.id)
+        .await
+        .map_err(|e| e.to_string())?;
+    let truth_pairs = sets::truth_pairs(&spans, i64::from(p.segment_length));
     let set = sets::training_set(
         projects::feedback_type(&p),
         &projects::feedback_config(&p),
@@ -104,6 +115,9 @@ async fn prepare(db: &DatabaseConnection, run: &reward_model::Model) -> Result<P
         set,
         cfg,
         true_rewards,
+        round,
+        truth_pairs,
+        seg_len: p.segment_length as usize,
     })
 }
 
@@ -127,6 +141,9 @@ fn train_blocking(
         set,
         cfg,
         true_rewards,
+        round,
+        truth_pairs,
+        seg_len,
     } = prepared;
     let mut progress = |e: EpochReport| {
         let _ = tx.send(e);
@@ -138,8 +155,16 @@ fn train_blocking(
         set.steps(),
         &true_rewards,
         &trained.report,
+        &sets::Truth {
+            pairs: &truth_pairs,
+            seg_len,
+        },
     )
     .map_err(RewardError::Data)?;
+    let selected = match (round, trained.model.as_reward()) {
+        (Some(plan), Some(model)) => sets::select_round(model, set.steps(), &plan, seg_len)?,
+        _ => Vec::new(),
+    };
     let dir = tempfile::tempdir().map_err(|e| RewardError::Io {
         path: std::env::temp_dir(),
         source: e,
@@ -150,6 +175,7 @@ fn train_blocking(
         config,
         weights,
         report,
+        selected,
     })
 }
 
@@ -210,7 +236,19 @@ async fn execute(db: &DatabaseConnection, run: reward_model::Model) {
         let _ = reward_models::add_epoch(db, id, &epoch_info(&e)).await;
     }
     let end = match result {
-        Ok(Ok(out)) => reward_models::succeed(db, id, &out.config, out.weights, &out.report).await,
+        Ok(Ok(out)) => {
+            let selected = out.selected;
+            let end = reward_models::succeed(db, id, &out.config, out.weights, &out.report).await;
+            if end.is_ok() && run.round.is_some() {
+                match rounds::append(db, run.project_id, &selected).await {
+                    Ok(n) => tracing::info!(run = id, added = n, "active round added queries"),
+                    Err(e) => {
+                        tracing::warn!(run = id, error = %e, "could not add a round's queries")
+                    }
+                }
+            }
+            end
+        }
         Ok(Err(RewardError::Cancelled)) => {
             reward_models::finish_without_model(db, id, reward_models::CANCELLED, None).await
         }

@@ -1,6 +1,7 @@
 //! API tests: the real router on a random port, a fresh database per test (SQLite file, and
 //! PostgreSQL where a server answers on 127.0.0.1:5432), run through the real migrations.
 
+mod active;
 mod auth;
 mod crowd;
 mod datasets;
@@ -8,6 +9,7 @@ mod export;
 mod feedback;
 mod helpers;
 mod labels;
+mod openapi;
 mod simulate;
 mod store;
 mod training;

@@ -46,6 +46,8 @@ pub enum Phase {
     Ready(Arc<Current>),
     /// Nothing left for this annotator.
     Done,
+    /// Nothing now, but an active round is choosing more queries; the page asks again.
+    Waiting,
     /// Loading failed; `query_id` is set when a specific query's data was at fault, so it can be
     /// skipped instead of blocking the annotator.
     Failed {
@@ -66,6 +68,18 @@ pub struct Current {
 const PAUSED: &str = "This project is paused for you: too many of your answers to its check \
      questions differed from the experts'. Please read the instructions again and contact the \
      project's admin.";
+
+/// How often a waiting annotator's page asks whether a round has chosen new queries.
+#[cfg(feature = "hydrate")]
+const ROUND_POLL: std::time::Duration = std::time::Duration::from_secs(2);
+
+/// Why `next` came back without a query.
+#[cfg(feature = "hydrate")]
+#[derive(Clone, Copy, Default)]
+struct Empty {
+    paused: bool,
+    more_coming: bool,
+}
 
 /// The query to show after the one on screen, fetched while the annotator works on that one.
 #[cfg_attr(not(feature = "hydrate"), allow(dead_code))]
@@ -616,13 +630,24 @@ impl Annotator {
                 return;
             }
             match result {
-                Ok((progress, paused, next)) => {
+                Ok((progress, empty, next)) => {
                     self.progress.set(Some(progress));
                     match next {
-                        None if paused => self.phase.set(Phase::Failed {
+                        None if empty.paused => self.phase.set(Phase::Failed {
                             message: PAUSED.into(),
                             query_id: None,
                         }),
+                        None if empty.more_coming => {
+                            self.phase.set(Phase::Waiting);
+                            set_timeout(
+                                move || {
+                                    if self.epoch.try_get_value() == Some(epoch) {
+                                        self.load_next();
+                                    }
+                                },
+                                ROUND_POLL,
+                            );
+                        }
                         None => self.phase.set(Phase::Done),
                         Some(next) => self.show(next.map(Arc::new)),
                     }
@@ -821,7 +846,7 @@ async fn fetch_next(
 ) -> Result<
     (
         ProjectProgress,
-        bool,
+        Empty,
         Option<Result<Current, (i32, String)>>,
     ),
     crate::api::ApiError,
@@ -839,14 +864,18 @@ async fn fetch_next(
     };
     let next: NextQuery = get_json(&url).await?;
     let Some(query) = next.query else {
-        return Ok((next.progress, next.paused, None));
+        let empty = Empty {
+            paused: next.paused,
+            more_coming: next.more_coming,
+        };
+        return Ok((next.progress, empty, None));
     };
     let segments: QuerySegments =
         get_json(&format!("/api/v1/queries/{}/segments", query.id)).await?;
     let query_id = query.id;
     Ok((
         next.progress,
-        false,
+        Empty::default(),
         Some(prepare(query, segments).map_err(|m| (query_id, m))),
     ))
 }

@@ -21,6 +21,7 @@ use crate::player::{PlaybackControls, PlayerPlaceholder, SegmentPlayer};
 enum Area {
     Task,
     Done,
+    Waiting,
     Failed { message: String, can_skip: bool },
 }
 
@@ -50,6 +51,7 @@ pub(super) fn TaskFrame(ann: Annotator, widget: Widget) -> impl IntoView {
     let area = Memo::new(move |_| {
         ann.phase.with(|p| match p {
             Phase::Done => Area::Done,
+            Phase::Waiting => Area::Waiting,
             Phase::Failed { message, query_id } => Area::Failed {
                 message: message.clone(),
                 can_skip: query_id.is_some(),
@@ -75,6 +77,13 @@ pub(super) fn TaskFrame(ann: Annotator, widget: Widget) -> impl IntoView {
                 <h2>"All done — thank you!"</h2>
                 <p>"There is nothing left for you to label in this project right now."</p>
                 <a class="button button-primary" href="/">"Back to the projects"</a>
+            </section>
+        }
+        .into_any(),
+        Area::Waiting => view! {
+            <section class="done" id="waiting" aria-live="polite">
+                <h2>"Choosing your next queries…"</h2>
+                <p>"A model is learning from the answers so far to pick the most useful comparisons. This page continues by itself in a moment."</p>
             </section>
         }
         .into_any(),

@@ -28,6 +28,9 @@ pub struct Model {
     #[sea_orm(column_type = "Text")]
     pub quality: String,
     pub due_at: Option<i64>,
+    /// JSON [`app::wire::ActiveSettings`]; set for the active samplers only.
+    #[sea_orm(column_type = "Text", nullable)]
+    pub active: Option<String>,
 }
 
 #[derive(Copy, Clone, Debug, EnumIter, DeriveRelation)]
