@@ -241,6 +241,109 @@ pub struct CreateProject {
     pub active: Option<ActiveSettings>,
 }
 
+/// `POST /api/v1/online-runs`: a feedback buffer for a running RL agent. The server makes an
+/// empty dataset and a comparative project over it; segments pushed later become queries,
+/// newest first, and every `retrain_every` new labels retrain the reward model.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
+pub struct CreateOnlineRun {
+    pub name: String,
+    pub obs_dim: i32,
+    pub act_dim: i32,
+    /// Steps per pushed segment (every segment has exactly this many).
+    pub segment_length: i32,
+    #[serde(default = "default_overlap")]
+    pub overlap: i32,
+    #[serde(default = "default_fps")]
+    pub fps: i32,
+    #[serde(default)]
+    pub instructions: String,
+    /// How annotators see the observations; a line plot of every dim by default.
+    #[serde(default)]
+    pub render: Option<RenderHint>,
+    #[serde(default)]
+    pub online: OnlineSettings,
+}
+
+/// An online run's retraining: a new reward model every `retrain_every` labels.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
+#[serde(default)]
+pub struct OnlineSettings {
+    pub retrain_every: i32,
+    /// Training settings (an MLP ensemble), as for `POST /reward-models`.
+    pub training: serde_json::Value,
+}
+
+impl Default for OnlineSettings {
+    fn default() -> Self {
+        OnlineSettings {
+            retrain_every: 20,
+            training: serde_json::json!({"ensemble_size": 3, "epochs": 50}),
+        }
+    }
+}
+
+/// One segment a client pushes: `segment_length` steps of observations and actions, and the
+/// environment's reward when it has one (script teachers and evaluation use it; annotators never
+/// see it).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
+pub struct PushedSegment {
+    pub observations: Vec<Vec<f32>>,
+    pub actions: Vec<Vec<f32>>,
+    #[serde(default)]
+    pub rewards: Option<Vec<f32>>,
+}
+
+/// `POST /api/v1/online-runs/{id}/segments`.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
+pub struct PushSegments {
+    pub segments: Vec<PushedSegment>,
+}
+
+/// What a push stored: the new segments' indices (the run's own numbering, from 0) and the
+/// queries made of them.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
+pub struct PushedInfo {
+    pub segments: Vec<i32>,
+    pub queries_added: i32,
+    pub num_segments: i32,
+}
+
+/// `GET /api/v1/online-runs/{id}`.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
+pub struct OnlineRunInfo {
+    pub project_id: i32,
+    pub dataset_id: i32,
+    pub segment_length: i32,
+    pub num_segments: i32,
+    pub num_queries: i32,
+    pub num_labels: i64,
+    pub online: OnlineSettings,
+    /// The newest reward model trained for the run, once one succeeded.
+    pub latest_model: Option<i32>,
+    /// A retraining is queued or running.
+    pub training: bool,
+}
+
+/// A label of an online run, in the run's segment numbering.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
+pub struct OnlineLabel {
+    pub id: i32,
+    pub query_id: i32,
+    /// The two segments compared, as numbered by the pushes.
+    pub segments: [i32; 2],
+    /// Comparative encoding: `[1, 0]` first preferred, `[0, 1]` second, `[0.5, 0.5]` equal.
+    pub label: serde_json::Value,
+    pub annotator: String,
+    pub created_at: String,
+}
+
 /// Active query selection in rounds (the paper's Sec. 4 ablation, after PEBBLE): `initial`
 /// random queries first; then, whenever every query has its labels, a reward ensemble is
 /// trained on them, `pool` random candidate pairs are scored by the sampler's criterion, and
@@ -381,7 +484,8 @@ pub struct NextQuery {
     /// The caller is paused in this project (accuracy on gold below the threshold).
     #[serde(default)]
     pub paused: bool,
-    /// No query now, but an active round is choosing more: ask again shortly.
+    /// No query now, but more may come (an active round is choosing them, or an online run's
+    /// agent is still pushing segments): ask again shortly.
     #[serde(default)]
     pub more_coming: bool,
 }

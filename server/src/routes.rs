@@ -7,6 +7,7 @@ mod datasets;
 mod extract;
 mod health;
 mod labels;
+mod online;
 mod openapi;
 mod projects;
 mod queries;
@@ -85,6 +86,10 @@ fn api_parts(upload_limit: usize) -> (Router<AppState>, utoipa::openapi::OpenApi
         .routes(routes!(reward_models::get_artifact))
         .routes(routes!(reward_models::predict))
         .routes(routes!(reward_models::get_relabeled))
+        .routes(routes!(online::create_online_run))
+        .routes(routes!(online::get_online_run))
+        .routes(routes!(online::push_segments))
+        .routes(routes!(online::list_online_labels))
         .fallback(|| async { ApiError::NotFound("no such API route".into()) })
         .split_for_parts()
 }

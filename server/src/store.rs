@@ -7,6 +7,7 @@ pub mod entities;
 pub mod examples;
 pub mod gold;
 pub mod labels;
+pub mod online;
 pub mod people;
 pub mod projects;
 pub mod proposals;

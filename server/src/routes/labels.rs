@@ -11,7 +11,7 @@ use crate::sampler::segment_fits;
 use crate::state::AppState;
 use crate::store::entities::project;
 use crate::store::labels::{IdempotencyKey, ImportItem, ImportSummary};
-use crate::store::{datasets, examples, gold, labels, projects, rounds};
+use crate::store::{datasets, examples, gold, labels, online, projects, rounds};
 use crate::{crowd, feedback};
 use app::wire::{
     Agreement, ExpertExample, FeedbackType, GoldItem, LabelInfo, LabelRequest, PutExamples,
@@ -90,10 +90,14 @@ pub async fn create_label(
 /// A label that completes an active project's queries starts its next round. The label
 /// stands whatever becomes of the round (a failed start is retried by the next request).
 pub async fn start_round(state: &AppState, p: &project::Model, user_id: i32) {
-    if rounds::of(p).is_none() {
+    let started = if rounds::of(p).is_some() {
+        rounds::maybe_start(&state.db, p.id, user_id).await
+    } else if online::settings(p).is_some() {
+        online::maybe_retrain(&state.db, p.id, user_id).await
+    } else {
         return;
-    }
-    match rounds::maybe_start(&state.db, p.id, user_id).await {
+    };
+    match started {
         Ok(Some(_)) => state.training.notify_one(),
         Ok(None) => {}
         Err(e) => tracing::warn!(project = p.id, error = %e, "could not start an active round"),

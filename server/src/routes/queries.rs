@@ -7,7 +7,7 @@ use crate::dataset::segment::segment_data;
 use crate::error::ApiResult;
 use crate::state::AppState;
 use crate::store::entities::{project, query};
-use crate::store::{datasets, gold, projects, proposals, queries, rounds};
+use crate::store::{datasets, gold, online, projects, proposals, queries, rounds};
 use app::wire::{NextQuery, QueryInfo, QuerySegments};
 use axum::Json;
 use axum::extract::State;
@@ -67,11 +67,14 @@ pub async fn get_next_query(
         queries::next_for(&state.db, &p, user.id, lease_ms, params.after).await?
     };
     let progress = projects::progress(&state.db, &p, user.id).await?;
-    let more_coming = if next.is_none() && !paused && rounds::of(&p).is_some() {
+    let more_coming = if next.is_some() || paused || p.archived {
+        false
+    } else if rounds::of(&p).is_some() {
         super::labels::start_round(&state, &p, user.id).await;
         rounds::pending(&state.db, p.id).await?
     } else {
-        false
+        // An online run's agent may push more segments at any moment.
+        online::settings(&p).is_some()
     };
     Ok(Json(NextQuery {
         query: next.map(|q| queries::info(&q, &p)),

@@ -44,10 +44,21 @@ pub async fn insert(
     new: NewDataset<'_>,
     raw: &RawDataset,
 ) -> StoreResult<dataset::Model> {
+    let txn = super::begin_write(db).await?;
+    let model = insert_in(&txn, new, raw).await?;
+    txn.commit().await?;
+    Ok(model)
+}
+
+/// [`insert`] inside the caller's transaction.
+pub async fn insert_in(
+    txn: &impl ConnectionTrait,
+    new: NewDataset<'_>,
+    raw: &RawDataset,
+) -> StoreResult<dataset::Model> {
     let layout = Layout::of(raw);
     let block_steps = layout.block_steps();
     let episodes = files::split_episodes(raw);
-    let txn = super::begin_write(db).await?;
     let frame_shape = files::frame_shape(raw).map(|s| serde_json::json!(s).to_string());
     let model = dataset::ActiveModel {
         name: Set(new.name.as_str().to_owned()),
@@ -68,7 +79,7 @@ pub async fn insert(
         created_at: Set(now_ms()),
         ..Default::default()
     }
-    .insert(&txn)
+    .insert(txn)
     .await
     .map_err(|e| {
         if super::is_unique_violation(&e) {
@@ -98,7 +109,7 @@ pub async fn insert(
                 ..Default::default()
             }
         });
-        episode::Entity::insert_many(rows).exec(&txn).await?;
+        episode::Entity::insert_many(rows).exec(txn).await?;
     }
 
     let mut start = 0;
@@ -111,12 +122,11 @@ pub async fn insert(
             data: Set(layout.encode(raw, start..end)),
             ..Default::default()
         }
-        .insert(&txn)
+        .insert(txn)
         .await?;
         start = end;
         index += 1;
     }
-    txn.commit().await?;
     Ok(model)
 }
 

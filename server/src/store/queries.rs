@@ -172,11 +172,17 @@ async fn fresh(
          AND (SELECT COUNT(*) FROM labels l WHERE l.query_id = q.id) \
            + (SELECT COUNT(*) FROM assignments a WHERE a.query_id = q.id AND a.status = '{LEASED}' \
               AND a.expires_at > {p3} AND a.user_id <> {p2}) < {p4} \
-         ORDER BY q.ordinal LIMIT 1",
+         ORDER BY q.ordinal {order} LIMIT 1",
         p1 = ph(backend, 1),
         p2 = ph(backend, 2),
         p3 = ph(backend, 3),
-        p4 = ph(backend, 4)
+        p4 = ph(backend, 4),
+        // Online runs (schedule sampler): the newest, most on-policy segments first.
+        order = if p.sampler == super::online::SAMPLER {
+            "DESC"
+        } else {
+            "ASC"
+        },
     );
     first_id(
         db,

@@ -239,7 +239,7 @@ async fn execute(db: &DatabaseConnection, run: reward_model::Model) {
         Ok(Ok(out)) => {
             let selected = out.selected;
             let end = reward_models::succeed(db, id, &out.config, out.weights, &out.report).await;
-            if end.is_ok() && run.round.is_some() {
+            if end.is_ok() && !selected.is_empty() {
                 match rounds::append(db, run.project_id, &selected).await {
                     Ok(n) => tracing::info!(run = id, added = n, "active round added queries"),
                     Err(e) => {

@@ -67,6 +67,13 @@ pub async fn spawn(backend: Backend) -> Option<TestApp> {
 
 /// `spawn` with settings changed by `tweak` (e.g. a short lease).
 pub async fn spawn_with(backend: Backend, tweak: impl FnOnce(&mut Settings)) -> Option<TestApp> {
+    // Server logs in test output on demand (e.g. `UNIRLHF_TEST_LOG=warn`), to see why a 500.
+    if let Ok(level) = std::env::var("UNIRLHF_TEST_LOG") {
+        let _ = tracing_subscriber::fmt()
+            .with_env_filter(level)
+            .with_test_writer()
+            .try_init();
+    }
     let dir = tempfile::tempdir().unwrap();
     let db_url = fresh_database(backend, dir.path()).await?;
     let mut settings = Settings::new(db_url.clone());

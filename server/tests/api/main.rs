@@ -9,6 +9,7 @@ mod export;
 mod feedback;
 mod helpers;
 mod labels;
+mod online;
 mod openapi;
 mod simulate;
 mod store;
