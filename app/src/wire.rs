@@ -241,6 +241,34 @@ pub struct CreateProject {
     pub active: Option<ActiveSettings>,
 }
 
+/// `POST /api/v1/projects/{id}/candidates` (custom sampler): pairs of segment starts with a
+/// score each, computed by the client (its own acquisition function, a metric over segment
+/// features, …). The best `take` become queries.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
+pub struct ScoredCandidates {
+    pub candidates: Vec<ScoredPair>,
+    pub take: i32,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
+pub struct ScoredPair {
+    /// Global start steps of the two segments (the project's segment length each).
+    pub starts: [i64; 2],
+    /// Higher is asked first.
+    pub score: f64,
+}
+
+/// The candidates that became queries, best first.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
+pub struct CandidatesAdded {
+    pub added: Vec<[i64; 2]>,
+    /// Queries the project may still get before `num_queries`.
+    pub remaining: i32,
+}
+
 /// `POST /api/v1/online-runs`: a feedback buffer for a running RL agent. The server makes an
 /// empty dataset and a comparative project over it; segments pushed later become queries,
 /// newest first, and every `retrain_every` new labels retrain the reward model.

@@ -57,6 +57,7 @@ fn api_parts(upload_limit: usize) -> (Router<AppState>, utoipa::openapi::OpenApi
         .routes(routes!(projects::delete_member))
         .routes(routes!(projects::list_people))
         .routes(routes!(projects::get_timeline))
+        .routes(routes!(projects::add_candidates))
         .routes(routes!(queries::get_expert_queue))
         .routes(routes!(projects::render_markdown))
         .routes(routes!(queries::get_next_query))

@@ -56,16 +56,20 @@ pub trait Sampler: Send + Sync {
 }
 
 /// The samplers a project may name.
-pub const NAMES: &str = "random, disagreement, entropy";
+pub const NAMES: &str = "random, disagreement, entropy, custom";
 
 /// The sampler that draws a project's queries up front. The active samplers draw their first
 /// `initial` queries at random too; their later rounds are chosen by [`criterion`].
 pub fn by_name(name: &str) -> Result<Box<dyn Sampler>, SamplerError> {
     match name {
-        "random" | "disagreement" | "entropy" => Ok(Box::new(random::RandomSampler)),
+        "random" | "disagreement" | "entropy" | "custom" => Ok(Box::new(random::RandomSampler)),
         other => Err(SamplerError::Unknown(other.to_owned())),
     }
 }
+
+/// The sampler whose later queries are chosen by scores a client posts
+/// (`POST /projects/{id}/candidates`).
+pub const CUSTOM: &str = "custom";
 
 /// The active-selection criterion of a sampler that selects in rounds.
 pub fn criterion(name: &str) -> Option<active::Criterion> {

@@ -49,10 +49,11 @@ fn rows(items: impl IntoIterator<Item = (String, String)>) -> Vec<Row> {
 }
 
 /// Query selection a project can use: the sampler's name and how the form shows it.
-const SAMPLERS: [(&str, &str); 3] = [
+const SAMPLERS: [(&str, &str); 4] = [
     ("random", "Random pairs"),
     ("disagreement", "Active: ensemble disagreement"),
     ("entropy", "Active: preference entropy"),
+    ("custom", "Custom: scores posted through the API"),
 ];
 
 /// The form's state: text as typed, parsed on submit.
@@ -580,7 +581,9 @@ fn ProjectForm(project: Option<ProjectInfo>, datasets: Vec<DatasetInfo>) -> impl
                 </div>
                 <Show when=move || f.sampler.get() != "random">
                     <TextField id="project-initial" label="Random queries first" value=f.initial kind="number" disabled=fixed/>
-                    <TextField id="project-per-round" label="Queries per round" value=f.per_round kind="number" disabled=fixed/>
+                    <Show when=move || f.sampler.get() != "custom">
+                        <TextField id="project-per-round" label="Queries per round" value=f.per_round kind="number" disabled=fixed/>
+                    </Show>
                 </Show>
                 <TextField id="project-fps" label="Frames per second" value=f.fps kind="number"/>
                 <TextField id="project-overlap" label="Labels per query" value=f.overlap kind="number"

@@ -5,8 +5,8 @@ use crate::auth::{Admin, CurrentUser};
 use crate::error::{ApiError, ApiResult};
 use crate::state::AppState;
 use crate::store::entities::project;
-use crate::store::{datasets, people, projects, users};
-use app::wire::{CreateProject, ProjectInfo};
+use crate::store::{datasets, people, projects, rounds, users};
+use app::wire::{CandidatesAdded, CreateProject, ProjectInfo, ScoredCandidates};
 use axum::Json;
 use axum::extract::State;
 use axum::http::StatusCode;
@@ -291,4 +291,38 @@ pub async fn render_markdown(
     Ok(Json(app::wire::RenderedMarkdown {
         html: app::markdown::render_markdown(&req.markdown),
     }))
+}
+
+/// `POST /api/v1/projects/{id}/candidates` (admin): custom sampler scores.
+#[utoipa::path(
+    post,
+    path = "/projects/{id}/candidates",
+    tag = "projects",
+    summary = "Add the best of scored candidate pairs as queries",
+    description = "Admin only; projects with the `custom` sampler. The client scores candidate \
+        pairs by its own criterion; the `take` best (each segment once per post while the \
+        candidates allow) that are not queries yet become queries, up to `num_queries`. A \
+        candidate that is no valid pair fails the whole post.",
+    params(("id" = i32, Path, description = "Project id")),
+    request_body = ScoredCandidates,
+    responses(
+        (status = 201, description = "The pairs added, best first", body = CandidatesAdded),
+        (status = 403, description = "Not an admin", body = app::wire::ErrorBody),
+        (status = 404, description = "No such project", body = app::wire::ErrorBody),
+        (status = 422, description = "Not a custom-sampler project, or a bad candidate (named by index)", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
+pub async fn add_candidates(
+    State(state): State<AppState>,
+    _admin: Admin,
+    ApiPath(id): ApiPath<i32>,
+    ApiJson(req): ApiJson<ScoredCandidates>,
+) -> ApiResult<(StatusCode, Json<CandidatesAdded>)> {
+    let p = projects::by_id(&state.db, id).await?;
+    let added = {
+        let _guard = state.assign_lock.lock().await;
+        rounds::add_scored(&state.db, &p, &req).await?
+    };
+    Ok((StatusCode::CREATED, Json(added)))
 }

@@ -96,7 +96,13 @@ pub fn best_pairs(
             _ => f64::NAN,
         })
         .collect();
-    let ranked = top_k(&scores, scores.len());
+    pick_diverse(pool, &scores, k)
+}
+
+/// The `k` best pairs by `scores` (higher first), each segment used once while the pool
+/// allows; non-finite scores only fill up what is left.
+pub fn pick_diverse(pool: &[(i64, i64)], scores: &[f64], k: usize) -> Vec<(i64, i64)> {
+    let ranked = top_k(scores, scores.len());
     let mut used = std::collections::HashSet::new();
     let mut taken = vec![false; pool.len()];
     let mut out = Vec::with_capacity(k.min(pool.len()));

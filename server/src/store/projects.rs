@@ -287,10 +287,26 @@ impl ValidProject {
 /// The round settings of an active sampler, defaults filled in; an error for settings given
 /// to a sampler that has no rounds.
 fn validate_active(req: &CreateProject) -> Result<Option<ActiveSettings>, String> {
+    if req.sampler == sampler::CUSTOM {
+        // Later queries come from posted scores: only `initial` applies.
+        if crate::feedback::arity(req.feedback_type) != 2 {
+            return Err(format!(
+                "the custom sampler ranks pairs of segments: it needs comparative or attribute \
+                 feedback, not {}",
+                req.feedback_type.as_str()
+            ));
+        }
+        let mut a = req.active.clone().unwrap_or_default();
+        a.initial = a.initial.min(req.num_queries);
+        if a.initial < 1 {
+            return Err("active.initial must be at least 1".into());
+        }
+        return Ok(Some(a));
+    }
     if sampler::criterion(&req.sampler).is_none() {
         if req.active.is_some() {
             return Err(format!(
-                "`active` settings apply to the disagreement and entropy samplers, not `{}`",
+                "`active` settings apply to the disagreement, entropy and custom samplers, not `{}`",
                 req.sampler
             ));
         }

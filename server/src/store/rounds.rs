@@ -237,3 +237,64 @@ pub async fn pending(db: &impl ConnectionTrait, project_id: i32) -> StoreResult<
         .await?
         .is_some())
 }
+
+/// Custom sampler: the best `take` of posted candidates become queries (each segment once per
+/// batch while the candidates allow), never past `num_queries`, never a pair asked already.
+/// A candidate that is no valid pair of segments fails the whole post, named by its index.
+pub async fn add_scored(
+    db: &DatabaseConnection,
+    p: &project::Model,
+    req: &app::wire::ScoredCandidates,
+) -> StoreResult<app::wire::CandidatesAdded> {
+    let bad = |m: String| Err(StoreError::Invalid(m));
+    if p.sampler != sampler::CUSTOM {
+        return bad(format!(
+            "project {} uses the {} sampler; candidates are for the custom sampler",
+            p.id, p.sampler
+        ));
+    }
+    if req.candidates.is_empty() || req.candidates.len() > 100_000 {
+        return bad("post 1 to 100000 candidates".into());
+    }
+    if req.take < 1 {
+        return bad("take must be at least 1".into());
+    }
+    let spans = projects::episode_spans(db, p.dataset_id).await?;
+    let h = i64::from(p.segment_length);
+    for (i, c) in req.candidates.iter().enumerate() {
+        let [a, b] = c.starts;
+        if a == b {
+            return bad(format!("candidates[{i}] compares segment {a} with itself"));
+        }
+        for s in [a, b] {
+            if !sampler::segment_fits(&spans, s, h) {
+                return bad(format!(
+                    "candidates[{i}]: no segment of {h} steps starts at step {s} within one episode"
+                ));
+            }
+        }
+        if !c.score.is_finite() {
+            return bad(format!("candidates[{i}].score is not a finite number"));
+        }
+    }
+    let existing = existing_pairs(db, p.id).await?;
+    let fresh: Vec<&app::wire::ScoredPair> = req
+        .candidates
+        .iter()
+        .filter(|c| {
+            let [a, b] = c.starts;
+            !existing.contains(&(a.min(b), a.max(b)))
+        })
+        .collect();
+    let pool: Vec<(i64, i64)> = fresh.iter().map(|c| (c.starts[0], c.starts[1])).collect();
+    let scores: Vec<f64> = fresh.iter().map(|c| c.score).collect();
+    let (have, _) = ordinary_queries(db, p).await?;
+    let room = (i64::from(p.num_queries) - have).max(0) as usize;
+    let chosen =
+        crate::sampler::active::pick_diverse(&pool, &scores, (req.take as usize).min(room));
+    let added = append(db, p.id, &chosen).await?;
+    Ok(app::wire::CandidatesAdded {
+        added: chosen[..added].iter().map(|&(a, b)| [a, b]).collect(),
+        remaining: (room - added) as i32,
+    })
+}

@@ -285,3 +285,119 @@ async fn active_settings_are_checked() {
     assert_eq!(p["active"]["per_round"], 10);
     assert_eq!(p["progress"]["total_queries"], 8);
 }
+
+#[tokio::test]
+async fn custom_scores_choose_the_queries() {
+    let app = spawn(Backend::Sqlite).await.unwrap();
+    let (s, p) = create(
+        &app,
+        json!({"name": "custom", "dataset_id": 1, "sampler": "custom", "segment_length": 20,
+            "num_queries": 8, "active": {"initial": 2}, "seed": 5}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED, "{p}");
+    let pid = p["id"].as_i64().unwrap() as i32;
+    let url = app.at(&format!("/api/v1/projects/{pid}/candidates"));
+    let first = pairs_of_queries(&app, pid).await;
+    assert_eq!(first.len(), 2, "the random first queries");
+    // Episodes are 100 steps: starts 0..=80 fit. Scores name the order; (300, 400) shares
+    // segment 300 with the best pair, and one candidate repeats an existing query.
+    let (a, b) = first[0];
+    let body = json!({"take": 3, "candidates": [
+        {"starts": [100, 200], "score": 0.1},
+        {"starts": [300, 500], "score": 0.9},
+        {"starts": [300, 400], "score": 0.8},
+        {"starts": [600, 700], "score": 0.5},
+        {"starts": [b, a], "score": 99.0},
+    ]});
+    let (s, added) = post(&app.admin, url.clone(), body).await;
+    assert_eq!(s, StatusCode::CREATED, "{added}");
+    assert_eq!(
+        added["added"],
+        json!([[300, 500], [600, 700], [100, 200]]),
+        "{added}"
+    );
+    assert_eq!(added["remaining"], 3);
+    assert_eq!(pairs_of_queries(&app, pid).await.len(), 5);
+
+    // The budget caps a post; bad candidates fail it whole, named by index.
+    for (body, needle) in [
+        (
+            json!({"take": 1, "candidates": [{"starts": [0, 90], "score": 1.0}]}),
+            "candidates[0]",
+        ),
+        (
+            json!({"take": 1, "candidates": [{"starts": [0, 100], "score": 1.0},
+            {"starts": [5, 5], "score": 1.0}]}),
+            "candidates[1]",
+        ),
+        (
+            json!({"take": 0, "candidates": [{"starts": [0, 100], "score": 1.0}]}),
+            "take",
+        ),
+        (json!({"take": 1, "candidates": []}), "1 to 100000"),
+    ] {
+        let (s, e) = post(&app.admin, url.clone(), body).await;
+        assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{e}");
+        assert!(e["error"].as_str().unwrap().contains(needle), "{e}");
+    }
+    let many: Vec<Value> = (0..10)
+        .map(|i| json!({"starts": [1000 + i * 100, 2000 + i * 100], "score": f64::from(i)}))
+        .collect();
+    let (s, added) = post(
+        &app.admin,
+        url.clone(),
+        json!({"take": 10, "candidates": many}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED, "{added}");
+    assert_eq!(
+        added["added"],
+        json!([[1900, 2900], [1800, 2800], [1700, 2700]]),
+        "the three best fill the budget"
+    );
+    assert_eq!(added["remaining"], 0);
+
+    // Admins only; other samplers have no candidates.
+    let ann = app.annotator("ann", &[i64::from(pid)]).await;
+    let (s, _) = post(
+        &ann,
+        url,
+        json!({"take": 1, "candidates": [{"starts": [0, 100], "score": 1.0}]}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::FORBIDDEN);
+    let (s, e) = post(
+        &app.admin,
+        app.at("/api/v1/projects/1/candidates"),
+        json!({"take": 1, "candidates": [{"starts": [0, 100], "score": 1.0}]}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{e}");
+    assert!(
+        e["error"].as_str().unwrap().contains("custom sampler"),
+        "{e}"
+    );
+}
+
+/// Every query's pair of starts, in ordinal order (read as the admin's expert queue does).
+async fn pairs_of_queries(app: &TestApp, pid: i32) -> Vec<(i64, i64)> {
+    let mut out = Vec::new();
+    let mut after: Option<i64> = None;
+    loop {
+        let url = match after {
+            Some(q) => format!("/api/v1/projects/{pid}/expert-queue?after={q}"),
+            None => format!("/api/v1/projects/{pid}/expert-queue"),
+        };
+        let (_, next) = get(&app.admin, app.at(&url)).await;
+        let Some(q) = next["query"]["id"].as_i64() else {
+            return out;
+        };
+        let s = &next["query"]["segments"];
+        out.push((
+            s[0]["start"].as_i64().unwrap(),
+            s[1]["start"].as_i64().unwrap(),
+        ));
+        after = Some(q);
+    }
+}

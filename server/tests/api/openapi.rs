@@ -56,6 +56,7 @@ const ROUTES: &[(&str, &str)] = &[
     ("get", "/api/v1/reward-models/{id}/artifact"),
     ("post", "/api/v1/reward-models/{id}/predict"),
     ("get", "/api/v1/reward-models/{id}/relabel"),
+    ("post", "/api/v1/projects/{id}/candidates"),
     ("post", "/api/v1/online-runs"),
     ("get", "/api/v1/online-runs/{id}"),
     ("post", "/api/v1/online-runs/{id}/segments"),
