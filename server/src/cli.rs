@@ -55,6 +55,9 @@ enum Command {
     SimulateAnnotators(crate::simulate::SimulateArgs),
     /// Print the OpenAPI document of the REST API (as served at /api/openapi.json).
     Openapi,
+    /// N simulated annotators against a server for a bounded time: latency per route,
+    /// throughput, and a check that every acknowledged label is stored exactly once.
+    Loadtest(crate::loadtest::LoadArgs),
 }
 
 #[derive(Subcommand)]
@@ -142,6 +145,14 @@ async fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Bench(args) => crate::cli_reward::bench(args).await,
         Command::Openapi => {
             println!("{}", crate::routes::api_document_json());
+            Ok(())
+        }
+        Command::Loadtest(args) => {
+            let report = crate::loadtest::run(args).await?;
+            println!("{}", serde_json::to_string(&report)?);
+            if report.missing > 0 || report.duplicates > 0 {
+                anyhow::bail!("acknowledged labels are missing or stored twice");
+            }
             Ok(())
         }
         Command::SimulateAnnotators(args) => {
@@ -252,6 +263,7 @@ async fn run(cli: Cli) -> anyhow::Result<()> {
                 | Command::Relabel(_)
                 | Command::Bench(_)
                 | Command::Openapi
+                | Command::Loadtest(_)
                 | Command::SimulateAnnotators(_) => {
                     unreachable!("handled above")
                 }

@@ -10,6 +10,7 @@ pub mod dataset;
 pub mod error;
 pub mod export;
 pub mod feedback;
+pub mod loadtest;
 pub mod reward;
 pub mod routes;
 pub mod sampler;

@@ -61,20 +61,22 @@ pub fn compare(return_0: f64, return_1: f64) -> Value {
     }
 }
 
+/// An HTTP client that sends `token` as its bearer token.
+pub(crate) fn admin_client(token: &str) -> anyhow::Result<reqwest::Client> {
+    let mut h = reqwest::header::HeaderMap::new();
+    h.insert(
+        reqwest::header::AUTHORIZATION,
+        format!("Bearer {token}")
+            .parse()
+            .context("the token is not a valid header value")?,
+    );
+    Ok(reqwest::Client::builder().default_headers(h).build()?)
+}
+
 pub async fn run(args: SimulateArgs) -> anyhow::Result<SimulateReport> {
     let started = Instant::now();
     let base = args.url.trim_end_matches('/').to_string();
-    let admin = reqwest::Client::builder()
-        .default_headers({
-            let mut h = reqwest::header::HeaderMap::new();
-            let v = format!("Bearer {}", args.token);
-            h.insert(
-                reqwest::header::AUTHORIZATION,
-                v.parse().context("the token is not a valid header value")?,
-            );
-            h
-        })
-        .build()?;
+    let admin = admin_client(&args.token)?;
     let p: Value = ok_json(
         admin
             .get(format!("{base}/api/v1/projects/{}", args.project))
@@ -228,7 +230,7 @@ fn segment_return(s: &Value) -> anyhow::Result<f64> {
 }
 
 /// The JSON body of a 2xx answer (`null` when empty), else an error with the server's reason.
-async fn ok_json(r: reqwest::Response) -> anyhow::Result<Value> {
+pub(crate) async fn ok_json(r: reqwest::Response) -> anyhow::Result<Value> {
     let status = r.status();
     let text = r.text().await?;
     if !status.is_success() {

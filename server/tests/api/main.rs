@@ -9,6 +9,7 @@ mod export;
 mod feedback;
 mod helpers;
 mod labels;
+mod load;
 mod online;
 mod openapi;
 mod simulate;
