@@ -57,3 +57,83 @@ async fn loadtest_acknowledged_labels_are_stored_once() {
     .await;
     assert_eq!(labels.as_array().unwrap().len(), report.labels_stored);
 }
+
+/// The real binary on a fixed port and SQLite file; returns once it listens.
+async fn serve(port: u16, db: &str, dir: &std::path::Path) -> tokio::process::Child {
+    use tokio::io::{AsyncBufReadExt, BufReader};
+    let mut child = tokio::process::Command::new(env!("CARGO_BIN_EXE_unirlhf"))
+        .args(["serve", "--addr", &format!("127.0.0.1:{port}")])
+        .env("DATABASE_URL", db)
+        .env("UNIRLHF_ADMIN_PASSWORD", ADMIN_PASSWORD)
+        .env("UNIRLHF_SITE_ROOT", dir.join("site"))
+        .env("RUST_LOG", "error")
+        .stdout(std::process::Stdio::piped())
+        .kill_on_drop(true)
+        .spawn()
+        .expect("the unirlhf binary starts");
+    let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
+    let listening = async {
+        while let Some(l) = lines.next_line().await.unwrap() {
+            if l.contains("listening on") {
+                return;
+            }
+        }
+        panic!("the server exited before listening");
+    };
+    tokio::time::timeout(std::time::Duration::from_secs(60), listening)
+        .await
+        .expect("the server listens within a minute");
+    // Keep draining its output so it never blocks on a full pipe.
+    tokio::spawn(async move { while let Ok(Some(_)) = lines.next_line().await {} });
+    child
+}
+
+#[tokio::test]
+async fn kill_9_during_load_loses_no_acknowledged_label() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("fault.db");
+    let db = format!("sqlite://{}?mode=rwc", file.display());
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let url = format!("http://127.0.0.1:{port}");
+    let mut server = serve(port, &db, dir.path()).await;
+    let admin = login(&url, "admin", ADMIN_PASSWORD).await;
+    let (s, t) = post(
+        &admin,
+        format!("{url}/api/v1/tokens"),
+        json!({"name": "fault"}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED, "{t}");
+    let load = tokio::spawn(run(LoadArgs {
+        url: url.clone(),
+        annotators: 8,
+        seconds: 7.0,
+        think_ms: 5,
+        project: None,
+        queries: 5000,
+        token: t["token"].as_str().unwrap().to_owned(),
+    }));
+    tokio::time::sleep(std::time::Duration::from_millis(2500)).await;
+    server.kill().await.unwrap(); // SIGKILL: no shutdown, no flush
+    tokio::time::sleep(std::time::Duration::from_millis(300)).await;
+    let _server = serve(port, &db, dir.path()).await;
+    let report = load.await.unwrap().unwrap();
+    println!("{}", serde_json::to_string(&report).unwrap());
+    assert!(report.errors > 0, "the clients saw the outage: {report:?}");
+    assert!(report.labels_acked > 20, "{report:?}");
+    assert_eq!(
+        (report.missing, report.duplicates),
+        (0, 0),
+        "every acknowledged label survives, once: {report:?}"
+    );
+    assert_eq!(report.labels_stored, report.labels_acked, "{report:?}");
+    let check = python(&format!(
+        "import sqlite3; print(sqlite3.connect({:?}).execute('PRAGMA integrity_check').fetchone()[0])",
+        file.display().to_string()
+    ));
+    assert_eq!(check.trim(), "ok");
+}
