@@ -11,6 +11,7 @@ pub mod error;
 pub mod export;
 pub mod feedback;
 pub mod loadtest;
+pub mod metrics;
 pub mod reward;
 pub mod routes;
 pub mod sampler;

@@ -96,7 +96,13 @@ fn api_parts(upload_limit: usize) -> (Router<AppState>, utoipa::openapi::OpenApi
 }
 
 pub fn api_router(state: &AppState) -> Router<AppState> {
-    api_parts(state.settings.max_upload_bytes).0
+    api_parts(state.settings.max_upload_bytes)
+        .0
+        // A route layer runs after routing, so it sees the route template.
+        .route_layer(axum::middleware::from_fn_with_state(
+            state.clone(),
+            crate::metrics::track,
+        ))
 }
 
 /// The OpenAPI document of the REST API, as `GET /api/openapi.json` serves it.
@@ -117,6 +123,7 @@ pub fn router(state: AppState) -> Router {
     Router::new()
         .route("/healthz", get(health::get_health))
         .route("/readyz", get(health::get_ready))
+        .route("/metrics", get(health::get_metrics))
         .route("/auth/login", post(auth::post_login_form))
         .route("/auth/logout", post(auth::post_logout_form))
         // Public: it documents the API, it opens nothing.

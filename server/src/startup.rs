@@ -47,6 +47,7 @@ impl Application {
             leptos,
             assign_lock: Arc::new(tokio::sync::Mutex::new(())),
             training,
+            metrics: Arc::new(crate::metrics::Metrics::new()?),
             models: Arc::default(),
         };
         Ok(Application {

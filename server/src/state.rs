@@ -16,6 +16,8 @@ pub struct AppState {
     pub assign_lock: Arc<tokio::sync::Mutex<()>>,
     /// Wakes the training worker when a run is queued.
     pub training: Arc<tokio::sync::Notify>,
+    /// Prometheus counters and histograms of this process.
+    pub metrics: Arc<crate::metrics::Metrics>,
     /// Trained models loaded for prediction, by run id.
     pub models: Arc<
         std::sync::Mutex<std::collections::HashMap<i32, Arc<crate::reward::artifact::Artifact>>>,

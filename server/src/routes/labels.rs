@@ -77,6 +77,7 @@ pub async fn create_label(
         labels::submit(&state.db, &p, &q, user.id, &value, key.as_ref()).await?
     };
     if created {
+        state.metrics.labels_stored.inc();
         start_round(&state, &p, user.id).await;
     }
     let status = if created {

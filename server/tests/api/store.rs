@@ -50,3 +50,63 @@ async fn migrations_round_trip(backend: Backend) {
     }));
 }
 both_backends!(migrations_up_down_up, migrations_round_trip);
+
+#[tokio::test]
+async fn metrics_count_requests_labels_and_runs() {
+    let app = spawn(Backend::Sqlite).await.unwrap();
+    let r = client().get(app.at("/metrics")).send().await.unwrap();
+    assert_eq!(
+        r.status(),
+        StatusCode::UNAUTHORIZED,
+        "metrics are for admins"
+    );
+    let ann = app.annotator("ann", &[1]).await;
+    let r = ann.get(app.at("/metrics")).send().await.unwrap();
+    assert_eq!(r.status(), StatusCode::FORBIDDEN);
+    for _ in 0..3 {
+        let (_, next) = get(&ann, app.at("/api/v1/projects/1/next")).await;
+        let q = next["query"]["id"].as_i64().unwrap();
+        let (s, _) = post(
+            &ann,
+            app.at(&format!("/api/v1/queries/{q}/labels")),
+            serde_json::json!({"label": [1, 0]}),
+        )
+        .await;
+        assert_eq!(s, StatusCode::CREATED);
+    }
+    let r = app.admin.get(app.at("/metrics")).send().await.unwrap();
+    assert_eq!(r.status(), StatusCode::OK);
+    assert!(
+        r.headers()["content-type"]
+            .to_str()
+            .unwrap()
+            .starts_with("text/plain")
+    );
+    let text = r.text().await.unwrap();
+    let line = |prefix: &str| -> f64 {
+        text.lines()
+            .find(|l| l.starts_with(prefix))
+            .unwrap_or_else(|| panic!("no `{prefix}` in\n{text}"))
+            .rsplit(' ')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    // Route templates, not raw paths.
+    assert_eq!(
+        line(
+            r#"unirlhf_http_requests_total{method="POST",route="/api/v1/queries/{id}/labels",status="201"}"#
+        ),
+        3.0
+    );
+    assert_eq!(
+        line(
+            r#"unirlhf_http_request_duration_seconds_count{method="GET",route="/api/v1/projects/{id}/next"}"#
+        ),
+        3.0
+    );
+    assert_eq!(line("unirlhf_labels_stored_total"), 3.0);
+    assert_eq!(line("unirlhf_labels "), 3.0);
+    assert_eq!(line(r#"unirlhf_training_runs{status="queued"}"#), 0.0);
+}
