@@ -3,6 +3,7 @@
 //! static site files.
 
 mod auth;
+mod csrf;
 mod datasets;
 mod extract;
 mod health;
@@ -141,6 +142,7 @@ pub fn router(state: AppState) -> Router {
         })
         .fallback(leptos_axum::file_and_error_handler::<AppState, _>(shell))
         .layer(DefaultBodyLimit::max(JSON_BODY_LIMIT))
+        .layer(axum::middleware::from_fn(csrf::check_origin))
         // Every answer: no MIME sniffing, no framing (clickjacking on the annotation page's
         // one-key answers), no referrer outside the site.
         .layer(SetResponseHeaderLayer::if_not_present(

@@ -228,3 +228,79 @@ async fn pages_render_on_the_server() {
         "{html}"
     );
 }
+
+#[tokio::test]
+async fn cross_site_writes_with_the_session_cookie_are_refused() {
+    let app = spawn(Backend::Sqlite).await.unwrap();
+    let body = serde_json::json!({"name": "x"});
+    let try_with = |headers: Vec<(&'static str, String)>| {
+        let (app, body) = (&app, body.clone());
+        async move {
+            let mut r = app.admin.post(app.at("/api/v1/tokens")).json(&body);
+            for (k, v) in headers {
+                r = r.header(k, v);
+            }
+            r.send().await.unwrap().status()
+        }
+    };
+    // Another site's page posting with the admin's cookie.
+    assert_eq!(
+        try_with(vec![("origin", "http://evil.example".into())]).await,
+        StatusCode::FORBIDDEN
+    );
+    assert_eq!(
+        try_with(vec![("sec-fetch-site", "cross-site".into())]).await,
+        StatusCode::FORBIDDEN
+    );
+    assert_eq!(
+        try_with(vec![("origin", "null".into())]).await,
+        StatusCode::FORBIDDEN
+    );
+    // Our own pages, and scripts that send no Origin.
+    assert_eq!(
+        try_with(vec![
+            ("origin", app.url.clone()),
+            ("sec-fetch-site", "same-origin".into())
+        ])
+        .await,
+        StatusCode::CREATED
+    );
+    assert_eq!(try_with(vec![]).await, StatusCode::CREATED);
+    // Behind a proxy: the forwarded host is the public one.
+    assert_eq!(
+        try_with(vec![
+            ("origin", "https://rlhf.example.org".into()),
+            ("x-forwarded-host", "rlhf.example.org".into())
+        ])
+        .await,
+        StatusCode::CREATED
+    );
+    // Reads pass; a bearer token is never ambient, so it passes from anywhere.
+    let r = app
+        .admin
+        .get(app.at("/api/v1/me"))
+        .header("origin", "http://evil.example")
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::OK);
+    let (_, t) = post(&app.admin, app.at("/api/v1/tokens"), body.clone()).await;
+    let r = client()
+        .post(app.at("/api/v1/tokens"))
+        .bearer_auth(t["token"].as_str().unwrap())
+        .header("origin", "http://evil.example")
+        .json(&body)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::CREATED);
+    // Login CSRF: a cross-site login form post is refused too.
+    let r = client()
+        .post(app.at("/api/v1/auth/login"))
+        .header("origin", "http://evil.example")
+        .json(&serde_json::json!({"name": "admin", "password": ADMIN_PASSWORD}))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::FORBIDDEN);
+}
