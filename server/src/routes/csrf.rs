@@ -45,10 +45,10 @@ fn is_cross_site_cookie_write(req: &Request) -> bool {
     if !has_session && !is_login {
         return false;
     }
-    if let Some(site) = h.get("sec-fetch-site").and_then(|v| v.to_str().ok()) {
-        if site == "cross-site" || site == "same-site" {
-            return true;
-        }
+    if let Some(site) = h.get("sec-fetch-site").and_then(|v| v.to_str().ok())
+        && (site == "cross-site" || site == "same-site")
+    {
+        return true;
     }
     // Behind a reverse proxy the public host is the forwarded one.
     let host = h
