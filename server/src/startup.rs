@@ -48,6 +48,7 @@ impl Application {
             assign_lock: Arc::new(tokio::sync::Mutex::new(())),
             training,
             metrics: Arc::new(crate::metrics::Metrics::new()?),
+            open_from: Arc::default(),
             models: Arc::default(),
         };
         Ok(Application {

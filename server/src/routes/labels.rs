@@ -130,6 +130,10 @@ pub async fn delete_label(
     let lease_ms = state.settings.lease_ttl.as_millis() as i64;
     let _guard = state.assign_lock.lock().await;
     labels::withdraw(&state.db, id, user.id, lease_ms).await?;
+    // The query is open again, wherever it lies.
+    if let Ok(mut m) = state.open_from.lock() {
+        m.clear();
+    }
     Ok(StatusCode::NO_CONTENT)
 }
 
@@ -160,6 +164,8 @@ pub async fn put_gold(
 ) -> ApiResult<Json<Stored>> {
     let p = projects::by_id(&state.db, id).await?;
     let stored = gold::put(&state.db, &p, body.gold, admin.0.id).await?;
+    // A query leaving the gold set or the examples is an ordinary one again.
+    state.set_open_from(p.id, None);
     Ok(Json(Stored { stored }))
 }
 
@@ -210,6 +216,8 @@ pub async fn import_gold(
         items.push(GoldItem { query_id, label });
     }
     let stored = gold::put(&state.db, &p, items, admin.0.id).await?;
+    // A query leaving the gold set or the examples is an ordinary one again.
+    state.set_open_from(p.id, None);
     Ok(Json(Stored { stored }))
 }
 
@@ -270,6 +278,8 @@ pub async fn put_examples(
 ) -> ApiResult<Json<Stored>> {
     let p = projects::by_id(&state.db, id).await?;
     let stored = examples::put(&state.db, &p, body.examples).await?;
+    // A query leaving the gold set or the examples is an ordinary one again.
+    state.set_open_from(p.id, None);
     Ok(Json(Stored { stored }))
 }
 
@@ -299,6 +309,8 @@ pub async fn add_example(
 ) -> ApiResult<(StatusCode, Json<Stored>)> {
     let p = projects::by_id(&state.db, id).await?;
     let stored = examples::add(&state.db, &p, item).await?;
+    // A query leaving the gold set or the examples is an ordinary one again.
+    state.set_open_from(p.id, None);
     Ok((StatusCode::CREATED, Json(Stored { stored })))
 }
 

@@ -64,7 +64,9 @@ pub async fn get_next_query(
         None
     } else {
         let _guard = state.assign_lock.lock().await;
-        queries::next_for(&state.db, &p, user.id, lease_ms, params.after).await?
+        let from = queries::first_open(&state.db, &p, state.open_from(p.id)).await?;
+        state.set_open_from(p.id, Some(from));
+        queries::next_for(&state.db, &p, user.id, lease_ms, params.after, from).await?
     };
     let progress = projects::progress(&state.db, &p, user.id).await?;
     let more_coming = if next.is_some() || paused || p.archived {

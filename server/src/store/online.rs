@@ -196,6 +196,8 @@ pub async fn push(
     segs: &[PushedSegment],
 ) -> StoreResult<PushedInfo> {
     let txn = super::begin_write(db).await?;
+    // The project as it is now: `num_queries` numbers the new queries.
+    let p = &projects::by_id(&txn, p.id).await?;
     let d = datasets::by_id(&txn, p.dataset_id).await?;
     let layout = datasets::layout(&d);
     let h = p.segment_length as usize;

@@ -6,7 +6,8 @@ use super::{StoreError, StoreResult, ph};
 use crate::now_ms;
 use app::wire::{FeedbackType, QueryInfo, SegmentRef};
 use sea_orm::{
-    ActiveModelTrait, ColumnTrait, ConnectionTrait, EntityTrait, QueryFilter, Set, Statement,
+    ActiveModelTrait, ColumnTrait, ConnectionTrait, EntityTrait, QueryFilter, QuerySelect, Set,
+    Statement,
 };
 
 pub const LEASED: &str = "leased";
@@ -49,20 +50,66 @@ pub fn info(q: &query::Model, p: &project::Model) -> QueryInfo {
 /// (by ordinal) they have not labelled or skipped that still lacks labels once the active leases
 /// of others are counted. The lease is taken (or renewed) here. Callers serialize this per
 /// process (see `AppState::assign_lock`).
+/// The smallest ordinal at or after `from` of an ordinary query still short of the overlap in
+/// labels (one past the last when there is none). Every query `next` may offer lies at or after
+/// it, so callers cache it per project and pass it back: the search then starts where the
+/// completed queries end instead of walking all of them on every call.
+pub async fn first_open(
+    db: &impl ConnectionTrait,
+    p: &project::Model,
+    from: i32,
+) -> StoreResult<i32> {
+    let backend = db.get_database_backend();
+    let sql = format!(
+        "SELECT q.ordinal AS ordinal FROM queries q WHERE q.project_id = {p1} AND q.ordinal >= {p2} \
+         AND NOT EXISTS (SELECT 1 FROM gold_answers g WHERE g.query_id = q.id) \
+         AND NOT EXISTS (SELECT 1 FROM expert_examples e WHERE e.query_id = q.id) \
+         AND (SELECT COUNT(*) FROM labels l WHERE l.query_id = q.id) < {p3} \
+         ORDER BY q.ordinal LIMIT 1",
+        p1 = ph(backend, 1),
+        p2 = ph(backend, 2),
+        p3 = ph(backend, 3)
+    );
+    let row = db
+        .query_one_raw(Statement::from_sql_and_values(
+            backend,
+            sql,
+            [p.id.into(), from.into(), p.overlap.into()],
+        ))
+        .await?;
+    if let Some(r) = row {
+        return Ok(r.try_get::<i32>("", "ordinal")?);
+    }
+    let last: Option<i32> = query::Entity::find()
+        .select_only()
+        .column_as(query::Column::Ordinal.max(), "m")
+        .filter(query::Column::ProjectId.eq(p.id))
+        .into_tuple()
+        .one(db)
+        .await?
+        .flatten();
+    Ok(last.map_or(0, |o| o + 1).max(from))
+}
+
+/// The caller's next query, leased to them; `from` is a lower bound from [`first_open`].
 pub async fn next_for(
     db: &impl ConnectionTrait,
     p: &project::Model,
     user_id: i32,
     lease_ms: i64,
     after: Option<i32>,
+    from: i32,
 ) -> StoreResult<Option<query::Model>> {
     let now = now_ms();
     let backend = db.get_database_backend();
     // The query the caller already holds, unless it is the one `after` names (the one on screen
     // while the browser prefetches the next). A fresh query is never one the caller holds.
+    // From the caller's few assignments to their queries: SQLite keeps a CROSS JOIN's order,
+    // where it would otherwise walk every query of the project (10 ms at 100k queries).
     let held = format!(
-        "SELECT q.id AS id FROM queries q JOIN assignments a ON a.query_id = q.id \
-         WHERE q.project_id = {p1} AND a.user_id = {p2} AND a.status = '{LEASED}' AND a.expires_at > {p3} \
+        "SELECT q.id AS id FROM assignments a CROSS JOIN queries q \
+         WHERE q.id = a.query_id AND q.project_id = {p1} AND a.user_id = {p2} \
+         AND a.status = '{LEASED}' AND a.expires_at > {p3} \
          AND q.id <> {p4} ORDER BY q.ordinal LIMIT 1",
         p1 = ph(backend, 1),
         p2 = ph(backend, 2),
@@ -85,11 +132,11 @@ pub async fn next_for(
         None if gold_turn(db, p, user_id).await? => {
             match unanswered_gold(db, p, user_id, now).await? {
                 Some(g) => Some(g),
-                None => fresh(db, p, user_id, now).await?,
+                None => fresh(db, p, user_id, now, from).await?,
             }
         }
         // Gold also fills in once the ordinary queries are done, so everyone meets all of it.
-        None => match fresh(db, p, user_id, now).await? {
+        None => match fresh(db, p, user_id, now, from).await? {
             Some(q) => Some(q),
             None => unanswered_gold(db, p, user_id, now).await?,
         },
@@ -161,10 +208,11 @@ async fn fresh(
     p: &project::Model,
     user_id: i32,
     now: i64,
+    from: i32,
 ) -> StoreResult<Option<i32>> {
     let backend = db.get_database_backend();
     let sql = format!(
-        "SELECT q.id AS id FROM queries q WHERE q.project_id = {p1} \
+        "SELECT q.id AS id FROM queries q WHERE q.project_id = {p1} AND q.ordinal >= {p5} \
          AND NOT EXISTS (SELECT 1 FROM gold_answers g WHERE g.query_id = q.id) \
          AND NOT EXISTS (SELECT 1 FROM expert_examples e WHERE e.query_id = q.id) \
          AND NOT EXISTS (SELECT 1 FROM assignments a WHERE a.query_id = q.id AND a.user_id = {p2} \
@@ -177,6 +225,7 @@ async fn fresh(
         p2 = ph(backend, 2),
         p3 = ph(backend, 3),
         p4 = ph(backend, 4),
+        p5 = ph(backend, 5),
         // Online runs (schedule sampler): the newest, most on-policy segments first.
         order = if p.sampler == super::online::SAMPLER {
             "DESC"
@@ -187,7 +236,13 @@ async fn fresh(
     first_id(
         db,
         sql,
-        [p.id.into(), user_id.into(), now.into(), p.overlap.into()],
+        [
+            p.id.into(),
+            user_id.into(),
+            now.into(),
+            p.overlap.into(),
+            from.into(),
+        ],
     )
     .await
 }
