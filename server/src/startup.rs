@@ -68,8 +68,16 @@ impl Application {
 
     /// Serves until SIGINT/SIGTERM; in-flight requests finish first.
     pub async fn run_until_stopped(self) -> std::io::Result<()> {
+        use axum::serve::ListenerExt;
         let app: Router = routes::router(self.state);
-        axum::serve(self.listener, app)
+        // Without TCP_NODELAY a response written in two segments waits for the client's
+        // delayed ACK: 40 ms stalls on a keep-alive connection.
+        let listener = self.listener.tap_io(|tcp| {
+            if let Err(e) = tcp.set_nodelay(true) {
+                tracing::warn!(error = %e, "could not set TCP_NODELAY");
+            }
+        });
+        axum::serve(listener, app)
             .with_graceful_shutdown(shutdown_signal())
             .await
     }

@@ -160,8 +160,9 @@ async fn gold_turn(
     let period = (1.0 / rate).round().max(1.0) as i64;
     let backend = db.get_database_backend();
     let sql = format!(
-        "SELECT COUNT(*) AS n FROM assignments a JOIN queries q ON q.id = a.query_id \
-         WHERE q.project_id = {p1} AND a.user_id = {p2} AND a.status <> '{LEASED}'",
+        "SELECT COUNT(*) AS n FROM assignments a CROSS JOIN queries q \
+         WHERE q.id = a.query_id AND q.project_id = {p1} AND a.user_id = {p2} \
+         AND a.status <> '{LEASED}'",
         p1 = ph(backend, 1),
         p2 = ph(backend, 2)
     );
@@ -189,8 +190,10 @@ async fn unanswered_gold(
 ) -> StoreResult<Option<i32>> {
     let backend = db.get_database_backend();
     let sql = format!(
-        "SELECT q.id AS id FROM queries q JOIN gold_answers g ON g.query_id = q.id \
-         WHERE q.project_id = {p1} \
+        // From the few gold answers to their queries (CROSS JOIN keeps that order in SQLite),
+        // not through every query of the project: 20 ms at 100k queries on every gold turn.
+        "SELECT q.id AS id FROM gold_answers g CROSS JOIN queries q \
+         WHERE q.id = g.query_id AND g.project_id = {p1} \
          AND NOT EXISTS (SELECT 1 FROM assignments a WHERE a.query_id = q.id AND a.user_id = {p2} \
              AND (a.status <> '{LEASED}' OR a.expires_at > {p3})) \
          ORDER BY q.ordinal LIMIT 1",
