@@ -2,6 +2,7 @@
 //! extractors handlers use to require a caller ([`CurrentUser`]) or an admin ([`Admin`]).
 
 pub mod password;
+pub mod throttle;
 pub mod token;
 
 use crate::error::ApiError;

@@ -49,6 +49,7 @@ impl Application {
             training,
             metrics: Arc::new(crate::metrics::Metrics::new()?),
             open_from: Arc::default(),
+            login_throttle: Arc::default(),
             models: Arc::default(),
         };
         Ok(Application {

@@ -21,6 +21,8 @@ pub struct AppState {
     /// withdrawn or the gold set or examples change; another replica's changes are picked up
     /// when it is older than [`OPEN_FROM_TTL`].
     pub open_from: Arc<std::sync::Mutex<std::collections::HashMap<i32, (i32, std::time::Instant)>>>,
+    /// Wrong-password counts per account name.
+    pub login_throttle: Arc<crate::auth::throttle::LoginThrottle>,
     /// Prometheus counters and histograms of this process.
     pub metrics: Arc<crate::metrics::Metrics>,
     /// Trained models loaded for prediction, by run id.

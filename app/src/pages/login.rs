@@ -9,6 +9,7 @@ pub fn LoginPage() -> impl IntoView {
     let query = use_query_map();
     let next = move || safe_next(query.read().get("next").as_deref());
     let failed = move || query.read().get("error").is_some_and(|e| e == "1");
+    let locked = move || query.read().get("error").is_some_and(|e| e == "locked");
     view! {
         <Title text="Sign in · Uni-RLHF"/>
         <main class="auth-page">
@@ -18,6 +19,11 @@ pub fn LoginPage() -> impl IntoView {
                 <Show when=failed>
                     <p class="error" role="alert" id="login-error">
                         "Wrong name or password."
+                    </p>
+                </Show>
+                <Show when=locked>
+                    <p class="error" role="alert" id="login-locked">
+                        "Too many wrong passwords for this account. Please wait 15 minutes and try again."
                     </p>
                 </Show>
                 <label for="login-name">"Name"</label>

@@ -17,6 +17,12 @@ use serde::{Deserialize, Serialize};
 /// Checks the password (on a blocking thread) and opens a session; returns the user and the
 /// cookie token.
 async fn log_in(state: &AppState, name: &str, pw: &str) -> ApiResult<(UserInfo, String)> {
+    if let Some(wait) = state.login_throttle.locked(name) {
+        return Err(ApiError::TooManyRequests(format!(
+            "too many wrong passwords for this account: try again in {} minutes",
+            wait.as_secs().div_ceil(60)
+        )));
+    }
     let user = users::by_name(&state.db, name.trim()).await?;
     let stored = user.as_ref().and_then(|u| u.password_hash.clone());
     let pw = pw.to_owned();
@@ -27,8 +33,12 @@ async fn log_in(state: &AppState, name: &str, pw: &str) -> ApiResult<(UserInfo, 
     .await?;
     let user = match user {
         Some(u) if ok && u.active => u,
-        _ => return Err(ApiError::Unauthorized),
+        _ => {
+            state.login_throttle.failed(name);
+            return Err(ApiError::Unauthorized);
+        }
     };
+    state.login_throttle.succeeded(name);
     let secret = token::generate();
     let ttl = state.settings.session_ttl.as_millis() as i64;
     users::create_session(&state.db, user.id, token::hash(&secret), ttl).await?;
@@ -134,6 +144,10 @@ pub async fn post_login_form(
         Err(ApiError::Unauthorized) => {
             let q: String = url_encode(&next);
             see_other(&format!("/login?error=1&next={q}"), HeaderMap::new())
+        }
+        Err(ApiError::TooManyRequests(_)) => {
+            let q: String = url_encode(&next);
+            see_other(&format!("/login?error=locked&next={q}"), HeaderMap::new())
         }
         Err(e) => e.into_response(),
     }

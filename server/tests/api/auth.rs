@@ -304,3 +304,64 @@ async fn cross_site_writes_with_the_session_cookie_are_refused() {
         .unwrap();
     assert_eq!(r.status(), StatusCode::FORBIDDEN);
 }
+
+#[tokio::test]
+async fn wrong_passwords_lock_the_account_name_for_a_while() {
+    let app = spawn(Backend::Sqlite).await.unwrap();
+    let (s, _) = post(
+        &app.admin,
+        app.at("/api/v1/users"),
+        serde_json::json!({"name": "ann", "password": "right-password-1", "role": "annotator"}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED);
+    let attempt = |password: &'static str| {
+        let app = &app;
+        async move {
+            let r = client()
+                .post(app.at("/api/v1/auth/login"))
+                .json(&serde_json::json!({"name": "ann", "password": password}))
+                .send()
+                .await
+                .unwrap();
+            let status = r.status();
+            (
+                status,
+                r.json::<serde_json::Value>().await.unwrap_or_default(),
+            )
+        }
+    };
+    for _ in 0..server::auth::throttle::MAX_FAILURES {
+        assert_eq!(attempt("guess").await.0, StatusCode::UNAUTHORIZED);
+    }
+    // Now even the right password waits: guessing cannot go on at speed.
+    let (s, e) = attempt("right-password-1").await;
+    assert_eq!(s, StatusCode::TOO_MANY_REQUESTS, "{e}");
+    assert!(e["error"].as_str().unwrap().contains("minutes"), "{e}");
+    // The browser form says so on the login page.
+    let r = client()
+        .post(app.at("/auth/login"))
+        .form(&[
+            ("name", "ann"),
+            ("password", "right-password-1"),
+            ("next", "/"),
+        ])
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::SEE_OTHER);
+    assert!(
+        r.headers()["location"]
+            .to_str()
+            .unwrap()
+            .contains("error=locked")
+    );
+    // Other accounts are not affected.
+    let other = client()
+        .post(app.at("/api/v1/auth/login"))
+        .json(&serde_json::json!({"name": "admin", "password": ADMIN_PASSWORD}))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(other.status(), StatusCode::OK);
+}
