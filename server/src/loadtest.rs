@@ -112,31 +112,7 @@ pub async fn run(args: LoadArgs) -> anyhow::Result<LoadReport> {
     let mut clients = Vec::with_capacity(args.annotators);
     for i in 0..args.annotators {
         let name = format!("load-{project}-{run_tag:08x}-{i}");
-        let password = format!("{:032x}", rand::thread_rng().r#gen::<u128>());
-        ok_json(
-            admin
-                .post(format!("{base}/api/v1/users"))
-                .json(
-                    &json!({"name": name, "password": password, "role": "annotator",
-                    "projects": [project]}),
-                )
-                .send()
-                .await?,
-        )
-        .await
-        .with_context(|| format!("creating {name}"))?;
-        let me = reqwest::Client::builder()
-            .cookie_store(true)
-            .pool_max_idle_per_host(4)
-            .build()?;
-        ok_json(
-            me.post(format!("{base}/api/v1/auth/login"))
-                .json(&json!({"name": name, "password": password}))
-                .send()
-                .await?,
-        )
-        .await
-        .with_context(|| format!("logging in as {name}"))?;
+        let me = crate::simulate::fresh_annotator(&admin, &base, project, &name).await?;
         clients.push(me);
     }
 

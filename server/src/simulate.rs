@@ -73,6 +73,42 @@ pub(crate) fn admin_client(token: &str) -> anyhow::Result<reqwest::Client> {
     Ok(reqwest::Client::builder().default_headers(h).build()?)
 }
 
+/// Creates annotator `name` (random password) as a member of `project` and returns a client
+/// logged in as it, holding its session cookie.
+pub(crate) async fn fresh_annotator(
+    admin: &reqwest::Client,
+    base: &str,
+    project: i32,
+    name: &str,
+) -> anyhow::Result<reqwest::Client> {
+    let password = format!("{:032x}", rand::thread_rng().r#gen::<u128>());
+    ok_json(
+        admin
+            .post(format!("{base}/api/v1/users"))
+            .json(
+                &json!({"name": name, "password": password, "role": "annotator",
+                "projects": [project]}),
+            )
+            .send()
+            .await?,
+    )
+    .await
+    .with_context(|| format!("creating {name}"))?;
+    let me = reqwest::Client::builder()
+        .cookie_store(true)
+        .pool_max_idle_per_host(4)
+        .build()?;
+    ok_json(
+        me.post(format!("{base}/api/v1/auth/login"))
+            .json(&json!({"name": name, "password": password}))
+            .send()
+            .await?,
+    )
+    .await
+    .with_context(|| format!("logging in as {name}"))?;
+    Ok(me)
+}
+
 pub async fn run(args: SimulateArgs) -> anyhow::Result<SimulateReport> {
     let started = Instant::now();
     let base = args.url.trim_end_matches('/').to_string();
@@ -98,21 +134,10 @@ pub async fn run(args: SimulateArgs) -> anyhow::Result<SimulateReport> {
     let mut tasks = Vec::new();
     for i in 0..args.count {
         let name = format!("sim-{}-{run_tag:08x}-{i}", args.project);
-        let password = format!("{:032x}", rand::thread_rng().r#gen::<u128>());
-        let r = admin
-            .post(format!("{base}/api/v1/users"))
-            .json(
-                &json!({"name": name, "password": password, "role": "annotator",
-                "projects": [args.project]}),
-            )
-            .send()
-            .await?;
-        ok_json(r)
-            .await
-            .with_context(|| format!("creating {name}"))?;
+        let me = fresh_annotator(&admin, &base, args.project, &name).await?;
         let (admin, base, args) = (admin.clone(), base.clone(), args.clone());
         tasks.push(tokio::spawn(async move {
-            annotate(admin, base, args, i, name, password).await
+            annotate(admin, me, base, args, i, name).await
         }));
     }
     let mut report = SimulateReport {
@@ -136,21 +161,12 @@ pub async fn run(args: SimulateArgs) -> anyhow::Result<SimulateReport> {
 /// `wait_seconds`) or `max_labels` is reached. Returns (labels, flipped, errors).
 async fn annotate(
     admin: reqwest::Client,
+    me: reqwest::Client,
     base: String,
     args: SimulateArgs,
     index: usize,
     name: String,
-    password: String,
 ) -> anyhow::Result<(usize, usize, usize)> {
-    let me = reqwest::Client::builder().cookie_store(true).build()?;
-    ok_json(
-        me.post(format!("{base}/api/v1/auth/login"))
-            .json(&json!({"name": name, "password": password}))
-            .send()
-            .await?,
-    )
-    .await
-    .with_context(|| format!("logging in as {name}"))?;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(args.seed.wrapping_add(index as u64));
     let (mut labels, mut flipped, mut errors) = (0, 0, 0);
     let mut idle_since: Option<Instant> = None;

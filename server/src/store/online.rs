@@ -302,7 +302,7 @@ pub async fn push(
 
     waiting.extend(new_starts.iter().copied());
     let pairs: Vec<(i64, i64)> = waiting.chunks_exact(2).map(|c| (c[0], c[1])).collect();
-    let base = p.num_queries;
+    let base = super::queries::count(&txn, p.id).await?;
     let now = now_ms();
     if !pairs.is_empty() {
         let rows = pairs

@@ -11,7 +11,7 @@ use app::wire::{
 };
 use sea_orm::{
     ActiveModelTrait, ColumnTrait, ConnectionTrait, DatabaseConnection, EntityTrait,
-    PaginatorTrait, QueryFilter, QueryOrder, QuerySelect, Set, Statement,
+    PaginatorTrait, QueryFilter, QueryOrder, Set, Statement,
 };
 
 /// A project request whose fields were checked.
@@ -538,17 +538,7 @@ pub async fn progress(
     p: &project::Model,
     user_id: i32,
 ) -> StoreResult<ProjectProgress> {
-    // Ordinals run 0..n without gaps (creation, rounds and pushes all append), so the largest
-    // one counts the queries from the index instead of walking 100k rows per `next`.
-    let last: Option<i32> = query::Entity::find()
-        .select_only()
-        .column_as(query::Column::Ordinal.max(), "m")
-        .filter(query::Column::ProjectId.eq(p.id))
-        .into_tuple()
-        .one(db)
-        .await?
-        .flatten();
-    let total_queries = last.map_or(0, |o| i64::from(o) + 1);
+    let total_queries = i64::from(super::queries::count(db, p.id).await?);
     let total_labels = label::Entity::find()
         .filter(label::Column::ProjectId.eq(p.id))
         .count(db)

@@ -80,15 +80,22 @@ pub async fn first_open(
     if let Some(r) = row {
         return Ok(r.try_get::<i32>("", "ordinal")?);
     }
+    Ok(count(db, p.id).await?.max(from))
+}
+
+/// How many queries the project has. Ordinals run 0..n without gaps (creation, rounds, imports
+/// and pushes all append after the largest), so the largest one counts them from the index
+/// instead of walking 100k rows on every `next`; it is also the next ordinal to use.
+pub async fn count(db: &impl ConnectionTrait, project_id: i32) -> StoreResult<i32> {
     let last: Option<i32> = query::Entity::find()
         .select_only()
         .column_as(query::Column::Ordinal.max(), "m")
-        .filter(query::Column::ProjectId.eq(p.id))
+        .filter(query::Column::ProjectId.eq(project_id))
         .into_tuple()
         .one(db)
         .await?
         .flatten();
-    Ok(last.map_or(0, |o| o + 1).max(from))
+    Ok(last.map_or(0, |o| o + 1))
 }
 
 /// The caller's next query, leased to them; `from` is a lower bound from [`first_open`].

@@ -192,15 +192,7 @@ pub async fn append(
     let (have, _) = ordinary_queries(&txn, &p).await?;
     let room = (i64::from(p.num_queries) - have).max(0) as usize;
     let mut existing = existing_pairs(&txn, p.id).await?;
-    let last: Option<i32> = query::Entity::find()
-        .select_only()
-        .column_as(query::Column::Ordinal.max(), "m")
-        .filter(query::Column::ProjectId.eq(p.id))
-        .into_tuple()
-        .one(&txn)
-        .await?
-        .flatten();
-    let mut ordinal = last.map_or(0, |o| o + 1);
+    let mut ordinal = super::queries::count(&txn, p.id).await?;
     let now = now_ms();
     let mut rows = Vec::new();
     for &(a, b) in pairs {
