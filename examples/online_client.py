@@ -6,6 +6,8 @@ policy steers toward the origin, its gain improving every iteration (standing in
 learner). Each iteration it pushes segments of its newest rollouts into the run's feedback
 buffer, reads the labels annotators (or `unirlhf simulate-annotators`) have given so far, and,
 once the server has retrained a reward model, asks it for the rewards of its replay buffer.
+With --frames every step also carries a small rendered image, which annotators watch instead of
+the plot (the reward model still learns from the observations).
 
     python3 examples/online_client.py --url http://127.0.0.1:3000 --token "$UNIRLHF_TOKEN"
 
@@ -15,6 +17,7 @@ was trained within --timeout seconds.
 """
 
 import argparse
+import base64
 import json
 import math
 import random
@@ -66,12 +69,34 @@ class PointMass:
         return -math.hypot(self.x, self.y)
 
 
-def rollout(env, gain, rng, steps):
-    """One segment of the current policy: observations, actions, environment rewards."""
+FRAME = 24  # pixels per side of a rendered frame
+
+
+def render(o):
+    """An RGB frame of the arena: the target at the centre in green, the point in white."""
+    img = bytearray(FRAME * FRAME * 3)
+    for y in range(FRAME):
+        for x in range(FRAME):
+            img[3 * (y * FRAME + x) + 2] = 40  # dark blue floor
+    def dot(px, py, rgb, r):
+        for y in range(max(0, py - r), min(FRAME, py + r + 1)):
+            for x in range(max(0, px - r), min(FRAME, px + r + 1)):
+                img[3 * (y * FRAME + x):3 * (y * FRAME + x) + 3] = bytes(rgb)
+    to_px = lambda v: int(round((v + 1.5) / 3.0 * (FRAME - 1)))
+    dot(FRAME // 2, FRAME // 2, (40, 200, 60), 1)
+    dot(to_px(o[0]), to_px(-o[1]), (255, 255, 255), 1)
+    return bytes(img)
+
+
+def rollout(env, gain, rng, steps, frames=None):
+    """One segment of the current policy: observations, actions, environment rewards (and
+    rendered frames appended to `frames` when given)."""
     env.reset()
     obs, acts, rews = [], [], []
     for _ in range(steps):
         o = env.obs()
+        if frames is not None:
+            frames.append(render(o))
         a = [-gain * o[0] - 0.5 * o[2] + rng.gauss(0, 0.6),
              -gain * o[1] - 0.5 * o[3] + rng.gauss(0, 0.6)]
         obs.append(o)
@@ -104,12 +129,13 @@ def main():
     ap.add_argument("--retrain-every", type=int, default=10)
     ap.add_argument("--timeout", type=float, default=180)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--frames", action="store_true", help="push a rendered frame per step")
     args = ap.parse_args()
 
     api = Api(args.url, args.token)
     rng = random.Random(args.seed)
     env = PointMass(rng)
-    run = api.call("POST", "/online-runs", {
+    spec = {
         "name": args.name,
         "obs_dim": 4,
         "act_dim": 2,
@@ -119,7 +145,11 @@ def main():
         "instructions": "Which point gets closer to the **centre** and stays there?",
         "online": {"retrain_every": args.retrain_every,
                    "training": {"ensemble_size": 3, "epochs": 40, "mlp": {"hidden": [64, 64]}}},
-    })
+    }
+    if args.frames:
+        spec["frame_shape"] = [FRAME, FRAME, 3]
+        del spec["render"]  # the frames are shown
+    run = api.call("POST", "/online-runs", spec)
     pid = run["project_id"]
     emit({"project_id": pid})
 
@@ -130,8 +160,12 @@ def main():
         gain = 0.2 + 0.4 * it  # the agent gets better as it trains
         segments = []
         for _ in range(args.segments_per_iteration):
-            o, a, r = rollout(env, gain, rng, args.segment_length)
-            segments.append({"observations": o, "actions": a, "rewards": r})
+            frames = [] if args.frames else None
+            o, a, r = rollout(env, gain, rng, args.segment_length, frames)
+            seg = {"observations": o, "actions": a, "rewards": r}
+            if frames is not None:
+                seg["frames"] = base64.b64encode(b"".join(frames)).decode()
+            segments.append(seg)
             replay_obs += o
             replay_act += a
             replay_rew += r

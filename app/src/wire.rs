@@ -286,9 +286,15 @@ pub struct CreateOnlineRun {
     pub fps: i32,
     #[serde(default)]
     pub instructions: String,
-    /// How annotators see the observations; a line plot of every dim by default.
+    /// How annotators see the observations; a line plot of every dim by default, the frames
+    /// when the run has `frame_shape`.
     #[serde(default)]
     pub render: Option<RenderHint>,
+    /// `[height, width, channels]` of a rendered frame that every pushed step carries (uint8,
+    /// channels 1 or 3, at most 512 × 512). Annotators watch the frames; the reward model still
+    /// learns from the observations.
+    #[serde(default)]
+    pub frame_shape: Option<[u32; 3]>,
     #[serde(default)]
     pub online: OnlineSettings,
 }
@@ -322,6 +328,10 @@ pub struct PushedSegment {
     pub actions: Vec<Vec<f32>>,
     #[serde(default)]
     pub rewards: Option<Vec<f32>>,
+    /// The rendered frames of a run with `frame_shape`, required there: standard base64 of
+    /// `segment_length × height × width × channels` bytes, step-major, each frame row-major.
+    #[serde(default)]
+    pub frames: Option<String>,
 }
 
 /// `POST /api/v1/online-runs/{id}/segments`.

@@ -26,6 +26,9 @@ pub struct Settings {
     pub max_upload_bytes: usize,
     /// Run a training worker in this process (off for API-only replicas).
     pub training_worker: bool,
+    /// A running training run whose worker has not beaten for this long is failed (its
+    /// process died); at least 3 s, as workers beat every second.
+    pub training_stale: Duration,
 }
 
 pub const DEFAULT_DATABASE_URL: &str = "sqlite://unirlhf.db?mode=rwc";
@@ -45,6 +48,7 @@ impl Settings {
             demo: true,
             max_upload_bytes: 2 << 30,
             training_worker: true,
+            training_stale: Duration::from_secs(60),
         }
     }
 
@@ -75,6 +79,12 @@ impl Settings {
             .and_then(|v| v.parse().ok())
         {
             s.lease_ttl = Duration::from_secs(secs);
+        }
+        if let Some(secs) = std::env::var("UNIRLHF_TRAINING_STALE_SECS")
+            .ok()
+            .and_then(|v| v.parse::<u64>().ok())
+        {
+            s.training_stale = Duration::from_secs(secs.max(3));
         }
         if let Some(secs) = std::env::var("UNIRLHF_SESSION_SECS")
             .ok()

@@ -1,8 +1,10 @@
 //! `unirlhf simulate-annotators`: script teachers standing in for a crowd. Each simulated
 //! annotator is a real account that logs in and labels through the REST API like a browser
-//! (next → segments → label), answering comparative queries by the dataset's ground-truth
-//! return with a given share of flipped answers. An admin API token creates the accounts and reads the true rewards, which
-//! annotators never see. Used by CI for the online loop and by crowd tests.
+//! (next → segments → label) by the dataset's ground-truth return: comparative queries by the
+//! larger return, evaluative ones by the return's quantile among random segments of the
+//! dataset (so every rating level is used about equally), with a given share of wrong answers.
+//! An admin API token creates the accounts and reads the true rewards, which annotators never
+//! see. Used by CI for the online loop and by crowd tests.
 
 use std::time::{Duration, Instant};
 
@@ -22,7 +24,7 @@ pub struct SimulateArgs {
     /// How many annotators label in parallel.
     #[arg(long, default_value_t = 3)]
     pub count: usize,
-    /// Share of answers flipped.
+    /// Share of wrong answers (comparative: the other side; evaluative: another level).
     #[arg(long, default_value_t = 0.0)]
     pub noise: f64,
     /// Stop after this many labels per annotator (default: until the queue is empty).
@@ -58,6 +60,124 @@ pub fn compare(return_0: f64, return_1: f64) -> Value {
         json!([1, 0])
     } else {
         json!([0, 1])
+    }
+}
+
+/// How a script teacher answers.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Teacher {
+    /// Comparative: the larger return ([`compare`]).
+    Compare,
+    /// Evaluative: the level is the number of `cuts` (ascending returns) at or below the
+    /// segment's return.
+    Rate { cuts: Vec<f64> },
+}
+
+impl Teacher {
+    /// Rating cuts that split `returns` into `levels` groups of equal size (quantiles).
+    pub fn rate_by_quantiles(mut returns: Vec<f64>, levels: usize) -> Teacher {
+        returns.sort_by(f64::total_cmp);
+        let n = returns.len();
+        let cuts = (1..levels)
+            .filter_map(|k| {
+                returns
+                    .get((k * n / levels).min(n.saturating_sub(1)))
+                    .copied()
+            })
+            .collect();
+        Teacher::Rate { cuts }
+    }
+
+    fn levels(&self) -> usize {
+        match self {
+            Teacher::Compare => 0,
+            Teacher::Rate { cuts } => cuts.len() + 1,
+        }
+    }
+
+    /// The true answer for the returns of the query's segments, or `None` when the query
+    /// shows a different number of segments than this feedback type has.
+    pub fn truth(&self, returns: &[f64]) -> Option<Value> {
+        match (self, returns) {
+            (Teacher::Compare, [a, b]) => Some(compare(*a, *b)),
+            (Teacher::Rate { cuts }, [r]) => Some(json!(cuts.iter().filter(|&&c| c <= *r).count())),
+            _ => None,
+        }
+    }
+
+    /// A wrong answer instead of `truth`: the other side (a tie stays a tie), or another level.
+    fn wrong(&self, truth: Value, rng: &mut impl Rng) -> Value {
+        match self {
+            Teacher::Compare => json!([truth[1], truth[0]]),
+            Teacher::Rate { .. } => {
+                let n = self.levels();
+                let t = truth.as_u64().unwrap_or(0) as usize;
+                if n < 2 {
+                    return truth;
+                }
+                let other = rng.gen_range(0..n - 1);
+                json!(if other >= t { other + 1 } else { other })
+            }
+        }
+    }
+}
+
+/// Segments sampled to place an evaluative teacher's rating cuts.
+const RATING_SAMPLE: usize = 200;
+
+/// The teacher for project `p`: evaluative projects sample random segments of the dataset
+/// (with the project's segment length) for their returns.
+async fn teacher_for(
+    admin: &reqwest::Client,
+    base: &str,
+    p: &Value,
+    seed: u64,
+) -> anyhow::Result<Teacher> {
+    match p["feedback_type"].as_str().unwrap_or_default() {
+        "comparative" => Ok(Teacher::Compare),
+        "evaluative" => {
+            let levels = p["feedback_config"]["rating_levels"]
+                .as_array()
+                .map_or(0, Vec::len);
+            // An empty list means the default bad / average / good.
+            let levels = if levels == 0 { 3 } else { levels };
+            let length = p["segment_length"].as_i64().unwrap_or(0).max(1);
+            let d: Value = ok_json(
+                admin
+                    .get(format!("{base}/api/v1/datasets/{}", p["dataset_id"]))
+                    .send()
+                    .await?,
+            )
+            .await
+            .context("reading the project's dataset")?;
+            let steps = d["num_steps"].as_i64().unwrap_or(0);
+            if steps < length {
+                bail!("the dataset has fewer steps than one segment");
+            }
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x5eed);
+            let mut returns = Vec::with_capacity(RATING_SAMPLE);
+            for _ in 0..RATING_SAMPLE {
+                let start = rng.gen_range(0..=steps - length);
+                let seg: Value = ok_json(
+                    admin
+                        .get(format!(
+                            "{base}/api/v1/datasets/{}/segments?start={start}&length={length}",
+                            p["dataset_id"]
+                        ))
+                        .send()
+                        .await?,
+                )
+                .await
+                .context("sampling segments for the rating cuts")?;
+                returns.push(segment_return(&seg)?);
+            }
+            Ok(Teacher::rate_by_quantiles(returns, levels))
+        }
+        other => bail!(
+            "simulate-annotators answers comparative and evaluative queries by return; project {} \
+             is {other}",
+            p["id"]
+        ),
     }
 }
 
@@ -121,13 +241,7 @@ pub async fn run(args: SimulateArgs) -> anyhow::Result<SimulateReport> {
     )
     .await
     .context("reading the project")?;
-    let kind = p["feedback_type"].as_str().unwrap_or_default();
-    if kind != "comparative" {
-        bail!(
-            "simulate-annotators answers comparative queries by return; project {} is {kind}",
-            args.project
-        );
-    }
+    let teacher = teacher_for(&admin, &base, &p, args.seed).await?;
 
     // Fresh accounts per run, so runs never share a queue position.
     let run_tag: u32 = rand::thread_rng().r#gen();
@@ -135,9 +249,10 @@ pub async fn run(args: SimulateArgs) -> anyhow::Result<SimulateReport> {
     for i in 0..args.count {
         let name = format!("sim-{}-{run_tag:08x}-{i}", args.project);
         let me = fresh_annotator(&admin, &base, args.project, &name).await?;
-        let (admin, base, args) = (admin.clone(), base.clone(), args.clone());
+        let (admin, base, args, teacher) =
+            (admin.clone(), base.clone(), args.clone(), teacher.clone());
         tasks.push(tokio::spawn(async move {
-            annotate(admin, me, base, args, i, name).await
+            annotate(admin, me, base, args, teacher, i, name).await
         }));
     }
     let mut report = SimulateReport {
@@ -164,6 +279,7 @@ async fn annotate(
     me: reqwest::Client,
     base: String,
     args: SimulateArgs,
+    teacher: Teacher,
     index: usize,
     name: String,
 ) -> anyhow::Result<(usize, usize, usize)> {
@@ -211,13 +327,12 @@ async fn annotate(
             .map(|s| s.iter().map(segment_return).collect::<anyhow::Result<_>>())
             .transpose()?
             .unwrap_or_default();
-        let [a, b] = returns[..] else {
-            bail!("query {q} does not show two segments");
+        let Some(truth) = teacher.truth(&returns) else {
+            bail!("query {q} shows {} segments", returns.len());
         };
-        let truth = compare(a, b);
         let wrong = rng.gen_bool(args.noise.clamp(0.0, 1.0));
         let label = if wrong {
-            json!([truth[1], truth[0]])
+            teacher.wrong(truth, &mut rng)
         } else {
             truth
         };
@@ -272,5 +387,31 @@ mod tests {
         assert_eq!(compare(-1.0, -2.0), json!([1, 0]));
         assert_eq!(compare(0.5, 3.0), json!([0, 1]));
         assert_eq!(compare(2.0, 2.0), json!([0.5, 0.5]));
+    }
+
+    #[test]
+    fn raters_use_every_level_about_equally() {
+        let t = Teacher::rate_by_quantiles((0..300).map(f64::from).collect(), 3);
+        assert_eq!(
+            t,
+            Teacher::Rate {
+                cuts: vec![100.0, 200.0]
+            }
+        );
+        let counts = (0..300).fold([0; 3], |mut c, r| {
+            c[t.truth(&[f64::from(r)]).unwrap().as_u64().unwrap() as usize] += 1;
+            c
+        });
+        assert_eq!(counts, [100, 100, 100]);
+        assert_eq!(t.truth(&[-5.0]), Some(json!(0)));
+        assert_eq!(t.truth(&[1e9]), Some(json!(2)));
+        assert_eq!(t.truth(&[1.0, 2.0]), None, "a rating shows one segment");
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        for truth in 0..3u64 {
+            for _ in 0..20 {
+                let w = t.wrong(json!(truth), &mut rng).as_u64().unwrap();
+                assert!(w < 3 && w != truth);
+            }
+        }
     }
 }

@@ -22,15 +22,17 @@ impl Application {
     /// store is new, and binds the listener (port 0 picks a free one).
     pub async fn build(settings: Settings) -> anyhow::Result<Self> {
         let db = store::connect(&settings.database_url).await?;
-        store::migrate(&db).await?;
         let listener = TcpListener::bind(settings.addr)
             .await
             .with_context(|| format!("cannot listen on {}", settings.addr))?;
         let addr = listener.local_addr()?;
+        let startup = store::StartupLock::acquire(&settings.database_url).await?;
+        store::migrate(&db).await?;
         store::bootstrap::ensure_admin(&db, &settings, addr).await?;
         if settings.demo {
             store::bootstrap::ensure_demo(&db).await?;
         }
+        startup.release().await?;
         let leptos = LeptosOptions::builder()
             .output_name("unirlhf")
             .site_root(settings.site_root.to_string_lossy().to_string())
@@ -39,7 +41,7 @@ impl Application {
             .build();
         let training = Arc::new(tokio::sync::Notify::new());
         if settings.training_worker {
-            crate::training::spawn_worker(db.clone(), training.clone());
+            crate::training::spawn_worker(db.clone(), training.clone(), settings.training_stale);
         }
         let state = AppState {
             db,

@@ -72,8 +72,66 @@ pub async fn begin_write(db: &DatabaseConnection) -> Result<sea_orm::DatabaseTra
     .await
 }
 
+/// Advisory-lock namespace of the project locks and the startup lock ("unir").
+const LOCK_NS: i32 = 0x756e_6972;
+
 pub async fn migrate(db: &DatabaseConnection) -> Result<(), DbErr> {
     Migrator::up(db, None).await
+}
+
+/// Held while a server migrates and bootstraps the store, so PostgreSQL replicas that start
+/// together take turns: the first migrates and creates the admin and the demo, the others then
+/// find nothing to do. A session advisory lock on a connection of its own; a process that dies
+/// holding it loses the connection, and with it the lock. Nothing on SQLite (one process).
+pub struct StartupLock(Option<DatabaseConnection>);
+
+impl StartupLock {
+    pub async fn acquire(url: &str) -> Result<Self, DbErr> {
+        use sea_orm::ConnectionTrait;
+        if !url.starts_with("postgres") {
+            return Ok(StartupLock(None));
+        }
+        let mut opts = ConnectOptions::new(url.to_owned());
+        opts.sqlx_logging(false)
+            .max_connections(1)
+            .min_connections(1)
+            .connect_timeout(Duration::from_secs(10));
+        let conn = Database::connect(opts).await?;
+        conn.execute_unprepared(&format!("SELECT pg_advisory_lock({LOCK_NS}, -1)"))
+            .await?;
+        Ok(StartupLock(Some(conn)))
+    }
+
+    pub async fn release(self) -> Result<(), DbErr> {
+        use sea_orm::ConnectionTrait;
+        if let Some(conn) = self.0 {
+            conn.execute_unprepared(&format!("SELECT pg_advisory_unlock({LOCK_NS}, -1)"))
+                .await?;
+            conn.close().await?;
+        }
+        Ok(())
+    }
+}
+
+/// Serializes query hand-out, label submission and query appends of one project across
+/// server replicas for the rest of `txn`: on PostgreSQL a transaction-scoped advisory lock on
+/// the project, so replicas never lease one query past its overlap or number two new queries
+/// alike. SQLite has one server process, whose `AppState::assign_lock` and `BEGIN IMMEDIATE`
+/// already do it.
+pub async fn lock_project(
+    txn: &sea_orm::DatabaseTransaction,
+    project_id: i32,
+) -> Result<(), DbErr> {
+    use sea_orm::{ConnectionTrait, Statement};
+    if txn.get_database_backend() == DbBackend::Postgres {
+        txn.execute_raw(Statement::from_sql_and_values(
+            DbBackend::Postgres,
+            "SELECT pg_advisory_xact_lock($1, $2)",
+            [LOCK_NS.into(), project_id.into()],
+        ))
+        .await?;
+    }
+    Ok(())
 }
 
 /// The `n`-th (1-based) bind placeholder in raw SQL for this backend.

@@ -93,6 +93,26 @@ impl Layout {
         out
     }
 
+    /// Encodes steps `range` of decoded step data as one block. Unlike [`Layout::encode`] the
+    /// steps may carry vector observations and frames together (an online run's renders).
+    pub fn encode_steps(&self, s: &Steps, range: Range<usize>) -> Vec<u8> {
+        let mut out = Vec::with_capacity(range.len() * self.bytes_per_step());
+        let put = |out: &mut Vec<u8>, data: &[f32], dim: usize| {
+            for v in &data[range.start * dim..range.end * dim] {
+                out.extend_from_slice(&v.to_le_bytes());
+            }
+        };
+        put(&mut out, &s.observations, self.obs_dim);
+        put(&mut out, &s.actions, self.act_dim);
+        put(&mut out, &s.rewards, 1);
+        put(&mut out, &s.qpos, self.qpos_dim);
+        put(&mut out, &s.qvel, self.qvel_dim);
+        out.extend(s.terminals[range.clone()].iter().map(|&b| u8::from(b)));
+        out.extend(s.timeouts[range.clone()].iter().map(|&b| u8::from(b)));
+        out.extend_from_slice(&s.frames[range.start * self.frame_len..range.end * self.frame_len]);
+        out
+    }
+
     /// Appends steps `local` (indices within the block) of a block holding `n` steps to `out`.
     /// Fails on a block whose size does not match the layout (a corrupt store).
     pub fn decode_into(
@@ -196,6 +216,36 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn steps_with_observations_and_frames_round_trip() {
+        let layout = Layout {
+            obs_dim: 3,
+            act_dim: 2,
+            qpos_dim: 0,
+            qvel_dim: 0,
+            frame_len: 4,
+        };
+        let n = 9;
+        let steps = Steps {
+            observations: (0..n * 3).map(|i| i as f32 * 0.5).collect(),
+            actions: (0..n * 2).map(|i| -(i as f32)).collect(),
+            rewards: (0..n).map(|i| i as f32).collect(),
+            terminals: (0..n).map(|i| i == 8).collect(),
+            timeouts: (0..n).map(|i| i % 3 == 2).collect(),
+            frames: (0..n * 4).map(|i| (i * 7 % 256) as u8).collect(),
+            ..Default::default()
+        };
+        let block = layout.encode_steps(&steps, 2..8);
+        assert_eq!(block.len(), 6 * layout.bytes_per_step());
+        let mut back = Steps::default();
+        layout.decode_into(&block, 6, 1..5, &mut back).unwrap();
+        assert_eq!(back.observations, steps.observations[9..21].to_vec());
+        assert_eq!(back.actions, steps.actions[6..14].to_vec());
+        assert_eq!(back.rewards, steps.rewards[3..7].to_vec());
+        assert_eq!(back.timeouts, steps.timeouts[3..7].to_vec());
+        assert_eq!(back.frames, steps.frames[12..28].to_vec());
     }
 
     #[test]

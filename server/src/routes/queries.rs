@@ -64,9 +64,17 @@ pub async fn get_next_query(
         None
     } else {
         let _guard = state.assign_lock.lock().await;
-        let from = queries::first_open(&state.db, &p, state.open_from(p.id)).await?;
+        let (next, from) = queries::lease_next(
+            &state.db,
+            &p,
+            user.id,
+            lease_ms,
+            params.after,
+            state.open_from(p.id),
+        )
+        .await?;
         state.set_open_from(p.id, Some(from));
-        queries::next_for(&state.db, &p, user.id, lease_ms, params.after, from).await?
+        next
     };
     let progress = projects::progress(&state.db, &p, user.id).await?;
     let more_coming = if next.is_some() || paused || p.archived {
@@ -217,6 +225,6 @@ pub async fn skip_query(
 ) -> ApiResult<StatusCode> {
     let (q, _) = accessible_query(&state, &user, id).await?;
     let _guard = state.assign_lock.lock().await;
-    queries::skip(&state.db, q.id, user.id).await?;
+    queries::skip(&state.db, &q, user.id).await?;
     Ok(StatusCode::NO_CONTENT)
 }

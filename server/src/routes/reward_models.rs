@@ -57,7 +57,7 @@ pub async fn create_reward_model(
     let cfg = TrainConfig::with_overrides(kind, &req.settings)
         .map_err(|e| ApiError::Unprocessable(e.to_string()))?;
     let d = datasets::by_id(&state.db, p.dataset_id).await?;
-    if (kind == ModelKind::Cnn) != d.frame_shape.is_some() {
+    if (kind == ModelKind::Cnn) != datasets::image_observations(&d) {
         return Err(ApiError::Unprocessable(if kind == ModelKind::Cnn {
             "the CNN needs a dataset with image observations".into()
         } else {

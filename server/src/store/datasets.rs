@@ -183,6 +183,13 @@ pub fn render_hint(d: &dataset::Model) -> RenderHint {
     serde_json::from_str(&d.render).unwrap_or(RenderHint::TimeSeries { dims: vec![0] })
 }
 
+/// Whether the observations are the images themselves (an image dataset, for the CNN), as
+/// opposed to vector observations with frames to show beside them (an online run's renders).
+pub fn image_observations(d: &dataset::Model) -> bool {
+    d.frame_shape.is_some()
+        && serde_json::from_str::<Vec<usize>>(&d.obs_shape).is_ok_and(|s| s.len() == 3)
+}
+
 pub fn layout(d: &dataset::Model) -> Layout {
     let frame_shape: Option<Vec<usize>> = d
         .frame_shape
@@ -191,7 +198,8 @@ pub fn layout(d: &dataset::Model) -> Layout {
     let frame_len = frame_shape.map(|s| s.iter().product()).unwrap_or(0);
     let obs_shape: Vec<usize> = serde_json::from_str(&d.obs_shape).unwrap_or_default();
     Layout {
-        obs_dim: if frame_len > 0 {
+        // Image observations are stored once, as the frames.
+        obs_dim: if image_observations(d) {
             0
         } else {
             obs_shape.iter().product()

@@ -27,6 +27,7 @@ pub async fn put(
     let config = projects::feedback_config(p);
     let d = datasets::by_id(db, p.dataset_id).await?;
     let txn = super::begin_write(db).await?;
+    super::lock_project(&txn, p.id).await?;
     let mut stored = 0;
     for (i, item) in items.into_iter().enumerate() {
         let q = queries::in_project(&txn, p, item.query_id, &format!("gold[{i}]")).await?;

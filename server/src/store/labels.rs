@@ -47,6 +47,7 @@ pub async fn submit(
     key: Option<&IdempotencyKey>,
 ) -> StoreResult<(label::Model, bool)> {
     let txn = super::begin_write(db).await?;
+    super::lock_project(&txn, p.id).await?;
     match insert_in(&txn, p, q, user_id, value, key, now_ms(), true).await {
         Ok(out) => {
             txn.commit().await?;
@@ -169,6 +170,7 @@ pub async fn withdraw(
         .await?
         .filter(|l| l.user_id == user_id)
         .ok_or_else(|| StoreError::NotFound(format!("you have no label {label_id}")))?;
+    super::lock_project(&txn, l.project_id).await?;
     let now = now_ms();
     if now - l.created_at > WITHDRAW_WINDOW_MS {
         return Err(StoreError::Conflict(

@@ -14,6 +14,7 @@ use app::wire::{
     CreateOnlineRun, CreateProject, FeedbackType, OnlineLabel, OnlineRunInfo, OnlineSettings,
     PushedInfo, PushedSegment, RenderHint,
 };
+use base64::Engine;
 use sea_orm::{
     ActiveModelTrait, ActiveValue::Set, ColumnTrait, ConnectionTrait, DatabaseConnection,
     EntityTrait, PaginatorTrait, QueryFilter, QueryOrder, Statement,
@@ -55,9 +56,25 @@ pub async fn create(db: &DatabaseConnection, req: CreateOnlineRun) -> StoreResul
     let name = datasets::DatasetName::parse(&format!("online-{}", req.name.trim()))
         .map_err(|e| bad(format!("name: {e}")))?;
     let obs_dim = req.obs_dim as usize;
-    let render = req.render.clone().unwrap_or(RenderHint::TimeSeries {
-        dims: (0..obs_dim.min(8)).collect(),
-    });
+    if let Some([h, w, c]) = req.frame_shape
+        && (!(1..=512).contains(&h) || !(1..=512).contains(&w) || !matches!(c, 1 | 3))
+    {
+        return Err(bad(format!(
+            "frame_shape [{h}, {w}, {c}]: height and width must be 1 to 512, channels 1 or 3"
+        )));
+    }
+    let render = match (&req.render, req.frame_shape) {
+        (Some(RenderHint::Frames), None) => {
+            return Err(bad(
+                "render `frames` needs a frame_shape (the run's steps carry no frames)".into(),
+            ));
+        }
+        (Some(r), _) => r.clone(),
+        (None, Some(_)) => RenderHint::Frames,
+        (None, None) => RenderHint::TimeSeries {
+            dims: (0..obs_dim.min(8)).collect(),
+        },
+    };
     // Checks the project's settings before anything is stored.
     let valid = projects::ValidProject::parse(CreateProject {
         name: req.name.clone(),
@@ -106,6 +123,23 @@ pub async fn create(db: &DatabaseConnection, req: CreateOnlineRun) -> StoreResul
         &empty,
     )
     .await?;
+    let d = match req.frame_shape {
+        // Vector observations with frames beside them: `obs_shape` stays `[obs_dim]`.
+        Some(shape) => {
+            let mut dm: dataset::ActiveModel = d.into();
+            dm.frame_shape = Set(Some(serde_json::json!(shape).to_string()));
+            let layout = Layout {
+                obs_dim,
+                act_dim: req.act_dim as usize,
+                qpos_dim: 0,
+                qvel_dim: 0,
+                frame_len: shape.iter().map(|&x| x as usize).product(),
+            };
+            dm.block_steps = Set(layout.block_steps() as i32);
+            dm.update(&txn).await?
+        }
+        None => d,
+    };
     let p = project::ActiveModel {
         name: Set(valid.name.clone()),
         dataset_id: Set(d.id),
@@ -173,6 +207,27 @@ fn validate(segs: &[PushedSegment], layout: &Layout, h: usize) -> StoreResult<()
                 }
             }
         }
+        match (&s.frames, layout.frame_len) {
+            (None, 0) => {}
+            (Some(_), 0) => {
+                return bad(format!(
+                    "segments[{i}].frames: the run has no frame_shape, so its steps carry no frames"
+                ));
+            }
+            (None, _) => return bad(format!("segments[{i}].frames is missing")),
+            (Some(b64), len) => {
+                // base64 length first, so an oversized string is refused before decoding.
+                let want = h * len;
+                if b64.len() != want.div_ceil(3) * 4 {
+                    return bad(format!(
+                        "segments[{i}].frames is {} base64 characters; {h} frames of {len} bytes \
+                         take {}",
+                        b64.len(),
+                        want.div_ceil(3) * 4
+                    ));
+                }
+            }
+        }
         if let Some(r) = &s.rewards {
             if r.len() != h {
                 return bad(format!(
@@ -196,6 +251,7 @@ pub async fn push(
     segs: &[PushedSegment],
 ) -> StoreResult<PushedInfo> {
     let txn = super::begin_write(db).await?;
+    super::lock_project(&txn, p.id).await?;
     // The project as it is now: `num_queries` numbers the new queries.
     let p = &projects::by_id(&txn, p.id).await?;
     let d = datasets::by_id(&txn, p.dataset_id).await?;
@@ -227,45 +283,39 @@ pub async fn push(
             .exec(&txn)
             .await?;
     }
-    let kept = tail.rewards.len();
-    let mut raw = RawDataset {
-        num_steps: kept + segs.len() * h,
-        observations: Observations::Vector {
-            data: tail.observations,
-            dim: layout.obs_dim,
-        },
-        actions: tail.actions,
-        act_dim: layout.act_dim,
-        rewards: tail.rewards,
-        terminals: tail.terminals,
-        timeouts: tail.timeouts,
-        qpos: None,
-        qpos_dim: 0,
-        qvel: None,
-        qvel_dim: 0,
-        warnings: Vec::new(),
-    };
-    let Observations::Vector { data: obs, .. } = &mut raw.observations else {
-        unreachable!("online runs have vector observations")
-    };
-    for s in segs {
+    let mut steps = tail;
+    for (i, s) in segs.iter().enumerate() {
+        if let Some(b64) = &s.frames {
+            let frames = base64::engine::general_purpose::STANDARD
+                .decode(b64)
+                .map_err(|e| StoreError::Invalid(format!("segments[{i}].frames: {e}")))?;
+            if frames.len() != h * layout.frame_len {
+                return Err(StoreError::Invalid(format!(
+                    "segments[{i}].frames holds {} bytes, not {h} frames of {} bytes",
+                    frames.len(),
+                    layout.frame_len
+                )));
+            }
+            steps.frames.extend_from_slice(&frames);
+        }
         for t in 0..h {
-            obs.extend_from_slice(&s.observations[t]);
-            raw.actions.extend_from_slice(&s.actions[t]);
-            raw.rewards.push(s.rewards.as_ref().map_or(0.0, |r| r[t]));
-            raw.terminals.push(false);
+            steps.observations.extend_from_slice(&s.observations[t]);
+            steps.actions.extend_from_slice(&s.actions[t]);
+            steps.rewards.push(s.rewards.as_ref().map_or(0.0, |r| r[t]));
+            steps.terminals.push(false);
             // Each segment ends an episode, so no query spans two of them.
-            raw.timeouts.push(t + 1 == h);
+            steps.timeouts.push(t + 1 == h);
         }
     }
+    let num_steps = steps.rewards.len();
     let mut start = 0;
     let mut index = first_block;
-    while start < raw.num_steps {
-        let end = (start + bs).min(raw.num_steps);
+    while start < num_steps {
+        let end = (start + bs).min(num_steps);
         dataset_block::ActiveModel {
             dataset_id: Set(d.id),
             block_index: Set(index as i32),
-            data: Set(layout.encode(&raw, start..end)),
+            data: Set(layout.encode_steps(&steps, start..end)),
             ..Default::default()
         }
         .insert(&txn)
@@ -407,6 +457,7 @@ pub async fn maybe_retrain(
     user_id: i32,
 ) -> StoreResult<Option<reward_model::Model>> {
     let txn = super::begin_write(db).await?;
+    super::lock_project(&txn, project_id).await?;
     let p = projects::by_id(&txn, project_id).await?;
     let Some(online) = settings(&p) else {
         return Ok(None);

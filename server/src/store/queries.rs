@@ -6,8 +6,8 @@ use super::{StoreError, StoreResult, ph};
 use crate::now_ms;
 use app::wire::{FeedbackType, QueryInfo, SegmentRef};
 use sea_orm::{
-    ActiveModelTrait, ColumnTrait, ConnectionTrait, EntityTrait, QueryFilter, QuerySelect, Set,
-    Statement,
+    ActiveModelTrait, ColumnTrait, ConnectionTrait, DatabaseConnection, EntityTrait, QueryFilter,
+    QuerySelect, Set, Statement,
 };
 
 pub const LEASED: &str = "leased";
@@ -96,6 +96,25 @@ pub async fn count(db: &impl ConnectionTrait, project_id: i32) -> StoreResult<i3
         .await?
         .flatten();
     Ok(last.map_or(0, |o| o + 1))
+}
+
+/// The caller's next query, leased to them, in one write transaction that holds the project's
+/// lock ([`super::lock_project`]); `from` is a cached lower bound for [`first_open`]. Returns the
+/// query and the new lower bound to cache.
+pub async fn lease_next(
+    db: &DatabaseConnection,
+    p: &project::Model,
+    user_id: i32,
+    lease_ms: i64,
+    after: Option<i32>,
+    from: i32,
+) -> StoreResult<(Option<query::Model>, i32)> {
+    let txn = super::begin_write(db).await?;
+    super::lock_project(&txn, p.id).await?;
+    let from = first_open(&txn, p, from).await?;
+    let q = next_for(&txn, p, user_id, lease_ms, after, from).await?;
+    txn.commit().await?;
+    Ok((q, from))
 }
 
 /// The caller's next query, leased to them; `from` is a lower bound from [`first_open`].
@@ -354,7 +373,11 @@ pub async fn set_assignment(
 }
 
 /// Marks the query skipped by the user; it will not be offered to them again.
-pub async fn skip(db: &impl ConnectionTrait, query_id: i32, user_id: i32) -> StoreResult<()> {
+pub async fn skip(db: &DatabaseConnection, q: &query::Model, user_id: i32) -> StoreResult<()> {
     let now = now_ms();
-    set_assignment(db, query_id, user_id, SKIPPED, now, now).await
+    let txn = super::begin_write(db).await?;
+    super::lock_project(&txn, q.project_id).await?;
+    set_assignment(&txn, q.id, user_id, SKIPPED, now, now).await?;
+    txn.commit().await?;
+    Ok(())
 }

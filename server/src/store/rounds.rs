@@ -73,6 +73,7 @@ pub async fn maybe_start(
     user_id: i32,
 ) -> StoreResult<Option<reward_model::Model>> {
     let txn = super::begin_write(db).await?;
+    super::lock_project(&txn, project_id).await?;
     let p = projects::by_id(&txn, project_id).await?;
     let Some((_, settings)) = of(&p) else {
         return Ok(None);
@@ -98,7 +99,7 @@ pub async fn maybe_start(
     }
     let round = runs.first().and_then(|r| r.round).unwrap_or(0) + 1;
     let d = datasets::by_id(&txn, p.dataset_id).await?;
-    let kind = if d.frame_shape.is_some() {
+    let kind = if datasets::image_observations(&d) {
         ModelKind::Cnn
     } else {
         ModelKind::Mlp
@@ -188,6 +189,7 @@ pub async fn append(
     pairs: &[(i64, i64)],
 ) -> StoreResult<usize> {
     let txn = super::begin_write(db).await?;
+    super::lock_project(&txn, project_id).await?;
     let p = projects::by_id(&txn, project_id).await?;
     let (have, _) = ordinary_queries(&txn, &p).await?;
     let room = (i64::from(p.num_queries) - have).max(0) as usize;

@@ -86,8 +86,9 @@ pub fn steps_from_store(d: &dataset::Model, s: blocks::Steps) -> Result<(Steps, 
         .frame_shape
         .as_deref()
         .and_then(|f| serde_json::from_str(f).ok());
+    let image = crate::store::datasets::image_observations(d);
     let obs = match frame_shape.as_deref() {
-        Some([h, w, c]) => Observations::Image {
+        Some([h, w, c]) if image => Observations::Image {
             data: s.frames,
             height: *h,
             width: *w,
@@ -454,6 +455,8 @@ pub fn write_store_dataset(
         .frame_shape
         .as_deref()
         .and_then(|f| serde_json::from_str(f).ok());
+    // Frames shown beside vector observations (online runs) are not part of the dataset file.
+    let frame_shape = frame_shape.filter(|_| datasets::image_observations(d));
     let obs_shape = frame_shape.clone().unwrap_or_else(|| vec![layout.obs_dim]);
     write_new(
         out,

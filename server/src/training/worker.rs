@@ -19,27 +19,34 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 use tokio::sync::Notify;
 
-/// A running run that has not beaten for this long belongs to a dead worker.
-const STALE_MS: i64 = 60_000;
-const HEARTBEAT: Duration = Duration::from_secs(5);
+/// How often a running run's worker beats; a run that has not beaten for the `stale` time
+/// given to [`spawn_worker`] belongs to a dead worker (keep it several beats long).
+const HEARTBEAT: Duration = Duration::from_secs(1);
 const IDLE_POLL: Duration = Duration::from_secs(2);
 
-/// Starts the worker loop on the runtime; `notify` wakes it when a run is queued.
-pub fn spawn_worker(db: DatabaseConnection, notify: Arc<Notify>) -> tokio::task::JoinHandle<()> {
+/// Starts the worker loop on the runtime; `notify` wakes it when a run is queued. Runs whose
+/// worker stopped beating `stale` ago (a crashed process) are failed, on every poll.
+pub fn spawn_worker(
+    db: DatabaseConnection,
+    notify: Arc<Notify>,
+    stale: Duration,
+) -> tokio::task::JoinHandle<()> {
     let id = format!("{}-{}", std::process::id(), crate::now_ms());
+    let stale_ms = stale.as_millis() as i64;
+    let poll = IDLE_POLL.min(stale / 2);
     tokio::spawn(async move {
         loop {
-            if let Err(e) = reward_models::fail_stale(&db, STALE_MS).await {
+            if let Err(e) = reward_models::fail_stale(&db, stale_ms).await {
                 tracing::warn!(error = %e, "could not check for stale training runs");
             }
             match reward_models::claim_next(&db, &id).await {
                 Ok(Some(run)) => execute(&db, run).await,
                 Ok(None) => {
-                    let _ = tokio::time::timeout(IDLE_POLL, notify.notified()).await;
+                    let _ = tokio::time::timeout(poll, notify.notified()).await;
                 }
                 Err(e) => {
                     tracing::warn!(error = %e, "could not claim a training run");
-                    tokio::time::sleep(IDLE_POLL).await;
+                    tokio::time::sleep(poll).await;
                 }
             }
         }
@@ -215,7 +222,7 @@ async fn execute(db: &DatabaseConnection, run: reward_model::Model) {
     let (tx, mut rx) = tokio::sync::mpsc::unbounded_channel();
     let flag = cancel.clone();
     let mut task = tokio::task::spawn_blocking(move || train_blocking(prepared, &flag, tx));
-    let mut beat = tokio::time::interval(HEARTBEAT.min(Duration::from_secs(1)));
+    let mut beat = tokio::time::interval(HEARTBEAT);
     let result = loop {
         tokio::select! {
             res = &mut task => break res,

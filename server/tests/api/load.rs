@@ -58,11 +58,18 @@ async fn loadtest_acknowledged_labels_are_stored_once() {
     assert_eq!(labels.as_array().unwrap().len(), report.labels_stored);
 }
 
-/// The real binary on a fixed port and SQLite file; returns once it listens.
-async fn serve(port: u16, db: &str, dir: &std::path::Path) -> tokio::process::Child {
+/// The real binary on a fixed port and database, with extra environment `env`; returns once
+/// it listens.
+pub(crate) async fn serve(
+    port: u16,
+    db: &str,
+    dir: &std::path::Path,
+    env: &[(&str, &str)],
+) -> tokio::process::Child {
     use tokio::io::{AsyncBufReadExt, BufReader};
     let mut child = tokio::process::Command::new(env!("CARGO_BIN_EXE_unirlhf"))
         .args(["serve", "--addr", &format!("127.0.0.1:{port}")])
+        .envs(env.iter().copied())
         .env("DATABASE_URL", db)
         .env("UNIRLHF_ADMIN_PASSWORD", ADMIN_PASSWORD)
         .env("UNIRLHF_SITE_ROOT", dir.join("site"))
@@ -88,18 +95,23 @@ async fn serve(port: u16, db: &str, dir: &std::path::Path) -> tokio::process::Ch
     child
 }
 
+/// A port nothing listens on now.
+pub(crate) fn free_port() -> u16 {
+    std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port()
+}
+
 #[tokio::test]
 async fn kill_9_during_load_loses_no_acknowledged_label() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("fault.db");
     let db = format!("sqlite://{}?mode=rwc", file.display());
-    let port = std::net::TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port();
+    let port = free_port();
     let url = format!("http://127.0.0.1:{port}");
-    let mut server = serve(port, &db, dir.path()).await;
+    let mut server = serve(port, &db, dir.path(), &[]).await;
     let admin = login(&url, "admin", ADMIN_PASSWORD).await;
     let (s, t) = post(
         &admin,
@@ -120,7 +132,7 @@ async fn kill_9_during_load_loses_no_acknowledged_label() {
     tokio::time::sleep(std::time::Duration::from_millis(2500)).await;
     server.kill().await.unwrap(); // SIGKILL: no shutdown, no flush
     tokio::time::sleep(std::time::Duration::from_millis(300)).await;
-    let _server = serve(port, &db, dir.path()).await;
+    let _server = serve(port, &db, dir.path(), &[]).await;
     let report = load.await.unwrap().unwrap();
     println!("{}", serde_json::to_string(&report).unwrap());
     assert!(report.errors > 0, "the clients saw the outage: {report:?}");

@@ -12,6 +12,7 @@ mod labels;
 mod load;
 mod online;
 mod openapi;
+mod replicas;
 mod simulate;
 mod store;
 mod training;

@@ -226,6 +226,8 @@ async fn online_client_loop_with_simulated_annotators() {
             &token,
             "--timeout",
             "200",
+            // Annotators watch rendered frames; the model learns from the states.
+            "--frames",
         ])
         .stdout(std::process::Stdio::piped())
         .kill_on_drop(true)
@@ -282,4 +284,149 @@ async fn online_client_loop_with_simulated_annotators() {
     // The learned reward tracks the environment's: the client's replay-buffer correlation.
     let r = summary["pearson"].as_f64().unwrap();
     assert!(r > 0.3, "pearson {r}");
+}
+
+/// A frame whose bytes say where they belong: pixel byte `k` of step `t` of segment `seg`.
+fn frame_bytes(seg: usize, h: usize, len: usize) -> Vec<u8> {
+    (0..h * len).map(|k| ((seg * 31 + k) % 251) as u8).collect()
+}
+
+#[tokio::test]
+async fn frames_ride_with_the_states() {
+    use base64::Engine;
+    let b64 = |b: &[u8]| base64::engine::general_purpose::STANDARD.encode(b);
+    let app = spawn(Backend::Sqlite).await.unwrap();
+    let (obs_dim, h, shape) = (3usize, 6usize, [4usize, 5, 3]);
+    let len = shape.iter().product::<usize>();
+    let create = |extra: Value| {
+        let mut body = json!({"name": "frames", "obs_dim": obs_dim, "act_dim": 2,
+            "segment_length": h, "online": {"retrain_every": 50}});
+        body.as_object_mut()
+            .unwrap()
+            .extend(extra.as_object().unwrap().clone());
+        let app = &app;
+        async move { post(&app.admin, app.at("/api/v1/online-runs"), body).await }
+    };
+    for (extra, needle) in [
+        (json!({"frame_shape": [4, 5, 2]}), "channels 1 or 3"),
+        (json!({"frame_shape": [0, 5, 3]}), "1 to 512"),
+        (json!({"render": {"kind": "frames"}}), "needs a frame_shape"),
+    ] {
+        let (s, e) = create(extra).await;
+        assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{e}");
+        assert!(e["error"].as_str().unwrap().contains(needle), "{e}");
+    }
+    let (s, run) = create(json!({"frame_shape": shape})).await;
+    assert_eq!(s, StatusCode::CREATED, "{run}");
+    let pid = run["project_id"].as_i64().unwrap();
+    let did = run["dataset_id"].as_i64().unwrap();
+    let (_, d) = get(&app.admin, app.at(&format!("/api/v1/datasets/{did}"))).await;
+    assert_eq!(d["obs_shape"], json!([obs_dim]), "{d}");
+    assert_eq!(d["frame_shape"], json!(shape), "{d}");
+    assert_eq!(d["render"]["kind"], "frames", "shown by default: {d}");
+
+    let with_frames = |seg: usize| {
+        let mut s = segment(seg, h, obs_dim);
+        s["frames"] = json!(b64(&frame_bytes(seg, h, len)));
+        s
+    };
+    let url = app.at(&format!("/api/v1/online-runs/{pid}/segments"));
+    let mut short = with_frames(1);
+    short["frames"] = json!(b64(&frame_bytes(1, h - 1, len)));
+    let mut garbage = with_frames(1);
+    garbage["frames"] = json!("!".repeat((h * len).div_ceil(3) * 4));
+    for (segs, needle) in [
+        (
+            vec![with_frames(0), segment(1, h, obs_dim)],
+            "segments[1].frames is missing",
+        ),
+        (vec![short], "segments[0].frames is"),
+        (vec![garbage], "segments[0].frames"),
+    ] {
+        let (s, e) = post(&app.admin, url.clone(), json!({ "segments": segs })).await;
+        assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{e}");
+        assert!(e["error"].as_str().unwrap().contains(needle), "{e}");
+    }
+    let (s, r) = post(
+        &app.admin,
+        url.clone(),
+        json!({"segments": (0..4).map(with_frames).collect::<Vec<_>>()}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED, "{r}");
+    assert_eq!(r["queries_added"], 2);
+
+    // The annotator's query shows the frames and the states, step for step.
+    let ann = app.annotator("watcher", &[pid]).await;
+    for _ in 0..2 {
+        let (_, next) = get(&ann, app.at(&format!("/api/v1/projects/{pid}/next"))).await;
+        let q = next["query"]["id"].as_i64().unwrap();
+        let (s, segs) = get(&ann, app.at(&format!("/api/v1/queries/{q}/segments"))).await;
+        assert_eq!(s, StatusCode::OK, "{segs}");
+        for sd in segs["segments"].as_array().unwrap() {
+            let seg = sd["start"].as_u64().unwrap() as usize / h;
+            assert_eq!(sd["frame_shape"], json!(shape));
+            let frames = base64::engine::general_purpose::STANDARD
+                .decode(sd["frames"].as_str().unwrap())
+                .unwrap();
+            assert_eq!(frames, frame_bytes(seg, h, len), "segment {seg}");
+            let obs = f32s(&sd["observations"]);
+            assert_eq!(obs.len(), h * obs_dim);
+            assert_eq!((obs[0], obs[obs_dim + 1]), (seg as f32, 1.0));
+        }
+        let (s, _) = post(
+            &ann,
+            app.at(&format!("/api/v1/queries/{q}/labels")),
+            json!({"label": [1, 0]}),
+        )
+        .await;
+        assert_eq!(s, StatusCode::CREATED);
+    }
+
+    // The reward model learns from the states: an MLP, not the CNN.
+    let (s, e) = post(
+        &app.admin,
+        app.at("/api/v1/reward-models"),
+        json!({"project_id": pid, "kind": "cnn"}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{e}");
+    let (s, m) = post(
+        &app.admin,
+        app.at("/api/v1/reward-models"),
+        json!({"project_id": pid, "kind": "mlp",
+            "settings": {"epochs": 3, "ensemble_size": 1, "mlp": {"hidden": [8]}}}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::ACCEPTED, "{m}");
+    let m = crate::training::wait_for(
+        &app,
+        m["id"].as_i64().unwrap(),
+        &["succeeded", "failed"],
+        Duration::from_secs(60),
+    )
+    .await;
+    assert_eq!(m["status"], "succeeded", "{m}");
+
+    // A run without frames refuses them.
+    let (_, plain) = post(
+        &app.admin,
+        app.at("/api/v1/online-runs"),
+        json!({"name": "plain", "obs_dim": obs_dim, "act_dim": 2, "segment_length": h}),
+    )
+    .await;
+    let (s, e) = post(
+        &app.admin,
+        app.at(&format!(
+            "/api/v1/online-runs/{}/segments",
+            plain["project_id"]
+        )),
+        json!({"segments": [with_frames(0)]}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{e}");
+    assert!(
+        e["error"].as_str().unwrap().contains("no frame_shape"),
+        "{e}"
+    );
 }

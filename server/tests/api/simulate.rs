@@ -1,6 +1,7 @@
 //! `simulate-annotators` against the real server: fresh accounts label a comparative project by
-//! the true return until every query has its overlap, noise flips that share of answers, and
-//! other feedback types are refused with a reason.
+//! the true return until every query has its overlap, noise flips that share of answers, an
+//! evaluative project gets ratings ordered by return, and other feedback types are refused with
+//! a reason.
 
 use crate::helpers::*;
 use reqwest::StatusCode;
@@ -90,9 +91,42 @@ async fn simulated_annotators_label_by_the_true_return() {
         "{wrong} {report:?}"
     );
 
+    // Ratings by return quantile: a higher level never has a lower return, and each level is used.
     let ratings = project(&app, "ratings", "evaluative", 1).await;
-    let e = run(args(ratings, 0.0)).await.unwrap_err();
-    assert!(format!("{e:#}").contains("comparative"), "{e:#}");
+    let report = run(args(ratings, 0.0)).await.unwrap();
+    assert_eq!((report.labels, report.errors), (15, 0), "{report:?}");
+    let (_, labels) = get(
+        &app.admin,
+        app.at(&format!("/api/v1/projects/{ratings}/labels")),
+    )
+    .await;
+    let mut by_level: Vec<(u64, f64)> = Vec::new();
+    for l in labels.as_array().unwrap() {
+        let q = l["query_id"].as_i64().unwrap();
+        let (_, segs) = get(&app.admin, app.at(&format!("/api/v1/queries/{q}/segments"))).await;
+        let ret: f64 = f32s(&segs["segments"][0]["rewards"])
+            .iter()
+            .map(|&r| f64::from(r))
+            .sum();
+        by_level.push((l["label"].as_u64().expect("a level index"), ret));
+    }
+    by_level.sort_by(|a, b| a.1.total_cmp(&b.1));
+    assert!(
+        by_level.windows(2).all(|w| w[0].0 <= w[1].0),
+        "levels follow returns: {by_level:?}"
+    );
+    let used: std::collections::BTreeSet<u64> = by_level.iter().map(|l| l.0).collect();
+    assert!(
+        used.len() >= 2 && used.iter().all(|&l| l < 3),
+        "{by_level:?}"
+    );
+
+    let keys = project(&app, "keys", "keypoint", 1).await;
+    let e = run(args(keys, 0.0)).await.unwrap_err();
+    assert!(
+        format!("{e:#}").contains("comparative and evaluative"),
+        "{e:#}"
+    );
     let mut bad = args(exact, 0.0);
     bad.token = "not-a-token".into();
     let e = run(bad).await.unwrap_err();

@@ -45,9 +45,20 @@ async fn taught_project(app: &TestApp, n: usize) -> i64 {
 }
 
 pub(crate) async fn wait_for(app: &TestApp, id: i64, done: &[&str], limit: Duration) -> Value {
+    wait_for_url(&app.admin, &app.url, id, done, limit).await
+}
+
+/// [`wait_for`] as `client`, on the server at `url`.
+pub(crate) async fn wait_for_url(
+    client: &reqwest::Client,
+    url: &str,
+    id: i64,
+    done: &[&str],
+    limit: Duration,
+) -> Value {
     let start = Instant::now();
     loop {
-        let (s, m) = get(&app.admin, app.at(&format!("/api/v1/reward-models/{id}"))).await;
+        let (s, m) = get(client, format!("{url}/api/v1/reward-models/{id}")).await;
         assert_eq!(s, StatusCode::OK);
         if done.contains(&m["status"].as_str().unwrap()) {
             return m;
