@@ -3,6 +3,7 @@
 
 mod active;
 mod auth;
+mod authz;
 mod crowd;
 mod datasets;
 mod export;
