@@ -81,7 +81,8 @@ pub fn comparative(value: &Value) -> Result<[f64; 2], String> {
         if !x.is_finite() || !(0.0..=1.0).contains(&x) {
             return Err(format!("entry {i} of the label must lie in [0, 1]"));
         }
-        out[i] = x;
+        // `+ 0.0` turns -0 into 0: one encoding per label.
+        out[i] = x + 0.0;
     }
     if (out[0] + out[1] - 1.0).abs() > 1e-6 {
         return Err("the two entries of a comparative label must sum to 1".into());
@@ -108,6 +109,10 @@ pub fn attribute(value: &Value, k: usize) -> Result<Vec<[f64; 2]>, String> {
 
 /// An evaluative rating `0..levels-1`.
 pub fn evaluative(value: &Value, levels: usize) -> Result<u64, String> {
+    if levels == 0 {
+        // "an integer from 0 to 0" would be wrong: nothing is accepted.
+        return Err("the project has no rating levels, so no rating can be stored".into());
+    }
     let r = value.as_u64().ok_or_else(|| {
         format!(
             "a rating is an integer from 0 to {}",
@@ -133,15 +138,19 @@ pub fn keypoints(value: &Value, length: i64) -> Result<Vec<i64>, String> {
     }
     let mut out = Vec::with_capacity(arr.len());
     for v in arr {
+        // An integer beyond i64 (a u64) is still an integer: out of range, not malformed.
+        if !(v.is_i64() || v.is_u64()) {
+            return Err(format!("key point {v} is not an integer step"));
+        }
         let t = v
             .as_i64()
-            .ok_or_else(|| format!("key point {v} is not an integer step"))?;
-        if !(0..length).contains(&t) {
-            return Err(format!(
-                "key point {t} is outside the segment (steps 0 to {})",
-                length - 1
-            ));
-        }
+            .filter(|t| (0..length).contains(t))
+            .ok_or_else(|| {
+                format!(
+                    "key point {v} is outside the segment (steps 0 to {})",
+                    length - 1
+                )
+            })?;
         out.push(t);
     }
     out.sort_unstable();
@@ -197,20 +206,40 @@ pub fn visual(value: &Value, ctx: &LabelContext) -> Result<Vec<VisualBox>, Strin
     let mut out = Vec::with_capacity(arr.len());
     for (i, v) in arr.iter().enumerate() {
         let n = i + 1;
-        let t = v
-            .get("t")
-            .and_then(Value::as_i64)
-            .ok_or_else(|| format!("box {n}: `t` (the frame's step in the segment) is missing"))?;
-        if !(0..ctx.segment_length).contains(&t) {
+        if !v.is_object() {
             return Err(format!(
-                "box {n}: frame {t} is outside the segment (steps 0 to {})",
-                ctx.segment_length - 1
+                "box {n} is not an object {{\"t\": step, \"class\": name, \"box\": [xmin, ymin, xmax, ymax]}}"
             ));
         }
-        let class = v
-            .get("class")
-            .and_then(Value::as_str)
-            .ok_or_else(|| format!("box {n}: `class` is missing"))?;
+        let t = match v.get("t") {
+            None => {
+                return Err(format!(
+                    "box {n}: `t` (the frame's step in the segment) is missing"
+                ));
+            }
+            // A u64 beyond i64 is an integer too, just out of range.
+            Some(t) if !(t.is_i64() || t.is_u64()) => {
+                return Err(format!(
+                    "box {n}: `t` (the frame's step in the segment) must be an integer, not {t}"
+                ));
+            }
+            Some(t) => t,
+        };
+        let t = t
+            .as_i64()
+            .filter(|t| (0..ctx.segment_length).contains(t))
+            .ok_or_else(|| {
+                format!(
+                    "box {n}: frame {t} is outside the segment (steps 0 to {})",
+                    ctx.segment_length - 1
+                )
+            })?;
+        let class = match v.get("class") {
+            None => return Err(format!("box {n}: `class` is missing")),
+            Some(c) => c
+                .as_str()
+                .ok_or_else(|| format!("box {n}: `class` must be a string, not {c}"))?,
+        };
         if !ctx.config.box_classes.iter().any(|c| c == class) {
             return Err(format!(
                 "box {n}: class `{class}` is not one of the project's classes ({})",
@@ -227,7 +256,8 @@ pub fn visual(value: &Value, ctx: &LabelContext) -> Result<Vec<VisualBox>, Strin
             c[j] = x
                 .as_f64()
                 .filter(|x| x.is_finite())
-                .ok_or_else(|| format!("box {n}: coordinate {} is not a number", j + 1))?;
+                .ok_or_else(|| format!("box {n}: coordinate {} is not a number", j + 1))?
+                + 0.0;
         }
         let [xmin, ymin, xmax, ymax] = c;
         let (wf, hf) = (f64::from(w), f64::from(h));
@@ -272,6 +302,9 @@ pub fn arity(feedback: FeedbackType) -> i32 {
         FeedbackType::Evaluative | FeedbackType::Visual | FeedbackType::Keypoint => 1,
     }
 }
+
+#[cfg(test)]
+pub(crate) mod fuzz;
 
 #[cfg(test)]
 mod tests {
@@ -423,6 +456,40 @@ mod tests {
             .unwrap_err()
             .contains("image frames")
         );
+    }
+
+    /// Messages found misleading by `feedback::fuzz`, and negative zero.
+    #[test]
+    fn reasons_say_what_is_wrong() {
+        let cfg = config();
+        let c = ctx(&cfg);
+        let e = |kind, v: Value| normalize(kind, &c, &v).expect_err(&v.to_string());
+        let huge = json!(u64::MAX);
+        assert!(e(FeedbackType::Keypoint, json!([huge])).contains("outside the segment"));
+        let b = |t: Value, class: Value| json!([{"t": t, "class": class, "box": [0, 0, 5, 5]}]);
+        let msg = e(FeedbackType::Visual, b(json!("3"), json!("agent")));
+        assert!(
+            msg.contains("`t`") && msg.contains("must be an integer"),
+            "{msg}"
+        );
+        let msg = e(FeedbackType::Visual, b(huge.clone(), json!("agent")));
+        assert!(msg.contains("outside the segment"), "{msg}");
+        let msg = e(FeedbackType::Visual, b(json!(1), json!(7)));
+        assert!(msg.contains("`class` must be a string"), "{msg}");
+        let msg = e(FeedbackType::Visual, json!([5]));
+        assert!(msg.starts_with("box 1 is not an object"), "{msg}");
+        let none = FeedbackConfig {
+            rating_levels: Vec::new(),
+            ..config()
+        };
+        let msg = evaluative(&json!(0), none.rating_levels.len()).unwrap_err();
+        assert!(msg.contains("no rating levels"), "{msg}");
+        // One encoding per label: -0 is stored as 0.
+        let v = normalize(FeedbackType::Comparative, &c, &json!([-0.0, 1])).unwrap();
+        assert_eq!(v.to_string(), "[0.0,1.0]");
+        let boxes = json!([{"t": 0, "class": "agent", "box": [-0.0, -0.0, 5, 5]}]);
+        let v = normalize(FeedbackType::Visual, &c, &boxes).unwrap();
+        assert_eq!(v[0]["box"].to_string(), "[0.0,0.0,5.0,5.0]");
     }
 
     #[test]

@@ -10,6 +10,8 @@ pub mod dataset;
 pub mod error;
 pub mod export;
 pub mod feedback;
+#[cfg(test)]
+mod fuzzing;
 pub mod loadtest;
 pub mod metrics;
 pub mod reward;

@@ -6,6 +6,8 @@
 //! [`RawDataset`]. So a malformed file is rejected before large reads, and the
 //! two formats produce the same error messages.
 
+#[cfg(test)]
+mod fuzz;
 mod hdf5;
 mod npz;
 #[cfg(test)]

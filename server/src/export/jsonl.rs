@@ -8,6 +8,9 @@
 use crate::store::labels::LabelRow;
 use serde::{Deserialize, Serialize};
 
+#[cfg(test)]
+pub(crate) mod fuzz;
+
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct JsonlLabel {
     pub feedback: String,
@@ -64,19 +67,33 @@ pub fn write(rows: &[LabelRow]) -> String {
     out
 }
 
-/// Parses JSONL text; errors name the (1-based) line.
+/// Parses JSONL text; errors start with `line N: ` (1-based), the column in that line at the
+/// end.
 pub fn parse(text: &str) -> Result<Vec<(usize, JsonlLabel)>, String> {
     let mut out = Vec::new();
-    for (i, line) in text.lines().enumerate() {
-        let line = line.trim();
+    for (i, raw) in text.lines().enumerate() {
+        let line = raw.trim();
         if line.is_empty() {
             continue;
         }
-        let parsed: JsonlLabel =
-            serde_json::from_str(line).map_err(|e| format!("line {}: {e}", i + 1))?;
+        let parsed: JsonlLabel = serde_json::from_str(line)
+            .map_err(|e| line_error(i + 1, raw.len() - raw.trim_start().len(), &e))?;
         out.push((i + 1, parsed));
     }
     Ok(out)
+}
+
+/// `line N: reason (column C)`. serde_json saw only the one line and would say "at line 1
+/// column C" of it, which contradicts line N; its column is in bytes of the trimmed line,
+/// so the `indent` bytes trimmed off are added back.
+fn line_error(n: usize, indent: usize, e: &serde_json::Error) -> String {
+    let text = e.to_string();
+    if e.line() == 0 {
+        return format!("line {n}: {text}");
+    }
+    let position = format!(" at line {} column {}", e.line(), e.column());
+    let reason = text.strip_suffix(&position).unwrap_or(&text);
+    format!("line {n}: {reason} (column {})", e.column() + indent)
 }
 
 /// Parses an RFC 3339 `created_at` into store milliseconds.

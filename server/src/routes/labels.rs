@@ -24,6 +24,9 @@ use axum::http::{HeaderMap, StatusCode};
 use axum::response::{IntoResponse, Response};
 use serde::Deserialize;
 
+#[cfg(test)]
+mod import_fuzz;
+
 /// `POST /api/v1/queries/{id}/labels`: the key may come as `idempotency_key` in the body or as
 /// an `Idempotency-Key` header. 201 when stored now, 200 when it answers a retry.
 #[utoipa::path(
@@ -621,17 +624,40 @@ pub async fn validate_import_text(
     let lines = jsonl::parse(text).map_err(ApiError::Unprocessable)?;
     let d = datasets::by_id(state_db, p.dataset_id).await?;
     let spans = projects::episode_spans(state_db, d.id).await?;
-    let kind = projects::feedback_type(p);
     let config = projects::feedback_config(p);
-    let ctx = feedback::LabelContext {
-        config: &config,
-        segment_length: i64::from(p.segment_length),
-        frame_size: datasets::frame_size(&d),
+    let target = ImportTarget {
+        kind: projects::feedback_type(p),
+        ctx: feedback::LabelContext {
+            config: &config,
+            segment_length: i64::from(p.segment_length),
+            frame_size: datasets::frame_size(&d),
+        },
+        segment_length: p.segment_length,
+        spans: &spans,
     };
+    check_import_lines(&target, lines).map_err(ApiError::Unprocessable)
+}
+
+/// What imported lines are checked against: the project's settings and its dataset's
+/// episodes, loaded once by [`validate_import_text`].
+pub struct ImportTarget<'a> {
+    pub kind: FeedbackType,
+    pub ctx: feedback::LabelContext<'a>,
+    pub segment_length: i32,
+    pub spans: &'a [crate::sampler::EpisodeSpan],
+}
+
+/// Checks parsed JSONL lines (`(line number, line)`, from [`jsonl::parse`]) against the
+/// project, without touching the store; the first bad line's error starts with `line N: `.
+pub fn check_import_lines(
+    target: &ImportTarget,
+    lines: Vec<(usize, jsonl::JsonlLabel)>,
+) -> Result<Vec<ImportItem>, String> {
+    let kind = target.kind;
     let arity = feedback::arity(kind);
     let mut items = Vec::with_capacity(lines.len());
     for (n, line) in lines {
-        let err = |m: String| ApiError::Unprocessable(format!("line {n}: {m}"));
+        let err = |m: String| format!("line {n}: {m}");
         if line.feedback != kind.as_str() {
             return Err(err(format!(
                 "feedback `{}` does not match the project's `{}`",
@@ -639,10 +665,10 @@ pub async fn validate_import_text(
                 kind.as_str()
             )));
         }
-        if line.length != p.segment_length {
+        if line.length != target.segment_length {
             return Err(err(format!(
                 "length {} differs from the project's segment length {}",
-                line.length, p.segment_length
+                line.length, target.segment_length
             )));
         }
         let start_1 = match (arity, line.start_1) {
@@ -657,14 +683,21 @@ pub async fn validate_import_text(
             _ => None,
         };
         for s in std::iter::once(line.start_0).chain(start_1) {
-            if !segment_fits(&spans, s, i64::from(line.length)) {
+            if !segment_fits(target.spans, s, i64::from(line.length)) {
                 return Err(err(format!(
                     "segment at {s} of length {} does not lie inside one episode",
                     line.length
                 )));
             }
         }
-        let value = feedback::normalize(kind, &ctx, &line.label).map_err(err)?;
+        let value = feedback::normalize(kind, &target.ctx, &line.label).map_err(err)?;
+        // The store creates unknown annotators; a name it would refuse is this line's
+        // error, not a line-less failure of the whole import. (Every stored name passed
+        // this check, so known annotators are never refused here.)
+        if let Some(name) = &line.annotator {
+            crate::store::users::UserName::parse(name)
+                .map_err(|e| err(format!("annotator `{name}`: {e}")))?;
+        }
         let created_at = line.created_at.as_deref().and_then(jsonl::parse_time);
         items.push(ImportItem {
             start_0: line.start_0,

@@ -3,12 +3,12 @@
 //! read and the JSONL import.
 
 use super::entities::{label, project, query, user};
-use super::{StoreError, StoreResult, queries};
+use super::{StoreError, StoreResult, ph, queries};
 use crate::{now_ms, rfc3339};
 use app::wire::{FeedbackType, LabelInfo};
 use sea_orm::{
     ActiveModelTrait, ColumnTrait, ConnectionTrait, DatabaseConnection, DatabaseTransaction,
-    EntityTrait, QueryFilter, QueryOrder, Set,
+    EntityTrait, QueryFilter, QueryOrder, Set, Statement,
 };
 
 /// A validated idempotency key: 1-128 visible ASCII characters.
@@ -84,27 +84,29 @@ async fn insert_in(
     enforce_overlap: bool,
 ) -> StoreResult<(label::Model, bool)> {
     let value_text = value.to_string();
+    // The caller's label of this query and the one under their idempotency key, in one read.
+    let mut mine = sea_orm::Condition::any().add(label::Column::QueryId.eq(q.id));
     if let Some(key) = key {
-        let by_key = label::Entity::find()
-            .filter(label::Column::UserId.eq(user_id))
-            .filter(label::Column::IdempotencyKey.eq(key.0.as_str()))
-            .one(txn)
-            .await?;
-        if let Some(l) = by_key {
-            if l.query_id != q.id {
-                return Err(StoreError::Conflict(
-                    "this idempotency key was used for another query".into(),
-                ));
-            }
-            return Ok((l, false));
-        }
+        mine = mine.add(label::Column::IdempotencyKey.eq(key.0.as_str()));
     }
-    let mine = label::Entity::find()
-        .filter(label::Column::QueryId.eq(q.id))
+    let found = label::Entity::find()
         .filter(label::Column::UserId.eq(user_id))
-        .one(txn)
+        .filter(mine)
+        .all(txn)
         .await?;
-    if let Some(l) = mine {
+    if let Some(key) = key
+        && let Some(l) = found
+            .iter()
+            .find(|l| l.idempotency_key.as_deref() == Some(key.0.as_str()))
+    {
+        if l.query_id != q.id {
+            return Err(StoreError::Conflict(
+                "this idempotency key was used for another query".into(),
+            ));
+        }
+        return Ok((l.clone(), false));
+    }
+    if let Some(l) = found.into_iter().find(|l| l.query_id == q.id) {
         let same = serde_json::from_str::<serde_json::Value>(&l.value)
             .ok()
             .as_ref()
@@ -116,14 +118,22 @@ async fn insert_in(
             "you have already labelled this query".into(),
         ));
     }
-    // Gold queries are answered by everyone: no overlap limit.
-    if enforce_overlap && !super::gold::is_gold(txn, q.id).await? {
-        let count = label::Entity::find()
-            .filter(label::Column::QueryId.eq(q.id))
-            .all(txn)
-            .await?
-            .len();
-        if count >= p.overlap as usize {
+    if enforce_overlap {
+        // Gold queries are answered by everyone: no overlap limit.
+        let backend = txn.get_database_backend();
+        let sql = format!(
+            "SELECT (SELECT COUNT(*) FROM gold_answers g WHERE g.query_id = {p}) AS gold, \
+             (SELECT COUNT(*) FROM labels l WHERE l.query_id = {p}) AS n",
+            p = ph(backend, 1)
+        );
+        let row = txn
+            .query_one_raw(Statement::from_sql_and_values(backend, sql, [q.id.into()]))
+            .await?;
+        let (gold, n) = match row {
+            Some(r) => (r.try_get::<i64>("", "gold")?, r.try_get::<i64>("", "n")?),
+            None => (0, 0),
+        };
+        if gold == 0 && n >= i64::from(p.overlap) {
             return Err(StoreError::Conflict(
                 "this query already has all the labels it needs".into(),
             ));
@@ -141,6 +151,7 @@ async fn insert_in(
     }
     .insert(txn)
     .await?;
+    count_label(txn, p.id, q.id, 1).await?;
     queries::set_assignment(
         txn,
         q.id,
@@ -151,6 +162,53 @@ async fn insert_in(
     )
     .await?;
     Ok((l, true))
+}
+
+/// Keeps the project's counters (`label_count`, `complete_count`) for a label of query `q`
+/// that is stored now: called right after inserting it (`delta` 1) or right before deleting it
+/// (`delta` -1), so the query's label count includes it. The query is complete while that
+/// count is at least `overlap`, so it changes completeness exactly when it equals `overlap`.
+async fn count_label(
+    txn: &DatabaseTransaction,
+    project_id: i32,
+    query_id: i32,
+    delta: i64,
+) -> StoreResult<()> {
+    let backend = txn.get_database_backend();
+    let sql = format!(
+        "UPDATE projects SET label_count = label_count + {p1}, complete_count = complete_count + \
+         CASE WHEN (SELECT COUNT(*) FROM labels l WHERE l.query_id = {p2}) = overlap \
+         THEN {p1} ELSE 0 END WHERE id = {p3}",
+        p1 = ph(backend, 1),
+        p2 = ph(backend, 2),
+        p3 = ph(backend, 3),
+    );
+    txn.execute_raw(Statement::from_sql_and_values(
+        backend,
+        sql,
+        [delta.into(), query_id.into(), project_id.into()],
+    ))
+    .await?;
+    Ok(())
+}
+
+/// Recounts a project's complete queries (after its `overlap` changed).
+pub async fn recount_complete(db: &impl ConnectionTrait, project_id: i32) -> StoreResult<()> {
+    let backend = db.get_database_backend();
+    let sql = format!(
+        "UPDATE projects SET complete_count = (SELECT COUNT(*) FROM queries q \
+         WHERE q.project_id = projects.id \
+         AND (SELECT COUNT(*) FROM labels l WHERE l.query_id = q.id) >= projects.overlap) \
+         WHERE id = {}",
+        ph(backend, 1)
+    );
+    db.execute_raw(Statement::from_sql_and_values(
+        backend,
+        sql,
+        [project_id.into()],
+    ))
+    .await?;
+    Ok(())
 }
 
 /// How long after giving a label its annotator may withdraw it ("undo" of an instant answer).
@@ -177,6 +235,7 @@ pub async fn withdraw(
             "a label can be withdrawn only in the 10 minutes after it was given".into(),
         ));
     }
+    count_label(&txn, l.project_id, l.query_id, -1).await?;
     label::Entity::delete_by_id(l.id).exec(&txn).await?;
     queries::set_assignment(
         &txn,

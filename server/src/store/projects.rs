@@ -11,7 +11,7 @@ use app::wire::{
 };
 use sea_orm::{
     ActiveModelTrait, ColumnTrait, ConnectionTrait, DatabaseConnection, EntityTrait,
-    PaginatorTrait, QueryFilter, QueryOrder, Set, Statement,
+    PaginatorTrait, QueryFilter, QueryOrder, QuerySelect, Set, Statement,
 };
 
 /// A project request whose fields were checked.
@@ -174,15 +174,21 @@ pub async fn update(
             m.feedback_config = Set(serde_json::to_string(&cfg).map_err(|e| bad(e.to_string()))?);
         }
     }
-    m.update(db).await.map_err(|e| {
+    let overlap_changed = patch.overlap.is_some_and(|o| o != p0.overlap);
+    let updated = m.update(db).await.map_err(|e| {
         if super::is_unique_violation(&e) {
             StoreError::Conflict(format!(
                 "another project already has this name (was `{name}`)"
             ))
         } else {
-            e.into()
+            StoreError::from(e)
         }
-    })
+    })?;
+    if overlap_changed {
+        super::labels::recount_complete(db, id).await?;
+        return by_id(db, id).await;
+    }
+    Ok(updated)
 }
 
 /// A due date as given (RFC 3339, `""` for none) as Unix milliseconds.
@@ -539,33 +545,21 @@ pub async fn progress(
     user_id: i32,
 ) -> StoreResult<ProjectProgress> {
     let total_queries = i64::from(super::queries::count(db, p.id).await?);
-    let total_labels = label::Entity::find()
-        .filter(label::Column::ProjectId.eq(p.id))
-        .count(db)
-        .await? as i64;
     let labelled_by_me = label::Entity::find()
-        .filter(label::Column::ProjectId.eq(p.id))
         .filter(label::Column::UserId.eq(user_id))
+        .filter(label::Column::ProjectId.eq(p.id))
         .count(db)
         .await? as i64;
-    let backend = db.get_database_backend();
-    let sql = format!(
-        "SELECT COUNT(*) AS n FROM (SELECT query_id FROM labels WHERE project_id = {} \
-         GROUP BY query_id HAVING COUNT(*) >= {}) AS done",
-        ph(backend, 1),
-        ph(backend, 2)
-    );
-    let row = db
-        .query_one_raw(Statement::from_sql_and_values(
-            backend,
-            sql,
-            [p.id.into(), p.overlap.into()],
-        ))
-        .await?;
-    let complete_queries = match row {
-        Some(r) => r.try_get::<i64>("", "n")?,
-        None => 0,
-    };
+    // The counters as they are now (`p` may be older than the caller's label), not a count
+    // over every label of the project on every `next`.
+    let (total_labels, complete_queries): (i64, i64) = project::Entity::find_by_id(p.id)
+        .select_only()
+        .column(project::Column::LabelCount)
+        .column(project::Column::CompleteCount)
+        .into_tuple()
+        .one(db)
+        .await?
+        .unwrap_or((p.label_count, p.complete_count));
     Ok(ProjectProgress {
         total_queries,
         labelled_by_me,

@@ -6,8 +6,8 @@ use super::{StoreError, StoreResult, ph};
 use crate::now_ms;
 use app::wire::{FeedbackType, QueryInfo, SegmentRef};
 use sea_orm::{
-    ActiveModelTrait, ColumnTrait, ConnectionTrait, DatabaseConnection, EntityTrait, QueryFilter,
-    QuerySelect, Set, Statement,
+    ColumnTrait, ConnectionTrait, DatabaseConnection, EntityTrait, QueryFilter, QuerySelect, Set,
+    Statement,
 };
 
 pub const LEASED: &str = "leased";
@@ -334,7 +334,9 @@ pub async fn in_project(
         .ok_or_else(|| StoreError::Invalid(format!("{what}: query {id} is not in this project")))
 }
 
-/// Inserts or updates the (query, user) assignment row.
+/// Inserts or updates the (query, user) assignment row, in one statement (an upsert on the
+/// unique `(query_id, user_id)` index): it runs under the project's lock on every `next` and
+/// label.
 pub async fn set_assignment(
     db: &impl ConnectionTrait,
     query_id: i32,
@@ -343,32 +345,22 @@ pub async fn set_assignment(
     leased_at: i64,
     expires_at: i64,
 ) -> StoreResult<()> {
-    let existing = assignment::Entity::find()
-        .filter(assignment::Column::QueryId.eq(query_id))
-        .filter(assignment::Column::UserId.eq(user_id))
-        .one(db)
-        .await?;
-    match existing {
-        Some(a) => {
-            let mut a: assignment::ActiveModel = a.into();
-            a.status = Set(status.to_owned());
-            a.leased_at = Set(leased_at);
-            a.expires_at = Set(expires_at);
-            a.update(db).await?;
-        }
-        None => {
-            assignment::ActiveModel {
-                query_id: Set(query_id),
-                user_id: Set(user_id),
-                status: Set(status.to_owned()),
-                leased_at: Set(leased_at),
-                expires_at: Set(expires_at),
-                ..Default::default()
-            }
-            .insert(db)
-            .await?;
-        }
-    }
+    use assignment::Column as C;
+    assignment::Entity::insert(assignment::ActiveModel {
+        query_id: Set(query_id),
+        user_id: Set(user_id),
+        status: Set(status.to_owned()),
+        leased_at: Set(leased_at),
+        expires_at: Set(expires_at),
+        ..Default::default()
+    })
+    .on_conflict(
+        sea_orm::sea_query::OnConflict::columns([C::QueryId, C::UserId])
+            .update_columns([C::Status, C::LeasedAt, C::ExpiresAt])
+            .to_owned(),
+    )
+    .exec_without_returning(db)
+    .await?;
     Ok(())
 }
 

@@ -494,3 +494,129 @@ async fn expired_leases_return_abandoned_queries() {
     .await;
     assert_eq!(s, StatusCode::CONFLICT, "{e}");
 }
+
+/// The project's counters (`progress.total_labels`, `complete_queries`) are kept by each label,
+/// withdrawal, import and overlap change; they must equal a count of the stored labels.
+#[tokio::test]
+async fn progress_counters_follow_labels_withdrawals_imports_and_overlap() {
+    let app = spawn(Backend::Sqlite).await.unwrap();
+    let (s, p) = post(
+        &app.admin,
+        app.at("/api/v1/projects"),
+        serde_json::json!({"name": "counted", "dataset_id": 1, "segment_length": 20,
+            "num_queries": 6, "overlap": 2}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED, "{p}");
+    let pid = p["id"].as_i64().unwrap();
+    // What the labels say, counted from the export.
+    let truth = || async {
+        let (_, labels) = get(
+            &app.admin,
+            app.at(&format!("/api/v1/projects/{pid}/labels")),
+        )
+        .await;
+        let (_, p) = get(&app.admin, app.at(&format!("/api/v1/projects/{pid}"))).await;
+        let mut per: std::collections::HashMap<i64, i64> = Default::default();
+        for l in labels.as_array().unwrap() {
+            *per.entry(l["query_id"].as_i64().unwrap()).or_default() += 1;
+        }
+        let overlap = p["overlap"].as_i64().unwrap();
+        let counted = (
+            labels.as_array().unwrap().len() as i64,
+            per.values().filter(|&&n| n >= overlap).count() as i64,
+        );
+        let kept = (
+            p["progress"]["total_labels"].as_i64().unwrap(),
+            p["progress"]["complete_queries"].as_i64().unwrap(),
+        );
+        (kept, counted)
+    };
+    let ann: Vec<reqwest::Client> = two_annotators(&app, pid).await;
+    let mut given = Vec::new();
+    for (i, a) in ann.iter().enumerate() {
+        for _ in 0..3 {
+            let (_, n) = get(a, app.at(&format!("/api/v1/projects/{pid}/next"))).await;
+            let q = n["query"]["id"].as_i64().unwrap();
+            let (s, l) = post(
+                a,
+                app.at(&format!("/api/v1/queries/{q}/labels")),
+                serde_json::json!({"label": [1, 0], "idempotency_key": format!("k{i}-{q}")}),
+            )
+            .await;
+            assert_eq!(s, StatusCode::CREATED, "{l}");
+            // A retry changes nothing.
+            let (s, _) = post(
+                a,
+                app.at(&format!("/api/v1/queries/{q}/labels")),
+                serde_json::json!({"label": [1, 0], "idempotency_key": format!("k{i}-{q}")}),
+            )
+            .await;
+            assert_eq!(s, StatusCode::OK);
+            given.push((i, l["id"].as_i64().unwrap()));
+        }
+    }
+    let (kept, counted) = truth().await;
+    assert_eq!(kept, counted);
+    assert_eq!(kept, (6, 3), "three queries with both labels");
+
+    // Withdrawing one label makes its query incomplete again.
+    let (who, lid) = given[0];
+    let r = ann[who]
+        .delete(app.at(&format!("/api/v1/labels/{lid}")))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::NO_CONTENT);
+    let (kept, counted) = truth().await;
+    assert_eq!((kept, counted), ((5, 2), (5, 2)));
+
+    // An overlap of 1 completes every labelled query (3); back to 2 restores the count.
+    for (overlap, want) in [(1, (5, 3)), (2, (5, 2))] {
+        let r = app
+            .admin
+            .patch(app.at(&format!("/api/v1/projects/{pid}")))
+            .json(&serde_json::json!({"overlap": overlap}))
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(r.status(), StatusCode::OK);
+        let (kept, counted) = truth().await;
+        assert_eq!((kept, counted), (want, want), "overlap {overlap}");
+    }
+
+    // Imported labels count too (a line for a labelled query by a new annotator).
+    let (_, labels) = get(
+        &app.admin,
+        app.at(&format!("/api/v1/projects/{pid}/labels")),
+    )
+    .await;
+    let one = &labels[0];
+    let (_, q) = get(
+        &app.admin,
+        app.at(&format!("/api/v1/queries/{}", one["query_id"])),
+    )
+    .await;
+    let line = serde_json::json!({"feedback": "comparative", "annotator": "imported",
+        "start_0": q["segments"][0]["start"], "start_1": q["segments"][1]["start"],
+        "length": 20, "label": [0, 1]});
+    let r = app
+        .admin
+        .post(app.at(&format!("/api/v1/projects/{pid}/labels/import")))
+        .body(format!("{line}\n"))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::OK, "{}", r.text().await.unwrap());
+    let (kept, counted) = truth().await;
+    assert_eq!(kept, counted);
+    assert_eq!(kept.0, 6);
+}
+
+/// Two annotators of project `pid`.
+async fn two_annotators(app: &TestApp, pid: i64) -> Vec<reqwest::Client> {
+    vec![
+        app.annotator("count-a", &[pid]).await,
+        app.annotator("count-b", &[pid]).await,
+    ]
+}

@@ -1,5 +1,5 @@
-//! Store-level checks on both backends: migrations run up, down and up again, and the app
-//! starts on the result with the demo project.
+//! Store-level checks on both backends: migrations run up, down and up again, the app starts
+//! on the result with the demo project, and the label counters are backfilled from the labels.
 
 use crate::both_backends;
 use crate::helpers::*;
@@ -31,6 +31,20 @@ async fn migrations_round_trip(backend: Backend) {
         assert_eq!(h["x-frame-options"], "DENY", "{path}");
         assert_eq!(h["referrer-policy"], "same-origin", "{path}");
     }
+    // Two labels, so that the last migration's backfill has something to count.
+    let pid = app.demo_project().await["id"].as_i64().unwrap();
+    let ann = app.annotator("counted", &[pid]).await;
+    for _ in 0..2 {
+        let (_, n) = get(&ann, app.at(&format!("/api/v1/projects/{pid}/next"))).await;
+        let q = n["query"]["id"].as_i64().unwrap();
+        let (s, _) = post(
+            &ann,
+            app.at(&format!("/api/v1/queries/{q}/labels")),
+            serde_json::json!({"label": [1, 0]}),
+        )
+        .await;
+        assert_eq!(s, StatusCode::CREATED);
+    }
     // A store that is one migration behind is not ready.
     let db = server::store::connect(&app.db_url).await.unwrap();
     Migrator::down(&db, Some(1)).await.unwrap();
@@ -44,6 +58,9 @@ async fn migrations_round_trip(backend: Backend) {
     Migrator::up(&db, None).await.unwrap();
     let demo = app.demo_project().await;
     assert_eq!(demo["progress"]["total_queries"], 100);
+    // The label counters were counted from the labels when their columns came back.
+    assert_eq!(demo["progress"]["total_labels"], 2, "{demo}");
+    assert_eq!(demo["progress"]["complete_queries"], 2, "{demo}");
     assert!(app.db_url.starts_with(match backend {
         Backend::Sqlite => "sqlite:",
         Backend::Postgres => "postgres:",

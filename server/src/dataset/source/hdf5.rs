@@ -30,11 +30,16 @@ pub fn read_hdf5(path: &Path) -> Result<RawDataset, ImportError> {
             source,
         })?
         .len();
-    let file = File::open(path).map_err(|e| ImportError::Corrupt {
-        path: path.to_path_buf(),
-        format: "HDF5",
-        reason: e.to_string(),
-    })?;
+    // Read-only and nobody else's: no `flock` (libhdf5 1.10 takes one by default, and a
+    // conflicting one fails the open with EAGAIN instead of reading).
+    let file = File::with_options()
+        .with_fapl(|p| p.file_locking(false))
+        .open(path)
+        .map_err(|e| ImportError::Corrupt {
+            path: path.to_path_buf(),
+            format: "HDF5",
+            reason: e.to_string(),
+        })?;
     let mut backend = Hdf5Backend {
         path,
         file,
