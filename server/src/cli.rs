@@ -58,6 +58,10 @@ enum Command {
     /// N simulated annotators against a server for a bounded time: latency per route,
     /// throughput, and a check that every acknowledged label is stored exactly once.
     Loadtest(crate::loadtest::LoadArgs),
+    /// Internal: read a dataset file and write it to stdout for the server, which reads HDF5
+    /// uploads in a child process (`dataset::isolated`).
+    #[command(hide = true)]
+    ReadDataset { file: PathBuf },
 }
 
 #[derive(Subcommand)]
@@ -117,8 +121,12 @@ struct LabelsImport {
 }
 
 pub fn main() -> ExitCode {
-    crate::telemetry::init();
     let cli = Cli::parse();
+    if let Command::ReadDataset { file } = &cli.command {
+        // Before logging starts: stdout is the pipe to the server.
+        return ExitCode::from(crate::dataset::isolated::serve_child(file) as u8);
+    }
+    crate::telemetry::init();
     let runtime = match tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         .build()
@@ -202,6 +210,8 @@ async fn run(cli: Cli) -> anyhow::Result<()> {
                             env,
                             source,
                             render: None,
+                            // A crash reading the file ends this command alone.
+                            reader: None,
                         },
                     )
                     .await
@@ -264,6 +274,7 @@ async fn run(cli: Cli) -> anyhow::Result<()> {
                 | Command::Bench(_)
                 | Command::Openapi
                 | Command::Loadtest(_)
+                | Command::ReadDataset { .. }
                 | Command::SimulateAnnotators(_) => {
                     unreachable!("handled above")
                 }

@@ -29,6 +29,9 @@ pub struct Settings {
     /// A running training run whose worker has not beaten for this long is failed (its
     /// process died); at least 3 s, as workers beat every second.
     pub training_stale: Duration,
+    /// The `unirlhf` binary that reads HDF5 uploads in a child process (libhdf5 can crash on
+    /// malformed files); `None` reads them in this process. This binary by default.
+    pub dataset_reader: Option<PathBuf>,
 }
 
 pub const DEFAULT_DATABASE_URL: &str = "sqlite://unirlhf.db?mode=rwc";
@@ -49,6 +52,9 @@ impl Settings {
             max_upload_bytes: 2 << 30,
             training_worker: true,
             training_stale: Duration::from_secs(60),
+            dataset_reader: std::env::current_exe()
+                .ok()
+                .filter(|p| p.file_stem().is_some_and(|s| s == "unirlhf")),
         }
     }
 

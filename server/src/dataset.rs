@@ -4,6 +4,7 @@
 pub mod blocks;
 pub mod demo;
 pub mod import;
+pub mod isolated;
 pub mod relabel;
 pub mod segment;
 pub mod source;

@@ -28,6 +28,8 @@ pub struct ImportRequest {
     /// Shown as the dataset's source (the uploaded or given file name).
     pub source: String,
     pub render: Option<RenderHint>,
+    /// Read HDF5 in a child process running this `unirlhf` binary ([`super::isolated`]).
+    pub reader: Option<PathBuf>,
 }
 
 /// The player's default view of a dataset: images when it has them; the side view of a planar
@@ -122,7 +124,12 @@ pub async fn import_file(
         .into());
     }
     let path = req.path.clone();
-    let raw = tokio::task::spawn_blocking(move || source::read_dataset(&path)).await??;
+    let reader = req.reader.clone();
+    let raw = tokio::task::spawn_blocking(move || match reader {
+        Some(exe) => super::isolated::read_dataset(&exe, &path),
+        None => source::read_dataset(&path),
+    })
+    .await??;
     for w in &raw.warnings {
         tracing::warn!(dataset = name.as_str(), "{w}");
     }

@@ -129,6 +129,9 @@ pub enum ImportError {
     },
     #[error("{}: dataset is empty (`observations` has 0 steps)", .path.display())]
     NoSteps { path: PathBuf },
+    /// What the reader in a child process (`dataset::isolated`) said; it starts with the path.
+    #[error("{0}")]
+    Reported(String),
     /// The key exists but its data cannot be used: unreadable, inconsistent
     /// sizes, or stored where this importer deliberately does not look.
     #[error("{}: key `{key}`: {reason}", .path.display())]
@@ -544,14 +547,15 @@ fn alloc_vec<T>(path: &Path, key: &str, len: usize) -> Result<Vec<T>, ImportErro
     Ok(v)
 }
 
-enum Format {
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Format {
     Hdf5,
     Npz,
 }
 
 const HDF5_SIGNATURE: &[u8; 8] = b"\x89HDF\r\n\x1a\n";
 
-fn sniff_format(path: &Path) -> Result<Format, ImportError> {
+pub(crate) fn sniff_format(path: &Path) -> Result<Format, ImportError> {
     let io_err = |source| ImportError::Io {
         path: path.to_path_buf(),
         source,

@@ -128,11 +128,21 @@ pub async fn create_dataset(
             name,
             domain,
             env,
-            source: file_name,
+            source: file_name.clone(),
             render,
+            reader: state.settings.dataset_reader.clone(),
         },
     )
-    .await?;
+    .await
+    .map_err(|e| match e {
+        // The reader names the upload's temporary file; the uploader knows its own name.
+        ImportFileError::Read(e) => ApiError::Unprocessable(e.to_string().replacen(
+            &tmp.path().display().to_string(),
+            &file_name,
+            1,
+        )),
+        e => e.into(),
+    })?;
     Ok((StatusCode::CREATED, Json(datasets::info(&model))))
 }
 

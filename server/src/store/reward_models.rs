@@ -247,15 +247,21 @@ pub async fn finish_without_model(
     Ok(())
 }
 
-/// Stores the artifact and marks the run succeeded, in one transaction.
-pub async fn succeed(
+/// Stores a run's model with its `succeeded` status and, for an active round's run, its chosen
+/// pairs (`(project, pairs)`) as queries, all in one transaction; returns how many were added.
+pub async fn succeed_with_round(
     db: &DatabaseConnection,
     id: i32,
     config: &str,
     weights: Vec<u8>,
     report: &RewardReport,
-) -> StoreResult<()> {
+    round: Option<(i32, &[(i64, i64)])>,
+) -> StoreResult<usize> {
     let txn = super::begin_write(db).await?;
+    let added = match round {
+        Some((project_id, pairs)) => super::rounds::append_in(&txn, project_id, pairs).await?,
+        None => 0,
+    };
     reward_artifact::ActiveModel {
         model_id: Set(id),
         config: Set(config.to_owned()),
@@ -272,7 +278,7 @@ pub async fn succeed(
         .exec(&txn)
         .await?;
     txn.commit().await?;
-    Ok(())
+    Ok(added)
 }
 
 pub async fn artifact(db: &impl ConnectionTrait, id: i32) -> StoreResult<reward_artifact::Model> {

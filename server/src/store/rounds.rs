@@ -189,12 +189,25 @@ pub async fn append(
     pairs: &[(i64, i64)],
 ) -> StoreResult<usize> {
     let txn = super::begin_write(db).await?;
-    super::lock_project(&txn, project_id).await?;
-    let p = projects::by_id(&txn, project_id).await?;
-    let (have, _) = ordinary_queries(&txn, &p).await?;
+    let added = append_in(&txn, project_id, pairs).await?;
+    txn.commit().await?;
+    Ok(added)
+}
+
+/// [`append`] inside the caller's write transaction (a round's run stores its model and its
+/// queries together, so no request sees the round done but its queries missing and starts
+/// another).
+pub async fn append_in(
+    txn: &sea_orm::DatabaseTransaction,
+    project_id: i32,
+    pairs: &[(i64, i64)],
+) -> StoreResult<usize> {
+    super::lock_project(txn, project_id).await?;
+    let p = projects::by_id(txn, project_id).await?;
+    let (have, _) = ordinary_queries(txn, &p).await?;
     let room = (i64::from(p.num_queries) - have).max(0) as usize;
-    let mut existing = existing_pairs(&txn, p.id).await?;
-    let mut ordinal = super::queries::count(&txn, p.id).await?;
+    let mut existing = existing_pairs(txn, p.id).await?;
+    let mut ordinal = super::queries::count(txn, p.id).await?;
     let now = now_ms();
     let mut rows = Vec::new();
     for &(a, b) in pairs {
@@ -215,9 +228,8 @@ pub async fn append(
     }
     let added = rows.len();
     if added > 0 {
-        query::Entity::insert_many(rows).exec(&txn).await?;
+        query::Entity::insert_many(rows).exec(txn).await?;
     }
-    txn.commit().await?;
     Ok(added)
 }
 

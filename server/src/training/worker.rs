@@ -245,16 +245,20 @@ async fn execute(db: &DatabaseConnection, run: reward_model::Model) {
     let end = match result {
         Ok(Ok(out)) => {
             let selected = out.selected;
-            let end = reward_models::succeed(db, id, &out.config, out.weights, &out.report).await;
-            if end.is_ok() && !selected.is_empty() {
-                match rounds::append(db, run.project_id, &selected).await {
-                    Ok(n) => tracing::info!(run = id, added = n, "active round added queries"),
-                    Err(e) => {
-                        tracing::warn!(run = id, error = %e, "could not add a round's queries")
-                    }
-                }
+            let round = (!selected.is_empty()).then_some((run.project_id, selected.as_slice()));
+            let end = reward_models::succeed_with_round(
+                db,
+                id,
+                &out.config,
+                out.weights,
+                &out.report,
+                round,
+            )
+            .await;
+            if let (Ok(n), Some(_)) = (&end, round) {
+                tracing::info!(run = id, added = n, "active round added queries");
             }
-            end
+            end.map(|_| ())
         }
         Ok(Err(RewardError::Cancelled)) => {
             reward_models::finish_without_model(db, id, reward_models::CANCELLED, None).await

@@ -184,3 +184,39 @@ fn cli_import_names_the_file_and_key() {
     assert!(text.contains("20 steps, 2 episodes"), "{text}");
     let _ = Value::Null;
 }
+
+/// HDF5 files that crash libhdf5 (found by the fuzz tests) are read in a child process: each
+/// upload is a clear 422 naming the file, and the server goes on serving.
+#[tokio::test]
+async fn hdf5_files_that_crash_libhdf5_are_refused_not_fatal() {
+    let app = spawn(Backend::Sqlite).await.unwrap();
+    let corpus =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/dataset/source/hdf5_crashes");
+    let mut files: Vec<_> = std::fs::read_dir(&corpus)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "h5"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 4, "{files:?}");
+    for f in &files {
+        let (s, body) = upload(&app, f, "crasher").await;
+        let name = f.file_name().unwrap().to_string_lossy().to_string();
+        println!("{name}: {s} {body}");
+        assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{name}: {body}");
+        let e = body["error"].as_str().unwrap();
+        assert!(
+            e.starts_with(&format!("{name}: ")),
+            "named by its upload: {e}"
+        );
+        assert!(e.contains("HDF5"), "{name}: {e}");
+    }
+    // Still serving, and a sound file still imports through the child.
+    let good = app.dir.path().join("after.hdf5");
+    write_h5(&good, &[20, 20], "");
+    let (s, d) = upload(&app, &good, "after the crashes").await;
+    assert_eq!(s, StatusCode::CREATED, "{d}");
+    assert_eq!(d["num_steps"], 40);
+    let (_, list) = get(&app.admin, app.at("/api/v1/datasets")).await;
+    assert_eq!(list.as_array().unwrap().len(), 2, "demo + the sound file");
+}

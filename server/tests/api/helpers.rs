@@ -80,6 +80,8 @@ pub async fn spawn_with(backend: Backend, tweak: impl FnOnce(&mut Settings)) -> 
     settings.addr = "127.0.0.1:0".parse().unwrap();
     settings.admin_password = Some(ADMIN_PASSWORD.into());
     settings.site_root = dir.path().join("site");
+    // HDF5 uploads are read by the real binary in a child process, as in production.
+    settings.dataset_reader = Some(env!("CARGO_BIN_EXE_unirlhf").into());
     tweak(&mut settings);
     let app = Application::build(settings).await.expect("build app");
     let url = format!("http://{}", app.addr());

@@ -23,8 +23,9 @@
 //! (with semantic defects for the validation in `assemble`), damage confined to the raw
 //! data bytes (values libhdf5 hands back unchecked), and garbage behind the signature from
 //! a fixed seed. Byte damage anywhere is fuzzed for NPZ only; the HDF5 files that crashed
-//! are kept in `hdf5_crashes/` with an ignored test, [`hdf5_crash_corpus`], for the day
-//! the reader runs in its own process or libhdf5 is fixed.
+//! are kept in `hdf5_crashes/`: the server reads HDF5 uploads in a child process
+//! (`dataset::isolated`), and `tests/api/datasets.rs` uploads each of them; the ignored test
+//! [`hdf5_crash_corpus`] tells when a libhdf5 no longer crashes on them.
 
 use super::*;
 use proptest::prelude::*;
@@ -1260,8 +1261,8 @@ fn read_file_from_env() {
 
 /// Reads each crash file in a child process and expects it to exit normally.
 #[test]
-#[ignore = "libhdf5 1.10.8 crashes on these files; for a reader isolated in its own process \
-            or a fixed libhdf5"]
+#[ignore = "libhdf5 1.10.8 crashes on these files (the server reads HDF5 in a child process); \
+            passes once libhdf5 is fixed"]
 fn hdf5_crash_corpus() {
     let exe = std::env::current_exe().expect("test binary");
     let mut crashed = Vec::new();

@@ -1,0 +1,260 @@
+//! Reading HDF5 uploads in a child process. libhdf5 (C) is not memory-safe on malformed files:
+//! the fuzz tests crashed it with SIGSEGV, SIGBUS and stack-smashing aborts on files a few
+//! flipped bytes away from valid ones (`source/hdf5_crashes/`). In the server's own process
+//! one such upload would take every annotator's session down with it, so the server runs
+//! `unirlhf read-dataset FILE` and reads the validated arrays back over a pipe; a crash there
+//! is a clear 422 about the file. NPZ is read by Rust code and stays in process.
+//!
+//! The pipe carries one JSON header line ([`Header`]) and then the arrays, little-endian, in
+//! the header's order: observations (`f32` or `u8`), actions, rewards, terminals and timeouts
+//! (`u8`), qpos, qvel.
+
+use super::source::{self, ImportError};
+use super::{Observations, RawDataset};
+use serde::{Deserialize, Serialize};
+use std::io::{self, BufRead, BufReader, Read, Write};
+use std::path::Path;
+
+#[derive(Serialize, Deserialize)]
+struct Header {
+    num_steps: usize,
+    /// `[dim]` for vectors, `[height, width, channels]` for images.
+    obs_shape: Vec<usize>,
+    act_dim: usize,
+    qpos_dim: Option<usize>,
+    qvel_dim: Option<usize>,
+    warnings: Vec<String>,
+}
+
+/// Writes `raw` in the pipe format.
+pub fn encode(raw: &RawDataset, w: &mut impl Write) -> io::Result<()> {
+    let obs_shape = match &raw.observations {
+        Observations::Vector { dim, .. } => vec![*dim],
+        Observations::Image {
+            height,
+            width,
+            channels,
+            ..
+        } => vec![*height, *width, *channels],
+    };
+    let header = Header {
+        num_steps: raw.num_steps,
+        obs_shape,
+        act_dim: raw.act_dim,
+        qpos_dim: raw.qpos.as_ref().map(|_| raw.qpos_dim),
+        qvel_dim: raw.qvel.as_ref().map(|_| raw.qvel_dim),
+        warnings: raw.warnings.clone(),
+    };
+    serde_json::to_writer(&mut *w, &header)?;
+    w.write_all(b"\n")?;
+    let floats = |w: &mut dyn Write, v: &[f32]| -> io::Result<()> {
+        // Chunked, so a 1M-step dataset does not need a second copy as bytes.
+        for chunk in v.chunks(1 << 16) {
+            let bytes: Vec<u8> = chunk.iter().flat_map(|x| x.to_le_bytes()).collect();
+            w.write_all(&bytes)?;
+        }
+        Ok(())
+    };
+    match &raw.observations {
+        Observations::Vector { data, .. } => floats(w, data)?,
+        Observations::Image { data, .. } => w.write_all(data)?,
+    }
+    floats(w, &raw.actions)?;
+    floats(w, &raw.rewards)?;
+    let flags: Vec<u8> = raw.terminals.iter().map(|&b| u8::from(b)).collect();
+    w.write_all(&flags)?;
+    let flags: Vec<u8> = raw.timeouts.iter().map(|&b| u8::from(b)).collect();
+    w.write_all(&flags)?;
+    for q in [&raw.qpos, &raw.qvel].into_iter().flatten() {
+        floats(w, q)?;
+    }
+    w.flush()
+}
+
+/// The arrays after the header, read in order.
+struct Arrays<R: BufRead>(R);
+
+impl<R: BufRead> Arrays<R> {
+    fn bytes(&mut self, len: usize) -> Result<Vec<u8>, String> {
+        let mut v = vec![0u8; len];
+        self.0
+            .read_exact(&mut v)
+            .map_err(|e| format!("short data: {e}"))?;
+        Ok(v)
+    }
+
+    fn floats(&mut self, len: usize) -> Result<Vec<f32>, String> {
+        Ok(self
+            .bytes(4 * len)?
+            .chunks_exact(4)
+            .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+            .collect())
+    }
+}
+
+/// Reads what [`encode`] wrote.
+pub fn decode(r: &mut impl Read) -> Result<RawDataset, String> {
+    let mut r = BufReader::with_capacity(1 << 20, r);
+    let mut line = String::new();
+    r.read_line(&mut line).map_err(|e| e.to_string())?;
+    let h: Header = serde_json::from_str(&line).map_err(|e| format!("bad header: {e}"))?;
+    let n = h.num_steps;
+    let mut a = Arrays(r);
+    let observations = match h.obs_shape[..] {
+        [dim] => Observations::Vector {
+            data: a.floats(n * dim)?,
+            dim,
+        },
+        [height, width, channels] => Observations::Image {
+            data: a.bytes(n * height * width * channels)?,
+            height,
+            width,
+            channels,
+        },
+        _ => return Err(format!("bad observation shape {:?}", h.obs_shape)),
+    };
+    let actions = a.floats(n * h.act_dim)?;
+    let rewards = a.floats(n)?;
+    let terminals = a.bytes(n)?.into_iter().map(|b| b != 0).collect();
+    let timeouts = a.bytes(n)?.into_iter().map(|b| b != 0).collect();
+    let qpos = h.qpos_dim.map(|d| a.floats(n * d)).transpose()?;
+    let qvel = h.qvel_dim.map(|d| a.floats(n * d)).transpose()?;
+    let mut rest = [0u8; 1];
+    if a.0.read(&mut rest).map_err(|e| e.to_string())? != 0 {
+        return Err("more data than the header announced".into());
+    }
+    Ok(RawDataset {
+        num_steps: n,
+        observations,
+        actions,
+        act_dim: h.act_dim,
+        rewards,
+        terminals,
+        timeouts,
+        qpos,
+        qpos_dim: h.qpos_dim.unwrap_or(0),
+        qvel,
+        qvel_dim: h.qvel_dim.unwrap_or(0),
+        warnings: h.warnings,
+    })
+}
+
+/// The child's side (`unirlhf read-dataset FILE`): the dataset on stdout, or the reader's
+/// message on stderr and exit status 2.
+pub fn serve_child(path: &Path) -> i32 {
+    match source::read_dataset(path) {
+        Ok(raw) => {
+            let stdout = io::stdout();
+            let mut out = io::BufWriter::with_capacity(1 << 20, stdout.lock());
+            match encode(&raw, &mut out) {
+                Ok(()) => 0,
+                Err(e) => {
+                    eprintln!("{}: cannot write the dataset: {e}", path.display());
+                    1
+                }
+            }
+        }
+        Err(e) => {
+            eprintln!("{e}");
+            2
+        }
+    }
+}
+
+/// Reads a dataset file, HDF5 in a child process running `reader` (the `unirlhf` binary).
+pub fn read_dataset(reader: &Path, path: &Path) -> Result<RawDataset, ImportError> {
+    if source::sniff_format(path)? != source::Format::Hdf5 {
+        return source::read_dataset(path);
+    }
+    let corrupt = |reason: String| ImportError::Corrupt {
+        path: path.to_path_buf(),
+        format: "HDF5",
+        reason,
+    };
+    let mut child = std::process::Command::new(reader)
+        .arg("read-dataset")
+        .arg(path)
+        .stdin(std::process::Stdio::null())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .map_err(|e| ImportError::Io {
+            path: reader.to_path_buf(),
+            source: e,
+        })?;
+    let mut stderr = child.stderr.take();
+    // Drained on its own thread, so a chatty child cannot block on a full pipe.
+    let errors = std::thread::spawn(move || {
+        let mut s = String::new();
+        if let Some(e) = stderr.as_mut() {
+            let _ = e.read_to_string(&mut s);
+        }
+        s
+    });
+    let decoded = child.stdout.take().map(|mut out| decode(&mut out));
+    let status = child.wait().map_err(|e| ImportError::Io {
+        path: reader.to_path_buf(),
+        source: e,
+    })?;
+    let message = errors.join().unwrap_or_default();
+    match (status.code(), decoded) {
+        (Some(0), Some(Ok(raw))) => Ok(raw),
+        (Some(0), Some(Err(e))) => Err(corrupt(format!("the reader's output: {e}"))),
+        (Some(2), _) if !message.trim().is_empty() => {
+            Err(ImportError::Reported(message.trim().to_owned()))
+        }
+        _ => {
+            use std::os::unix::process::ExitStatusExt;
+            let how = match status.signal() {
+                Some(s) => format!("signal {s}"),
+                None => format!("{status}"),
+            };
+            Err(corrupt(format!(
+                "libhdf5 crashed reading it ({how}); the file is malformed"
+            )))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_pipe_format_round_trips_vectors_and_images() {
+        for image in [false, true] {
+            let n = 5;
+            let observations = if image {
+                Observations::Image {
+                    data: (0..n * 12).map(|i| i as u8).collect(),
+                    height: 2,
+                    width: 2,
+                    channels: 3,
+                }
+            } else {
+                Observations::Vector {
+                    data: (0..n * 3).map(|i| i as f32 * 0.25).collect(),
+                    dim: 3,
+                }
+            };
+            let raw = RawDataset {
+                num_steps: n,
+                observations,
+                actions: (0..n * 2).map(|i| -(i as f32)).collect(),
+                act_dim: 2,
+                rewards: (0..n).map(|i| i as f32).collect(),
+                terminals: (0..n).map(|i| i == 4).collect(),
+                timeouts: (0..n).map(|i| i == 2).collect(),
+                qpos: Some((0..n * 2).map(|i| i as f32 + 0.5).collect()),
+                qpos_dim: 2,
+                qvel: None,
+                qvel_dim: 0,
+                warnings: vec!["no timeouts".into()],
+            };
+            let mut buf = Vec::new();
+            encode(&raw, &mut buf).unwrap();
+            assert_eq!(decode(&mut buf.as_slice()).unwrap(), raw);
+            assert!(decode(&mut &buf[..buf.len() - 1]).is_err(), "a cut pipe");
+        }
+    }
+}
