@@ -65,6 +65,14 @@ pub enum FeedbackType {
 }
 
 impl FeedbackType {
+    pub const ALL: [FeedbackType; 5] = [
+        FeedbackType::Comparative,
+        FeedbackType::Attribute,
+        FeedbackType::Evaluative,
+        FeedbackType::Visual,
+        FeedbackType::Keypoint,
+    ];
+
     pub fn as_str(self) -> &'static str {
         match self {
             FeedbackType::Comparative => "comparative",
@@ -76,14 +84,7 @@ impl FeedbackType {
     }
 
     pub fn parse(s: &str) -> Option<Self> {
-        match s {
-            "comparative" => Some(FeedbackType::Comparative),
-            "attribute" => Some(FeedbackType::Attribute),
-            "evaluative" => Some(FeedbackType::Evaluative),
-            "visual" => Some(FeedbackType::Visual),
-            "keypoint" => Some(FeedbackType::Keypoint),
-            _ => None,
-        }
+        Self::ALL.into_iter().find(|k| k.as_str() == s)
     }
 }
 

@@ -8,13 +8,7 @@ use super::*;
 use app::wire::AttributeDef;
 use proptest::prelude::*;
 
-const KINDS: [FeedbackType; 5] = [
-    FeedbackType::Comparative,
-    FeedbackType::Attribute,
-    FeedbackType::Evaluative,
-    FeedbackType::Visual,
-    FeedbackType::Keypoint,
-];
+const KINDS: [FeedbackType; 5] = FeedbackType::ALL;
 
 /// Keys the decoders look at, so that random objects reach the deeper checks.
 const KEYS: [&str; 6] = ["t", "class", "box", "label", "", "x"];

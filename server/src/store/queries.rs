@@ -46,10 +46,11 @@ pub fn info(q: &query::Model, p: &project::Model) -> QueryInfo {
     }
 }
 
-/// The caller's next query: the one they already hold under an unexpired lease, else the first
-/// (by ordinal) they have not labelled or skipped that still lacks labels once the active leases
-/// of others are counted. The lease is taken (or renewed) here. Callers serialize this per
-/// process (see `AppState::assign_lock`).
+/// The SQL condition that query `q` is an ordinary one: neither gold nor an expert example
+/// (those never come up as crowd queries).
+pub(crate) const ORDINARY: &str = "NOT EXISTS (SELECT 1 FROM gold_answers g WHERE g.query_id = q.id) \
+     AND NOT EXISTS (SELECT 1 FROM expert_examples e WHERE e.query_id = q.id)";
+
 /// The smallest ordinal at or after `from` of an ordinary query still short of the overlap in
 /// labels (one past the last when there is none). Every query `next` may offer lies at or after
 /// it, so callers cache it per project and pass it back: the search then starts where the
@@ -62,8 +63,7 @@ pub async fn first_open(
     let backend = db.get_database_backend();
     let sql = format!(
         "SELECT q.ordinal AS ordinal FROM queries q WHERE q.project_id = {p1} AND q.ordinal >= {p2} \
-         AND NOT EXISTS (SELECT 1 FROM gold_answers g WHERE g.query_id = q.id) \
-         AND NOT EXISTS (SELECT 1 FROM expert_examples e WHERE e.query_id = q.id) \
+         AND {ORDINARY} \
          AND (SELECT COUNT(*) FROM labels l WHERE l.query_id = q.id) < {p3} \
          ORDER BY q.ordinal LIMIT 1",
         p1 = ph(backend, 1),
@@ -117,7 +117,10 @@ pub async fn lease_next(
     Ok((q, from))
 }
 
-/// The caller's next query, leased to them; `from` is a lower bound from [`first_open`].
+/// The caller's next query: the one they already hold under an unexpired lease, else the first
+/// (by ordinal) they have not labelled or skipped that still lacks labels once the active leases
+/// of others are counted. The lease is taken (or renewed) here; callers serialize this (see
+/// [`lease_next`]). `from` is a lower bound from [`first_open`].
 pub async fn next_for(
     db: &impl ConnectionTrait,
     p: &project::Model,
@@ -242,8 +245,7 @@ async fn fresh(
     let backend = db.get_database_backend();
     let sql = format!(
         "SELECT q.id AS id FROM queries q WHERE q.project_id = {p1} AND q.ordinal >= {p5} \
-         AND NOT EXISTS (SELECT 1 FROM gold_answers g WHERE g.query_id = q.id) \
-         AND NOT EXISTS (SELECT 1 FROM expert_examples e WHERE e.query_id = q.id) \
+         AND {ORDINARY} \
          AND NOT EXISTS (SELECT 1 FROM assignments a WHERE a.query_id = q.id AND a.user_id = {p2} \
              AND (a.status <> '{LEASED}' OR a.expires_at > {p3})) \
          AND (SELECT COUNT(*) FROM labels l WHERE l.query_id = q.id) \
@@ -291,8 +293,7 @@ pub async fn next_unvetted(
     let backend = db.get_database_backend();
     let sql = format!(
         "SELECT q.id AS id FROM queries q WHERE q.project_id = {p1} AND q.ordinal > {p2} \
-         AND NOT EXISTS (SELECT 1 FROM gold_answers g WHERE g.query_id = q.id) \
-         AND NOT EXISTS (SELECT 1 FROM expert_examples e WHERE e.query_id = q.id) \
+         AND {ORDINARY} \
          ORDER BY q.ordinal LIMIT 1",
         p1 = ph(backend, 1),
         p2 = ph(backend, 2)

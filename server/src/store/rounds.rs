@@ -47,8 +47,8 @@ async fn ordinary_queries(
            COALESCE(SUM(CASE WHEN (SELECT COUNT(*) FROM labels l WHERE l.query_id = q.id) < {p2} \
              THEN 1 ELSE 0 END), 0) AS open \
          FROM queries q WHERE q.project_id = {p1} \
-         AND NOT EXISTS (SELECT 1 FROM gold_answers g WHERE g.query_id = q.id) \
-         AND NOT EXISTS (SELECT 1 FROM expert_examples e WHERE e.query_id = q.id)",
+         AND {ORDINARY}",
+        ORDINARY = super::queries::ORDINARY,
         p1 = ph(backend, 1),
         p2 = ph(backend, 2),
     );

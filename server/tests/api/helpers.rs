@@ -120,6 +120,21 @@ impl TestApp {
         format!("{}{}", self.url, path)
     }
 
+    /// As annotator `c`: fetches project `pid`'s next query and answers it with `label`
+    /// (which must be stored: 201); returns the query's id.
+    pub async fn label_next(&self, c: &reqwest::Client, pid: i64, label: Value) -> i64 {
+        let (_, n) = get(c, self.at(&format!("/api/v1/projects/{pid}/next"))).await;
+        let q = n["query"]["id"].as_i64().unwrap();
+        let (s, l) = post(
+            c,
+            self.at(&format!("/api/v1/queries/{q}/labels")),
+            json!({ "label": label }),
+        )
+        .await;
+        assert_eq!(s, StatusCode::CREATED, "{l}");
+        q
+    }
+
     /// Creates an annotator (member of the given projects) and returns a logged-in client.
     pub async fn annotator(&self, name: &str, projects: &[i64]) -> reqwest::Client {
         let r = self

@@ -178,15 +178,7 @@ async fn pushes_append_across_blocks_and_pair_newest_first() {
     let (_, next) = get(&ann, app.at(&format!("/api/v1/projects/{pid}/next"))).await;
     assert!(next["query"].is_object(), "two older pairs remain: {next}");
     for _ in 0..2 {
-        let (_, n) = get(&ann, app.at(&format!("/api/v1/projects/{pid}/next"))).await;
-        let q = n["query"]["id"].as_i64().unwrap();
-        let (s, _) = post(
-            &ann,
-            app.at(&format!("/api/v1/queries/{q}/labels")),
-            json!({"label": [1, 0]}),
-        )
-        .await;
-        assert_eq!(s, StatusCode::CREATED);
+        app.label_next(&ann, pid, json!([1, 0])).await;
     }
     let (_, idle) = get(&ann, app.at(&format!("/api/v1/projects/{pid}/next"))).await;
     assert_eq!(

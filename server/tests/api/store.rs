@@ -35,15 +35,7 @@ async fn migrations_round_trip(backend: Backend) {
     let pid = app.demo_project().await["id"].as_i64().unwrap();
     let ann = app.annotator("counted", &[pid]).await;
     for _ in 0..2 {
-        let (_, n) = get(&ann, app.at(&format!("/api/v1/projects/{pid}/next"))).await;
-        let q = n["query"]["id"].as_i64().unwrap();
-        let (s, _) = post(
-            &ann,
-            app.at(&format!("/api/v1/queries/{q}/labels")),
-            serde_json::json!({"label": [1, 0]}),
-        )
-        .await;
-        assert_eq!(s, StatusCode::CREATED);
+        app.label_next(&ann, pid, serde_json::json!([1, 0])).await;
     }
     // A store that is one migration behind is not ready.
     let db = server::store::connect(&app.db_url).await.unwrap();
@@ -81,15 +73,7 @@ async fn metrics_count_requests_labels_and_runs() {
     let r = ann.get(app.at("/metrics")).send().await.unwrap();
     assert_eq!(r.status(), StatusCode::FORBIDDEN);
     for _ in 0..3 {
-        let (_, next) = get(&ann, app.at("/api/v1/projects/1/next")).await;
-        let q = next["query"]["id"].as_i64().unwrap();
-        let (s, _) = post(
-            &ann,
-            app.at(&format!("/api/v1/queries/{q}/labels")),
-            serde_json::json!({"label": [1, 0]}),
-        )
-        .await;
-        assert_eq!(s, StatusCode::CREATED);
+        app.label_next(&ann, 1, serde_json::json!([1, 0])).await;
     }
     let r = app.admin.get(app.at("/metrics")).send().await.unwrap();
     assert_eq!(r.status(), StatusCode::OK);

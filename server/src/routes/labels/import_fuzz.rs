@@ -14,13 +14,7 @@ use app::wire::FeedbackConfig;
 use proptest::prelude::*;
 use serde_json::Value;
 
-const KINDS: [FeedbackType; 5] = [
-    FeedbackType::Comparative,
-    FeedbackType::Attribute,
-    FeedbackType::Evaluative,
-    FeedbackType::Visual,
-    FeedbackType::Keypoint,
-];
+const KINDS: [FeedbackType; 5] = FeedbackType::ALL;
 
 #[derive(Clone, Debug)]
 struct Project {
