@@ -54,14 +54,14 @@ impl FromRequestParts<AppState> for CurrentUser {
                 .strip_prefix("Bearer ")
                 .ok_or(ApiError::Unauthorized)?
                 .trim();
-            let user = store::users::user_for_api_token(&state.db, &token::hash(token))
+            let user = store::users::user_for_api_token(&state.hot.reads(), &token::hash(token))
                 .await?
                 .ok_or(ApiError::Unauthorized)?;
             return CurrentUser::from_model(user);
         }
         if let Some(token) = cookie_value(&parts.headers, SESSION_COOKIE)
             && let Some(user) =
-                store::users::user_for_session(&state.db, &token::hash(token)).await?
+                store::users::user_for_session(&state.hot.reads(), &token::hash(token)).await?
         {
             return CurrentUser::from_model(user);
         }

@@ -33,6 +33,7 @@ impl Application {
             store::bootstrap::ensure_demo(&db).await?;
         }
         startup.release().await?;
+        let hot = store::Hot::new(db.clone(), &settings.database_url)?;
         let leptos = LeptosOptions::builder()
             .output_name("unirlhf")
             .site_root(settings.site_root.to_string_lossy().to_string())
@@ -45,6 +46,7 @@ impl Application {
         }
         let state = AppState {
             db,
+            hot,
             settings: Arc::new(settings),
             leptos,
             assign_lock: Arc::new(tokio::sync::Mutex::new(())),

@@ -9,6 +9,8 @@ use std::sync::Arc;
 #[derive(Clone)]
 pub struct AppState {
     pub db: DatabaseConnection,
+    /// What the annotators' requests run on (on a SQLite file, synchronous connections).
+    pub hot: crate::store::Hot,
     pub settings: Arc<Settings>,
     pub leptos: LeptosOptions,
     /// Serializes query assignment within this process: on SQLite a transaction cannot hold a

@@ -7,6 +7,7 @@ pub mod entities;
 pub mod examples;
 pub mod gold;
 pub mod labels;
+pub mod lite;
 pub mod online;
 pub mod people;
 pub mod projects;
@@ -19,7 +20,11 @@ pub mod users;
 
 use migrations::{Migrator, MigratorTrait};
 use sea_orm::sqlx::sqlite::{SqliteJournalMode, SqliteSynchronous};
-use sea_orm::{ConnectOptions, Database, DatabaseConnection, DbBackend, DbErr};
+use sea_orm::{
+    ConnectOptions, ConnectionTrait, Database, DatabaseConnection, DatabaseTransaction, DbBackend,
+    DbErr, ExecResult, QueryResult, Statement,
+};
+use std::sync::Arc;
 use std::time::Duration;
 
 #[derive(Debug, thiserror::Error)]
@@ -72,6 +77,102 @@ pub async fn begin_write(db: &DatabaseConnection) -> Result<sea_orm::DatabaseTra
     .await
 }
 
+/// The database as the annotators' hot path uses it (who is calling, the project and query, the
+/// lease, the label): the sqlx pool, and beside it on a SQLite file the synchronous connections
+/// of [`lite`], which run the same statements without sqlx's per-statement thread hand-offs.
+#[derive(Clone, Debug)]
+pub struct Hot {
+    pool: DatabaseConnection,
+    lite: Option<Arc<lite::Lite>>,
+}
+
+impl Hot {
+    /// `url` is the one `pool` was opened with; open it after migrating.
+    pub fn new(pool: DatabaseConnection, url: &str) -> Result<Hot, DbErr> {
+        let lite = match lite::file_of(url) {
+            Some(file) if pool.get_database_backend() == DbBackend::Sqlite => {
+                Some(Arc::new(lite::Lite::open(&file)?))
+            }
+            _ => None,
+        };
+        Ok(Hot { pool, lite })
+    }
+
+    /// A connection for reads outside a transaction.
+    pub fn reads(&self) -> Reads<'_> {
+        match &self.lite {
+            Some(l) => Reads::Lite(l.reader()),
+            None => Reads::Pool(&self.pool),
+        }
+    }
+
+    /// [`begin_write`] on whichever connections this uses.
+    pub async fn begin_write(&self) -> Result<Txn<'_>, DbErr> {
+        Ok(match &self.lite {
+            Some(l) => Txn::Lite(l.begin_write().await?),
+            None => Txn::Pool(begin_write(&self.pool).await?),
+        })
+    }
+}
+
+/// See [`Hot::reads`].
+pub enum Reads<'a> {
+    Pool(&'a DatabaseConnection),
+    Lite(&'a lite::Conn),
+}
+
+/// See [`Hot::begin_write`]; rolls back when dropped uncommitted.
+pub enum Txn<'a> {
+    Pool(DatabaseTransaction),
+    Lite(lite::LiteTxn<'a>),
+}
+
+impl Txn<'_> {
+    pub async fn commit(self) -> Result<(), DbErr> {
+        match self {
+            Txn::Pool(t) => t.commit().await,
+            Txn::Lite(t) => t.commit(),
+        }
+    }
+
+    pub async fn rollback(self) -> Result<(), DbErr> {
+        match self {
+            Txn::Pool(t) => t.rollback().await,
+            Txn::Lite(t) => t.rollback(),
+        }
+    }
+}
+
+/// `ConnectionTrait` for an enum of connections, by handing each call to the one it holds.
+macro_rules! delegate_connection {
+    ($ty:ident, $($variant:ident),+) => {
+        #[async_trait::async_trait]
+        impl ConnectionTrait for $ty<'_> {
+            fn get_database_backend(&self) -> DbBackend {
+                match self { $($ty::$variant(c) => c.get_database_backend()),+ }
+            }
+
+            async fn execute_raw(&self, stmt: Statement) -> Result<ExecResult, DbErr> {
+                match self { $($ty::$variant(c) => c.execute_raw(stmt).await),+ }
+            }
+
+            async fn execute_unprepared(&self, sql: &str) -> Result<ExecResult, DbErr> {
+                match self { $($ty::$variant(c) => c.execute_unprepared(sql).await),+ }
+            }
+
+            async fn query_one_raw(&self, stmt: Statement) -> Result<Option<QueryResult>, DbErr> {
+                match self { $($ty::$variant(c) => c.query_one_raw(stmt).await),+ }
+            }
+
+            async fn query_all_raw(&self, stmt: Statement) -> Result<Vec<QueryResult>, DbErr> {
+                match self { $($ty::$variant(c) => c.query_all_raw(stmt).await),+ }
+            }
+        }
+    };
+}
+delegate_connection!(Reads, Pool, Lite);
+delegate_connection!(Txn, Pool, Lite);
+
 /// Advisory-lock namespace of the project locks and the startup lock ("unir").
 const LOCK_NS: i32 = 0x756e_6972;
 
@@ -87,7 +188,6 @@ pub struct StartupLock(Option<DatabaseConnection>);
 
 impl StartupLock {
     pub async fn acquire(url: &str) -> Result<Self, DbErr> {
-        use sea_orm::ConnectionTrait;
         if !url.starts_with("postgres") {
             return Ok(StartupLock(None));
         }
@@ -103,7 +203,6 @@ impl StartupLock {
     }
 
     pub async fn release(self) -> Result<(), DbErr> {
-        use sea_orm::ConnectionTrait;
         if let Some(conn) = self.0 {
             conn.execute_unprepared(&format!("SELECT pg_advisory_unlock({LOCK_NS}, -1)"))
                 .await?;
@@ -118,11 +217,7 @@ impl StartupLock {
 /// the project, so replicas never lease one query past its overlap or number two new queries
 /// alike. SQLite has one server process, whose `AppState::assign_lock` and `BEGIN IMMEDIATE`
 /// already do it.
-pub async fn lock_project(
-    txn: &sea_orm::DatabaseTransaction,
-    project_id: i32,
-) -> Result<(), DbErr> {
-    use sea_orm::{ConnectionTrait, Statement};
+pub async fn lock_project(txn: &impl ConnectionTrait, project_id: i32) -> Result<(), DbErr> {
     if txn.get_database_backend() == DbBackend::Postgres {
         txn.execute_raw(Statement::from_sql_and_values(
             DbBackend::Postgres,
@@ -144,8 +239,9 @@ pub(crate) fn ph(backend: DbBackend, n: usize) -> String {
 
 /// True when a database error is a unique-constraint violation (a concurrent duplicate).
 pub(crate) fn is_unique_violation(e: &DbErr) -> bool {
+    use sea_orm::RuntimeErr::Internal;
     matches!(
         e.sql_err(),
         Some(sea_orm::SqlErr::UniqueConstraintViolation(_))
-    )
+    ) || matches!(e, DbErr::Exec(Internal(m)) | DbErr::Query(Internal(m)) if m.starts_with(lite::UNIQUE))
 }

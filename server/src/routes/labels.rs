@@ -59,7 +59,7 @@ pub async fn create_label(
     ApiJson(req): ApiJson<LabelRequest>,
 ) -> ApiResult<(StatusCode, Json<LabelInfo>)> {
     let (q, p) = accessible_query(&state, &user, id).await?;
-    let d = datasets::by_id(&state.db, p.dataset_id).await?;
+    let d = datasets::by_id(&state.hot.reads(), p.dataset_id).await?;
     let config = projects::feedback_config(&p);
     let ctx = feedback::LabelContext::for_query(&config, &q, &d);
     let value = feedback::normalize(projects::feedback_type(&p), &ctx, &req.label)
@@ -77,7 +77,7 @@ pub async fn create_label(
         .map_err(ApiError::Unprocessable)?;
     let (label, created) = {
         let _guard = state.assign_lock.lock().await;
-        labels::submit(&state.db, &p, &q, user.id, &value, key.as_ref()).await?
+        labels::submit(&state.hot, &p, &q, user.id, &value, key.as_ref()).await?
     };
     if created {
         state.metrics.labels_stored.inc();

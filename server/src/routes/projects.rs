@@ -19,11 +19,12 @@ pub(super) async fn accessible(
     user: &CurrentUser,
     id: i32,
 ) -> ApiResult<project::Model> {
-    let p = projects::by_id(&state.db, id).await?;
+    let reads = state.hot.reads();
+    let p = projects::by_id(&reads, id).await?;
     if user.is_admin() {
         return Ok(p);
     }
-    if p.archived || !projects::is_member(&state.db, id, user.id).await? {
+    if p.archived || !projects::is_member(&reads, id, user.id).await? {
         return Err(ApiError::Forbidden(
             "you are not a member of this project".into(),
         ));

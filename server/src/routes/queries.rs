@@ -20,7 +20,7 @@ pub(super) async fn accessible_query(
     user: &CurrentUser,
     id: i32,
 ) -> ApiResult<(query::Model, project::Model)> {
-    let q = queries::by_id(&state.db, id).await?;
+    let q = queries::by_id(&state.hot.reads(), id).await?;
     let p = accessible(state, user, q.project_id).await?;
     Ok((q, p))
 }
@@ -59,13 +59,13 @@ pub async fn get_next_query(
 ) -> ApiResult<Json<NextQuery>> {
     let p = accessible(&state, &user, id).await?;
     let lease_ms = state.settings.lease_ttl.as_millis() as i64;
-    let paused = gold::is_paused(&state.db, &p, user.id).await?;
+    let paused = gold::is_paused(&state.hot.reads(), &p, user.id).await?;
     let next = if paused {
         None
     } else {
         let _guard = state.assign_lock.lock().await;
         let (next, from) = queries::lease_next(
-            &state.db,
+            &state.hot,
             &p,
             user.id,
             lease_ms,
@@ -76,7 +76,7 @@ pub async fn get_next_query(
         state.set_open_from(p.id, Some(from));
         next
     };
-    let progress = projects::progress(&state.db, &p, user.id).await?;
+    let progress = projects::progress(&state.hot.reads(), &p, user.id).await?;
     let more_coming = if next.is_some() || paused || p.archived {
         false
     } else if rounds::of(&p).is_some() {
@@ -182,11 +182,12 @@ pub async fn get_query_segments(
     ApiPath(id): ApiPath<i32>,
 ) -> ApiResult<Json<QuerySegments>> {
     let (q, p) = accessible_query(&state, &user, id).await?;
-    let d = datasets::by_id(&state.db, p.dataset_id).await?;
+    let reads = state.hot.reads();
+    let d = datasets::by_id(&reads, p.dataset_id).await?;
     let mut segments = Vec::with_capacity(2);
     for start in queries::starts(&q) {
-        let steps = datasets::read_steps(&state.db, &d, start, i64::from(q.length)).await?;
-        let proposals = proposals::for_segment(&state.db, &d, start, i64::from(q.length)).await?;
+        let steps = datasets::read_steps(&reads, &d, start, i64::from(q.length)).await?;
+        let proposals = proposals::for_segment(&reads, &d, start, i64::from(q.length)).await?;
         segments.push(segment_data(
             &d,
             start,

@@ -7,8 +7,8 @@ use super::{StoreError, StoreResult, ph, queries};
 use crate::{now_ms, rfc3339};
 use app::wire::{FeedbackType, LabelInfo};
 use sea_orm::{
-    ActiveModelTrait, ColumnTrait, ConnectionTrait, DatabaseConnection, DatabaseTransaction,
-    EntityTrait, QueryFilter, QueryOrder, Set, Statement,
+    ActiveModelTrait, ColumnTrait, ConnectionTrait, DatabaseConnection, EntityTrait, QueryFilter,
+    QueryOrder, Set, Statement,
 };
 
 /// A validated idempotency key: 1-128 visible ASCII characters.
@@ -39,14 +39,14 @@ pub fn info(l: &label::Model, annotator: &str, created: bool) -> LabelInfo {
 
 /// Stores a normalized label. Returns the label and whether it was created now.
 pub async fn submit(
-    db: &DatabaseConnection,
+    db: &super::Hot,
     p: &project::Model,
     q: &query::Model,
     user_id: i32,
     value: &serde_json::Value,
     key: Option<&IdempotencyKey>,
 ) -> StoreResult<(label::Model, bool)> {
-    let txn = super::begin_write(db).await?;
+    let txn = db.begin_write().await?;
     super::lock_project(&txn, p.id).await?;
     match insert_in(&txn, p, q, user_id, value, key, now_ms(), true).await {
         Ok(out) => {
@@ -59,7 +59,7 @@ pub async fn submit(
             let existing = label::Entity::find()
                 .filter(label::Column::QueryId.eq(q.id))
                 .filter(label::Column::UserId.eq(user_id))
-                .one(db)
+                .one(&db.reads())
                 .await?;
             match existing {
                 Some(l) => Ok((l, false)),
@@ -74,7 +74,7 @@ pub async fn submit(
 
 #[allow(clippy::too_many_arguments)]
 async fn insert_in(
-    txn: &DatabaseTransaction,
+    txn: &impl ConnectionTrait,
     p: &project::Model,
     q: &query::Model,
     user_id: i32,
@@ -169,7 +169,7 @@ async fn insert_in(
 /// (`delta` -1), so the query's label count includes it. The query is complete while that
 /// count is at least `overlap`, so it changes completeness exactly when it equals `overlap`.
 async fn count_label(
-    txn: &DatabaseTransaction,
+    txn: &impl ConnectionTrait,
     project_id: i32,
     query_id: i32,
     delta: i64,

@@ -102,14 +102,14 @@ pub async fn count(db: &impl ConnectionTrait, project_id: i32) -> StoreResult<i3
 /// lock ([`super::lock_project`]); `from` is a cached lower bound for [`first_open`]. Returns the
 /// query and the new lower bound to cache.
 pub async fn lease_next(
-    db: &DatabaseConnection,
+    db: &super::Hot,
     p: &project::Model,
     user_id: i32,
     lease_ms: i64,
     after: Option<i32>,
     from: i32,
 ) -> StoreResult<(Option<query::Model>, i32)> {
-    let txn = super::begin_write(db).await?;
+    let txn = db.begin_write().await?;
     super::lock_project(&txn, p.id).await?;
     let from = first_open(&txn, p, from).await?;
     let q = next_for(&txn, p, user_id, lease_ms, after, from).await?;

@@ -1,0 +1,492 @@
+//! The SQLite fast path: the same sea-orm statements, run synchronously on rusqlite connections
+//! to the same database file. sqlx runs every SQLite statement on its connection's own worker
+//! thread, so each one costs two thread hand-offs; on 2 cores under load those, not SQLite, were
+//! the server's time (≈30 statements per label cycle, NOTES.md #7). Here a statement takes a
+//! few microseconds on the calling thread, short enough for the async executor: WAL with
+//! `synchronous=NORMAL` never waits for the disk on commit.
+//!
+//! [`Conn`] implements sea-orm's [`ConnectionTrait`], so the store's functions are one code for
+//! the pool, for these connections, and for PostgreSQL. Rows come back as sea-orm proxy rows
+//! (see [`value`]).
+
+use sea_orm::sea_query::Value;
+use sea_orm::{
+    ConnectionTrait, DbBackend, DbErr, ExecResult, ProxyExecResult, ProxyRow, QueryResult,
+    RuntimeErr, Statement,
+};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Duration;
+
+/// How many reading connections: enough that the executor's threads rarely wait for one.
+const READERS: usize = 4;
+
+/// How long to wait for SQLite's write lock, as the sqlx pool does (`store::connect`).
+const BUSY_TIMEOUT: Duration = Duration::from_secs(30);
+
+/// The message prefix of a unique-constraint error from these connections, which
+/// [`super::is_unique_violation`] recognizes (sea-orm only knows sqlx's errors).
+pub(super) const UNIQUE: &str = "UNIQUE constraint failed";
+
+/// The connections of one SQLite database file: one writer, taken for a whole transaction, and
+/// a few readers shared statement by statement.
+pub struct Lite {
+    writer: tokio::sync::Mutex<Conn>,
+    readers: Box<[Conn]>,
+    turn: AtomicUsize,
+}
+
+impl std::fmt::Debug for Lite {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Lite").finish_non_exhaustive()
+    }
+}
+
+/// The file of a `sqlite:` URL, or `None` when there is no file to share (in-memory databases,
+/// other backends).
+pub fn file_of(url: &str) -> Option<PathBuf> {
+    let rest = url
+        .strip_prefix("sqlite://")
+        .or_else(|| url.strip_prefix("sqlite:"))?;
+    let (path, params) = rest.split_once('?').unwrap_or((rest, ""));
+    let memory =
+        path.is_empty() || path == ":memory:" || params.split('&').any(|kv| kv == "mode=memory");
+    (!memory).then(|| PathBuf::from(path))
+}
+
+impl Lite {
+    /// Opens the connections on a database that sqlx created and migrated.
+    pub fn open(file: &Path) -> Result<Lite, DbErr> {
+        let writer = Conn::open(file, false)?;
+        let readers = (0..READERS)
+            .map(|_| Conn::open(file, true))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Lite {
+            writer: tokio::sync::Mutex::new(writer),
+            readers: readers.into_boxed_slice(),
+            turn: AtomicUsize::new(0),
+        })
+    }
+
+    /// A connection to read from, outside any transaction: a free one if there is one.
+    pub fn reader(&self) -> &Conn {
+        let start = self.turn.fetch_add(1, Ordering::Relaxed);
+        let n = self.readers.len();
+        (0..n)
+            .map(|i| &self.readers[(start + i) % n])
+            .find(|c| c.is_free())
+            .unwrap_or(&self.readers[start % n])
+    }
+
+    /// Begins a write transaction (`BEGIN IMMEDIATE`: it holds SQLite's write lock until it
+    /// ends, so what it reads stays true). Dropped without [`LiteTxn::commit`], it rolls back,
+    /// also when a cancelled request drops it half-way.
+    pub async fn begin_write(&self) -> Result<LiteTxn<'_>, DbErr> {
+        let conn = self.writer.lock().await;
+        // The sqlx pool writes to the same file. The writer has no busy timeout, which would
+        // block an executor thread while that write runs: it waits here, asynchronously.
+        let deadline = tokio::time::Instant::now() + BUSY_TIMEOUT;
+        loop {
+            match conn.raw(|c| c.execute_batch("BEGIN IMMEDIATE")) {
+                Ok(()) => return Ok(LiteTxn { conn, open: true }),
+                Err(e)
+                    if e.sqlite_error_code() == Some(rusqlite::ErrorCode::DatabaseBusy)
+                        && tokio::time::Instant::now() < deadline =>
+                {
+                    tokio::time::sleep(Duration::from_millis(1)).await;
+                }
+                Err(e) => return Err(exec_err(e)),
+            }
+        }
+    }
+}
+
+/// One rusqlite connection. The mutex is held for one statement at a time and never across an
+/// `.await`, so sharing a reader between tasks interleaves whole statements.
+pub struct Conn(std::sync::Mutex<rusqlite::Connection>);
+
+impl Conn {
+    fn open(file: &Path, read_only: bool) -> Result<Conn, DbErr> {
+        let c = rusqlite::Connection::open(file).map_err(conn_err)?;
+        // Readers never wait in WAL mode; the writer waits in `Lite::begin_write`, and once
+        // it holds the write lock nothing else makes it wait.
+        c.busy_timeout(if read_only {
+            BUSY_TIMEOUT
+        } else {
+            Duration::ZERO
+        })
+        .map_err(conn_err)?;
+        // The same settings as the sqlx pool (`store::connect`); they are per connection.
+        c.execute_batch(
+            "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL; PRAGMA foreign_keys = ON;",
+        )
+        .map_err(conn_err)?;
+        if read_only {
+            c.execute_batch("PRAGMA query_only = ON;")
+                .map_err(conn_err)?;
+        }
+        c.set_prepared_statement_cache_capacity(128);
+        Ok(Conn(std::sync::Mutex::new(c)))
+    }
+
+    fn is_free(&self) -> bool {
+        self.0.try_lock().is_ok()
+    }
+
+    fn with<T>(
+        &self,
+        f: impl FnOnce(&rusqlite::Connection) -> rusqlite::Result<T>,
+        err: fn(rusqlite::Error) -> DbErr,
+    ) -> Result<T, DbErr> {
+        self.raw(f).map_err(err)
+    }
+
+    fn raw<T>(
+        &self,
+        f: impl FnOnce(&rusqlite::Connection) -> rusqlite::Result<T>,
+    ) -> rusqlite::Result<T> {
+        // A panic while holding the lock leaves the connection as it was between statements.
+        let guard = self.0.lock().unwrap_or_else(|p| p.into_inner());
+        f(&guard)
+    }
+
+    fn batch(&self, sql: &str) -> Result<(), DbErr> {
+        self.with(|c| c.execute_batch(sql), exec_err)
+    }
+
+    fn rows(&self, stmt: &Statement, one: bool) -> Result<Vec<QueryResult>, DbErr> {
+        self.with(
+            |c| {
+                let mut s = c.prepare_cached(&stmt.sql)?;
+                bind(&mut s, stmt)?;
+                let columns: Vec<String> = s.column_names().map(String::from).collect();
+                let mut rows = s.raw_query();
+                let mut out = Vec::new();
+                while let Some(row) = rows.next()? {
+                    let mut values = BTreeMap::new();
+                    for (i, name) in columns.iter().enumerate() {
+                        values.insert(name.clone(), value(row.get_ref(i)?));
+                    }
+                    out.push(QueryResult::from(ProxyRow::new(values)));
+                    if one {
+                        break;
+                    }
+                }
+                Ok(out)
+            },
+            query_err,
+        )
+    }
+}
+
+#[async_trait::async_trait]
+impl ConnectionTrait for Conn {
+    fn get_database_backend(&self) -> DbBackend {
+        DbBackend::Sqlite
+    }
+
+    async fn execute_raw(&self, stmt: Statement) -> Result<ExecResult, DbErr> {
+        self.with(
+            |c| {
+                let mut s = c.prepare_cached(&stmt.sql)?;
+                bind(&mut s, &stmt)?;
+                let n = s.raw_execute()?;
+                Ok(ProxyExecResult::new(c.last_insert_rowid() as u64, n as u64).into())
+            },
+            exec_err,
+        )
+    }
+
+    async fn execute_unprepared(&self, sql: &str) -> Result<ExecResult, DbErr> {
+        self.with(
+            |c| {
+                c.execute_batch(sql)?;
+                Ok(ProxyExecResult::new(c.last_insert_rowid() as u64, c.changes()).into())
+            },
+            exec_err,
+        )
+    }
+
+    async fn query_one_raw(&self, stmt: Statement) -> Result<Option<QueryResult>, DbErr> {
+        Ok(self.rows(&stmt, true)?.into_iter().next())
+    }
+
+    async fn query_all_raw(&self, stmt: Statement) -> Result<Vec<QueryResult>, DbErr> {
+        self.rows(&stmt, false)
+    }
+}
+
+/// A write transaction on the writer connection, which it holds until it ends.
+pub struct LiteTxn<'a> {
+    conn: tokio::sync::MutexGuard<'a, Conn>,
+    open: bool,
+}
+
+impl LiteTxn<'_> {
+    pub fn commit(mut self) -> Result<(), DbErr> {
+        self.open = false;
+        let done = self.conn.batch("COMMIT");
+        if done.is_err() {
+            // A failed COMMIT can leave the transaction open; the next one must start clean.
+            let _ = self.conn.batch("ROLLBACK");
+        }
+        done
+    }
+
+    pub fn rollback(mut self) -> Result<(), DbErr> {
+        self.open = false;
+        self.conn.batch("ROLLBACK")
+    }
+}
+
+impl Drop for LiteTxn<'_> {
+    fn drop(&mut self) {
+        if self.open {
+            let _ = self.conn.batch("ROLLBACK");
+        }
+    }
+}
+
+#[async_trait::async_trait]
+impl ConnectionTrait for LiteTxn<'_> {
+    fn get_database_backend(&self) -> DbBackend {
+        DbBackend::Sqlite
+    }
+
+    async fn execute_raw(&self, stmt: Statement) -> Result<ExecResult, DbErr> {
+        self.conn.execute_raw(stmt).await
+    }
+
+    async fn execute_unprepared(&self, sql: &str) -> Result<ExecResult, DbErr> {
+        self.conn.execute_unprepared(sql).await
+    }
+
+    async fn query_one_raw(&self, stmt: Statement) -> Result<Option<QueryResult>, DbErr> {
+        self.conn.query_one_raw(stmt).await
+    }
+
+    async fn query_all_raw(&self, stmt: Statement) -> Result<Vec<QueryResult>, DbErr> {
+        self.conn.query_all_raw(stmt).await
+    }
+}
+
+fn bind(s: &mut rusqlite::CachedStatement<'_>, stmt: &Statement) -> rusqlite::Result<()> {
+    if let Some(values) = &stmt.values {
+        for (i, v) in values.0.iter().enumerate() {
+            s.raw_bind_parameter(i + 1, Param(v))?;
+        }
+    }
+    Ok(())
+}
+
+/// A sea-query value as a rusqlite parameter.
+struct Param<'a>(&'a Value);
+
+impl rusqlite::ToSql for Param<'_> {
+    fn to_sql(&self) -> rusqlite::Result<rusqlite::types::ToSqlOutput<'_>> {
+        use rusqlite::types::{ToSqlOutput, Value as V, ValueRef};
+        fn int<T: Into<i64> + Copy>(v: &Option<T>) -> ToSqlOutput<'static> {
+            ToSqlOutput::Owned(v.map_or(V::Null, |x| V::Integer(x.into())))
+        }
+        Ok(match self.0 {
+            Value::Bool(v) => ToSqlOutput::Owned(v.map_or(V::Null, |b| V::Integer(i64::from(b)))),
+            Value::TinyInt(v) => int(v),
+            Value::SmallInt(v) => int(v),
+            Value::Int(v) => int(v),
+            Value::BigInt(v) => int(v),
+            Value::TinyUnsigned(v) => int(v),
+            Value::SmallUnsigned(v) => int(v),
+            Value::Unsigned(v) => int(v),
+            Value::BigUnsigned(v) => match v {
+                None => ToSqlOutput::Owned(V::Null),
+                Some(x) => ToSqlOutput::Owned(V::Integer(
+                    i64::try_from(*x)
+                        .map_err(|e| rusqlite::Error::ToSqlConversionFailure(Box::new(e)))?,
+                )),
+            },
+            Value::Float(v) => ToSqlOutput::Owned(v.map_or(V::Null, |x| V::Real(f64::from(x)))),
+            Value::Double(v) => ToSqlOutput::Owned(v.map_or(V::Null, V::Real)),
+            Value::String(v) => v.as_deref().map_or(ToSqlOutput::Owned(V::Null), |s| {
+                ToSqlOutput::Borrowed(ValueRef::Text(s.as_bytes()))
+            }),
+            Value::Char(v) => ToSqlOutput::Owned(v.map_or(V::Null, |c| V::Text(c.to_string()))),
+            Value::Bytes(v) => v.as_deref().map_or(ToSqlOutput::Owned(V::Null), |b| {
+                ToSqlOutput::Borrowed(ValueRef::Blob(b))
+            }),
+            Value::Json(v) => {
+                ToSqlOutput::Owned(v.as_deref().map_or(V::Null, |j| V::Text(j.to_string())))
+            }
+            other => {
+                return Err(rusqlite::Error::ToSqlConversionFailure(
+                    format!("no SQLite parameter for {other:?}").into(),
+                ));
+            }
+        })
+    }
+}
+
+/// A column value as a sea-query value of its storage class. sea-orm's proxy rows want the
+/// field's exact variant (an `i32` field takes only `Value::Int`); the vendored sea-orm's
+/// `ProxyRow::try_get` narrows these (vendor/README.md), and [`tests`] reads every entity back.
+fn value(v: rusqlite::types::ValueRef<'_>) -> Value {
+    use rusqlite::types::ValueRef as R;
+    match v {
+        // Any variant does: a NULL reads as `None` into any `Option` field.
+        R::Null => Value::BigInt(None),
+        R::Integer(i) => Value::BigInt(Some(i)),
+        R::Real(f) => Value::Double(Some(f)),
+        R::Text(t) => Value::String(Some(String::from_utf8_lossy(t).into_owned())),
+        R::Blob(b) => Value::Bytes(Some(b.to_vec())),
+    }
+}
+
+fn conn_err(e: rusqlite::Error) -> DbErr {
+    DbErr::Conn(RuntimeErr::Internal(e.to_string()))
+}
+
+fn exec_err(e: rusqlite::Error) -> DbErr {
+    DbErr::Exec(RuntimeErr::Internal(e.to_string()))
+}
+
+fn query_err(e: rusqlite::Error) -> DbErr {
+    DbErr::Query(RuntimeErr::Internal(e.to_string()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::entities::*;
+    use super::super::{Hot, bootstrap, connect, is_unique_violation, labels, migrate, queries};
+    use super::*;
+    use sea_orm::{ActiveModelTrait, DatabaseConnection, EntityTrait, Set};
+
+    async fn store() -> (tempfile::TempDir, DatabaseConnection, Hot) {
+        let dir = tempfile::tempdir().unwrap();
+        let url = format!("sqlite://{}?mode=rwc", dir.path().join("t.db").display());
+        let db = connect(&url).await.unwrap();
+        migrate(&db).await.unwrap();
+        bootstrap::ensure_demo(&db).await.unwrap();
+        let hot = Hot::new(db.clone(), &url).unwrap();
+        assert!(hot.lite.is_some(), "a SQLite file gets the fast path");
+        (dir, db, hot)
+    }
+
+    /// Every entity reads back through these connections exactly as through sqlx, rows written
+    /// by either: the declared-type mapping has to give each field its own type.
+    #[tokio::test]
+    async fn rows_read_back_as_through_sqlx() {
+        let (_dir, db, hot) = store().await;
+        let name = super::super::users::UserName::parse("ann").unwrap();
+        let ann = super::super::users::create(&db, &name, None, app::wire::Role::Annotator)
+            .await
+            .unwrap();
+        super::super::users::create_session(&db, ann.id, "s".repeat(64), 60_000)
+            .await
+            .unwrap();
+        super::super::users::create_api_token(&db, ann.id, "t", "t".repeat(64))
+            .await
+            .unwrap();
+        project_member::ActiveModel {
+            project_id: Set(1),
+            user_id: Set(ann.id),
+        }
+        .insert(&db)
+        .await
+        .unwrap();
+        let p = super::super::projects::by_id(&db, 1).await.unwrap();
+        // A lease and a label through the fast path's writer.
+        let (q, _) = queries::lease_next(&hot, &p, ann.id, 60_000, None, 0)
+            .await
+            .unwrap();
+        let q = q.expect("the demo has queries");
+        let (l, created) = labels::submit(&hot, &p, &q, ann.id, &serde_json::json!([1, 0]), None)
+            .await
+            .unwrap();
+        assert!(created);
+        let reader = hot.reads();
+        macro_rules! same {
+            ($($entity:ident),+) => {$(
+                let pool = $entity::Entity::find().all(&db).await.unwrap();
+                let fast = $entity::Entity::find().all(&reader).await.unwrap();
+                assert_eq!(pool, fast, stringify!($entity));
+            )+};
+        }
+        same!(
+            user,
+            session,
+            api_token,
+            project,
+            project_member,
+            dataset,
+            dataset_block,
+            query,
+            assignment,
+            label,
+            episode,
+            gold_answer,
+            expert_example,
+            reward_model
+        );
+        assert_eq!(label::Entity::find().all(&db).await.unwrap(), vec![l]);
+        // The counters the label moved, and an expression column (read as i64).
+        let p = super::super::projects::by_id(&reader, 1).await.unwrap();
+        assert_eq!((p.label_count, p.complete_count), (1, 1));
+        assert_eq!(queries::count(&reader, 1).await.unwrap(), 100);
+        assert_eq!(
+            super::super::users::user_for_api_token(&reader, &"t".repeat(64))
+                .await
+                .unwrap()
+                .map(|u| u.id),
+            Some(ann.id)
+        );
+    }
+
+    /// A transaction dropped half-way (a cancelled request) rolls back and leaves the writer
+    /// ready for the next; constraint errors are the store's unique violations.
+    #[tokio::test]
+    async fn dropped_transactions_roll_back() {
+        let (_dir, db, hot) = store().await;
+        let name = super::super::users::UserName::parse("ann").unwrap();
+        let ann = super::super::users::create(&db, &name, None, app::wire::Role::Annotator)
+            .await
+            .unwrap();
+        {
+            let txn = hot.begin_write().await.unwrap();
+            txn.execute_unprepared("UPDATE projects SET name = 'gone' WHERE id = 1")
+                .await
+                .unwrap();
+        }
+        let txn = hot.begin_write().await.unwrap();
+        let dup = txn
+            .execute_unprepared(&format!(
+                "INSERT INTO project_members (project_id, user_id) VALUES (1, {0}); \
+                 INSERT INTO project_members (project_id, user_id) VALUES (1, {0});",
+                ann.id
+            ))
+            .await
+            .unwrap_err();
+        assert!(is_unique_violation(&dup), "{dup}");
+        txn.rollback().await.unwrap();
+        let p = super::super::projects::by_id(&db, 1).await.unwrap();
+        assert_ne!(p.name, "gone");
+        assert!(
+            project_member::Entity::find()
+                .all(&db)
+                .await
+                .unwrap()
+                .is_empty()
+        );
+    }
+
+    #[test]
+    fn urls_name_their_file() {
+        assert_eq!(
+            file_of("sqlite:///tmp/a.db?mode=rwc"),
+            Some(PathBuf::from("/tmp/a.db"))
+        );
+        assert_eq!(file_of("sqlite://unirlhf.db"), Some("unirlhf.db".into()));
+        assert_eq!(file_of("sqlite::memory:"), None);
+        assert_eq!(file_of("sqlite://x.db?mode=memory"), None);
+        assert_eq!(file_of("postgres://h/db"), None);
+    }
+}
