@@ -118,14 +118,26 @@ impl Conn {
         })
         .map_err(conn_err)?;
         // The same settings as the sqlx pool (`store::connect`); they are per connection.
+        // Memory-mapped reads share the OS page cache between the connections, instead of
+        // copying each page (and the step blocks' overflow pages) in with `pread`.
         c.execute_batch(
-            "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL; PRAGMA foreign_keys = ON;",
+            "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL; PRAGMA foreign_keys = ON; \
+             PRAGMA mmap_size = 268435456;",
         )
         .map_err(conn_err)?;
         if read_only {
             c.execute_batch("PRAGMA query_only = ON;")
                 .map_err(conn_err)?;
         }
+        // SQLite 3.45+ marks a bound `LIMIT ?` (every sea-orm `.one()`) as plan-relevant:
+        // each new binding expires the prepared statement, so every call was parsed and
+        // planned again (a third of the server's time under load). The query planner
+        // stability guarantee turns that off; the plans here never depend on values.
+        c.set_db_config(
+            rusqlite::config::DbConfig::SQLITE_DBCONFIG_ENABLE_QPSG,
+            true,
+        )
+        .map_err(conn_err)?;
         c.set_prepared_statement_cache_capacity(128);
         Ok(Conn(std::sync::Mutex::new(c)))
     }
@@ -476,6 +488,26 @@ mod tests {
                 .unwrap()
                 .is_empty()
         );
+    }
+
+    /// Without the query planner stability guarantee, SQLite re-parses a statement whose
+    /// `LIMIT ?` was bound anew, every time (`Conn::open`).
+    #[test]
+    fn bound_limits_keep_the_prepared_statement() {
+        let dir = tempfile::tempdir().unwrap();
+        let conn = Conn::open(&dir.path().join("t.db"), false).unwrap();
+        let sql = "SELECT 1 AS one LIMIT ?";
+        for n in 1..5i64 {
+            let stmt = Statement::from_sql_and_values(DbBackend::Sqlite, sql, [n.into()]);
+            assert_eq!(conn.rows(&stmt, false).unwrap().len(), 1);
+        }
+        let reprepared = conn
+            .raw(|c| {
+                Ok(c.prepare_cached(sql)?
+                    .get_status(rusqlite::StatementStatus::RePrepare))
+            })
+            .unwrap();
+        assert_eq!(reprepared, 0);
     }
 
     #[test]
