@@ -383,15 +383,20 @@ mod tests {
         (dir, db, hot)
     }
 
+    async fn annotator(db: &DatabaseConnection) -> user::Model {
+        let name = super::super::users::UserName::parse("ann").unwrap();
+        super::super::users::create(db, &name, None, app::wire::Role::Annotator)
+            .await
+            .unwrap()
+    }
+
     /// Every entity reads back through these connections exactly as through sqlx, rows written
-    /// by either: the declared-type mapping has to give each field its own type.
+    /// by either: the narrowing in the vendored `ProxyRow::try_get` has to give each field its
+    /// own type.
     #[tokio::test]
     async fn rows_read_back_as_through_sqlx() {
         let (_dir, db, hot) = store().await;
-        let name = super::super::users::UserName::parse("ann").unwrap();
-        let ann = super::super::users::create(&db, &name, None, app::wire::Role::Annotator)
-            .await
-            .unwrap();
+        let ann = annotator(&db).await;
         super::super::users::create_session(&db, ann.id, "s".repeat(64), 60_000)
             .await
             .unwrap();
@@ -440,7 +445,7 @@ mod tests {
             reward_model
         );
         assert_eq!(label::Entity::find().all(&db).await.unwrap(), vec![l]);
-        // The counters the label moved, and an expression column (read as i64).
+        // The counters the label moved, and an expression column (`MAX`, narrowed to i32).
         let p = super::super::projects::by_id(&reader, 1).await.unwrap();
         assert_eq!((p.label_count, p.complete_count), (1, 1));
         assert_eq!(queries::count(&reader, 1).await.unwrap(), 100);
@@ -458,10 +463,7 @@ mod tests {
     #[tokio::test]
     async fn dropped_transactions_roll_back() {
         let (_dir, db, hot) = store().await;
-        let name = super::super::users::UserName::parse("ann").unwrap();
-        let ann = super::super::users::create(&db, &name, None, app::wire::Role::Annotator)
-            .await
-            .unwrap();
+        let ann = annotator(&db).await;
         {
             let txn = hot.begin_write().await.unwrap();
             txn.execute_unprepared("UPDATE projects SET name = 'gone' WHERE id = 1")
