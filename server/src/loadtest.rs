@@ -215,6 +215,13 @@ pub async fn run(args: LoadArgs) -> anyhow::Result<LoadReport> {
     Ok(report)
 }
 
+/// Reads a whole answer without decoding it: a browser's decoding happens on its own machine,
+/// while this tool shares the server's cores, so it checks only that the data came.
+async fn fully_read(r: reqwest::Response) -> bool {
+    let status = r.status();
+    matches!(r.bytes().await, Ok(b) if status.is_success() && !b.is_empty())
+}
+
 /// Think time: exponential with mean `ms` (none for 0).
 async fn think(rng: &mut impl Rng, ms: u64) {
     if ms > 0 {
@@ -267,7 +274,7 @@ async fn annotate(
             .send()
             .await;
         let ok = match segs {
-            Ok(r) => ok_json(r).await.is_ok(),
+            Ok(r) => fully_read(r).await,
             Err(_) => false,
         };
         timed(&mut tally, "segments", t);

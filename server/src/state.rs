@@ -1,6 +1,7 @@
 //! The one state every handler sees.
 
 use crate::config::Settings;
+use crate::store::queries::Frontier;
 use axum::extract::FromRef;
 use leptos::config::LeptosOptions;
 use sea_orm::DatabaseConnection;
@@ -15,6 +16,8 @@ pub struct AppState {
     pub leptos: LeptosOptions,
     /// Serializes query assignment within this process: on SQLite a transaction cannot hold a
     /// row lock, and two annotators asking at once must never push a query past its overlap.
+    /// The hot path takes it through [`AppState::lock_hot_writes`]; appends and withdrawals
+    /// always do.
     pub assign_lock: Arc<tokio::sync::Mutex<()>>,
     /// Wakes the training worker when a run is queued.
     pub training: Arc<tokio::sync::Notify>,
@@ -22,7 +25,7 @@ pub struct AppState {
     /// read: a lower bound that only labels move forward. This process resets it when a label is
     /// withdrawn or the gold set or examples change; another replica's changes are picked up
     /// when it is older than [`OPEN_FROM_TTL`].
-    pub open_from: Arc<std::sync::Mutex<std::collections::HashMap<i32, (i32, std::time::Instant)>>>,
+    pub open_from: Arc<std::sync::Mutex<OpenFrom>>,
     /// Wrong-password counts per account name.
     pub login_throttle: Arc<crate::auth::throttle::LoginThrottle>,
     /// Prometheus counters and histograms of this process.
@@ -33,37 +36,100 @@ pub struct AppState {
     >,
 }
 
+/// See [`AppState::open_from`].
+#[derive(Default)]
+pub struct OpenFrom {
+    bounds: std::collections::HashMap<i32, Bounds>,
+    /// Counts the resets, so a bound read before one is not stored after it (leases run
+    /// concurrently with a withdrawal on SQLite, see [`AppState::lock_hot_writes`]).
+    epoch: u64,
+}
+
+/// A project's cached [`Frontier`] and since when each part holds.
+struct Bounds {
+    open: i32,
+    open_since: std::time::Instant,
+    fresh: i32,
+    fresh_since: std::time::Instant,
+}
+
 /// How long a cached [`AppState::open_from`] is trusted.
 pub const OPEN_FROM_TTL: std::time::Duration = std::time::Duration::from_secs(30);
 
 impl AppState {
-    /// The cached start of a project's open queries (0 when unknown or stale).
-    pub fn open_from(&self, project_id: i32) -> i32 {
-        self.open_from
-            .lock()
-            .ok()
-            .and_then(|m| m.get(&project_id).copied())
-            .filter(|(_, at)| at.elapsed() < OPEN_FROM_TTL)
-            .map_or(0, |(o, _)| o)
+    /// Where a project's open queries begin, as cached (from 0 when unknown or stale), and
+    /// the epoch to hand back to [`AppState::remember_open_from`]. A fresh-lease frontier
+    /// older than [`OPEN_FROM_TTL`] restarts at the open bound, so lapsed leases before it
+    /// come round again.
+    pub fn open_from(&self, project_id: i32) -> (Frontier, u64) {
+        let Ok(m) = self.open_from.lock() else {
+            return (Frontier::default(), u64::MAX);
+        };
+        let from = m
+            .bounds
+            .get(&project_id)
+            .filter(|b| b.open_since.elapsed() < OPEN_FROM_TTL)
+            .map_or_else(Frontier::default, |b| Frontier {
+                open: b.open,
+                fresh: if b.fresh_since.elapsed() < OPEN_FROM_TTL {
+                    b.fresh
+                } else {
+                    b.open
+                },
+            });
+        (from, m.epoch)
     }
 
-    /// Remembers where the project's open queries begin; `None` forgets it (a query before it
-    /// may have opened again).
-    pub fn set_open_from(&self, project_id: i32, ordinal: Option<i32>) {
+    /// Remembers where the project's open queries begin, read at `epoch`; nothing when a
+    /// reset came in between.
+    pub fn remember_open_from(&self, project_id: i32, from: Frontier, epoch: u64) {
         if let Ok(mut m) = self.open_from.lock() {
-            match ordinal {
-                Some(o) => {
-                    let at = m
-                        .get(&project_id)
-                        .filter(|(old, _)| *old == o)
-                        .map(|(_, at)| *at);
-                    // Unchanged values keep their age, so a stale bound is re-read in time.
-                    m.insert(project_id, (o, at.unwrap_or_else(std::time::Instant::now)));
-                }
-                None => {
-                    m.remove(&project_id);
-                }
+            if m.epoch != epoch {
+                return;
             }
+            let now = std::time::Instant::now();
+            let old = m.bounds.get(&project_id);
+            // Unchanged values keep their age, so a stale bound is re-read in time.
+            let open_since = old
+                .filter(|b| b.open == from.open)
+                .map_or(now, |b| b.open_since);
+            let fresh_since = old
+                .filter(|b| b.fresh_since.elapsed() < OPEN_FROM_TTL)
+                .map_or(now, |b| b.fresh_since);
+            m.bounds.insert(
+                project_id,
+                Bounds {
+                    open: from.open,
+                    open_since,
+                    fresh: from.fresh,
+                    fresh_since,
+                },
+            );
+        }
+    }
+
+    /// Forgets where a project's open queries begin (a query before it may have opened
+    /// again); `None` forgets it for every project.
+    pub fn reset_open_from(&self, project_id: Option<i32>) {
+        if let Ok(mut m) = self.open_from.lock() {
+            m.epoch += 1;
+            match project_id {
+                Some(id) => {
+                    m.bounds.remove(&id);
+                }
+                None => m.bounds.clear(),
+            }
+        }
+    }
+
+    /// Serializes query assignment and label submission where the store does not already:
+    /// on a SQLite file the writer connection runs the hot path's writes one at a time, and
+    /// holding a lock across their group commit would keep them from sharing it.
+    pub async fn lock_hot_writes(&self) -> Option<tokio::sync::MutexGuard<'_, ()>> {
+        if self.hot.serializes_writes() {
+            None
+        } else {
+            Some(self.assign_lock.lock().await)
         }
     }
 }

@@ -98,6 +98,13 @@ impl Hot {
         Ok(Hot { pool, lite })
     }
 
+    /// True when this process's hot-path writes already run one at a time (the SQLite
+    /// writer connection), so they need no `AppState::assign_lock`; holding that lock while a
+    /// write waits for its group commit would keep the others from joining it.
+    pub fn serializes_writes(&self) -> bool {
+        self.lite.is_some()
+    }
+
     /// A connection for reads outside a transaction.
     pub fn reads(&self) -> Reads<'_> {
         match &self.lite {
@@ -131,7 +138,7 @@ impl Txn<'_> {
     pub async fn commit(self) -> Result<(), DbErr> {
         match self {
             Txn::Pool(t) => t.commit().await,
-            Txn::Lite(t) => t.commit(),
+            Txn::Lite(t) => t.commit().await,
         }
     }
 

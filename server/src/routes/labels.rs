@@ -76,7 +76,7 @@ pub async fn create_label(
         .transpose()
         .map_err(ApiError::Unprocessable)?;
     let (label, created) = {
-        let _guard = state.assign_lock.lock().await;
+        let _guard = state.lock_hot_writes().await;
         labels::submit(&state.hot, &p, &q, user.id, &value, key.as_ref()).await?
     };
     if created {
@@ -134,9 +134,7 @@ pub async fn delete_label(
     let _guard = state.assign_lock.lock().await;
     labels::withdraw(&state.db, id, user.id, lease_ms).await?;
     // The query is open again, wherever it lies.
-    if let Ok(mut m) = state.open_from.lock() {
-        m.clear();
-    }
+    state.reset_open_from(None);
     Ok(StatusCode::NO_CONTENT)
 }
 
@@ -168,7 +166,7 @@ pub async fn put_gold(
     let p = projects::by_id(&state.db, id).await?;
     let stored = gold::put(&state.db, &p, body.gold, admin.0.id).await?;
     // A query leaving the gold set or the examples is an ordinary one again.
-    state.set_open_from(p.id, None);
+    state.reset_open_from(Some(p.id));
     Ok(Json(Stored { stored }))
 }
 
@@ -220,7 +218,7 @@ pub async fn import_gold(
     }
     let stored = gold::put(&state.db, &p, items, admin.0.id).await?;
     // A query leaving the gold set or the examples is an ordinary one again.
-    state.set_open_from(p.id, None);
+    state.reset_open_from(Some(p.id));
     Ok(Json(Stored { stored }))
 }
 
@@ -282,7 +280,7 @@ pub async fn put_examples(
     let p = projects::by_id(&state.db, id).await?;
     let stored = examples::put(&state.db, &p, body.examples).await?;
     // A query leaving the gold set or the examples is an ordinary one again.
-    state.set_open_from(p.id, None);
+    state.reset_open_from(Some(p.id));
     Ok(Json(Stored { stored }))
 }
 
@@ -313,7 +311,7 @@ pub async fn add_example(
     let p = projects::by_id(&state.db, id).await?;
     let stored = examples::add(&state.db, &p, item).await?;
     // A query leaving the gold set or the examples is an ordinary one again.
-    state.set_open_from(p.id, None);
+    state.reset_open_from(Some(p.id));
     Ok((StatusCode::CREATED, Json(Stored { stored })))
 }
 

@@ -63,17 +63,11 @@ pub async fn get_next_query(
     let next = if paused {
         None
     } else {
-        let _guard = state.assign_lock.lock().await;
-        let (next, from) = queries::lease_next(
-            &state.hot,
-            &p,
-            user.id,
-            lease_ms,
-            params.after,
-            state.open_from(p.id),
-        )
-        .await?;
-        state.set_open_from(p.id, Some(from));
+        let _guard = state.lock_hot_writes().await;
+        let (from, epoch) = state.open_from(p.id);
+        let (next, from) =
+            queries::lease_next(&state.hot, &p, user.id, lease_ms, params.after, from).await?;
+        state.remember_open_from(p.id, from, epoch);
         next
     };
     let progress = projects::progress(&state.hot.reads(), &p, user.id).await?;
@@ -227,5 +221,7 @@ pub async fn skip_query(
     let (q, _) = accessible_query(&state, &user, id).await?;
     let _guard = state.assign_lock.lock().await;
     queries::skip(&state.db, &q, user.id).await?;
+    // Others may have it now, wherever it lies.
+    state.reset_open_from(Some(q.project_id));
     Ok(StatusCode::NO_CONTENT)
 }

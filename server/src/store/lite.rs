@@ -8,6 +8,14 @@
 //! [`Conn`] implements sea-orm's [`ConnectionTrait`], so the store's functions are one code for
 //! the pool, for these connections, and for PostgreSQL. Rows come back as sea-orm proxy rows
 //! (see [`value`]).
+//!
+//! Writes are group-committed. One connection writes, one transaction at a time, and a
+//! transaction's COMMIT (its WAL frames, the auto-checkpoints) was half its cost; under load
+//! most of it was spent rewriting the same index pages. So each [`LiteTxn`] is a savepoint in a
+//! transaction that stays open while others are queued for the writer: a committed savepoint
+//! waits until a committer, queued behind them, commits them all at once. A caller hears of its
+//! commit only after the COMMIT, so nothing acknowledged is ever lost; with no one queued a
+//! transaction commits on its own at once, as before.
 
 use sea_orm::sea_query::Value;
 use sea_orm::{
@@ -16,8 +24,10 @@ use sea_orm::{
 };
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Duration;
+use tokio::sync::watch;
 
 /// How many reading connections: enough that the executor's threads rarely wait for one.
 const READERS: usize = 4;
@@ -32,9 +42,83 @@ pub(super) const UNIQUE: &str = "UNIQUE constraint failed";
 /// The connections of one SQLite database file: one writer, taken for a whole transaction, and
 /// a few readers shared statement by statement.
 pub struct Lite {
-    writer: tokio::sync::Mutex<Conn>,
+    /// Fair (FIFO), which the group commit relies on: a committer queued behind the waiting
+    /// transactions commits them all.
+    writer: tokio::sync::Mutex<Writer>,
+    /// How many callers are queued for `writer` (committers not counted).
+    waiting: AtomicUsize,
     readers: Box<[Conn]>,
     turn: AtomicUsize,
+}
+
+/// The writer connection and its open group transaction.
+struct Writer {
+    conn: Conn,
+    /// `BEGIN IMMEDIATE` ran and no COMMIT or ROLLBACK yet.
+    open: bool,
+    /// A savepoint was released into the open transaction, so it must be committed.
+    dirty: bool,
+    /// A committer task is queued for the open transaction.
+    committer: bool,
+    /// Numbers the transactions, so a late committer leaves a newer one alone.
+    group: u64,
+    /// Tells the members of the open transaction how its COMMIT went.
+    done: watch::Sender<Option<Result<(), String>>>,
+}
+
+impl Writer {
+    /// Ends the open transaction with COMMIT and tells its members.
+    fn finish(&mut self) -> Result<(), DbErr> {
+        let r = self.conn.batch("COMMIT");
+        if r.is_err() {
+            // A failed COMMIT can leave the transaction open; the next one must start clean.
+            let _ = self.conn.batch("ROLLBACK");
+        }
+        self.close();
+        let told = r.as_ref().map(|_| ()).map_err(ToString::to_string);
+        std::mem::replace(&mut self.done, watch::Sender::new(None)).send_replace(Some(told));
+        r
+    }
+
+    fn close(&mut self) {
+        self.open = false;
+        self.dirty = false;
+        self.committer = false;
+    }
+
+    /// Undoes the current savepoint; a transaction nobody else wrote into ends with it, so
+    /// no idle transaction keeps SQLite's write lock from the pool.
+    fn undo(&mut self) -> Result<(), DbErr> {
+        let r = self.conn.batch("ROLLBACK TO w; RELEASE w");
+        if !self.dirty || r.is_err() {
+            let whole = self.conn.batch("ROLLBACK");
+            if self.dirty {
+                // Released savepoints of others went with it: their COMMIT failed.
+                self.done
+                    .send_replace(Some(Err("the transaction was rolled back".into())));
+                self.done = watch::Sender::new(None);
+            }
+            self.close();
+            return r.and(whole);
+        }
+        r
+    }
+}
+
+/// Counts a caller as queued for the writer until it has it (or gave up waiting).
+struct Queued<'a>(&'a AtomicUsize);
+
+impl<'a> Queued<'a> {
+    fn new(n: &'a AtomicUsize) -> Self {
+        n.fetch_add(1, Ordering::AcqRel);
+        Queued(n)
+    }
+}
+
+impl Drop for Queued<'_> {
+    fn drop(&mut self) {
+        self.0.fetch_sub(1, Ordering::AcqRel);
+    }
 }
 
 impl std::fmt::Debug for Lite {
@@ -63,7 +147,15 @@ impl Lite {
             .map(|_| Conn::open(file, true))
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Lite {
-            writer: tokio::sync::Mutex::new(writer),
+            writer: tokio::sync::Mutex::new(Writer {
+                conn: writer,
+                open: false,
+                dirty: false,
+                committer: false,
+                group: 0,
+                done: watch::Sender::new(None),
+            }),
+            waiting: AtomicUsize::new(0),
             readers: readers.into_boxed_slice(),
             turn: AtomicUsize::new(0),
         })
@@ -79,25 +171,57 @@ impl Lite {
             .unwrap_or(&self.readers[start % n])
     }
 
-    /// Begins a write transaction (`BEGIN IMMEDIATE`: it holds SQLite's write lock until it
-    /// ends, so what it reads stays true). Dropped without [`LiteTxn::commit`], it rolls back,
-    /// also when a cancelled request drops it half-way.
-    pub async fn begin_write(&self) -> Result<LiteTxn<'_>, DbErr> {
-        let conn = self.writer.lock().await;
-        // The sqlx pool writes to the same file. The writer has no busy timeout, which would
-        // block an executor thread while that write runs: it waits here, asynchronously.
-        let deadline = tokio::time::Instant::now() + BUSY_TIMEOUT;
-        loop {
-            match conn.raw(|c| c.execute_batch("BEGIN IMMEDIATE")) {
-                Ok(()) => return Ok(LiteTxn { conn, open: true }),
-                Err(e)
-                    if e.sqlite_error_code() == Some(rusqlite::ErrorCode::DatabaseBusy)
-                        && tokio::time::Instant::now() < deadline =>
-                {
-                    tokio::time::sleep(Duration::from_millis(1)).await;
+    /// Begins a write transaction. It holds the writer, inside SQLite's write lock, until it
+    /// ends, so what it reads stays true and the transactions run one after another. Dropped
+    /// without [`LiteTxn::commit`], it rolls back, also when a cancelled request drops it
+    /// half-way.
+    pub async fn begin_write(self: &Arc<Self>) -> Result<LiteTxn<'_>, DbErr> {
+        let mut w = {
+            let _queued = Queued::new(&self.waiting);
+            self.writer.lock().await
+        };
+        if !w.open {
+            // The sqlx pool writes to the same file. The writer has no busy timeout, which
+            // would block an executor thread while that write runs: it waits here,
+            // asynchronously.
+            let deadline = tokio::time::Instant::now() + BUSY_TIMEOUT;
+            loop {
+                match w.conn.raw(|c| c.execute_batch("BEGIN IMMEDIATE")) {
+                    Ok(()) => break,
+                    Err(e)
+                        if e.sqlite_error_code() == Some(rusqlite::ErrorCode::DatabaseBusy)
+                            && tokio::time::Instant::now() < deadline =>
+                    {
+                        tokio::time::sleep(Duration::from_millis(1)).await;
+                    }
+                    Err(e) => return Err(exec_err(e)),
                 }
-                Err(e) => return Err(exec_err(e)),
             }
+            w.open = true;
+            w.group += 1;
+        }
+        if let Err(e) = w.conn.batch("SAVEPOINT w") {
+            if !w.dirty {
+                let _ = w.conn.batch("ROLLBACK");
+                w.close();
+            }
+            return Err(e);
+        }
+        Ok(LiteTxn {
+            lite: self,
+            w,
+            open: true,
+        })
+    }
+}
+
+/// Commits the open transaction once the callers queued before this task have written into it.
+async fn commit_group(lite: Arc<Lite>, group: u64) {
+    let mut w = lite.writer.lock().await;
+    if w.open && w.group == group {
+        // The members hear of a failure through `done`.
+        if let Err(e) = w.finish() {
+            tracing::error!(error = %e, "group commit failed");
         }
     }
 }
@@ -229,33 +353,55 @@ impl ConnectionTrait for Conn {
     }
 }
 
-/// A write transaction on the writer connection, which it holds until it ends.
+/// A write transaction on the writer connection, which it holds until it ends: a savepoint
+/// in the writer's group transaction (see the module header).
 pub struct LiteTxn<'a> {
-    conn: tokio::sync::MutexGuard<'a, Conn>,
+    lite: &'a Arc<Lite>,
+    w: tokio::sync::MutexGuard<'a, Writer>,
     open: bool,
 }
 
 impl LiteTxn<'_> {
-    pub fn commit(mut self) -> Result<(), DbErr> {
+    /// Returns once what this transaction wrote is committed to the database file.
+    pub async fn commit(mut self) -> Result<(), DbErr> {
         self.open = false;
-        let done = self.conn.batch("COMMIT");
-        if done.is_err() {
-            // A failed COMMIT can leave the transaction open; the next one must start clean.
-            let _ = self.conn.batch("ROLLBACK");
+        if let Err(e) = self.w.conn.batch("RELEASE w") {
+            let _ = self.w.undo();
+            return Err(e);
         }
-        done
+        self.w.dirty = true;
+        if !self.w.committer && self.lite.waiting.load(Ordering::Acquire) == 0 {
+            // Nobody to share a COMMIT with.
+            return self.w.finish();
+        }
+        let mut done = self.w.done.subscribe();
+        if !self.w.committer {
+            self.w.committer = true;
+            tokio::spawn(commit_group(Arc::clone(self.lite), self.w.group));
+        }
+        drop(self);
+        let told = done
+            .wait_for(Option::is_some)
+            .await
+            .map_err(|_| exec_msg("the writer stopped before committing".into()))?
+            .clone();
+        match told {
+            Some(Ok(())) => Ok(()),
+            Some(Err(m)) => Err(exec_msg(m)),
+            None => Err(exec_msg("no commit outcome".into())),
+        }
     }
 
     pub fn rollback(mut self) -> Result<(), DbErr> {
         self.open = false;
-        self.conn.batch("ROLLBACK")
+        self.w.undo()
     }
 }
 
 impl Drop for LiteTxn<'_> {
     fn drop(&mut self) {
         if self.open {
-            let _ = self.conn.batch("ROLLBACK");
+            let _ = self.w.undo();
         }
     }
 }
@@ -267,19 +413,19 @@ impl ConnectionTrait for LiteTxn<'_> {
     }
 
     async fn execute_raw(&self, stmt: Statement) -> Result<ExecResult, DbErr> {
-        self.conn.execute_raw(stmt).await
+        self.w.conn.execute_raw(stmt).await
     }
 
     async fn execute_unprepared(&self, sql: &str) -> Result<ExecResult, DbErr> {
-        self.conn.execute_unprepared(sql).await
+        self.w.conn.execute_unprepared(sql).await
     }
 
     async fn query_one_raw(&self, stmt: Statement) -> Result<Option<QueryResult>, DbErr> {
-        self.conn.query_one_raw(stmt).await
+        self.w.conn.query_one_raw(stmt).await
     }
 
     async fn query_all_raw(&self, stmt: Statement) -> Result<Vec<QueryResult>, DbErr> {
-        self.conn.query_all_raw(stmt).await
+        self.w.conn.query_all_raw(stmt).await
     }
 }
 
@@ -361,6 +507,10 @@ fn exec_err(e: rusqlite::Error) -> DbErr {
     DbErr::Exec(RuntimeErr::Internal(e.to_string()))
 }
 
+fn exec_msg(m: String) -> DbErr {
+    DbErr::Exec(RuntimeErr::Internal(m))
+}
+
 fn query_err(e: rusqlite::Error) -> DbErr {
     DbErr::Query(RuntimeErr::Internal(e.to_string()))
 }
@@ -412,7 +562,7 @@ mod tests {
         .unwrap();
         let p = super::super::projects::by_id(&db, 1).await.unwrap();
         // A lease and a label through the fast path's writer.
-        let (q, _) = queries::lease_next(&hot, &p, ann.id, 60_000, None, 0)
+        let (q, _) = queries::lease_next(&hot, &p, ann.id, 60_000, None, Default::default())
             .await
             .unwrap();
         let q = q.expect("the demo has queries");
@@ -489,6 +639,72 @@ mod tests {
                 .await
                 .unwrap()
                 .is_empty()
+        );
+    }
+
+    /// Concurrent transactions share COMMITs; each caller hears of its commit only once the
+    /// database file has it (another connection sees the row), and one that fails half-way
+    /// takes nothing of the others with it.
+    #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+    async fn concurrent_writes_share_commits() {
+        let (_dir, db, hot) = store().await;
+        db.execute_unprepared("CREATE TABLE scratch (v INTEGER NOT NULL UNIQUE)")
+            .await
+            .unwrap();
+        let lite = hot.lite.clone().unwrap();
+        let before = lite.writer.lock().await.group;
+        let n = 200;
+        let tasks: Vec<_> = (0..n)
+            .map(|i| {
+                let (hot, db) = (hot.clone(), db.clone());
+                tokio::spawn(async move {
+                    let txn = hot.begin_write().await.unwrap();
+                    let insert = format!("INSERT INTO scratch (v) VALUES ({i})");
+                    txn.execute_unprepared(&insert).await.unwrap();
+                    // Lets the others queue up for the writer meanwhile.
+                    tokio::task::yield_now().await;
+                    if i % 5 == 0 {
+                        let dup = txn.execute_unprepared(&insert).await.unwrap_err();
+                        assert!(is_unique_violation(&dup), "{dup}");
+                        drop(txn);
+                        return;
+                    }
+                    txn.commit().await.unwrap();
+                    let seen = db
+                        .query_one_raw(Statement::from_string(
+                            DbBackend::Sqlite,
+                            format!("SELECT COUNT(*) AS n FROM scratch WHERE v = {i}"),
+                        ))
+                        .await
+                        .unwrap()
+                        .unwrap()
+                        .try_get::<i64>("", "n")
+                        .unwrap();
+                    assert_eq!(seen, 1, "row {i} acknowledged but not committed");
+                })
+            })
+            .collect();
+        for t in tasks {
+            t.await.unwrap();
+        }
+        let rows: Vec<i64> = db
+            .query_all_raw(Statement::from_string(
+                DbBackend::Sqlite,
+                "SELECT v FROM scratch ORDER BY v",
+            ))
+            .await
+            .unwrap()
+            .iter()
+            .map(|r| r.try_get::<i64>("", "v").unwrap())
+            .collect();
+        let want: Vec<i64> = (0..n).filter(|i| i % 5 != 0).collect();
+        assert_eq!(rows, want);
+        let w = lite.writer.lock().await;
+        let commits = w.group - before;
+        assert!(!w.open, "the last transaction was committed");
+        assert!(
+            commits < n as u64 / 4,
+            "{commits} transactions for {n} writers: they did not share commits"
         );
     }
 

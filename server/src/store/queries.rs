@@ -98,37 +98,54 @@ pub async fn count(db: &impl ConnectionTrait, project_id: i32) -> StoreResult<i3
     Ok(last.map_or(0, |o| o + 1))
 }
 
+/// Where a project's search for a fresh query may begin, as a process caches it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Frontier {
+    /// A lower bound for [`first_open`]: before it every ordinary query has its labels.
+    pub open: i32,
+    /// Where this process's last fresh lease ended: the queries between `open` and here are
+    /// (almost all) leased to annotators at work, and each costs four lookups to pass over, a
+    /// hundred of them on every `next` with a hundred annotators. Searched first, then the
+    /// whole range, so a query whose lease lapsed is still handed out, only later.
+    pub fresh: i32,
+}
+
 /// The caller's next query, leased to them, in one write transaction that holds the project's
-/// lock ([`super::lock_project`]); `from` is a cached lower bound for [`first_open`]. Returns the
-/// query and the new lower bound to cache.
+/// lock ([`super::lock_project`]); `from` is a cached [`Frontier`]. Returns the query and the
+/// frontier to cache.
 pub async fn lease_next(
     db: &super::Hot,
     p: &project::Model,
     user_id: i32,
     lease_ms: i64,
     after: Option<i32>,
-    from: i32,
-) -> StoreResult<(Option<query::Model>, i32)> {
+    from: Frontier,
+) -> StoreResult<(Option<query::Model>, Frontier)> {
     let txn = db.begin_write().await?;
     super::lock_project(&txn, p.id).await?;
-    let from = first_open(&txn, p, from).await?;
-    let q = next_for(&txn, p, user_id, lease_ms, after, from).await?;
+    let open = first_open(&txn, p, from.open).await?;
+    let from = Frontier {
+        open,
+        fresh: from.fresh.max(open),
+    };
+    let (q, fresh) = next_for(&txn, p, user_id, lease_ms, after, from).await?;
     txn.commit().await?;
-    Ok((q, from))
+    Ok((q, Frontier { open, fresh }))
 }
 
 /// The caller's next query: the one they already hold under an unexpired lease, else the first
 /// (by ordinal) they have not labelled or skipped that still lacks labels once the active leases
 /// of others are counted. The lease is taken (or renewed) here; callers serialize this (see
-/// [`lease_next`]). `from` is a lower bound from [`first_open`].
+/// [`lease_next`]). `from.open` is a lower bound from [`first_open`]. Returns the query and the
+/// new [`Frontier::fresh`].
 pub async fn next_for(
     db: &impl ConnectionTrait,
     p: &project::Model,
     user_id: i32,
     lease_ms: i64,
     after: Option<i32>,
-    from: i32,
-) -> StoreResult<Option<query::Model>> {
+    from: Frontier,
+) -> StoreResult<(Option<query::Model>, i32)> {
     let now = now_ms();
     let backend = db.get_database_backend();
     // The query the caller already holds, unless it is the one `after` names (the one on screen
@@ -156,23 +173,34 @@ pub async fn next_for(
         ],
     )
     .await?;
+    let mut frontier = from.fresh;
+    let mut take_fresh = async || -> StoreResult<Option<i32>> {
+        let found = fresh(db, p, user_id, now, from).await?;
+        if let Some((_, ordinal)) = found {
+            // With overlap 1 the query is now taken; else others may still get it.
+            frontier = ordinal + i32::from(p.overlap <= 1);
+        }
+        Ok(found.map(|(id, _)| id))
+    };
     let id = match held {
         Some(id) => Some(id),
         None if gold_turn(db, p, user_id).await? => {
             match unanswered_gold(db, p, user_id, now).await? {
                 Some(g) => Some(g),
-                None => fresh(db, p, user_id, now, from).await?,
+                None => take_fresh().await?,
             }
         }
         // Gold also fills in once the ordinary queries are done, so everyone meets all of it.
-        None => match fresh(db, p, user_id, now, from).await? {
+        None => match take_fresh().await? {
             Some(q) => Some(q),
             None => unanswered_gold(db, p, user_id, now).await?,
         },
     };
-    let Some(id) = id else { return Ok(None) };
+    let Some(id) = id else {
+        return Ok((None, frontier));
+    };
     set_assignment(db, id, user_id, LEASED, now, now.saturating_add(lease_ms)).await?;
-    Ok(Some(by_id(db, id).await?))
+    Ok((Some(by_id(db, id).await?), frontier))
 }
 
 /// Whether the caller's next query should be gold: every `round(1 / gold_rate)`-th one they
@@ -234,17 +262,36 @@ async fn unanswered_gold(
 }
 
 /// The first ordinary (not gold) query the caller has not seen, still short of the project's
-/// overlap counting labels and others' live leases.
+/// overlap counting labels and others' live leases: its id and ordinal.
 async fn fresh(
     db: &impl ConnectionTrait,
     p: &project::Model,
     user_id: i32,
     now: i64,
+    from: Frontier,
+) -> StoreResult<Option<(i32, i32)>> {
+    // Online runs hand out their newest segments first: no frontier.
+    let newest_first = p.sampler == super::online::SAMPLER;
+    if !newest_first && from.fresh > from.open {
+        if let Some(hit) = fresh_after(db, p, user_id, now, from.fresh, newest_first).await? {
+            return Ok(Some(hit));
+        }
+    }
+    fresh_after(db, p, user_id, now, from.open, newest_first).await
+}
+
+/// [`fresh`] among the ordinals from `from` on.
+async fn fresh_after(
+    db: &impl ConnectionTrait,
+    p: &project::Model,
+    user_id: i32,
+    now: i64,
     from: i32,
-) -> StoreResult<Option<i32>> {
+    newest_first: bool,
+) -> StoreResult<Option<(i32, i32)>> {
     let backend = db.get_database_backend();
     let sql = format!(
-        "SELECT q.id AS id FROM queries q WHERE q.project_id = {p1} AND q.ordinal >= {p5} \
+        "SELECT q.id AS id, q.ordinal AS ordinal FROM queries q WHERE q.project_id = {p1} AND q.ordinal >= {p5} \
          AND {ORDINARY} \
          AND NOT EXISTS (SELECT 1 FROM assignments a WHERE a.query_id = q.id AND a.user_id = {p2} \
              AND (a.status <> '{LEASED}' OR a.expires_at > {p3})) \
@@ -258,24 +305,29 @@ async fn fresh(
         p4 = ph(backend, 4),
         p5 = ph(backend, 5),
         // Online runs (schedule sampler): the newest, most on-policy segments first.
-        order = if p.sampler == super::online::SAMPLER {
-            "DESC"
-        } else {
-            "ASC"
-        },
+        order = if newest_first { "DESC" } else { "ASC" },
     );
-    first_id(
-        db,
-        sql,
-        [
-            p.id.into(),
-            user_id.into(),
-            now.into(),
-            p.overlap.into(),
-            from.into(),
-        ],
-    )
-    .await
+    let row = db
+        .query_one_raw(Statement::from_sql_and_values(
+            backend,
+            sql,
+            [
+                p.id.into(),
+                user_id.into(),
+                now.into(),
+                p.overlap.into(),
+                from.into(),
+            ],
+        ))
+        .await?;
+    Ok(row
+        .map(|r| -> Result<_, sea_orm::DbErr> {
+            Ok((
+                r.try_get::<i32>("", "id")?,
+                r.try_get::<i32>("", "ordinal")?,
+            ))
+        })
+        .transpose()?)
 }
 
 /// For an admin choosing gold answers and expert examples: the first query after `after` (by
