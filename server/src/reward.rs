@@ -2,8 +2,14 @@
 //! Learning Details" and "Details of Standardized Feedback Encoding Format").
 //!
 //! Everything here is independent of the database and the web server: training sets are plain
-//! in-memory arrays ([`data`]), training is synchronous and CPU-only ([`train`]), and trained
-//! models are written to a directory of `model.safetensors` + `config.json` ([`artifact`]).
+//! in-memory arrays ([`data`]), training is synchronous ([`train`]) on the CPU or a CUDA GPU
+//! ([`device`]), and trained models are written to a directory of `model.safetensors` +
+//! `config.json` ([`artifact`]).
+//!
+//! Devices: the CPU runs fused kernels ([`fused`], [`attention`], [`ops`]) that candle has no
+//! GPU version of; every fused op's entry point checks the tensor's device and runs the same
+//! math composed from candle ops elsewhere (the `fused_cpu` settings force the composed path on
+//! the CPU, which is how the tests check that both agree).
 //! The server is expected to run [`train::train`] on a worker thread and forward the per-epoch
 //! reports.
 //!
@@ -17,6 +23,7 @@ pub mod bench;
 pub mod cnn;
 pub mod config;
 pub mod data;
+pub mod device;
 pub mod error;
 pub mod fused;
 pub mod losses;
