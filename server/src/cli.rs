@@ -169,7 +169,7 @@ async fn run(cli: Cli) -> anyhow::Result<()> {
             Ok(())
         }
         Command::Serve { addr } => {
-            let mut settings = Settings::from_env();
+            let mut settings = Settings::from_env()?;
             settings.database_url = cli.database_url;
             settings.addr = addr;
             let app = Application::build(settings).await?;

@@ -8,6 +8,7 @@ use crate::reward::artifact;
 use crate::reward::bench::{BenchConfig, run as run_bench};
 use crate::reward::config::{ModelKind, TrainConfig};
 use crate::reward::data::Steps;
+use crate::reward::device::TrainingDevice;
 use crate::reward::predict::predict_rewards;
 use crate::reward::train::{EpochReport, train_cancellable};
 use crate::store::{self, datasets};
@@ -36,6 +37,9 @@ pub struct TrainArgs {
     /// Directory to write `model.safetensors` and `config.json` into.
     #[arg(long)]
     out: PathBuf,
+    /// Train on `cpu`, `cuda` (= `cuda:0`) or `cuda:N` (needs a build with `--features cuda`).
+    #[arg(long, default_value = "cpu")]
+    device: TrainingDevice,
 }
 
 #[derive(Args)]
@@ -49,6 +53,9 @@ pub struct RelabelArgs {
     /// Output file, `.hdf5`/`.h5` or `.npz`.
     #[arg(long)]
     out: PathBuf,
+    /// Predict on `cpu`, `cuda` (= `cuda:0`) or `cuda:N` (needs a build with `--features cuda`).
+    #[arg(long, default_value = "cpu")]
+    device: TrainingDevice,
 }
 
 #[derive(Args)]
@@ -69,6 +76,9 @@ pub struct BenchArgs {
     /// of the fused kernels.
     #[arg(long)]
     candle_baseline: bool,
+    /// Run on `cpu`, `cuda` (= `cuda:0`) or `cuda:N` (needs a build with `--features cuda`).
+    #[arg(long, default_value = "cpu")]
+    device: TrainingDevice,
 }
 
 /// The dataset's steps and rewards, from a file or the store. For a store dataset also the
@@ -112,6 +122,8 @@ pub async fn train(database_url: &str, args: TrainArgs) -> anyhow::Result<()> {
         obj.insert("epochs".into(), e.into());
     }
     let cfg = TrainConfig::with_overrides(kind, &overrides)?;
+    // Open the device first: a missing GPU should fail before the dataset is read.
+    let device = args.device.open()?;
     let text = std::fs::read_to_string(&args.labels)
         .with_context(|| format!("cannot read {}", args.labels.display()))?;
     let lines = jsonl::parse(&text).map_err(|e| anyhow!("{}: {e}", args.labels.display()))?;
@@ -184,7 +196,7 @@ pub async fn train(database_url: &str, args: TrainArgs) -> anyhow::Result<()> {
             ControlFlow::Continue(())
         };
         let never = AtomicBool::new(false);
-        let trained = train_cancellable(set.as_training(), &cfg, &mut progress, &never)?;
+        let trained = train_cancellable(set.as_training(), &cfg, &device, &mut progress, &never)?;
         bar.finish_and_clear();
         trained.save(&out)?;
         {
@@ -216,7 +228,8 @@ pub async fn train(database_url: &str, args: TrainArgs) -> anyhow::Result<()> {
 
 pub async fn relabel(database_url: &str, args: RelabelArgs) -> anyhow::Result<()> {
     let model_dir = args.model.clone();
-    let art = tokio::task::spawn_blocking(move || artifact::load(&model_dir)).await??;
+    let device = args.device.open()?;
+    let art = tokio::task::spawn_blocking(move || artifact::load_on(&model_dir, &device)).await??;
     let (steps, _, source) = load(database_url, &args.dataset).await?;
     let out = args.out.clone();
     let started = std::time::Instant::now();
@@ -252,9 +265,11 @@ pub async fn bench(args: BenchArgs) -> anyhow::Result<()> {
         candle_baseline: args.candle_baseline,
         ..BenchConfig::default()
     };
-    let report =
-        tokio::task::spawn_blocking(move || run_bench(&cfg, &mut |line| println!("{line}")))
-            .await??;
+    let device = args.device.open()?;
+    let report = tokio::task::spawn_blocking(move || {
+        run_bench(&cfg, &device, &mut |line| println!("{line}"))
+    })
+    .await??;
     println!("{}", serde_json::to_string(&report)?);
     Ok(())
 }

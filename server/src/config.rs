@@ -4,6 +4,16 @@ use std::net::SocketAddr;
 use std::path::PathBuf;
 use std::time::Duration;
 
+use crate::reward::device::{DeviceError, TrainingDevice};
+
+/// A setting from the environment that is present but not valid. Settings whose bad values
+/// were always ignored stay so; new ones fail startup, naming the variable.
+#[derive(Debug, thiserror::Error)]
+pub enum SettingsError {
+    #[error("UNIRLHF_TRAINING_DEVICE: {0}")]
+    TrainingDevice(DeviceError),
+}
+
 /// Everything the running server needs to know. Built by the CLI or by tests.
 #[derive(Clone, Debug)]
 pub struct Settings {
@@ -29,6 +39,9 @@ pub struct Settings {
     /// A running training run whose worker has not beaten for this long is failed (its
     /// process died); at least 3 s, as workers beat every second.
     pub training_stale: Duration,
+    /// Where this process's training worker trains (`UNIRLHF_TRAINING_DEVICE`); opened once at
+    /// startup when the worker runs. Server-side prediction stays on the CPU.
+    pub training_device: TrainingDevice,
     /// The `unirlhf` binary that reads HDF5 uploads in a child process (libhdf5 can crash on
     /// malformed files); `None` reads them in this process. This binary by default.
     pub dataset_reader: Option<PathBuf>,
@@ -52,6 +65,7 @@ impl Settings {
             max_upload_bytes: 2 << 30,
             training_worker: true,
             training_stale: Duration::from_secs(60),
+            training_device: TrainingDevice::Cpu,
             dataset_reader: std::env::current_exe()
                 .ok()
                 .filter(|p| p.file_stem().is_some_and(|s| s == "unirlhf")),
@@ -59,7 +73,7 @@ impl Settings {
     }
 
     /// Reads the `UNIRLHF_*` environment variables on top of [`Settings::new`].
-    pub fn from_env() -> Self {
+    pub fn from_env() -> Result<Self, SettingsError> {
         let url = std::env::var("DATABASE_URL").unwrap_or_else(|_| DEFAULT_DATABASE_URL.into());
         let mut s = Settings::new(url);
         if let Ok(v) = std::env::var("UNIRLHF_SITE_ROOT") {
@@ -98,8 +112,19 @@ impl Settings {
         {
             s.session_ttl = Duration::from_secs(secs);
         }
-        s
+        if let Ok(v) = std::env::var("UNIRLHF_TRAINING_DEVICE") {
+            s.training_device = parse_training_device(&v)?;
+        }
+        Ok(s)
     }
+}
+
+/// `UNIRLHF_TRAINING_DEVICE`'s value; empty means the default (the CPU).
+fn parse_training_device(v: &str) -> Result<TrainingDevice, SettingsError> {
+    if v.trim().is_empty() {
+        return Ok(TrainingDevice::Cpu);
+    }
+    v.parse().map_err(SettingsError::TrainingDevice)
 }
 
 /// `target/site` of this checkout when it exists (a development run), else `./site`.
@@ -109,5 +134,35 @@ fn default_site_root() -> PathBuf {
         dev
     } else {
         PathBuf::from("site")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn training_device_values_and_errors() {
+        assert_eq!(parse_training_device("").ok(), Some(TrainingDevice::Cpu));
+        assert_eq!(parse_training_device("cpu").ok(), Some(TrainingDevice::Cpu));
+        assert_eq!(
+            parse_training_device("cuda").ok(),
+            Some(TrainingDevice::Cuda(0))
+        );
+        assert_eq!(
+            parse_training_device("cuda:2").ok(),
+            Some(TrainingDevice::Cuda(2))
+        );
+        let err = parse_training_device("tpu")
+            .expect_err("invalid")
+            .to_string();
+        assert!(
+            err.starts_with("UNIRLHF_TRAINING_DEVICE: ") && err.contains("cuda:N"),
+            "{err}"
+        );
+        assert_eq!(
+            Settings::new("sqlite::memory:").training_device,
+            TrainingDevice::Cpu
+        );
     }
 }

@@ -21,6 +21,24 @@ impl Application {
     /// Connects and migrates the store, creates the first admin and the demo project when the
     /// store is new, and binds the listener (port 0 picks a free one).
     pub async fn build(settings: Settings) -> anyhow::Result<Self> {
+        // Before anything else: a replica asked to train on a GPU it cannot use must not start
+        // (and must not quietly train on the CPU instead).
+        let training_device = if settings.training_worker {
+            let device = settings
+                .training_device
+                .open()
+                .context("UNIRLHF_TRAINING_DEVICE")?;
+            tracing::info!(device = %settings.training_device, "training worker device");
+            Some(device)
+        } else {
+            if !settings.training_device.is_cpu() {
+                tracing::warn!(
+                    device = %settings.training_device,
+                    "UNIRLHF_TRAINING_DEVICE is ignored: this replica runs no training worker"
+                );
+            }
+            None
+        };
         let db = store::connect(&settings.database_url).await?;
         let listener = TcpListener::bind(settings.addr)
             .await
@@ -41,8 +59,13 @@ impl Application {
             .site_addr(addr)
             .build();
         let training = Arc::new(tokio::sync::Notify::new());
-        if settings.training_worker {
-            crate::training::spawn_worker(db.clone(), training.clone(), settings.training_stale);
+        if let Some(device) = training_device {
+            crate::training::spawn_worker(
+                db.clone(),
+                training.clone(),
+                settings.training_stale,
+                device,
+            );
         }
         let state = AppState {
             db,

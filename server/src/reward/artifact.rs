@@ -9,6 +9,10 @@
 //! so a crash leaves either the old model, the new one, or a stray `.NAME.tmp-*` directory —
 //! never a half-written model under the target name. Loading checks the size and checksum, so
 //! a truncated or damaged file is a clear error rather than garbage weights.
+//!
+//! Weights are written from host memory whatever device the model trained on, and loaded to
+//! the CPU ([`load`]) or a chosen device ([`load_on`]), so an artifact trained on a GPU is the
+//! same file as one trained on the CPU.
 
 use std::collections::HashMap;
 use std::fs;
@@ -142,6 +146,11 @@ pub fn save(
             channels = Some(s.channels);
         }
     }
+    // A model trained on a GPU has its weights there: bring them to the host to write them.
+    let tensors = tensors
+        .into_iter()
+        .map(|(k, v)| Ok((k, v.to_device(&Device::Cpu)?)))
+        .collect::<Result<HashMap<_, _>>>()?;
 
     let name = dir
         .file_name()
@@ -225,8 +234,13 @@ fn fsync(path: &Path) -> Result<()> {
         .map_err(|e| io_err(path, e))
 }
 
-/// Load the artifact in `dir`.
+/// Load the artifact in `dir` onto the CPU.
 pub fn load(dir: &Path) -> Result<Artifact> {
+    load_on(dir, &Device::Cpu)
+}
+
+/// Load the artifact in `dir` onto `device` (the weights are read on the host, then moved).
+pub fn load_on(dir: &Path, device: &Device) -> Result<Artifact> {
     let cpath = dir.join(CONFIG_FILE);
     if !dir.is_dir() {
         return Err(art_err(dir, "no such model directory"));
@@ -276,12 +290,12 @@ pub fn load(dir: &Path) -> Result<Artifact> {
     }
     let all = candle_core::safetensors::load_buffer(&bytes, &Device::Cpu)
         .map_err(|e| art_err(&wpath, format!("unreadable weights: {e}")))?;
-    let model = rebuild(&meta, &all)
+    let model = rebuild(&meta, &all, device)
         .map_err(|e| art_err(dir, format!("weights do not fit the config: {e}")))?;
     Ok(Artifact { model, meta })
 }
 
-fn rebuild(meta: &ArtifactMeta, all: &HashMap<String, Tensor>) -> Result<Model> {
+fn rebuild(meta: &ArtifactMeta, all: &HashMap<String, Tensor>, device: &Device) -> Result<Model> {
     let cfg = &meta.train_config;
     let missing = |what: &str| RewardError::Config(format!("config.json lacks {what}"));
     Ok(match meta.task {
@@ -291,6 +305,7 @@ fn rebuild(meta: &ArtifactMeta, all: &HashMap<String, Tensor>) -> Result<Model> 
                 cfg,
                 spec,
                 &sub_tensors(all, "reward"),
+                device,
             )?)
         }
         Task::Attribute => {
@@ -303,8 +318,12 @@ fn rebuild(meta: &ArtifactMeta, all: &HashMap<String, Tensor>) -> Result<Model> 
                 .normalization
                 .clone()
                 .ok_or_else(|| missing("normalization"))?;
-            let reward =
-                RewardEnsemble::from_tensors(cfg, spec.clone(), &sub_tensors(all, "reward"))?;
+            let reward = RewardEnsemble::from_tensors(
+                cfg,
+                spec.clone(),
+                &sub_tensors(all, "reward"),
+                device,
+            )?;
             let in_dim = match spec.obs {
                 super::data::ObsSpec::Vector { dim } => dim + spec.act_dim,
                 super::data::ObsSpec::Image { .. } => return Err(missing("vector input")),
@@ -315,7 +334,7 @@ fn rebuild(meta: &ArtifactMeta, all: &HashMap<String, Tensor>) -> Result<Model> 
                 ..cfg.mlp.clone()
             };
             let k = attributes.len();
-            let (net, params) = build_frozen(sub_tensors(all, "zeta"), |vb| {
+            let (net, params) = build_frozen(sub_tensors(all, "zeta"), device, |vb| {
                 RewardMlp::with_outputs(vb, &zcfg, in_dim, k)
             })?;
             Model::Attribute(AttributeModel {
@@ -330,7 +349,7 @@ fn rebuild(meta: &ArtifactMeta, all: &HashMap<String, Tensor>) -> Result<Model> 
                 output_tanh: false,
                 ..cfg.mlp.clone()
             };
-            let (net, params) = build_frozen(sub_tensors(all, "keypoint"), |vb| {
+            let (net, params) = build_frozen(sub_tensors(all, "keypoint"), device, |vb| {
                 RewardMlp::with_outputs(vb, &mcfg, d, d)
             })?;
             Model::Keypoint(KeypointModel {
@@ -341,7 +360,7 @@ fn rebuild(meta: &ArtifactMeta, all: &HashMap<String, Tensor>) -> Result<Model> 
         }
         Task::Visual => {
             let c = meta.channels.ok_or_else(|| missing("channels"))?;
-            let (net, params) = build_frozen(sub_tensors(all, "saliency"), |vb| {
+            let (net, params) = build_frozen(sub_tensors(all, "saliency"), device, |vb| {
                 SaliencyNet::new(vb, &cfg.saliency, c)
             })?;
             Model::Saliency(SaliencyModel {

@@ -10,10 +10,14 @@
 //! relative-position table plus prior, `[heads, Tq, T]`) gets its gradient; the mask (causal,
 //! episode ends, padding) is constant. Tested against the composed attention, gradients
 //! included.
+//!
+//! The op has a CPU kernel only. [`FusedAttention::apply`] runs it on CPU tensors and
+//! [`composed_attention`] on any other device; the composed version draws its dropout masks
+//! from the same per-tile seeds ([`dropout_masks`]), so both compute the same numbers.
 
 use std::sync::Arc;
 
-use candle_core::{CpuStorage, CustomOp2, Layout, Shape, Storage, Tensor};
+use candle_core::{CpuStorage, CustomOp2, D, Layout, Shape, Storage, Tensor};
 use gemm::{Parallelism, gemm};
 use rayon::prelude::*;
 
@@ -49,6 +53,78 @@ fn err(msg: impl Into<String>) -> candle_core::Error {
     candle_core::Error::Msg(msg.into())
 }
 
+/// The dropout seed of tile (sequence `b`, head `h`) from the op's seed.
+fn tile_seed(seed: u64, heads: usize, b: usize, h: usize) -> u64 {
+    seed ^ ((b * heads + h) as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+}
+
+/// The fused op's dropout masks for all tiles, `batch · heads` tiles of `tile` values (the
+/// `[B, H, Tq, T]` layout), for the composed path.
+pub fn dropout_masks(seed: u64, batch: usize, heads: usize, tile: usize, p: f32) -> Vec<f32> {
+    let mut m = vec![0f32; batch * heads * tile];
+    for (i, t) in m.chunks_mut(tile.max(1)).enumerate() {
+        FastRng::new(tile_seed(seed, heads, i / heads, i % heads)).fill_dropout(t, p);
+    }
+    m
+}
+
+/// The attention of [`FusedAttention`] composed from candle ops (differentiable on every
+/// device): `qkv` `[B, T, 3D]`, `bias` (none, `[H, Tq, T]` or `[1, H, Tq, T]`), `mask`
+/// additive and broadcastable to `[B, H, Tq, T]`; dropout with the fused op's masks when
+/// `seed` is set.
+pub fn composed_attention(
+    qkv: &Tensor,
+    bias: Option<&Tensor>,
+    mask: &Tensor,
+    queries: QueryRows,
+    heads: usize,
+    dropout: f32,
+    seed: Option<u64>,
+) -> candle_core::Result<Tensor> {
+    let (b, t, d3) = qkv.dims3()?;
+    let d = d3 / 3;
+    if heads == 0 || !d.is_multiple_of(heads) {
+        return Err(err(
+            "composed attention: width is not a multiple of the heads",
+        ));
+    }
+    let (hd, tq) = (d / heads, queries.count);
+    let q = qkv.narrow(2, 0, d)?;
+    let q = if queries.first == 0 && queries.step == 1 && tq == t {
+        q
+    } else {
+        let rows: Vec<u32> = (0..tq)
+            .map(|i| (queries.first + i * queries.step) as u32)
+            .collect();
+        q.contiguous()?
+            .index_select(&Tensor::new(rows.as_slice(), qkv.device())?, 1)?
+    };
+    let split = |z: Tensor, len: usize| -> candle_core::Result<Tensor> {
+        z.reshape((b, len, heads, hd))?
+            .transpose(1, 2)?
+            .contiguous()
+    };
+    let q = split(q, tq)?;
+    let k = split(qkv.narrow(2, d, d)?, t)?;
+    let v = split(qkv.narrow(2, 2 * d, d)?, t)?;
+    let att = (q.matmul(&k.t()?)? * (1.0 / (hd as f64).sqrt()))?;
+    let att = match bias {
+        Some(bias) if bias.rank() == 3 => att.broadcast_add(&bias.unsqueeze(0)?)?,
+        Some(bias) => att.broadcast_add(bias)?,
+        None => att,
+    };
+    let att = att.broadcast_add(mask)?;
+    // candle-nn's `softmax_last_dim` has no backward; this one is composed.
+    let att = candle_nn::ops::softmax(&att, D::Minus1)?;
+    let att = match seed.filter(|_| dropout > 0.0) {
+        Some(seed) => {
+            let m = dropout_masks(seed, b, heads, tq * t, dropout);
+            (att * Tensor::from_vec(m, (b, heads, tq, t), qkv.device())?)?
+        }
+        None => att,
+    };
+    att.matmul(&v)?.transpose(1, 2)?.reshape((b, tq, d))
+}
 /// The contiguous f32 data of a CPU storage under `layout`.
 fn f32_data<'a>(s: &'a CpuStorage, layout: &Layout) -> candle_core::Result<&'a [f32]> {
     let CpuStorage::F32(v) = s else {
@@ -115,7 +191,7 @@ impl FusedAttention {
     fn tile_seed(&self, b: usize, h: usize) -> Option<u64> {
         self.seed
             .filter(|_| self.dropout > 0.0)
-            .map(|s| s ^ ((b * self.heads + h) as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15))
+            .map(|s| tile_seed(s, self.heads, b, h))
     }
 
     /// Softmax probabilities of tile (b, h) into `p` (`[Tq, T]`), and the dropped-out copy into
@@ -378,8 +454,25 @@ impl FusedAttention {
         Ok((dqkv, dbias))
     }
 
-    /// Apply to tensors `qkv` `[B, T, 3D]` and `bias` (`[H, Tq, T]` or `[1, H, Tq, T]`).
+    /// Apply to tensors `qkv` `[B, T, 3D]` and `bias` (`[H, Tq, T]` or `[1, H, Tq, T]`): the
+    /// fused op on the CPU, [`composed_attention`] with the same mask and dropout elsewhere.
     pub fn apply(self, qkv: &Tensor, bias: &Tensor) -> candle_core::Result<Tensor> {
+        if !qkv.device().is_cpu() {
+            let mask = Tensor::from_slice(
+                self.mask.as_slice(),
+                (self.mask_batches, 1, self.tq(), self.tokens),
+                qkv.device(),
+            )?;
+            return composed_attention(
+                qkv,
+                Some(bias),
+                &mask,
+                self.queries,
+                self.heads,
+                self.dropout,
+                self.seed,
+            );
+        }
         qkv.contiguous()?.apply_op2(&bias.contiguous()?, self)
     }
 }
@@ -433,7 +526,7 @@ impl CustomOp2 for FusedAttention {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use candle_core::{D, Device, Var};
+    use candle_core::{Device, Var};
 
     fn uniform(rng: &mut FastRng, n: usize, scale: f32) -> Vec<f32> {
         (0..n)
@@ -441,41 +534,22 @@ mod tests {
             .collect()
     }
 
-    /// The composed reference with the op's own dropout masks.
+    /// The composed version with the op's own mask and dropout seeds.
     fn reference(op: &FusedAttention, qkv: &Tensor, bias: &Tensor) -> candle_core::Result<Tensor> {
-        let (b, t, d, h) = (op.batch, op.tokens, op.width, op.heads);
-        let (hd, tq) = (d / h, op.queries.count);
-        let rows: Vec<u32> = (0..tq)
-            .map(|i| (op.queries.first + i * op.queries.step) as u32)
-            .collect();
-        let idx = Tensor::new(rows.as_slice(), &Device::Cpu)?;
-        let split = |o: usize, sel: bool| -> candle_core::Result<Tensor> {
-            let z = qkv.narrow(2, o, d)?.contiguous()?;
-            let z = if sel { z.index_select(&idx, 1)? } else { z };
-            let len = z.dim(1)?;
-            z.reshape((b, len, h, hd))?.transpose(1, 2)?.contiguous()
-        };
-        let (q, k, v) = (split(0, true)?, split(d, false)?, split(2 * d, false)?);
         let mask = Tensor::from_slice(
             op.mask.as_slice(),
-            (op.mask_batches, 1, tq, t),
+            (op.mask_batches, 1, op.queries.count, op.tokens),
             &Device::Cpu,
         )?;
-        let att = (q.matmul(&k.t()?)? * (1.0 / (hd as f64).sqrt()))?
-            .broadcast_add(&bias.unsqueeze(0)?)?
-            .broadcast_add(&mask)?;
-        let att = candle_nn::ops::softmax(&att, D::Minus1)?;
-        let att = if op.seed.is_some() && op.dropout > 0.0 {
-            let mut m = vec![0f32; b * h * tq * t];
-            for (i, tile) in m.chunks_mut(tq * t).enumerate() {
-                let seed = op.tile_seed(i / h, i % h).expect("seed");
-                FastRng::new(seed).fill_dropout(tile, op.dropout);
-            }
-            (att * Tensor::from_vec(m, (b, h, tq, t), &Device::Cpu)?)?
-        } else {
-            att
-        };
-        att.matmul(&v)?.transpose(1, 2)?.reshape((b, tq, d))
+        composed_attention(
+            qkv,
+            Some(bias),
+            &mask,
+            op.queries,
+            op.heads,
+            op.dropout,
+            op.seed,
+        )
     }
 
     fn check(queries: QueryRows, per_batch_mask: bool, dropout: f32) -> candle_core::Result<()> {

@@ -1,10 +1,14 @@
 //! The speed benchmark of the issue: a paper-sized workload (1600 training pairs of 200 steps,
 //! obs 17, act 6 — D4RL MuJoCo sizes), timing one MLP-ensemble epoch, one transformer epoch,
 //! and relabelling 1M transitions with each. Meant for release builds (`unirlhf bench`);
-//! threads are candle's (RAYON_NUM_THREADS or all cores).
+//! threads are candle's (RAYON_NUM_THREADS or all cores). On a GPU (`--device cuda`) the same
+//! workload runs as candle graphs there (the fused kernels are CPU-only).
 
 use std::ops::ControlFlow;
+use std::sync::atomic::AtomicBool;
 use std::time::Instant;
+
+use candle_core::Device;
 
 use serde::{Deserialize, Serialize};
 
@@ -14,7 +18,7 @@ use super::error::{Result, data_err};
 use super::model::Model;
 use super::nn::FastRng;
 use super::predict::predict_rewards;
-use super::train::{TrainingSet, train};
+use super::train::{TrainingSet, train_cancellable};
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct BenchConfig {
@@ -65,6 +69,8 @@ impl Default for BenchConfig {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct BenchReport {
     pub threads: usize,
+    /// Where it trained and relabelled (`cpu`, `cuda:0`).
+    pub device: String,
     pub train_pairs: usize,
     pub mlp_epoch_s: Option<f64>,
     pub mlp_relabel_tps: Option<f64>,
@@ -137,16 +143,18 @@ fn relabel_tps(model: &Model, steps: &Steps, n: usize, batch: usize) -> Result<f
     Ok(n as f64 / s)
 }
 
-/// Run the benchmark; `log` receives one line per finished measurement.
-pub fn run(cfg: &BenchConfig, log: &mut dyn FnMut(&str)) -> Result<BenchReport> {
+/// Run the benchmark on `device`; `log` receives one line per finished measurement.
+pub fn run(cfg: &BenchConfig, device: &Device, log: &mut dyn FnMut(&str)) -> Result<BenchReport> {
     let set = synthetic(cfg)?;
     let threads = candle_core::utils::get_num_threads();
+    let device_name = super::device::name(device);
     let train_pairs =
         set.pairs.len() - (set.pairs.len() as f64 * cfg.val_fraction).round() as usize;
     log(&format!(
-        "workload: {train_pairs} training pairs x 2 segments x {} steps, obs {}, act {}; {threads} threads",
+        "workload: {train_pairs} training pairs x 2 segments x {} steps, obs {}, act {}; {threads} threads, device {device_name}",
         cfg.seg_len, cfg.obs_dim, cfg.act_dim
     ));
+    let never = AtomicBool::new(false);
     let epoch_time = |kind: ModelKind,
                       fused: bool,
                       epochs: usize,
@@ -158,13 +166,21 @@ pub fn run(cfg: &BenchConfig, log: &mut dyn FnMut(&str)) -> Result<BenchReport> 
         tc.val_fraction = cfg.val_fraction;
         let mut times = Vec::new();
         let mut last = 0.0;
-        let trained = train(TrainingSet::Comparative(&set), &tc, &mut |r| {
+        let mut progress = |r: super::train::EpochReport| {
             times.push(r.elapsed_s - last);
             last = r.elapsed_s;
             ControlFlow::Continue(())
-        })?;
+        };
+        let trained = train_cancellable(
+            TrainingSet::Comparative(&set),
+            &tc,
+            device,
+            &mut progress,
+            &never,
+        )?;
         let best = times.iter().copied().fold(f64::INFINITY, f64::min);
         let path = match kind {
+            _ if !device.is_cpu() => " (candle graph on the GPU)",
             ModelKind::Mlp if fused => " (fused CPU kernels)",
             ModelKind::Mlp => " (candle autograd graph)",
             _ => "",
@@ -207,6 +223,7 @@ pub fn run(cfg: &BenchConfig, log: &mut dyn FnMut(&str)) -> Result<BenchReport> 
     }
     Ok(BenchReport {
         threads,
+        device: device_name,
         train_pairs,
         mlp_epoch_s,
         mlp_relabel_tps,

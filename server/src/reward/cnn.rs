@@ -6,7 +6,7 @@
 //! Inputs are `[N, C, H, W]` bytes scaled to [0, 1]; the flattened size after the convolutions
 //! is computed from the image shape at construction, so any size the kernels fit works.
 
-use candle_core::Tensor;
+use candle_core::{Device, Tensor};
 use candle_nn::{Conv2d, Conv2dConfig, Linear, Module, VarBuilder};
 
 use super::config::CnnConfig;
@@ -144,6 +144,11 @@ impl SaliencyNet {
         Ok(Self { convs, head })
     }
 
+    /// Where the weights live (inputs must be there too).
+    pub fn device(&self) -> &Device {
+        self.head.weight().device()
+    }
+
     /// Per-pixel logits `[N, H, W]` for images `[N, C, H, W]` in [0, 1].
     pub fn logits(&self, x: &Tensor) -> Result<Tensor> {
         let mut h = x.clone();
@@ -186,7 +191,7 @@ mod tests {
         let cfg = CnnConfig::default();
         assert_eq!(flat_size(&cfg, (4, 84, 84))?, 64 * 7 * 7);
         assert!(flat_size(&cfg, (1, 16, 16)).is_err());
-        let (_map, vb) = nn::SeededVarMap::builder(1);
+        let (_map, vb) = nn::SeededVarMap::builder(1, &Device::Cpu);
         let m = RewardCnn::new(vb, &cfg, (4, 84, 84))?;
         let x = Tensor::zeros((2, 4, 84, 84), DType::F32, &Device::Cpu)?;
         assert_eq!(m.forward(&x)?.dims(), &[2]);

@@ -49,7 +49,9 @@ pub enum Activation {
     LeakyRelu,
 }
 
-/// Only the CPU is supported: the server has no accelerator and results must be reproducible.
+/// Recorded in every configuration and kept for compatibility: always `cpu`. The device a run
+/// trains on is the worker's (`UNIRLHF_TRAINING_DEVICE`, `--device`, see `reward::device`), not
+/// a per-run setting, and it is recorded in the training report.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum DeviceKind {
@@ -68,7 +70,8 @@ pub struct MlpConfig {
     /// tanh on the step reward (paper: "constrain the output using the tanh function").
     pub output_tanh: bool,
     /// Train and predict with the fused CPU kernels of `reward::fused` (the same model, loss
-    /// and AdamW update, about four times faster); false runs candle's autograd graph.
+    /// and AdamW update, about four times faster); false runs candle's autograd graph, which
+    /// is also what any other device runs.
     pub fused_cpu: bool,
 }
 
@@ -154,8 +157,9 @@ pub struct TransformerConfig {
     /// the transformer module for why and the measured effect. Distances are clamped to
     /// `max_positions - 1`.
     pub relative_bias: bool,
-    /// Attention as one fused CPU op (`reward::attention`: the same math, several times less
-    /// memory traffic); false composes it from candle ops.
+    /// Attention, layer norm and GELU as fused CPU ops (`reward::attention`, `reward::ops`:
+    /// the same math, several times less memory traffic); false composes them from candle ops,
+    /// which is also what any other device runs.
     pub fused_cpu: bool,
 }
 

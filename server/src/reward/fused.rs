@@ -669,7 +669,7 @@ mod tests {
     }
 
     fn candle_net(cfg: &MlpConfig, d: usize) -> (RewardMlp, Params) {
-        build_fresh(11, |vb| RewardMlp::new(vb, cfg, d)).expect("net")
+        build_fresh(11, &Device::Cpu, |vb| RewardMlp::new(vb, cfg, d)).expect("net")
     }
 
     /// Candle's Bradley–Terry loss on the fused trainer's row layout.

@@ -5,7 +5,7 @@
 //! The ensemble (3 members by default) gives every member its own initialisation seed and its
 //! own shuffle; predictions are the member mean.
 
-use candle_core::Tensor;
+use candle_core::{Device, Tensor};
 use candle_nn::{Linear, VarBuilder};
 
 use super::config::MlpConfig;
@@ -45,6 +45,11 @@ impl RewardMlp {
             head,
             cfg: cfg.clone(),
         })
+    }
+
+    /// Where the weights live (inputs must be there too).
+    pub fn device(&self) -> &Device {
+        self.head.weight().device()
     }
 
     /// Raw outputs `[N, out_dim]` before any output activation.

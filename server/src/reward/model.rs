@@ -6,6 +6,9 @@
 //! that one artifact format covers them all. Parameters are either trainable (`VarMap`s) or
 //! frozen (plain tensors, as loaded from disk); a finished training run is frozen through the
 //! same path as loading, so a saved and reloaded model computes exactly the same numbers.
+//!
+//! Every model lives on one candle [`Device`] (its weights', see [`super::device`]); the batch
+//! tensors cut here are created on it, so nothing but results and exports crosses to the host.
 
 use std::collections::HashMap;
 
@@ -14,7 +17,7 @@ use candle_nn::{VarBuilder, VarMap};
 use serde::{Deserialize, Serialize};
 
 use super::cnn::{RewardCnn, SaliencyNet};
-use super::config::{DeviceKind, ModelKind, TrainConfig};
+use super::config::{ModelKind, TrainConfig};
 use super::data::{ObsSpec, Observations, Steps};
 use super::error::{Result, config_err, data_err};
 use super::fused::FusedMlp;
@@ -66,22 +69,29 @@ impl Params {
     }
 }
 
-/// Build a network with fresh seeded weights.
+/// Build a network on `device` with fresh seeded weights.
 pub fn build_fresh<T>(
     seed: u64,
+    device: &Device,
     f: impl FnOnce(VarBuilder<'static>) -> Result<T>,
 ) -> Result<(T, Params)> {
-    let (map, vb) = SeededVarMap::builder(seed);
+    let (map, vb) = SeededVarMap::builder(seed, device);
     let net = f(vb)?;
     Ok((net, Params::Trainable(map)))
 }
 
-/// Build a network from saved tensors; a missing or mis-shaped tensor is an error.
+/// Build a network on `device` from saved tensors (moved there first, so the network and its
+/// `Params` share one copy); a missing or mis-shaped tensor is an error.
 pub fn build_frozen<T>(
     tensors: HashMap<String, Tensor>,
+    device: &Device,
     f: impl FnOnce(VarBuilder<'static>) -> Result<T>,
 ) -> Result<(T, Params)> {
-    let vb = VarBuilder::from_tensors(tensors.clone(), DType::F32, &Device::Cpu);
+    let tensors = tensors
+        .into_iter()
+        .map(|(k, v)| Ok((k, v.to_device(device)?)))
+        .collect::<Result<HashMap<_, _>>>()?;
+    let vb = VarBuilder::from_tensors(tensors.clone(), DType::F32, device);
     let net = f(vb)?;
     Ok((net, Params::Frozen(tensors)))
 }
@@ -180,8 +190,8 @@ pub fn vector_rows(
     Ok(out)
 }
 
-/// Images `[B*L, C, H, W]` scaled to [0, 1].
-pub fn image_rows(steps: &Steps, starts: &[usize], len: usize) -> Result<Tensor> {
+/// Images `[B*L, C, H, W]` scaled to [0, 1], on `device`.
+pub fn image_rows(steps: &Steps, starts: &[usize], len: usize, device: &Device) -> Result<Tensor> {
     let Observations::Image {
         data,
         channels,
@@ -203,12 +213,18 @@ pub fn image_rows(steps: &Steps, starts: &[usize], len: usize) -> Result<Tensor>
     Ok(Tensor::from_vec(
         out,
         (starts.len() * len, *channels, *height, *width),
-        &Device::Cpu,
+        device,
     )?)
 }
 
-/// Transformer inputs for whole segments.
-pub fn pt_batch(steps: &Steps, index: &StepIndex, starts: &[usize], len: usize) -> Result<PtBatch> {
+/// Transformer inputs for whole segments, on `device`.
+pub fn pt_batch(
+    steps: &Steps,
+    index: &StepIndex,
+    starts: &[usize],
+    len: usize,
+    device: &Device,
+) -> Result<PtBatch> {
     let Observations::Vector { data, dim } = &steps.obs else {
         return Err(data_err("vector observations expected"));
     };
@@ -226,8 +242,8 @@ pub fn pt_batch(steps: &Steps, index: &StepIndex, starts: &[usize], len: usize) 
         crosses |= index.episodes[s] != index.episodes[s + len - 1];
     }
     Ok(PtBatch {
-        obs: Tensor::from_vec(obs, (b, len, *dim), &Device::Cpu)?,
-        act: Tensor::from_vec(act, (b, len, ad), &Device::Cpu)?,
+        obs: Tensor::from_vec(obs, (b, len, *dim), device)?,
+        act: Tensor::from_vec(act, (b, len, ad), device)?,
         pos,
         episode: crosses.then_some(ep),
         valid: None,
@@ -285,6 +301,8 @@ pub struct RewardEnsemble {
     pub spec: InputSpec,
     members: Vec<RewardNet>,
     params: Vec<Params>,
+    /// Where the weights live and batches are built.
+    device: Device,
 }
 
 /// Seed of ensemble member `i`: distinct streams from one run seed.
@@ -293,12 +311,13 @@ pub fn member_seed(seed: u64, i: usize) -> u64 {
 }
 
 impl RewardEnsemble {
-    pub fn new(cfg: &TrainConfig, spec: InputSpec) -> Result<Self> {
+    /// Fresh members on `device`.
+    pub fn new(cfg: &TrainConfig, spec: InputSpec, device: &Device) -> Result<Self> {
         cfg.validate()?;
         let mut members = Vec::new();
         let mut params = Vec::new();
         for i in 0..cfg.ensemble_size {
-            let (net, p) = build_fresh(member_seed(cfg.seed, i), |vb| {
+            let (net, p) = build_fresh(member_seed(cfg.seed, i), device, |vb| {
                 RewardNet::new(vb, cfg, &spec)
             })?;
             members.push(net);
@@ -309,20 +328,22 @@ impl RewardEnsemble {
             spec,
             members,
             params,
+            device: device.clone(),
         })
     }
 
-    /// Rebuild from tensors named `m{i}.…`.
+    /// Rebuild on `device` from tensors named `m{i}.…` (on any device).
     pub fn from_tensors(
         cfg: &TrainConfig,
         spec: InputSpec,
         all: &HashMap<String, Tensor>,
+        device: &Device,
     ) -> Result<Self> {
         let mut members = Vec::new();
         let mut params = Vec::new();
         for i in 0..cfg.ensemble_size {
             let t = sub_tensors(all, &format!("m{i}"));
-            let (net, p) = build_frozen(t, |vb| RewardNet::new(vb, cfg, &spec))?;
+            let (net, p) = build_frozen(t, device, |vb| RewardNet::new(vb, cfg, &spec))?;
             members.push(net);
             params.push(p);
         }
@@ -331,7 +352,12 @@ impl RewardEnsemble {
             spec,
             members,
             params,
+            device: device.clone(),
         })
+    }
+
+    pub fn device(&self) -> &Device {
+        &self.device
     }
 
     pub fn tensors(&self) -> Result<HashMap<String, Tensor>> {
@@ -344,7 +370,7 @@ impl RewardEnsemble {
 
     /// The same weights, detached from the optimiser (what `load` would give back).
     pub fn freeze(&self) -> Result<Self> {
-        Self::from_tensors(&self.cfg, self.spec.clone(), &self.tensors()?)
+        Self::from_tensors(&self.cfg, self.spec.clone(), &self.tensors()?, &self.device)
     }
 
     /// [`Self::freeze`] for a model trained on standardised inputs: the standardisation is
@@ -356,7 +382,7 @@ impl RewardEnsemble {
                 n.fold(self.cfg.kind, &mut t, &format!("m{i}."))?;
             }
         }
-        Self::from_tensors(&self.cfg, self.spec.clone(), &t)
+        Self::from_tensors(&self.cfg, self.spec.clone(), &t, &self.device)
     }
 
     pub fn len(&self) -> usize {
@@ -383,12 +409,10 @@ impl RewardEnsemble {
         self.params[i].named_vars()
     }
 
-    /// Member `i` as the fused CPU kernels' arrays, when it is an MLP with `mlp.fused_cpu` on.
+    /// Member `i` as the fused CPU kernels' arrays, when it is an MLP with `mlp.fused_cpu` on
+    /// and lives on the CPU (on other devices the MLP runs as candle ops).
     pub fn fused_member(&self, i: usize) -> Result<Option<FusedMlp>> {
-        if self.cfg.kind != ModelKind::Mlp
-            || !self.cfg.mlp.fused_cpu
-            || self.cfg.device != DeviceKind::Cpu
-        {
+        if self.cfg.kind != ModelKind::Mlp || !self.cfg.mlp.fused_cpu || !self.device.is_cpu() {
             return Ok(None);
         }
         let tensors = self.params[i].tensors()?;
@@ -418,15 +442,15 @@ impl RewardEnsemble {
             RewardNet::Mlp(m) => {
                 let rows = vector_rows(steps, starts, len, cond)?;
                 let d = self.spec.vector_in_dim()?;
-                let x = Tensor::from_vec(rows, (b * len, d), &Device::Cpu)?;
+                let x = Tensor::from_vec(rows, (b * len, d), &self.device)?;
                 Ok(m.forward(&x)?.reshape((b, len))?.sum(1)?)
             }
             RewardNet::Cnn(m) => {
-                let x = image_rows(steps, starts, len)?;
+                let x = image_rows(steps, starts, len, &self.device)?;
                 Ok(m.forward(&x)?.reshape((b, len))?.sum(1)?)
             }
             RewardNet::Transformer(m) => {
-                let batch = pt_batch(steps, index, starts, len)?;
+                let batch = pt_batch(steps, index, starts, len, &self.device)?;
                 m.segment_scores(&batch, rng)
             }
         }
@@ -528,7 +552,7 @@ impl ZetaModel {
         let rows = vector_rows(steps, starts, len, None)?;
         let b = starts.len();
         let d = rows.len() / (b * len).max(1);
-        let x = Tensor::from_vec(rows, (b * len, d), &Device::Cpu)?;
+        let x = Tensor::from_vec(rows, (b * len, d), self.net.device())?;
         let y = self.net.forward_raw(&x)?;
         let k = y.dim(1)?;
         Ok(y.reshape((b, len, k))?.mean(1)?)

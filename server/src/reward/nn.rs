@@ -27,15 +27,16 @@ pub struct SeededVarMap {
 }
 
 impl SeededVarMap {
-    /// A fresh store and a `VarBuilder` over it; the `VarMap` handle gives the trainable
-    /// variables afterwards.
-    pub fn builder(seed: u64) -> (VarMap, VarBuilder<'static>) {
+    /// A fresh store and a `VarBuilder` over it whose variables live on `device`; the `VarMap`
+    /// handle gives the trainable variables afterwards. The values are drawn on the host, so
+    /// a seed gives the same initial weights on every device.
+    pub fn builder(seed: u64, device: &Device) -> (VarMap, VarBuilder<'static>) {
         let map = VarMap::new();
         let store = SeededVarMap {
             map: map.clone(),
             rng: Mutex::new(ChaCha8Rng::seed_from_u64(seed)),
         };
-        let vb = VarBuilder::from_backend(Box::new(store), DType::F32, Device::Cpu);
+        let vb = VarBuilder::from_backend(Box::new(store), DType::F32, device.clone());
         (map, vb)
     }
 }
@@ -183,39 +184,35 @@ pub fn linear_gpt(in_dim: usize, out_dim: usize, vb: VarBuilder) -> Result<Linea
     Ok(Linear::new(w, Some(b)))
 }
 
-/// Layer norm over the last dimension, composed of primitive ops so it is differentiable.
+/// Layer norm over the last dimension that gradients flow through: the fused op of
+/// [`super::ops`] (CPU), or the same math composed of primitive ops (other devices, or
+/// `fused == false`).
 #[derive(Clone, Debug)]
 pub struct LayerNorm {
     weight: Tensor,
     bias: Tensor,
-    eps: f64,
+    eps: f32,
+    fused: bool,
 }
 
 impl LayerNorm {
-    pub fn new(dim: usize, vb: VarBuilder) -> Result<Self> {
+    pub fn new(dim: usize, vb: VarBuilder, fused: bool) -> Result<Self> {
         let weight = vb.get_with_hints(dim, "weight", Init::Const(1.0))?;
         let bias = vb.get_with_hints(dim, "bias", Init::Const(0.0))?;
         Ok(Self {
             weight,
             bias,
             eps: 1e-5,
+            fused,
         })
     }
 
     pub fn forward(&self, x: &Tensor) -> Result<Tensor> {
-        if x.device().is_cpu() {
-            return Ok(super::ops::layer_norm(
-                x,
-                &self.weight,
-                &self.bias,
-                self.eps as f32,
-            )?);
-        }
-        let mean = x.mean_keepdim(D::Minus1)?;
-        let xc = x.broadcast_sub(&mean)?;
-        let var = xc.sqr()?.mean_keepdim(D::Minus1)?;
-        let xn = xc.broadcast_div(&(var + self.eps)?.sqrt()?)?;
-        Ok(xn.broadcast_mul(&self.weight)?.broadcast_add(&self.bias)?)
+        Ok(if self.fused {
+            super::ops::layer_norm(x, &self.weight, &self.bias, self.eps)?
+        } else {
+            super::ops::composed_layer_norm(x, &self.weight, &self.bias, self.eps)?
+        })
     }
 }
 

@@ -7,8 +7,12 @@
 //! pass forward and one backward (parallel over rows), with the same math: LayerNorm as in
 //! `torch.nn.LayerNorm` (biased variance, eps inside the root), GELU with the tanh
 //! approximation (candle's `gelu`). Tested against the composed versions, gradients included.
+//!
+//! The ops have CPU kernels only: [`layer_norm`] and [`gelu`] run them on CPU tensors and the
+//! composed versions ([`composed_layer_norm`], [`composed_gelu`]) on any other device, so a
+//! CUDA build trains the same model. The device check is the only per-call cost.
 
-use candle_core::{CpuStorage, CustomOp1, CustomOp3, Layout, Shape, Storage, Tensor};
+use candle_core::{CpuStorage, CustomOp1, CustomOp3, D, Layout, Shape, Storage, Tensor};
 use rayon::prelude::*;
 
 use super::simd::simd_kernel;
@@ -158,10 +162,29 @@ impl CustomOp3 for LayerNormOp {
     }
 }
 
-/// `x` normalised over its last dimension, scaled by `w` and shifted by `b` (one fused op).
+/// `x` normalised over its last dimension, scaled by `w` and shifted by `b`: one fused op on
+/// the CPU, [`composed_layer_norm`] on other devices.
 pub fn layer_norm(x: &Tensor, w: &Tensor, b: &Tensor, eps: f32) -> candle_core::Result<Tensor> {
+    if !x.device().is_cpu() {
+        return composed_layer_norm(x, w, b, eps);
+    }
     x.contiguous()?
         .apply_op3(&w.contiguous()?, &b.contiguous()?, LayerNormOp { eps })
+}
+
+/// The same layer norm from differentiable candle ops (candle-nn's own has no backward).
+pub fn composed_layer_norm(
+    x: &Tensor,
+    w: &Tensor,
+    b: &Tensor,
+    eps: f32,
+) -> candle_core::Result<Tensor> {
+    let mean = x.mean_keepdim(D::Minus1)?;
+    let xc = x.broadcast_sub(&mean)?;
+    let var = xc.sqr()?.mean_keepdim(D::Minus1)?;
+    xc.broadcast_div(&(var + eps as f64)?.sqrt()?)?
+        .broadcast_mul(w)?
+        .broadcast_add(b)
 }
 
 /// GELU, tanh approximation (as candle's `gelu`).
@@ -212,15 +235,24 @@ impl CustomOp1 for GeluOp {
     }
 }
 
+/// GELU (tanh approximation): one fused op on the CPU, [`composed_gelu`] on other devices.
 pub fn gelu(x: &Tensor) -> candle_core::Result<Tensor> {
+    if !x.device().is_cpu() {
+        return composed_gelu(x);
+    }
     x.contiguous()?.apply_op1(GeluOp)
+}
+
+/// candle's own GELU: the same function, a chain of elementwise ops backward.
+pub fn composed_gelu(x: &Tensor) -> candle_core::Result<Tensor> {
+    x.gelu()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::reward::nn::FastRng;
-    use candle_core::{D, Device, Var};
+    use candle_core::{Device, Var};
 
     fn rand(rng: &mut FastRng, n: usize, scale: f32, shift: f32) -> Vec<f32> {
         (0..n)
@@ -246,14 +278,17 @@ mod tests {
         let b = Var::from_vec(rand(&mut rng, d, 0.5, 0.0), d, &dev)?;
         let probe = Tensor::from_vec(rand(&mut rng, n * d, 1.0, 0.0), (3, n / 3, d), &dev)?;
         let got = layer_norm(x.as_tensor(), w.as_tensor(), b.as_tensor(), 1e-5)?;
+        let want = composed_layer_norm(x.as_tensor(), w.as_tensor(), b.as_tensor(), 1e-5)?;
+        // The composed version is the textbook formula, written out once more here.
         let xs = x.as_tensor();
         let mean = xs.mean_keepdim(D::Minus1)?;
         let xc = xs.broadcast_sub(&mean)?;
         let var = xc.sqr()?.mean_keepdim(D::Minus1)?;
-        let want = xc
+        let by_hand = xc
             .broadcast_div(&(var + 1e-5)?.sqrt()?)?
             .broadcast_mul(w.as_tensor())?
             .broadcast_add(b.as_tensor())?;
+        assert_close(&want, &by_hand, 1e-6, "composed")?;
         assert_close(&got, &want, 1e-5, "forward")?;
         let g1 = (&got * &probe)?.sum_all()?.backward()?;
         let g2 = (&want * &probe)?.sum_all()?.backward()?;
@@ -274,7 +309,7 @@ mod tests {
         let x = Var::from_vec(rand(&mut rng, 40_000, 4.0, 0.0), (200, 200), &Device::Cpu)?;
         let probe = Tensor::from_vec(rand(&mut rng, 40_000, 1.0, 0.0), (200, 200), &Device::Cpu)?;
         let got = gelu(x.as_tensor())?;
-        let want = x.as_tensor().gelu()?;
+        let want = composed_gelu(x.as_tensor())?;
         assert_close(&got, &want, 1e-5, "forward")?;
         let g1 = (&got * &probe)?.sum_all()?.backward()?;
         let g2 = (&want * &probe)?.sum_all()?.backward()?;

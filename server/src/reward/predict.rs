@@ -6,8 +6,10 @@
 //! last output") with the window cut at the episode start (`terminals`/`timeouts`), see
 //! [`super::transformer`]. A [`Relabeler`] carries the last H−1 steps of the current episode
 //! from one pushed chunk to the next, so a dataset can be fed in pieces of any size.
+//!
+//! Batches are built on the model's device; only the rewards come back to the host.
 
-use candle_core::{Device, Tensor};
+use candle_core::Tensor;
 
 use super::config::ModelKind;
 use super::data::{ObsSpec, Observations, Steps};
@@ -211,7 +213,7 @@ impl<'m> Relabeler<'m> {
             (ObsChunk::Vector(o), ObsSpec::Vector { .. }) => {
                 let rows = self.vector_rows(o, act, n)?;
                 let d = rows.len() / n.max(1);
-                Ok(Tensor::from_vec(rows, (n, d), &Device::Cpu)?)
+                Ok(Tensor::from_vec(rows, (n, d), self.model.device())?)
             }
             (
                 ObsChunk::Image(o),
@@ -225,7 +227,7 @@ impl<'m> Relabeler<'m> {
                 Ok(Tensor::from_vec(
                     x,
                     (n, *channels, *height, *width),
-                    &Device::Cpu,
+                    self.model.device(),
                 )?)
             }
             _ => Err(data_err("observation kind does not match the model")),
@@ -274,8 +276,8 @@ impl<'m> Relabeler<'m> {
             };
             let r = if m.n_layer() == 1 {
                 let batch = PtBatch {
-                    obs: Tensor::from_slice(&seq_obs, (1, l, dim), &Device::Cpu)?,
-                    act: Tensor::from_slice(&seq_act, (1, l, ad), &Device::Cpu)?,
+                    obs: Tensor::from_slice(&seq_obs, (1, l, dim), m.device())?,
+                    act: Tensor::from_slice(&seq_act, (1, l, ad), m.device())?,
                     pos: pos.clone(),
                     episode: crosses.then(|| ep.clone()),
                     valid: None,
@@ -342,8 +344,8 @@ pub(super) fn windows_rewards(
         }
     }
     let batch = PtBatch {
-        obs: Tensor::from_vec(wo, (b, h, dim), &Device::Cpu)?,
-        act: Tensor::from_vec(wa, (b, h, ad), &Device::Cpu)?,
+        obs: Tensor::from_vec(wo, (b, h, dim), m.device())?,
+        act: Tensor::from_vec(wa, (b, h, ad), m.device())?,
         pos: wp,
         episode: None,
         valid: Some(valid),
@@ -393,7 +395,7 @@ pub fn predict_keypoints(model: &KeypointModel, obs: &[f32], batch: usize) -> Re
     }
     let mut out = Vec::with_capacity(obs.len());
     for chunk in obs.chunks(batch.max(1) * d) {
-        let x = Tensor::from_slice(chunk, (chunk.len() / d, d), &Device::Cpu)?;
+        let x = Tensor::from_slice(chunk, (chunk.len() / d, d), model.net.device())?;
         out.extend(model.forward(&x)?.flatten_all()?.to_vec1::<f32>()?);
     }
     Ok(out)
@@ -412,7 +414,7 @@ pub fn predict_saliency(
         ));
     }
     let x: Vec<f32> = frame.iter().map(|&b| b as f32 / 255.0).collect();
-    let x = Tensor::from_vec(x, (1, model.channels, height, width), &Device::Cpu)?;
+    let x = Tensor::from_vec(x, (1, model.channels, height, width), model.net.device())?;
     Ok(model.net.forward(&x)?.flatten_all()?.to_vec1::<f32>()?)
 }
 

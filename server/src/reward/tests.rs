@@ -14,13 +14,13 @@ use super::predict::{self, ObsChunk, Relabeler};
 use super::train::{EpochReport, Trained, TrainingSet, train};
 use super::{artifact, losses};
 
-fn uniform(rng: &mut FastRng) -> f32 {
+pub(super) fn uniform(rng: &mut FastRng) -> f32 {
     (rng.next_u64() >> 40) as f32 / (1u64 << 24) as f32
 }
 
 /// Like [`random_steps`], but observation 0 is a slowly varying AR(1) process, as states are
 /// along real trajectories.
-fn smooth_steps(n: usize, obs_dim: usize, act_dim: usize, seed: u64) -> Steps {
+pub(super) fn smooth_steps(n: usize, obs_dim: usize, act_dim: usize, seed: u64) -> Steps {
     let mut s = random_steps(n, obs_dim, act_dim, seed);
     if let Observations::Vector { data, dim } = &mut s.obs {
         let mut rng = FastRng::new(seed ^ 99);
@@ -33,7 +33,7 @@ fn smooth_steps(n: usize, obs_dim: usize, act_dim: usize, seed: u64) -> Steps {
     s
 }
 
-fn random_steps(n: usize, obs_dim: usize, act_dim: usize, seed: u64) -> Steps {
+pub(super) fn random_steps(n: usize, obs_dim: usize, act_dim: usize, seed: u64) -> Steps {
     let mut rng = FastRng::new(seed);
     let obs = (0..n * obs_dim)
         .map(|_| uniform(&mut rng) * 2.0 - 1.0)
@@ -45,7 +45,7 @@ fn random_steps(n: usize, obs_dim: usize, act_dim: usize, seed: u64) -> Steps {
 }
 
 /// Pairs labelled by the summed observation dimension 0 (ties when nearly equal).
-fn planted_pairs(steps: Steps, seg_len: usize, n_pairs: usize, seed: u64) -> PairSet {
+pub(super) fn planted_pairs(steps: Steps, seg_len: usize, n_pairs: usize, seed: u64) -> PairSet {
     let Observations::Vector { data, dim } = &steps.obs else {
         unreachable!()
     };
@@ -78,7 +78,7 @@ fn planted_pairs(steps: Steps, seg_len: usize, n_pairs: usize, seed: u64) -> Pai
     }
 }
 
-fn quiet() -> impl FnMut(EpochReport) -> ControlFlow<()> {
+pub(super) fn quiet() -> impl FnMut(EpochReport) -> ControlFlow<()> {
     |_| ControlFlow::Continue(())
 }
 
@@ -155,7 +155,7 @@ fn inputs_are_standardised_and_the_saved_model_takes_raw_inputs() -> Result<()> 
     Ok(())
 }
 
-fn small_transformer(cfg: &mut TrainConfig) {
+pub(super) fn small_transformer(cfg: &mut TrainConfig) {
     cfg.transformer.embd_dim = 32;
     cfg.transformer.n_head = 2;
     cfg.transformer.ff_dim = 64;
@@ -182,7 +182,7 @@ fn transformer_learns_a_one_dimension_preference() -> Result<()> {
     Ok(())
 }
 
-fn image_steps(n: usize, side: usize, seed: u64) -> (Steps, Vec<f32>) {
+pub(super) fn image_steps(n: usize, side: usize, seed: u64) -> (Steps, Vec<f32>) {
     let mut rng = FastRng::new(seed);
     let mut data = Vec::with_capacity(n * side * side);
     let mut brightness = Vec::with_capacity(n);
@@ -583,6 +583,7 @@ fn random_transformer(n_layer: usize, window: usize) -> Result<RewardEnsemble> {
             cond_dim: 0,
             seg_len: window,
         },
+        &Device::Cpu,
     )
 }
 
@@ -733,7 +734,7 @@ fn transformer_score_is_the_weighted_sum_and_gradients_reach_the_embeddings() ->
     let RewardNet::Transformer(m) = model.member(0) else {
         panic!()
     };
-    let batch = super::model::pt_batch(&set.steps, &idx, &starts, 6)?;
+    let batch = super::model::pt_batch(&set.steps, &idx, &starts, 6, &Device::Cpu)?;
     let (r, w) = m.forward(&batch, None)?;
     let wsum = w.sum(1)?.to_vec1::<f32>()?;
     assert!(wsum.iter().all(|s| (s - 1.0).abs() < 1e-5));

@@ -1,5 +1,7 @@
-//! Training loops, one per feedback type, all synchronous and CPU-only (the server runs them on
-//! a worker thread, never on an async executor thread).
+//! Training loops, one per feedback type, all synchronous (the server runs them on a worker
+//! thread, never on an async executor thread), on the CPU or the device given to
+//! [`train_cancellable`]. On the CPU the MLP ensemble's comparative training runs the fused
+//! kernels of [`super::fused`]; on other devices every model is a candle graph.
 //!
 //! Labels are split train/validation (default 80/20, seeded) — the reference code logged only
 //! training accuracy. Every ensemble member keeps its own initialisation, shuffle and dropout
@@ -86,8 +88,15 @@ pub struct TrainReport {
     pub train_count: usize,
     pub val_count: usize,
     pub threads: usize,
+    /// The device the run trained on (`cpu`, `cuda:0`); older artifacts lack it.
+    #[serde(default = "cpu_name")]
+    pub device: String,
     pub seconds: f64,
     pub epochs: Vec<EpochReport>,
+}
+
+fn cpu_name() -> String {
+    "cpu".to_string()
 }
 
 impl TrainReport {
@@ -112,22 +121,25 @@ impl Trained {
 
 pub type Progress<'p> = &'p mut dyn FnMut(EpochReport) -> ControlFlow<()>;
 
-/// Train a model for `set` with `cfg`, reporting each epoch to `progress`.
+/// Train a model for `set` with `cfg` on the CPU, reporting each epoch to `progress`.
 pub fn train(set: TrainingSet, cfg: &TrainConfig, progress: Progress) -> Result<Trained> {
     let never = AtomicBool::new(false);
-    train_cancellable(set, cfg, progress, &never)
+    train_cancellable(set, cfg, &Device::Cpu, progress, &never)
 }
 
-/// [`train`], also stopping before the next batch once `cancel` is set.
+/// [`train`] on `device` (the returned model lives there), also stopping before the next
+/// batch once `cancel` is set.
 pub fn train_cancellable(
     set: TrainingSet,
     cfg: &TrainConfig,
+    device: &Device,
     progress: Progress,
     cancel: &AtomicBool,
 ) -> Result<Trained> {
     cfg.validate()?;
     let mut run = Run {
         cfg,
+        device,
         progress,
         cancel,
         start: Instant::now(),
@@ -148,6 +160,7 @@ pub fn train_cancellable(
             train_count: n_train,
             val_count: n_val,
             threads: candle_core::utils::get_num_threads(),
+            device: super::device::name(device),
             seconds: run.start.elapsed().as_secs_f64(),
             epochs: run.history,
         },
@@ -156,6 +169,7 @@ pub fn train_cancellable(
 
 struct Run<'a, 'p> {
     cfg: &'a TrainConfig,
+    device: &'a Device,
     progress: Progress<'p>,
     cancel: &'a AtomicBool,
     start: Instant,
@@ -358,9 +372,9 @@ fn fused_scores(
     Ok(out)
 }
 
-fn pair_target(labels: &[[f32; 2]]) -> Result<Tensor> {
+fn pair_target(labels: &[[f32; 2]], device: &Device) -> Result<Tensor> {
     let flat: Vec<f32> = labels.iter().flat_map(|l| l.iter().copied()).collect();
-    Ok(Tensor::from_vec(flat, (labels.len(), 2), &Device::Cpu)?)
+    Ok(Tensor::from_vec(flat, (labels.len(), 2), device)?)
 }
 
 /// [B, 2] scores from the `2B` scores of (segments 0 …, segments 1 …).
@@ -444,7 +458,7 @@ fn train_comparative(set: &PairSet, run: &mut Run) -> Result<(Model, Task, usize
         return Err(data_err("no training labels left after the split"));
     }
     let spec = input_spec(&set.steps, set.seg_len, 0);
-    let ens = RewardEnsemble::new(cfg, spec)?;
+    let ens = RewardEnsemble::new(cfg, spec, run.device)?;
     if ens.fused_member(0)?.is_some() {
         fused_comparative_epochs(run, &ens, set, &train_idx, &val_idx)?;
         return Ok((
@@ -479,7 +493,8 @@ fn train_comparative(set: &PairSet, run: &mut Run) -> Result<(Model, Task, usize
                 .collect();
             let scores = ens.member_scores(m, &set.steps, &index, &starts, None, Some(rng))?;
             let labels: Vec<[f32; 2]> = pairs.iter().map(|p| p.label).collect();
-            let loss = losses::bradley_terry(&pair_scores(&scores, b)?, &pair_target(&labels)?)?;
+            let target = pair_target(&labels, ens.device())?;
+            let loss = losses::bradley_terry(&pair_scores(&scores, b)?, &target)?;
             Ok(Some(loss))
         },
         || {
@@ -518,7 +533,7 @@ fn train_evaluative(set: &RatingSet, run: &mut Run) -> Result<(Model, Task, usiz
     };
     let (train_idx, val_idx) = split_indices(set.ratings.len(), cfg.val_fraction, cfg.seed);
     let spec = input_spec(&set.steps, set.seg_len, 0);
-    let ens = RewardEnsemble::new(cfg, spec)?;
+    let ens = RewardEnsemble::new(cfg, spec, run.device)?;
     let index = StepIndex::new(&set.steps);
     let vars = (0..ens.len())
         .map(|i| ens.member_vars(i))
@@ -554,6 +569,7 @@ fn train_evaluative(set: &RatingSet, run: &mut Run) -> Result<(Model, Task, usiz
                 return Ok(Metrics::default());
             }
             let r = ens.scores(&set.steps, &index, &val_starts, None, cfg.batch_size.max(2))?;
+            // A metric of scores already on the host: no need to send them back.
             let rt = Tensor::new(r.as_slice(), &Device::Cpu)?;
             let loss = losses::rbrl(&rt, &val_classes, n_classes, k)?.to_scalar::<f32>()? as f64;
             let (mut agree, mut total) = (0usize, 0usize);
@@ -583,14 +599,14 @@ fn train_evaluative(set: &RatingSet, run: &mut Run) -> Result<(Model, Task, usiz
     ))
 }
 
-fn zeta_targets(labels: &[&Vec<[f32; 2]>]) -> Result<Tensor> {
+fn zeta_targets(labels: &[&Vec<[f32; 2]>], device: &Device) -> Result<Tensor> {
     let b = labels.len();
     let k = labels.first().map_or(0, |l| l.len());
     let flat: Vec<f32> = labels
         .iter()
         .flat_map(|l| l.iter().flat_map(|y| y.iter().copied()))
         .collect();
-    Ok(Tensor::from_vec(flat, (b, k, 2), &Device::Cpu)?)
+    Ok(Tensor::from_vec(flat, (b, k, 2), device)?)
 }
 
 fn train_attribute(set: &AttributeSet, run: &mut Run) -> Result<(Model, Task, usize, usize)> {
@@ -615,7 +631,8 @@ fn train_attribute(set: &AttributeSet, run: &mut Run) -> Result<(Model, Task, us
         output_tanh: false,
         ..cfg.mlp.clone()
     };
-    let (net, params) = build_fresh(member_seed(cfg.seed, 1000), |vb| {
+    let device = run.device;
+    let (net, params) = build_fresh(member_seed(cfg.seed, 1000), device, |vb| {
         RewardMlp::with_outputs(vb, &zeta_cfg, in_dim, k)
     })?;
     let mut zeta = ZetaModel {
@@ -642,7 +659,7 @@ fn train_attribute(set: &AttributeSet, run: &mut Run) -> Result<(Model, Task, us
                 let s1: Vec<usize> = pairs.iter().map(|p| p.start1).collect();
                 let z0 = zeta_ref.raw(&set.steps, &s0, len)?;
                 let z1 = zeta_ref.raw(&set.steps, &s1, len)?;
-                let y = zeta_targets(&pairs.iter().map(|p| &p.labels).collect::<Vec<_>>())?;
+                let y = zeta_targets(&pairs.iter().map(|p| &p.labels).collect::<Vec<_>>(), device)?;
                 Ok(Some(losses::attribute_strength(&z0, &z1, &y)?))
             },
             || {
@@ -674,7 +691,7 @@ fn train_attribute(set: &AttributeSet, run: &mut Run) -> Result<(Model, Task, us
         )?;
     }
     // Freeze ζ and normalise with the range over every labelled segment.
-    let (net, params) = build_frozen(zeta.params.tensors()?, |vb| {
+    let (net, params) = build_frozen(zeta.params.tensors()?, device, |vb| {
         RewardMlp::with_outputs(vb, &zeta_cfg, in_dim, k)
     })?;
     zeta.net = net;
@@ -701,7 +718,7 @@ fn train_attribute(set: &AttributeSet, run: &mut Run) -> Result<(Model, Task, us
 
     // Stage 2: the conditioned reward model distilled from pseudo-labels.
     let spec = input_spec(&set.steps, len, k);
-    let ens = RewardEnsemble::new(cfg, spec)?;
+    let ens = RewardEnsemble::new(cfg, spec, device)?;
     let index = StepIndex::new(&set.steps);
     let vars = (0..ens.len())
         .map(|i| ens.member_vars(i))
@@ -750,7 +767,7 @@ fn train_attribute(set: &AttributeSet, run: &mut Run) -> Result<(Model, Task, us
                 ens.member_scores(m, &set.steps, &index, &starts, Some(&cond2), Some(rng))?;
             Ok(Some(losses::bradley_terry(
                 &pair_scores(&scores, b)?,
-                &pair_target(&labels)?,
+                &pair_target(&labels, device)?,
             )?))
         },
         || {
@@ -792,6 +809,7 @@ fn train_keypoint(set: &KeypointSet, run: &mut Run) -> Result<(Model, Task, usiz
         return Err(data_err("keypoint learning needs vector observations"));
     };
     let dim = *dim;
+    let device = run.device;
     // Split by segment so validation steps come from segments never seen in training.
     let (train_idx, val_idx) = split_indices(set.segments.len(), cfg.val_fraction, cfg.seed);
     let examples = |idx: &[usize]| -> Vec<(usize, usize)> {
@@ -807,15 +825,15 @@ fn train_keypoint(set: &KeypointSet, run: &mut Run) -> Result<(Model, Task, usiz
             y.extend_from_slice(&data[key * dim..(key + 1) * dim]);
         }
         Ok((
-            Tensor::from_vec(x, (ex.len(), dim), &Device::Cpu)?,
-            Tensor::from_vec(y, (ex.len(), dim), &Device::Cpu)?,
+            Tensor::from_vec(x, (ex.len(), dim), device)?,
+            Tensor::from_vec(y, (ex.len(), dim), device)?,
         ))
     };
     let mlp_cfg = super::config::MlpConfig {
         output_tanh: false,
         ..cfg.mlp.clone()
     };
-    let (net, params) = build_fresh(member_seed(cfg.seed, 0), |vb| {
+    let (net, params) = build_fresh(member_seed(cfg.seed, 0), device, |vb| {
         RewardMlp::with_outputs(vb, &mlp_cfg, dim, dim)
     })?;
     let vars = vec![params.vars()?];
@@ -849,7 +867,7 @@ fn train_keypoint(set: &KeypointSet, run: &mut Run) -> Result<(Model, Task, usiz
             _ => Ok(Metrics::default()),
         },
     )?;
-    let (net, params) = build_frozen(params.tensors()?, |vb| {
+    let (net, params) = build_frozen(params.tensors()?, device, |vb| {
         RewardMlp::with_outputs(vb, &mlp_cfg, dim, dim)
     })?;
     Ok((
@@ -864,8 +882,8 @@ fn train_keypoint(set: &KeypointSet, run: &mut Run) -> Result<(Model, Task, usiz
     ))
 }
 
-/// Box masks of `frames` as `[B, H, W]`.
-pub fn box_masks(set: &VisualSet, frames: &[usize]) -> Result<Tensor> {
+/// Box masks of `frames` as `[B, H, W]` on `device`.
+pub fn box_masks(set: &VisualSet, frames: &[usize], device: &Device) -> Result<Tensor> {
     let Observations::Image { height, width, .. } = &set.steps.obs else {
         return Err(data_err("visual feedback needs image observations"));
     };
@@ -876,12 +894,12 @@ pub fn box_masks(set: &VisualSet, frames: &[usize]) -> Result<Tensor> {
             b.paint(&mut m[n * h * w..(n + 1) * h * w], h, w);
         }
     }
-    Ok(Tensor::from_vec(m, (frames.len(), h, w), &Device::Cpu)?)
+    Ok(Tensor::from_vec(m, (frames.len(), h, w), device)?)
 }
 
-fn frame_images(set: &VisualSet, frames: &[usize]) -> Result<Tensor> {
+fn frame_images(set: &VisualSet, frames: &[usize], device: &Device) -> Result<Tensor> {
     let starts: Vec<usize> = frames.iter().map(|&f| set.frames[f].step).collect();
-    super::model::image_rows(&set.steps, &starts, 1)
+    super::model::image_rows(&set.steps, &starts, 1, device)
 }
 
 /// Mean IoU of maps thresholded at 0.5 against masks (an empty union counts as 1).
@@ -912,8 +930,9 @@ fn train_visual(set: &VisualSet, run: &mut Run) -> Result<(Model, Task, usize, u
         return Err(data_err("visual feedback needs image observations"));
     };
     let channels = *channels;
+    let device = run.device;
     let (train_idx, val_idx) = split_indices(set.frames.len(), cfg.val_fraction, cfg.seed);
-    let (net, params) = build_fresh(member_seed(cfg.seed, 0), |vb| {
+    let (net, params) = build_fresh(member_seed(cfg.seed, 0), device, |vb| {
         SaliencyNet::new(vb, &cfg.saliency, channels)
     })?;
     let vars = vec![params.vars()?];
@@ -926,16 +945,16 @@ fn train_visual(set: &VisualSet, run: &mut Run) -> Result<(Model, Task, usize, u
         cfg.seed,
         |_, chunk, _| {
             let frames: Vec<usize> = chunk.iter().map(|&j| train_idx[j]).collect();
-            let x = frame_images(set, &frames)?;
-            let y = box_masks(set, &frames)?;
+            let x = frame_images(set, &frames, device)?;
+            let y = box_masks(set, &frames, device)?;
             Ok(Some(losses::saliency_bce(&net.logits(&x)?, &y)?))
         },
         || {
             if val_idx.is_empty() {
                 return Ok(Metrics::default());
             }
-            let x = frame_images(set, &val_idx)?;
-            let y = box_masks(set, &val_idx)?;
+            let x = frame_images(set, &val_idx, device)?;
+            let y = box_masks(set, &val_idx, device)?;
             let logits = net.logits(&x)?;
             let loss = losses::saliency_bce(&logits, &y)?.to_scalar::<f32>()? as f64;
             let iou = mean_iou(&candle_nn::ops::sigmoid(&logits)?, &y)?;
@@ -947,7 +966,7 @@ fn train_visual(set: &VisualSet, run: &mut Run) -> Result<(Model, Task, usize, u
             })
         },
     )?;
-    let (net, params) = build_frozen(params.tensors()?, |vb| {
+    let (net, params) = build_frozen(params.tensors()?, device, |vb| {
         SaliencyNet::new(vb, &cfg.saliency, channels)
     })?;
     Ok((

@@ -35,7 +35,7 @@ use candle_nn::{Linear, VarBuilder};
 
 use std::sync::Arc;
 
-use super::attention::{FusedAttention, QueryRows};
+use super::attention::{FusedAttention, QueryRows, composed_attention};
 use super::config::TransformerConfig;
 use super::error::{Result, data_err};
 use super::nn::{self, FastRng, LayerNorm};
@@ -56,6 +56,7 @@ struct Block {
     fc_proj: Linear,
     n_head: usize,
     dropout: f32,
+    /// The fused CPU ops (attention, layer norm, GELU): `transformer.fused_cpu` on a CPU model.
     fused: bool,
 }
 
@@ -70,6 +71,7 @@ enum Queries {
 impl Block {
     fn new(vb: VarBuilder, cfg: &TransformerConfig) -> Result<Self> {
         let d = cfg.embd_dim;
+        let fused = fused_ops(&vb, cfg);
         let max_rel = cfg.max_positions;
         let rel_bias = if cfg.relative_bias {
             Some(vb.get_with_hints(
@@ -83,15 +85,15 @@ impl Block {
         Ok(Self {
             rel_bias,
             max_rel,
-            ln1: LayerNorm::new(d, vb.pp("ln1"))?,
+            ln1: LayerNorm::new(d, vb.pp("ln1"), fused)?,
             c_attn: nn::linear_gpt(d, 3 * d, vb.pp("attn"))?,
             c_proj: nn::linear_gpt(d, d, vb.pp("attn_proj"))?,
-            ln2: LayerNorm::new(d, vb.pp("ln2"))?,
+            ln2: LayerNorm::new(d, vb.pp("ln2"), fused)?,
             fc: nn::linear_gpt(d, cfg.ff_dim, vb.pp("fc"))?,
             fc_proj: nn::linear_gpt(cfg.ff_dim, d, vb.pp("fc_proj"))?,
             n_head: cfg.n_head,
             dropout: cfg.dropout,
-            fused: cfg.fused_cpu,
+            fused,
         })
     }
 
@@ -125,7 +127,12 @@ impl Block {
             rng.as_deref_mut(),
         )?;
         let x1 = (resid + y)?;
-        let m = super::ops::gelu(&nn::apply(&self.fc, &self.ln2.forward(&x1)?)?)?;
+        let h = nn::apply(&self.fc, &self.ln2.forward(&x1)?)?;
+        let m = if self.fused {
+            super::ops::gelu(&h)?
+        } else {
+            super::ops::composed_gelu(&h)?
+        };
         let m = nn::dropout(&nn::apply(&self.fc_proj, &m)?, self.dropout, rng)?;
         Ok((x1 + m)?)
     }
@@ -142,21 +149,10 @@ impl Block {
         rng: Option<&mut FastRng>,
     ) -> Result<Tensor> {
         let (b, _, d3) = qkv.dims3()?;
-        let rows = match queries {
-            Queries::All => QueryRows {
-                first: 0,
-                step: 1,
-                count: t,
-            },
-            Queries::ActionSteps(r) => QueryRows {
-                first: 2 * r.start + 1,
-                step: 2,
-                count: r.len(),
-            },
-        };
+        let rows = query_rows(queries, t);
         let bias = match &self.rel_bias {
             Some(table) => self.bias(table, queries, t)?.squeeze(0)?,
-            None => Tensor::zeros((self.n_head, rows.count, t), DType::F32, &Device::Cpu)?,
+            None => Tensor::zeros((self.n_head, rows.count, t), DType::F32, qkv.device())?,
         };
         let (nb, _, _, _) = mask.dims4()?;
         let op = FusedAttention {
@@ -173,8 +169,9 @@ impl Block {
         Ok(op.apply(qkv, &bias)?)
     }
 
-    /// The same attention composed from candle ops (the reference the fused op is tested
-    /// against, and the path for other devices).
+    /// The same attention composed from candle ops: the path on other devices, and the
+    /// reference the fused op is tested against. It takes one seed from `rng` and derives the
+    /// fused op's dropout masks from it, so both paths train identically.
     fn attention_composed(
         &self,
         qkv: &Tensor,
@@ -183,37 +180,20 @@ impl Block {
         t: usize,
         rng: Option<&mut FastRng>,
     ) -> Result<Tensor> {
-        let (b, _, d3) = qkv.dims3()?;
-        let d = d3 / 3;
-        let hd = d / self.n_head;
-        let q = qkv.narrow(2, 0, d)?;
-        let k = qkv.narrow(2, d, d)?;
-        let v = qkv.narrow(2, 2 * d, d)?;
-        let q = match queries {
-            Queries::All => q,
-            Queries::ActionSteps(r) => q
-                .reshape((b, t / 2, 2, d))?
-                .narrow(2, 1, 1)?
-                .narrow(1, r.start, r.len())?
-                .reshape((b, r.len(), d))?,
+        let rows = query_rows(queries, t);
+        let bias = match &self.rel_bias {
+            Some(table) => Some(self.bias(table, queries, t)?),
+            None => None,
         };
-        let tq = q.dim(1)?;
-        let heads = |z: Tensor, len: usize| -> Result<Tensor> {
-            Ok(z.reshape((b, len, self.n_head, hd))?
-                .transpose(1, 2)?
-                .contiguous()?)
-        };
-        let q = heads(q, tq)?;
-        let k = heads(k, t)?;
-        let v = heads(v, t)?;
-        let att = (q.matmul(&k.t()?)? * (1.0 / (hd as f64).sqrt()))?;
-        let att = match &self.rel_bias {
-            Some(table) => att.broadcast_add(&self.bias(table, queries, t)?)?,
-            None => att,
-        };
-        let att = nn::softmax_last(&att.broadcast_add(mask)?)?;
-        let att = nn::dropout(&att, self.dropout, rng)?;
-        Ok(att.matmul(&v)?.transpose(1, 2)?.reshape((b, tq, d))?)
+        Ok(composed_attention(
+            qkv,
+            bias.as_ref(),
+            mask,
+            rows,
+            self.n_head,
+            self.dropout,
+            rng.filter(|_| self.dropout > 0.0).map(|r| r.next_u64()),
+        )?)
     }
 
     /// The relative-position bias `[1, heads, Tq, T]` for the query tokens.
@@ -244,9 +224,9 @@ impl Block {
             let slope = 0.5f32.powi(h as i32);
             prior.extend(dist.iter().map(|d| -slope * d));
         }
-        let prior = Tensor::from_vec(prior, (1, self.n_head, tq, t), &Device::Cpu)?;
+        let prior = Tensor::from_vec(prior, (1, self.n_head, tq, t), table.device())?;
         let n = idx.len();
-        let idx = Tensor::from_vec(idx, n, &Device::Cpu)?;
+        let idx = Tensor::from_vec(idx, n, table.device())?;
         Ok((table
             .index_select(&idx, 1)?
             .reshape((1, self.n_head, tq, t))?
@@ -254,7 +234,29 @@ impl Block {
     }
 }
 
-/// Inputs for `B` sequences of `L` steps.
+/// The query tokens of `queries` in a sequence of `t` tokens.
+fn query_rows(queries: &Queries, t: usize) -> QueryRows {
+    match queries {
+        Queries::All => QueryRows {
+            first: 0,
+            step: 1,
+            count: t,
+        },
+        Queries::ActionSteps(r) => QueryRows {
+            first: 2 * r.start + 1,
+            step: 2,
+            count: r.len(),
+        },
+    }
+}
+
+/// Whether a model built on `vb` uses the fused CPU ops: they exist for the CPU only, and
+/// `fused_cpu = false` forces the composed ops there too (the tests compare the two).
+fn fused_ops(vb: &VarBuilder, cfg: &TransformerConfig) -> bool {
+    cfg.fused_cpu && vb.device().is_cpu()
+}
+
+/// Inputs for `B` sequences of `L` steps (tensors on the model's device).
 pub struct PtBatch {
     /// `[B, L, obs_dim]`
     pub obs: Tensor,
@@ -289,6 +291,7 @@ impl PreferenceTransformer {
         act_dim: usize,
     ) -> Result<Self> {
         let d = cfg.embd_dim;
+        let fused = fused_ops(&vb, cfg);
         let pos_embed = vb.get_with_hints(
             (cfg.max_positions, d),
             "pos_embed",
@@ -306,9 +309,9 @@ impl PreferenceTransformer {
             // and feed zeros so the parameter layout is the same for every dataset.
             act_embed: nn::linear(act_dim.max(1), d, vb.pp("act_embed"))?,
             pos_embed,
-            embed_ln: LayerNorm::new(d, vb.pp("embed_ln"))?,
+            embed_ln: LayerNorm::new(d, vb.pp("embed_ln"), fused)?,
             blocks,
-            ln_f: LayerNorm::new(d, vb.pp("ln_f"))?,
+            ln_f: LayerNorm::new(d, vb.pp("ln_f"), fused)?,
             pref: nn::linear(d, 2 * cfg.pref_attn_dim + 1, vb.pp("pref"))?,
             cfg: cfg.clone(),
             act_dim,
@@ -317,6 +320,11 @@ impl PreferenceTransformer {
 
     pub fn config(&self) -> &TransformerConfig {
         &self.cfg
+    }
+
+    /// Where the weights live (batches must be built there).
+    pub fn device(&self) -> &Device {
+        self.pos_embed.device()
     }
 
     /// Clamp episode timesteps into the position table.
@@ -331,11 +339,12 @@ impl PreferenceTransformer {
         if pos.len() != b * l {
             return Err(data_err("position count does not match the batch"));
         }
-        let pos = Tensor::from_vec(pos, b * l, &Device::Cpu)?;
+        let dev = self.device();
+        let pos = Tensor::from_vec(pos, b * l, dev)?;
         let pe = self.pos_embed.index_select(&pos, 0)?.reshape((b, l, d))?;
         let es = nn::apply(&self.obs_embed, &batch.obs)?.broadcast_add(&pe)?;
         let act = if self.act_dim == 0 {
-            Tensor::zeros((b, l, 1), DType::F32, &Device::Cpu)?
+            Tensor::zeros((b, l, 1), DType::F32, dev)?
         } else {
             batch.act.clone()
         };
@@ -384,7 +393,7 @@ impl PreferenceTransformer {
         Ok(Tensor::from_vec(
             m,
             (nb, 1, q_tokens.len(), t),
-            &Device::Cpu,
+            self.device(),
         )?)
     }
 
@@ -442,7 +451,7 @@ impl PreferenceTransformer {
             Some(v) => {
                 let (b, _, _) = batch.obs.dims3()?;
                 let m: Vec<f32> = v.iter().map(|&ok| if ok { 0.0 } else { MASKED }).collect();
-                Some(Tensor::from_vec(m, (b, 1, l), &Device::Cpu)?)
+                Some(Tensor::from_vec(m, (b, 1, l), self.device())?)
             }
             None => None,
         };

@@ -2,6 +2,9 @@
 //! is trained by exactly one), trains on the blocking pool, streams per-epoch metrics into the
 //! store, honours cancellation between batches, and stores the artifact together with the
 //! `succeeded` status. A run whose worker dies stops beating and is failed by the next worker.
+//!
+//! The worker trains on the device opened at startup (`UNIRLHF_TRAINING_DEVICE`); the trained
+//! model's report and round selection run there too, and the artifact is written from the host.
 
 use super::sets;
 use crate::reward::artifact;
@@ -11,6 +14,7 @@ use crate::reward::train::{EpochReport, train_cancellable};
 use crate::store::entities::reward_model;
 use crate::store::{datasets, gold, projects, reward_models, rounds};
 use app::wire::{EpochInfo, RewardReport};
+use candle_core::Device;
 use sea_orm::DatabaseConnection;
 use std::ops::ControlFlow;
 use std::path::Path;
@@ -25,11 +29,13 @@ const HEARTBEAT: Duration = Duration::from_secs(1);
 const IDLE_POLL: Duration = Duration::from_secs(2);
 
 /// Starts the worker loop on the runtime; `notify` wakes it when a run is queued. Runs whose
-/// worker stopped beating `stale` ago (a crashed process) are failed, on every poll.
+/// worker stopped beating `stale` ago (a crashed process) are failed, on every poll. Runs
+/// train on `device` (opened once by the caller, so a missing GPU fails startup instead).
 pub fn spawn_worker(
     db: DatabaseConnection,
     notify: Arc<Notify>,
     stale: Duration,
+    device: Device,
 ) -> tokio::task::JoinHandle<()> {
     let id = format!("{}-{}", std::process::id(), crate::now_ms());
     let stale_ms = stale.as_millis() as i64;
@@ -40,7 +46,7 @@ pub fn spawn_worker(
                 tracing::warn!(error = %e, "could not check for stale training runs");
             }
             match reward_models::claim_next(&db, &id).await {
-                Ok(Some(run)) => execute(&db, run).await,
+                Ok(Some(run)) => execute(&db, run, &device).await,
                 Ok(None) => {
                     let _ = tokio::time::timeout(poll, notify.notified()).await;
                 }
@@ -141,6 +147,7 @@ pub fn epoch_info(e: &EpochReport) -> EpochInfo {
 /// Trains and reports; runs on a blocking thread.
 fn train_blocking(
     prepared: Prepared,
+    device: &Device,
     cancel: &AtomicBool,
     tx: tokio::sync::mpsc::UnboundedSender<EpochReport>,
 ) -> Result<Outcome, RewardError> {
@@ -156,7 +163,7 @@ fn train_blocking(
         let _ = tx.send(e);
         ControlFlow::Continue(())
     };
-    let trained = train_cancellable(set.as_training(), &cfg, &mut progress, cancel)?;
+    let trained = train_cancellable(set.as_training(), &cfg, device, &mut progress, cancel)?;
     let report = sets::report(
         trained.model.as_reward(),
         set.steps(),
@@ -207,7 +214,7 @@ pub fn write_artifact(dir: &Path, config: &str, weights: &[u8]) -> std::io::Resu
     std::fs::write(dir.join(artifact::WEIGHTS_FILE), weights)
 }
 
-async fn execute(db: &DatabaseConnection, run: reward_model::Model) {
+async fn execute(db: &DatabaseConnection, run: reward_model::Model, device: &Device) {
     let id = run.id;
     tracing::info!(run = id, kind = run.kind.as_str(), "training started");
     let prepared = match prepare(db, &run).await {
@@ -221,7 +228,9 @@ async fn execute(db: &DatabaseConnection, run: reward_model::Model) {
     let cancel = Arc::new(AtomicBool::new(false));
     let (tx, mut rx) = tokio::sync::mpsc::unbounded_channel();
     let flag = cancel.clone();
-    let mut task = tokio::task::spawn_blocking(move || train_blocking(prepared, &flag, tx));
+    let device = device.clone();
+    let mut task =
+        tokio::task::spawn_blocking(move || train_blocking(prepared, &device, &flag, tx));
     let mut beat = tokio::time::interval(HEARTBEAT);
     let result = loop {
         tokio::select! {
