@@ -38,6 +38,8 @@ pub mod train;
 pub mod transformer;
 
 #[cfg(test)]
+mod composed_tests;
+#[cfg(test)]
 mod tests;
 
 pub use self::artifact::{Artifact, ArtifactMeta, load, save};
