@@ -47,10 +47,8 @@ pub struct OpenFrom {
 
 /// A project's cached [`Frontier`] and since when each part holds.
 struct Bounds {
-    open: i32,
+    from: Frontier,
     open_since: std::time::Instant,
-    fresh: i32,
-    fresh_since: std::time::Instant,
 }
 
 /// How long a cached [`AppState::open_from`] is trusted.
@@ -58,9 +56,7 @@ pub const OPEN_FROM_TTL: std::time::Duration = std::time::Duration::from_secs(30
 
 impl AppState {
     /// Where a project's open queries begin, as cached (from 0 when unknown or stale), and
-    /// the epoch to hand back to [`AppState::remember_open_from`]. A fresh-lease frontier
-    /// older than [`OPEN_FROM_TTL`] restarts at the open bound, so lapsed leases before it
-    /// come round again.
+    /// the epoch to hand back to [`AppState::remember_open_from`].
     pub fn open_from(&self, project_id: i32) -> (Frontier, u64) {
         let Ok(m) = self.open_from.lock() else {
             return (Frontier::default(), u64::MAX);
@@ -69,14 +65,7 @@ impl AppState {
             .bounds
             .get(&project_id)
             .filter(|b| b.open_since.elapsed() < OPEN_FROM_TTL)
-            .map_or_else(Frontier::default, |b| Frontier {
-                open: b.open,
-                fresh: if b.fresh_since.elapsed() < OPEN_FROM_TTL {
-                    b.fresh
-                } else {
-                    b.open
-                },
-            });
+            .map_or_else(Frontier::default, |b| b.from);
         (from, m.epoch)
     }
 
@@ -87,24 +76,14 @@ impl AppState {
             if m.epoch != epoch {
                 return;
             }
-            let now = std::time::Instant::now();
-            let old = m.bounds.get(&project_id);
-            // Unchanged values keep their age, so a stale bound is re-read in time.
-            let open_since = old
-                .filter(|b| b.open == from.open)
-                .map_or(now, |b| b.open_since);
-            let fresh_since = old
-                .filter(|b| b.fresh_since.elapsed() < OPEN_FROM_TTL)
-                .map_or(now, |b| b.fresh_since);
-            m.bounds.insert(
-                project_id,
-                Bounds {
-                    open: from.open,
-                    open_since,
-                    fresh: from.fresh,
-                    fresh_since,
-                },
-            );
+            // An unchanged bound keeps its age, so a stale one (another replica's labels
+            // withdrawn) is re-read in time.
+            let open_since = m
+                .bounds
+                .get(&project_id)
+                .filter(|b| b.from.open == from.open)
+                .map_or_else(std::time::Instant::now, |b| b.open_since);
+            m.bounds.insert(project_id, Bounds { from, open_since });
         }
     }
 

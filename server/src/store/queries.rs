@@ -103,11 +103,23 @@ pub async fn count(db: &impl ConnectionTrait, project_id: i32) -> StoreResult<i3
 pub struct Frontier {
     /// A lower bound for [`first_open`]: before it every ordinary query has its labels.
     pub open: i32,
-    /// Where this process's last fresh lease ended: the queries between `open` and here are
-    /// (almost all) leased to annotators at work, and each costs four lookups to pass over, a
-    /// hundred of them on every `next` with a hundred annotators. Searched first, then the
-    /// whole range, so a query whose lease lapsed is still handed out, only later.
+    /// With overlap 1, where this process's last fresh lease ended: every query between `open`
+    /// and here is labelled or leased, until the first of those leases runs out at
+    /// `fresh_until` (Unix ms). Each costs four lookups to pass over, a hundred of them on
+    /// every `next` with a hundred annotators at work; from here the search passes none.
     pub fresh: i32,
+    pub fresh_until: i64,
+}
+
+impl Frontier {
+    /// Where the next search for a fresh query starts at `now`.
+    fn start(&self, now: i64) -> i32 {
+        if now < self.fresh_until {
+            self.fresh.max(self.open)
+        } else {
+            self.open
+        }
+    }
 }
 
 /// The caller's next query, leased to them, in one write transaction that holds the project's
@@ -123,21 +135,20 @@ pub async fn lease_next(
 ) -> StoreResult<(Option<query::Model>, Frontier)> {
     let txn = db.begin_write().await?;
     super::lock_project(&txn, p.id).await?;
-    let open = first_open(&txn, p, from.open).await?;
     let from = Frontier {
-        open,
-        fresh: from.fresh.max(open),
+        open: first_open(&txn, p, from.open).await?,
+        ..from
     };
-    let (q, fresh) = next_for(&txn, p, user_id, lease_ms, after, from).await?;
+    let (q, from) = next_for(&txn, p, user_id, lease_ms, after, from).await?;
     txn.commit().await?;
-    Ok((q, Frontier { open, fresh }))
+    Ok((q, from))
 }
 
 /// The caller's next query: the one they already hold under an unexpired lease, else the first
 /// (by ordinal) they have not labelled or skipped that still lacks labels once the active leases
 /// of others are counted. The lease is taken (or renewed) here; callers serialize this (see
 /// [`lease_next`]). `from.open` is a lower bound from [`first_open`]. Returns the query and the
-/// new [`Frontier::fresh`].
+/// frontier after it.
 pub async fn next_for(
     db: &impl ConnectionTrait,
     p: &project::Model,
@@ -145,7 +156,7 @@ pub async fn next_for(
     lease_ms: i64,
     after: Option<i32>,
     from: Frontier,
-) -> StoreResult<(Option<query::Model>, i32)> {
+) -> StoreResult<(Option<query::Model>, Frontier)> {
     let now = now_ms();
     let backend = db.get_database_backend();
     // The query the caller already holds, unless it is the one `after` names (the one on screen
@@ -173,14 +184,27 @@ pub async fn next_for(
         ],
     )
     .await?;
-    let mut frontier = from.fresh;
+    let mut frontier = from;
     let mut take_fresh = async || -> StoreResult<Option<i32>> {
-        let found = fresh(db, p, user_id, now, from).await?;
-        if let Some((_, ordinal)) = found {
-            // With overlap 1 the query is now taken; else others may still get it.
-            frontier = ordinal + i32::from(p.overlap <= 1);
+        let Some(found) = fresh(db, p, user_id, now, from).await? else {
+            return Ok(None);
+        };
+        // With overlap 1 the query is now taken (with more, others may still get it; and
+        // online runs search newest first).
+        if p.overlap <= 1 && p.sampler != super::online::SAMPLER {
+            let until = if found.from == from.open {
+                // A search from the open bound passed over leases of unknown age.
+                let passed = first_expiry(db, p, from.open, found.ordinal, now).await?;
+                passed
+                    .map_or(i64::MAX, |t| t)
+                    .min(now.saturating_add(lease_ms))
+            } else {
+                from.fresh_until
+            };
+            frontier.fresh = found.ordinal + 1;
+            frontier.fresh_until = until;
         }
-        Ok(found.map(|(id, _)| id))
+        Ok(Some(found.id))
     };
     let id = match held {
         Some(id) => Some(id),
@@ -261,23 +285,70 @@ async fn unanswered_gold(
     first_id(db, sql, [p.id.into(), user_id.into(), now.into()]).await
 }
 
+/// A query [`fresh`] found, and where its search began.
+struct Found {
+    id: i32,
+    ordinal: i32,
+    from: i32,
+}
+
 /// The first ordinary (not gold) query the caller has not seen, still short of the project's
-/// overlap counting labels and others' live leases: its id and ordinal.
+/// overlap counting labels and others' live leases. Searched after the frontier first, then
+/// from the open bound, so nothing is missed (only handed out later) when the frontier is off.
 async fn fresh(
     db: &impl ConnectionTrait,
     p: &project::Model,
     user_id: i32,
     now: i64,
     from: Frontier,
-) -> StoreResult<Option<(i32, i32)>> {
-    // Online runs hand out their newest segments first: no frontier.
+) -> StoreResult<Option<Found>> {
     let newest_first = p.sampler == super::online::SAMPLER;
-    if !newest_first && from.fresh > from.open {
-        if let Some(hit) = fresh_after(db, p, user_id, now, from.fresh, newest_first).await? {
-            return Ok(Some(hit));
+    let mut starts = vec![from.open];
+    let start = from.start(now);
+    if !newest_first && start > from.open {
+        starts.insert(0, start);
+    }
+    for start in starts {
+        if let Some((id, ordinal)) = fresh_after(db, p, user_id, now, start, newest_first).await? {
+            return Ok(Some(Found {
+                id,
+                ordinal,
+                from: start,
+            }));
         }
     }
-    fresh_after(db, p, user_id, now, from.open, newest_first).await
+    Ok(None)
+}
+
+/// When the first live lease on the project's queries with ordinals in `from..to` runs out.
+async fn first_expiry(
+    db: &impl ConnectionTrait,
+    p: &project::Model,
+    from: i32,
+    to: i32,
+    now: i64,
+) -> StoreResult<Option<i64>> {
+    let backend = db.get_database_backend();
+    let sql = format!(
+        "SELECT MIN(a.expires_at) AS t FROM queries q CROSS JOIN assignments a \
+         WHERE q.project_id = {p1} AND q.ordinal >= {p2} AND q.ordinal < {p3} \
+         AND a.query_id = q.id AND a.status = '{LEASED}' AND a.expires_at > {p4}",
+        p1 = ph(backend, 1),
+        p2 = ph(backend, 2),
+        p3 = ph(backend, 3),
+        p4 = ph(backend, 4)
+    );
+    let row = db
+        .query_one_raw(Statement::from_sql_and_values(
+            backend,
+            sql,
+            [p.id.into(), from.into(), to.into(), now.into()],
+        ))
+        .await?;
+    Ok(row
+        .map(|r| r.try_get::<Option<i64>>("", "t"))
+        .transpose()?
+        .flatten())
 }
 
 /// [`fresh`] among the ordinals from `from` on.

@@ -461,7 +461,7 @@ async fn concurrent_annotators_never_push_a_query_past_its_overlap() {
 #[tokio::test]
 async fn expired_leases_return_abandoned_queries() {
     let app = spawn_with(Backend::Sqlite, |s| {
-        s.lease_ttl = std::time::Duration::from_millis(800)
+        s.lease_ttl = std::time::Duration::from_millis(1500)
     })
     .await
     .unwrap();
@@ -476,6 +476,9 @@ async fn expired_leases_return_abandoned_queries() {
         app.annotator("c1", &[pid]).await,
     );
     let q = next(&a).await;
+    // b's later lease lapses later: the server's fresh-lease frontier must still come back
+    // for a's query when a's runs out.
+    tokio::time::sleep(std::time::Duration::from_millis(700)).await;
     assert_ne!(next(&b).await, q, "held by a");
     tokio::time::sleep(std::time::Duration::from_millis(1000)).await;
     assert_eq!(next(&c).await, q, "a's lease ran out: the query is back");
