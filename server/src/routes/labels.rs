@@ -120,6 +120,7 @@ pub async fn start_round(state: &AppState, p: &project::Model, user_id: i32) {
     params(("id" = i32, Path, description = "Label id")),
     responses(
         (status = 204, description = "Withdrawn"),
+        (status = 403, description = "No longer on the label's project", body = app::wire::ErrorBody),
         (status = 404, description = "The caller has no such label", body = app::wire::ErrorBody),
         (status = 409, description = "More than 10 minutes old", body = app::wire::ErrorBody),
     ),
@@ -131,6 +132,9 @@ pub async fn delete_label(
     ApiPath(id): ApiPath<i32>,
 ) -> ApiResult<StatusCode> {
     let lease_ms = state.settings.lease_ttl.as_millis() as i64;
+    // Someone taken off the project since keeps no hold on its labels.
+    let project_id = labels::project_of_own(&state.db, id, user.id).await?;
+    super::projects::accessible(&state, &user, project_id).await?;
     let _guard = state.assign_lock.lock().await;
     labels::withdraw(&state.db, id, user.id, lease_ms).await?;
     // The query is open again, wherever it lies.

@@ -210,6 +210,7 @@ pub async fn get_query_segments(
         (status = 204, description = "Skipped"),
         (status = 403, description = "Not a member of the query's project", body = app::wire::ErrorBody),
         (status = 404, description = "No such query", body = app::wire::ErrorBody),
+        (status = 409, description = "The caller has labelled it", body = app::wire::ErrorBody),
     ),
     security(("bearer" = []), ("session" = [])),
 )]

@@ -214,6 +214,20 @@ pub async fn recount_complete(db: &impl ConnectionTrait, project_id: i32) -> Sto
 /// How long after giving a label its annotator may withdraw it ("undo" of an instant answer).
 pub const WITHDRAW_WINDOW_MS: i64 = 10 * 60 * 1000;
 
+/// The project of `user_id`'s own label `label_id`.
+pub async fn project_of_own(
+    db: &DatabaseConnection,
+    label_id: i32,
+    user_id: i32,
+) -> StoreResult<i32> {
+    label::Entity::find_by_id(label_id)
+        .one(db)
+        .await?
+        .filter(|l| l.user_id == user_id)
+        .map(|l| l.project_id)
+        .ok_or_else(|| StoreError::NotFound(format!("you have no label {label_id}")))
+}
+
 /// Withdraws `user_id`'s own label `label_id` (recent ones only) and gives the query back to
 /// them under a fresh lease, so their next query is that one again.
 pub async fn withdraw(

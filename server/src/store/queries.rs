@@ -493,6 +493,19 @@ pub async fn skip(db: &DatabaseConnection, q: &query::Model, user_id: i32) -> St
     let now = now_ms();
     let txn = super::begin_write(db).await?;
     super::lock_project(&txn, q.project_id).await?;
+    // A skip must not turn an answered query into a skipped one (the label would stay, but
+    // the assignment would no longer say so).
+    let answered = super::entities::label::Entity::find()
+        .filter(super::entities::label::Column::QueryId.eq(q.id))
+        .filter(super::entities::label::Column::UserId.eq(user_id))
+        .one(&txn)
+        .await?;
+    if answered.is_some() {
+        return Err(StoreError::Conflict(format!(
+            "you have already labelled query {}; withdraw the label instead",
+            q.id
+        )));
+    }
     set_assignment(&txn, q.id, user_id, SKIPPED, now, now).await?;
     txn.commit().await?;
     Ok(())

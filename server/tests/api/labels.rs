@@ -140,6 +140,25 @@ async fn leases_keep_annotators_apart_and_skips_count() {
     let qa2 = next(a.clone()).await;
     assert_ne!(qa2, qa, "a skipped query is not offered again");
     assert_ne!(qa2, qb);
+    let (s, _) = post(
+        &a,
+        app.at(&format!("/api/v1/queries/{qa2}/labels")),
+        serde_json::json!({"label": [1, 0]}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED);
+    let r = a
+        .post(app.at(&format!("/api/v1/queries/{qa2}/skip")))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(
+        r.status(),
+        StatusCode::CONFLICT,
+        "an answered query is not skipped"
+    );
+    let (_, mine) = get(&a, app.at(&format!("/api/v1/projects/{pid}/labels"))).await;
+    assert_eq!(mine.as_array().unwrap().len(), 1, "the label stays");
 }
 
 /// `next?after=Q` (the browser's prefetch) gives the query after the one on screen, the same one
@@ -225,6 +244,31 @@ async fn annotators_withdraw_their_own_recent_labels() {
     );
     assert_eq!(del(&a, lid).await, StatusCode::NO_CONTENT);
     assert_eq!(del(&a, lid).await, StatusCode::NOT_FOUND, "gone");
+    // Taken off the project, b may no longer withdraw even their own fresh label.
+    let qb = next(&b).await;
+    let (s, l) = post(
+        &b,
+        app.at(&format!("/api/v1/queries/{qb}/labels")),
+        serde_json::json!({"label": [0, 1]}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED);
+    let bid = l["id"].as_i64().unwrap();
+    let b_id = get(&b, app.at("/api/v1/me")).await.1["id"]
+        .as_i64()
+        .unwrap();
+    let r = app
+        .admin
+        .delete(app.at(&format!("/api/v1/projects/{pid}/members/{b_id}")))
+        .send()
+        .await
+        .unwrap();
+    assert!(r.status().is_success(), "{}", r.status());
+    assert_eq!(
+        del(&b, bid).await,
+        StatusCode::FORBIDDEN,
+        "no longer a member"
+    );
     let (_, mine) = get(&a, app.at(&format!("/api/v1/projects/{pid}/labels"))).await;
     assert_eq!(mine.as_array().unwrap().len(), 0);
     assert_eq!(
