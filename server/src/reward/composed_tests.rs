@@ -13,12 +13,13 @@ use std::ops::ControlFlow;
 use candle_core::{Device, Tensor};
 
 use super::config::{CnnConfig, ConvLayer, ModelKind, TrainConfig};
-use super::data::{Pair, PairSet};
+use super::data::PairSet;
 use super::error::{Result, RewardError};
 use super::model::{InputSpec, Model, RewardEnsemble, StepIndex};
 use super::nn::FastRng;
 use super::tests::{
-    image_steps, planted_pairs, quiet, random_steps, small_transformer, smooth_steps,
+    brightness_pairs, image_steps, planted_pairs, quiet, random_steps, small_transformer,
+    smooth_steps,
 };
 use super::train::{EpochReport, Trained, TrainingSet, train, train_cancellable};
 use super::{artifact, losses, predict};
@@ -235,29 +236,7 @@ fn cnn_trains_on_the_device_path_and_its_artifact_reloads_on_the_device() -> Res
     // explicit device learns and reports that device, that the `fused_cpu` switches leave it
     // bit for bit the same, and that the artifact (written from the host) reloads onto the
     // device with identical rewards.
-    let (steps, bright) = image_steps(600, 12, 37);
-    let seg = 3;
-    let mut rng = FastRng::new(38);
-    let pairs = (0..160)
-        .map(|_| {
-            let a = (rng.next_u64() % (600 - seg as u64)) as usize;
-            let b = (rng.next_u64() % (600 - seg as u64)) as usize;
-            let (ra, rb): (f32, f32) = (
-                bright[a..a + seg].iter().sum(),
-                bright[b..b + seg].iter().sum(),
-            );
-            Pair {
-                start0: a,
-                start1: b,
-                label: if ra > rb { [1.0, 0.0] } else { [0.0, 1.0] },
-            }
-        })
-        .collect();
-    let set = PairSet {
-        steps,
-        seg_len: seg,
-        pairs,
-    };
+    let set = brightness_pairs(image_steps(600, 12, 37), 3, 160, 38);
     let mut cfg = TrainConfig::for_kind(ModelKind::Cnn);
     cfg.cnn = CnnConfig {
         convs: vec![ConvLayer {

@@ -200,17 +200,22 @@ pub(super) fn image_steps(n: usize, side: usize, seed: u64) -> (Steps, Vec<f32>)
     )
 }
 
-#[test]
-fn cnn_learns_brightness_on_16x16_images() -> Result<()> {
-    let (steps, bright) = image_steps(1500, 16, 5);
-    let seg = 4;
-    let mut rng = FastRng::new(6);
-    let pairs = (0..600)
+/// `n_pairs` random pairs of `seg_len`-step windows of [`image_steps`] frames, the brighter one
+/// preferred.
+pub(super) fn brightness_pairs(
+    (steps, bright): (Steps, Vec<f32>),
+    seg_len: usize,
+    n_pairs: usize,
+    seed: u64,
+) -> PairSet {
+    let mut rng = FastRng::new(seed);
+    let span = (bright.len() - seg_len) as u64;
+    let pairs = (0..n_pairs)
         .map(|_| {
-            let a = (rng.next_u64() % (1500 - seg as u64)) as usize;
-            let b = (rng.next_u64() % (1500 - seg as u64)) as usize;
-            let ra: f32 = bright[a..a + seg].iter().sum();
-            let rb: f32 = bright[b..b + seg].iter().sum();
+            let a = (rng.next_u64() % span) as usize;
+            let b = (rng.next_u64() % span) as usize;
+            let ra: f32 = bright[a..a + seg_len].iter().sum();
+            let rb: f32 = bright[b..b + seg_len].iter().sum();
             Pair {
                 start0: a,
                 start1: b,
@@ -218,11 +223,17 @@ fn cnn_learns_brightness_on_16x16_images() -> Result<()> {
             }
         })
         .collect();
-    let set = PairSet {
+    PairSet {
         steps,
-        seg_len: seg,
+        seg_len,
         pairs,
-    };
+    }
+}
+
+#[test]
+fn cnn_learns_brightness_on_16x16_images() -> Result<()> {
+    let seg = 4;
+    let set = brightness_pairs(image_steps(1500, 16, 5), seg, 600, 6);
     let mut cfg = TrainConfig::for_kind(ModelKind::Cnn);
     // The Nature-DQN kernels need at least 36x36 pixels; tiny frames get a smaller trunk.
     cfg.cnn = CnnConfig {

@@ -195,9 +195,7 @@ pub async fn next_for(
             let until = if found.from == from.open {
                 // A search from the open bound passed over leases of unknown age.
                 let passed = first_expiry(db, p, from.open, found.ordinal, now).await?;
-                passed
-                    .map_or(i64::MAX, |t| t)
-                    .min(now.saturating_add(lease_ms))
+                passed.unwrap_or(i64::MAX).min(now.saturating_add(lease_ms))
             } else {
                 from.fresh_until
             };
