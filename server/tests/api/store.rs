@@ -11,7 +11,12 @@ async fn migrations_round_trip(backend: Backend) {
     let Some(url) = fresh_database(backend, dir.path()).await else {
         return;
     };
-    let db = server::store::connect(&url).await.unwrap();
+    // One connection: the round trip checks the migrations, and on SQLite a pool can run a
+    // `DROP` on one connection while another still holds the schema it read (seen once in CI:
+    // "index idx_sessions_user_id already exists" on the second `up`).
+    let mut opts = sea_orm::ConnectOptions::new(url.clone());
+    opts.max_connections(1).sqlx_logging(false);
+    let db = sea_orm::Database::connect(opts).await.unwrap();
     Migrator::up(&db, None).await.unwrap();
     Migrator::down(&db, None).await.unwrap();
     Migrator::up(&db, None).await.unwrap();
