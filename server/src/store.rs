@@ -113,6 +113,15 @@ impl Hot {
         }
     }
 
+    /// [`Hot::begin_write`] that lets the other writes of this process go first
+    /// ([`lite::Lite::begin_yielding_write`]); the same on a pool.
+    pub async fn begin_yielding_write(&self) -> Result<Txn<'_>, DbErr> {
+        Ok(match &self.lite {
+            Some(l) => Txn::Lite(l.begin_yielding_write().await?),
+            None => Txn::Pool(begin_write(&self.pool).await?),
+        })
+    }
+
     /// [`begin_write`] on whichever connections this uses.
     pub async fn begin_write(&self) -> Result<Txn<'_>, DbErr> {
         Ok(match &self.lite {

@@ -16,6 +16,12 @@
 //! waits until a committer, queued behind them, commits them all at once. A caller hears of its
 //! commit only after the COMMIT, so nothing acknowledged is ever lost; with no one queued a
 //! transaction commits on its own at once, as before.
+//!
+//! The one writer is the server's bottleneck under load, and every annotator's cycle writes
+//! twice (the lease of `next`, the label). Leases take [`Lite::begin_yielding_write`]: only one
+//! of them queues for the writer at a time, so a submitted answer, the work a crowd worker must
+//! never lose or wait on, is behind at most one lease. Without think time, 100 annotators on 2
+//! cores: label p99 71 → 22 ms, `next` takes the wait (NOTES.md #7).
 
 use sea_orm::sea_query::Value;
 use sea_orm::{
@@ -49,6 +55,8 @@ pub struct Lite {
     waiting: AtomicUsize,
     readers: Box<[Conn]>,
     turn: AtomicUsize,
+    /// Held by a [`Lite::begin_yielding_write`] until it holds the writer.
+    yielding: tokio::sync::Mutex<()>,
 }
 
 /// The writer connection and its open group transaction.
@@ -158,6 +166,7 @@ impl Lite {
             waiting: AtomicUsize::new(0),
             readers: readers.into_boxed_slice(),
             turn: AtomicUsize::new(0),
+            yielding: tokio::sync::Mutex::new(()),
         })
     }
 
@@ -169,6 +178,14 @@ impl Lite {
             .map(|i| &self.readers[(start + i) % n])
             .find(|c| c.is_free())
             .unwrap_or(&self.readers[start % n])
+    }
+
+    /// [`Lite::begin_write`] for writes that may wait (handing out the next query): at most
+    /// one of them queues for the writer at a time, so under load a label submission waits
+    /// behind one lease, not behind every annotator asking for more work.
+    pub async fn begin_yielding_write(self: &Arc<Self>) -> Result<LiteTxn<'_>, DbErr> {
+        let _turn = self.yielding.lock().await;
+        self.begin_write().await
     }
 
     /// Begins a write transaction. It holds the writer, inside SQLite's write lock, until it
@@ -705,6 +722,49 @@ mod tests {
         assert!(
             commits < n as u64 / 4,
             "{commits} transactions for {n} writers: they did not share commits"
+        );
+    }
+
+    /// A yielding write (handing out a query) lets the writes that ask after it pass: with
+    /// the writer busy, three yielding writers and then two ordinary ones ask; the ordinary
+    /// ones get the writer after the first yielding one and before the other two.
+    #[tokio::test]
+    async fn yielding_writes_let_submissions_pass() {
+        let (_dir, _db, hot) = store().await;
+        let lite = hot.lite.clone().unwrap();
+        let order = Arc::new(std::sync::Mutex::new(Vec::new()));
+        let busy = lite.begin_write().await.unwrap();
+        let mut tasks = Vec::new();
+        for (name, yielding) in [
+            ("lease 1", true),
+            ("lease 2", true),
+            ("lease 3", true),
+            ("label 1", false),
+            ("label 2", false),
+        ] {
+            let (lite, order) = (lite.clone(), order.clone());
+            tasks.push(tokio::spawn(async move {
+                let txn = if yielding {
+                    lite.begin_yielding_write().await
+                } else {
+                    lite.begin_write().await
+                }
+                .unwrap();
+                order.lock().unwrap().push(name);
+                txn.commit().await.unwrap();
+            }));
+            // One runtime thread: each task queues before the next one is spawned.
+            for _ in 0..3 {
+                tokio::task::yield_now().await;
+            }
+        }
+        busy.commit().await.unwrap();
+        for t in tasks {
+            t.await.unwrap();
+        }
+        assert_eq!(
+            *order.lock().unwrap(),
+            ["lease 1", "label 1", "label 2", "lease 2", "lease 3"]
         );
     }
 

@@ -124,7 +124,9 @@ impl Frontier {
 
 /// The caller's next query, leased to them, in one write transaction that holds the project's
 /// lock ([`super::lock_project`]); `from` is a cached [`Frontier`]. Returns the query and the
-/// frontier to cache.
+/// frontier to cache. It yields to label submissions ([`super::Hot::begin_yielding_write`]):
+/// under load an answer waits behind one lease, not behind every annotator asking for more
+/// work, and the browser prefetches the next query while its annotator works.
 pub async fn lease_next(
     db: &super::Hot,
     p: &project::Model,
@@ -133,7 +135,7 @@ pub async fn lease_next(
     after: Option<i32>,
     from: Frontier,
 ) -> StoreResult<(Option<query::Model>, Frontier)> {
-    let txn = db.begin_write().await?;
+    let txn = db.begin_yielding_write().await?;
     super::lock_project(&txn, p.id).await?;
     let from = Frontier {
         open: first_open(&txn, p, from.open).await?,
