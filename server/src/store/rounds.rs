@@ -109,6 +109,10 @@ pub async fn maybe_start(
         // Each round's ensemble starts from its own seed, reproducibly.
         o.entry("seed")
             .or_insert_with(|| serde_json::json!(p.seed as u64 ^ ((round as u64) << 32)));
+        // A round's model only chooses the next queries: holding a fifth of its few labels
+        // out for a validation score nobody reads would only make it choose worse.
+        o.entry("val_fraction")
+            .or_insert_with(|| serde_json::json!(0.0));
     }
     let cfg = TrainConfig::with_overrides(kind, &overrides)
         .map_err(|e| StoreError::Invalid(format!("active.training: {e}")))?;
