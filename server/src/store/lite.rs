@@ -21,7 +21,7 @@
 //! twice (the lease of `next`, the label). Leases take [`Lite::begin_yielding_write`]: only one
 //! of them queues for the writer at a time, so a submitted answer, the work a crowd worker must
 //! never lose or wait on, is behind at most one lease. Without think time, 100 annotators on 2
-//! cores: label p99 71 → 22 ms, `next` takes the wait (NOTES.md #7).
+//! cores: label p99 58 → 23–25 ms, `next` takes the wait (NOTES.md #7).
 
 use sea_orm::sea_query::Value;
 use sea_orm::{
