@@ -5,6 +5,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash .ci/install-tools.sh
 python3 -c "import h5py, numpy" 2>/dev/null || pip install --quiet h5py numpy
+# The PostgreSQL tests fail without a server: use the machine's, or start a throwaway one.
+eval "$(bash scripts/test-postgres.sh)"
 
 cargo fmt --all -- --check
 # The app crate is built once for the server (ssr) and once for the browser (hydrate, WASM);

@@ -198,8 +198,9 @@ pub struct ProjectInfo {
     /// out of the browser's WASM).
     #[serde(default)]
     pub instructions_html: String,
+    /// Admins only: gold rate and threshold would tell annotators how to game the gold.
     #[serde(default)]
-    pub quality: QualitySettings,
+    pub quality: Option<QualitySettings>,
     /// RFC 3339, when the admin set one.
     #[serde(default)]
     pub due: Option<String>,
@@ -469,6 +470,13 @@ pub struct AnnotatorQuality {
     pub accuracy: Option<f64>,
     pub flagged: bool,
     pub paused: bool,
+    /// Has answered the gold a verdict needs (`min_gold`, or all the gold there is).
+    #[serde(default)]
+    pub qualified: bool,
+    /// Their ordinary labels count (qualified and not flagged): toward overlap, exports and
+    /// training.
+    #[serde(default)]
+    pub counted: bool,
 }
 
 /// Answer of `GET /api/v1/projects/{id}/quality`.
@@ -509,7 +517,10 @@ pub struct SegmentRef {
 pub struct QueryInfo {
     pub id: i32,
     pub project_id: i32,
-    pub index: i32,
+    /// The query's position in the project (admins only: to an annotator an out-of-order
+    /// position would give gold away).
+    #[serde(default)]
+    pub index: Option<i32>,
     pub feedback_type: FeedbackType,
     pub segments: Vec<SegmentRef>,
 }

@@ -45,6 +45,10 @@ pub struct Settings {
     /// The `unirlhf` binary that reads HDF5 uploads in a child process (libhdf5 can crash on
     /// malformed files); `None` reads them in this process. This binary by default.
     pub dataset_reader: Option<PathBuf>,
+    /// Derives each new project's gold secret from this key and the project's name
+    /// (`UNIRLHF_GOLD_KEY`), so that runs are reproducible (tests, published experiments);
+    /// unset, every project draws a random one. Keep it as secret as a password.
+    pub gold_key: Option<String>,
 }
 
 pub const DEFAULT_DATABASE_URL: &str = "sqlite://unirlhf.db?mode=rwc";
@@ -69,6 +73,7 @@ impl Settings {
             dataset_reader: std::env::current_exe()
                 .ok()
                 .filter(|p| p.file_stem().is_some_and(|s| s == "unirlhf")),
+            gold_key: None,
         }
     }
 
@@ -76,6 +81,9 @@ impl Settings {
     pub fn from_env() -> Result<Self, SettingsError> {
         let url = std::env::var("DATABASE_URL").unwrap_or_else(|_| DEFAULT_DATABASE_URL.into());
         let mut s = Settings::new(url);
+        s.gold_key = std::env::var("UNIRLHF_GOLD_KEY")
+            .ok()
+            .filter(|k| !k.is_empty());
         if let Ok(v) = std::env::var("UNIRLHF_SITE_ROOT") {
             s.site_root = v.into();
         }

@@ -5,6 +5,7 @@
 
 pub mod aggregate;
 pub mod agreement;
+pub mod gold;
 
 use std::collections::BTreeMap;
 

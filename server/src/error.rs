@@ -80,6 +80,7 @@ impl From<crate::store::StoreError> for ApiError {
         match e {
             S::NotFound(m) => ApiError::NotFound(m),
             S::Conflict(m) => ApiError::Conflict(m),
+            S::Forbidden(m) => ApiError::Forbidden(m),
             S::Invalid(m) => ApiError::Unprocessable(m),
             S::Db(e) => ApiError::Internal(e.into()),
         }

@@ -48,7 +48,7 @@ impl Application {
         store::migrate(&db).await?;
         store::bootstrap::ensure_admin(&db, &settings, addr).await?;
         if settings.demo {
-            store::bootstrap::ensure_demo(&db).await?;
+            store::bootstrap::ensure_demo(&db, settings.gold_key.as_deref()).await?;
         }
         startup.release().await?;
         let hot = store::Hot::new(db.clone(), &settings.database_url)?;

@@ -33,6 +33,9 @@ pub enum StoreError {
     NotFound(String),
     #[error("{0}")]
     Conflict(String),
+    /// A crowd rule refuses the caller (e.g. a label to a query never handed to them).
+    #[error("{0}")]
+    Forbidden(String),
     #[error("{0}")]
     Invalid(String),
     #[error(transparent)]

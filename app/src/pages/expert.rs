@@ -167,6 +167,7 @@ fn ExpertView(data: Loaded, reload: RwSignal<u32>) -> impl IntoView {
         })
     };
     let gold_count = gold.len();
+    let quality = project.quality.clone().unwrap_or_default();
     view! {
         <h1>{project.name.clone()}" — examples & gold"</h1>
         <ProjectLinks id/>
@@ -205,7 +206,7 @@ fn ExpertView(data: Loaded, reload: RwSignal<u32>) -> impl IntoView {
             <p class="muted" id="gold-count">{format!(
                 "{gold_count} gold queries. They are mixed into annotators' queues at {:.0} % and \
                  judge everyone against a {:.0} % accuracy threshold.",
-                project.quality.gold_rate * 100.0, project.quality.accuracy_threshold * 100.0
+                quality.gold_rate * 100.0, quality.accuracy_threshold * 100.0
             )}</p>
             <p><a class="button button-primary" id="answer-gold" href=format!("/projects/{id}/annotate?expert=gold")>
                 "Answer gold queries"</a></p>

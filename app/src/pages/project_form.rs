@@ -84,7 +84,7 @@ struct Form {
 
 impl Form {
     fn new(p: Option<&ProjectInfo>) -> Self {
-        let q = p.map(|p| p.quality.clone()).unwrap_or_default();
+        let q = p.and_then(|p| p.quality.clone()).unwrap_or_default();
         let cfg = p.map(|p| p.feedback_config.clone()).unwrap_or_default();
         let text = |f: fn(&ProjectInfo) -> i32, default: &str| {
             RwSignal::new(p.map_or(default.to_string(), |p| f(p).to_string()))

@@ -17,6 +17,8 @@ use std::io::Write;
 
 /// Longest segment one request may read.
 pub const MAX_SEGMENT_STEPS: i64 = 10_000;
+/// Most step data one segment answer may carry (before base64).
+pub const MAX_SEGMENT_BYTES: usize = 32 << 20;
 
 impl From<ImportFileError> for ApiError {
     fn from(e: ImportFileError) -> Self {
@@ -223,21 +225,22 @@ pub struct SegmentParams {
     path = "/datasets/{id}/segments",
     tag = "datasets",
     summary = "Step data of a segment",
-    description = "Admins, and members of a project on this dataset. `length` steps from global \
-        step `start` (flat dataset order, at most 10000). Arrays are little-endian base64 \
-        (`encoding`); ground-truth rewards only for admins.",
+    description = "Admin only (annotators read the segments of the queries handed to them, \
+        `GET /queries/{id}/segments`). `length` steps from global step `start` (flat dataset \
+        order, at most 10000, and at most 32 MiB of step data). Arrays are little-endian base64 \
+        (`encoding`).",
     params(("id" = i32, Path, description = "Dataset id"), SegmentParams),
     responses(
         (status = 200, description = "The segment", body = SegmentData),
-        (status = 403, description = "Not a member of a project on this dataset", body = app::wire::ErrorBody),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
         (status = 404, description = "No such dataset", body = app::wire::ErrorBody),
-        (status = 422, description = "`length` out of range, or the segment leaves the dataset", body = app::wire::ErrorBody),
+        (status = 422, description = "`length` out of range or over the byte cap, or the segment leaves the dataset", body = app::wire::ErrorBody),
     ),
     security(("bearer" = []), ("session" = [])),
 )]
 pub async fn get_segment(
     State(state): State<AppState>,
-    user: CurrentUser,
+    Admin(user): Admin,
     ApiPath(id): ApiPath<i32>,
     ApiQuery(params): ApiQuery<SegmentParams>,
 ) -> ApiResult<Json<SegmentData>> {
@@ -246,7 +249,21 @@ pub async fn get_segment(
             "length must be between 1 and {MAX_SEGMENT_STEPS}"
         )));
     }
-    let d = visible_dataset(&state, &user, id).await?;
+    let d = datasets::by_id(&state.db, id).await?;
+    // Image steps are large: bound what one answer may hold before reading any of it.
+    let bytes = datasets::layout(&d)
+        .bytes_per_step()
+        .saturating_mul(params.length as usize);
+    if bytes > MAX_SEGMENT_BYTES {
+        return Err(ApiError::Unprocessable(format!(
+            "{} steps of this dataset are {} MiB, more than one answer may hold ({} MiB): ask \
+             for at most {} steps",
+            params.length,
+            bytes >> 20,
+            MAX_SEGMENT_BYTES >> 20,
+            MAX_SEGMENT_BYTES / datasets::layout(&d).bytes_per_step().max(1)
+        )));
+    }
     let steps = datasets::read_steps(&state.db, &d, params.start, params.length)
         .await
         .map_err(|e| match e {

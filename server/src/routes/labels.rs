@@ -34,19 +34,20 @@ mod import_fuzz;
     path = "/queries/{id}/labels",
     tag = "labels",
     summary = "Submit a label",
-    description = "Members of the query's project and admins. `label` is the project's feedback \
-        type's encoding (comparative: `[1,0]` left better, `[0,1]` right better, `[0.5,0.5]` \
-        equal). Idempotent with a key (`idempotency_key` in the body or an `Idempotency-Key` \
-        header): a retry answers 200 with the stored label.",
+    description = "Members of the query's project and admins, for a query `next` handed to \
+        them (leased now, or within one more lease period after the lease ran out). `label` is \
+        the project's feedback type's encoding (comparative: `[1,0]` left better, `[0,1]` right \
+        better, `[0.5,0.5]` equal). Idempotent with a key (`idempotency_key` in the body or an \
+        `Idempotency-Key` header): a retry answers 200 with the stored label.",
     params(("id" = i32, Path, description = "Query id"),
         ("Idempotency-Key" = Option<String>, Header, description = "Alternative to `idempotency_key` in the body")),
     request_body = LabelRequest,
     responses(
         (status = 201, description = "Stored now", body = LabelInfo),
         (status = 200, description = "A retry of a stored submission", body = LabelInfo),
-        (status = 403, description = "Not a member of the query's project", body = app::wire::ErrorBody),
+        (status = 403, description = "Not a member of the query's project, the query was never handed to the caller, or the caller is paused or flagged by the gold filter", body = app::wire::ErrorBody),
         (status = 404, description = "No such query", body = app::wire::ErrorBody),
-        (status = 409, description = "Already labelled by the caller (differently), the key was used for another query, or the query has all its labels", body = app::wire::ErrorBody),
+        (status = 409, description = "Already labelled by the caller (differently), the key was used for another query, the query has all its labels, the caller skipped it, or their lease ran out long ago", body = app::wire::ErrorBody),
         (status = 422, description = "The label does not fit the feedback type or settings, or a bad key", body = app::wire::ErrorBody),
     ),
     security(("bearer" = []), ("session" = [])),
@@ -75,10 +76,17 @@ pub async fn create_label(
         .map(|k| IdempotencyKey::parse(&k))
         .transpose()
         .map_err(ApiError::Unprocessable)?;
-    let (label, created) = {
+    let labels::Submitted {
+        label,
+        created,
+        reopened,
+    } = {
         let _guard = state.lock_hot_writes().await;
         labels::submit(&state.hot, &p, &q, user.id, &value, key.as_ref()).await?
     };
+    if reopened {
+        state.reset_open_from(Some(p.id));
+    }
     if created {
         state.metrics.labels_stored.inc();
         start_round(&state, &p, user.id).await;

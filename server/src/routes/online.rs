@@ -48,7 +48,7 @@ pub async fn create_online_run(
     _admin: Admin,
     ApiJson(req): ApiJson<CreateOnlineRun>,
 ) -> ApiResult<(StatusCode, Json<OnlineRunInfo>)> {
-    let p = online::create(&state.db, req).await?;
+    let p = online::create(&state.db, req, state.settings.gold_key.as_deref()).await?;
     Ok((
         StatusCode::CREATED,
         Json(online::info(&state.db, &p).await?),

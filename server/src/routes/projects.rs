@@ -34,7 +34,7 @@ pub(super) async fn accessible(
 
 async fn info(state: &AppState, p: &project::Model, user: &CurrentUser) -> ApiResult<ProjectInfo> {
     let d = datasets::by_id(&state.db, p.dataset_id).await?;
-    Ok(projects::info(&state.db, p, &d, user.id).await?)
+    Ok(projects::info(&state.db, p, &d, user.id, user.is_admin()).await?)
 }
 
 /// `GET /api/v1/projects`.
@@ -82,7 +82,7 @@ pub async fn create_project(
     ApiJson(req): ApiJson<CreateProject>,
 ) -> ApiResult<(StatusCode, Json<ProjectInfo>)> {
     let valid = projects::ValidProject::parse(req).map_err(ApiError::Unprocessable)?;
-    let p = projects::create(&state.db, valid).await?;
+    let p = projects::create(&state.db, valid, state.settings.gold_key.as_deref()).await?;
     Ok((StatusCode::CREATED, Json(info(&state, &p, &user).await?)))
 }
 

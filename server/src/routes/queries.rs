@@ -4,10 +4,10 @@ use super::projects::accessible;
 use super::{ApiPath, ApiQuery};
 use crate::auth::{Admin, CurrentUser};
 use crate::dataset::segment::segment_data;
-use crate::error::ApiResult;
+use crate::error::{ApiError, ApiResult};
 use crate::state::AppState;
 use crate::store::entities::{project, query};
-use crate::store::{datasets, gold, online, projects, proposals, queries, rounds};
+use crate::store::{datasets, examples, gold, online, projects, proposals, queries, rounds};
 use app::wire::{NextQuery, QueryInfo, QuerySegments};
 use axum::Json;
 use axum::extract::State;
@@ -23,6 +23,27 @@ pub(super) async fn accessible_query(
     let q = queries::by_id(&state.hot.reads(), id).await?;
     let p = accessible(state, user, q.project_id).await?;
     Ok((q, p))
+}
+
+/// [`accessible_query`] for looking at a query: an annotator sees only the queries handed to
+/// them and the project's expert examples, so nobody can walk the project (and its gold)
+/// before being given it.
+async fn visible_query(
+    state: &AppState,
+    user: &CurrentUser,
+    id: i32,
+) -> ApiResult<(query::Model, project::Model)> {
+    let (q, p) = accessible_query(state, user, id).await?;
+    let reads = state.hot.reads();
+    if user.is_admin()
+        || queries::handed_to(&reads, q.id, user.id).await?
+        || examples::is_example(&reads, q.id).await?
+    {
+        return Ok((q, p));
+    }
+    Err(ApiError::Forbidden(format!(
+        "query {id} was not handed to you: see the queries `next` gives you"
+    )))
 }
 
 #[derive(Deserialize, utoipa::IntoParams)]
@@ -59,17 +80,27 @@ pub async fn get_next_query(
 ) -> ApiResult<Json<NextQuery>> {
     let p = accessible(&state, &user, id).await?;
     let lease_ms = state.settings.lease_ttl.as_millis() as i64;
-    let paused = gold::is_paused(&state.hot.reads(), &p, user.id).await?;
-    let next = if paused {
+    let standing = gold::standing(&state.hot.reads(), &p, user.id).await?;
+    let next = if standing.paused {
         None
     } else {
         let _guard = state.lock_hot_writes().await;
         let (from, epoch) = state.open_from(p.id);
-        let (next, from) =
-            queries::lease_next(&state.hot, &p, user.id, lease_ms, params.after, from).await?;
+        let (next, from) = queries::lease_next(
+            &state.hot,
+            &p,
+            user.id,
+            &standing,
+            lease_ms,
+            params.after,
+            from,
+        )
+        .await?;
         state.remember_open_from(p.id, from, epoch);
         next
     };
+    // A flagged annotator out of gold to answer has nothing left to do here.
+    let paused = standing.paused || (standing.flagged && next.is_none());
     let progress = projects::progress(&state.hot.reads(), &p, user.id).await?;
     let more_coming = if next.is_some() || paused || p.archived {
         false
@@ -81,7 +112,7 @@ pub async fn get_next_query(
         online::settings(&p).is_some()
     };
     Ok(Json(NextQuery {
-        query: next.map(|q| queries::info(&q, &p)),
+        query: next.map(|q| queries::info(&q, &p, user.is_admin())),
         progress,
         paused,
         more_coming,
@@ -122,7 +153,7 @@ pub async fn get_expert_queue(
     let next = queries::next_unvetted(&state.db, &p, params.after).await?;
     let progress = projects::progress(&state.db, &p, user.id).await?;
     Ok(Json(NextQuery {
-        query: next.map(|q| queries::info(&q, &p)),
+        query: next.map(|q| queries::info(&q, &p, true)),
         progress,
         paused: false,
         more_coming: false,
@@ -149,8 +180,8 @@ pub async fn get_query(
     user: CurrentUser,
     ApiPath(id): ApiPath<i32>,
 ) -> ApiResult<Json<QueryInfo>> {
-    let (q, p) = accessible_query(&state, &user, id).await?;
-    Ok(Json(queries::info(&q, &p)))
+    let (q, p) = visible_query(&state, &user, id).await?;
+    Ok(Json(queries::info(&q, &p, user.is_admin())))
 }
 
 /// `GET /api/v1/queries/{id}/segments`: the segments' step data (one or two), ready for the
@@ -175,7 +206,7 @@ pub async fn get_query_segments(
     user: CurrentUser,
     ApiPath(id): ApiPath<i32>,
 ) -> ApiResult<Json<QuerySegments>> {
-    let (q, p) = accessible_query(&state, &user, id).await?;
+    let (q, p) = visible_query(&state, &user, id).await?;
     let reads = state.hot.reads();
     let d = datasets::by_id(&reads, p.dataset_id).await?;
     let mut segments = Vec::with_capacity(2);
@@ -208,7 +239,7 @@ pub async fn get_query_segments(
     params(("id" = i32, Path, description = "Query id")),
     responses(
         (status = 204, description = "Skipped"),
-        (status = 403, description = "Not a member of the query's project", body = app::wire::ErrorBody),
+        (status = 403, description = "Not a member of the query's project, or the query was never handed to the caller", body = app::wire::ErrorBody),
         (status = 404, description = "No such query", body = app::wire::ErrorBody),
         (status = 409, description = "The caller has labelled it", body = app::wire::ErrorBody),
     ),
@@ -219,9 +250,9 @@ pub async fn skip_query(
     user: CurrentUser,
     ApiPath(id): ApiPath<i32>,
 ) -> ApiResult<StatusCode> {
-    let (q, _) = accessible_query(&state, &user, id).await?;
+    let (q, p) = accessible_query(&state, &user, id).await?;
     let _guard = state.assign_lock.lock().await;
-    queries::skip(&state.db, &q, user.id).await?;
+    queries::skip(&state.db, &p, &q, user.id).await?;
     // Others may have it now, wherever it lies.
     state.reset_open_from(Some(q.project_id));
     Ok(StatusCode::NO_CONTENT)

@@ -52,7 +52,7 @@ pub async fn ensure_admin(
 }
 
 /// Creates the demo dataset and project when the store has no dataset at all.
-pub async fn ensure_demo(db: &DatabaseConnection) -> anyhow::Result<()> {
+pub async fn ensure_demo(db: &DatabaseConnection, gold_key: Option<&str>) -> anyhow::Result<()> {
     if !datasets::list(db).await?.is_empty() {
         return Ok(());
     }
@@ -88,7 +88,7 @@ pub async fn ensure_demo(db: &DatabaseConnection) -> anyhow::Result<()> {
         active: None,
     })
     .map_err(anyhow::Error::msg)?;
-    projects::create(db, project)
+    projects::create(db, project, gold_key)
         .await
         .context("creating the demo project")?;
     tracing::info!("created the demo dataset and project");

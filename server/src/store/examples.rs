@@ -14,6 +14,15 @@ use crate::{feedback, now_ms};
 /// Most examples a project shows; more is a training course, not a task description.
 pub const MAX_EXAMPLES: usize = 20;
 
+/// Whether query `query_id` is an expert example (shown to every member of its project).
+pub async fn is_example(db: &impl ConnectionTrait, query_id: i32) -> StoreResult<bool> {
+    Ok(expert_example::Entity::find()
+        .filter(expert_example::Column::QueryId.eq(query_id))
+        .one(db)
+        .await?
+        .is_some())
+}
+
 /// Replaces the project's examples with `items`, in order, validated like labels.
 pub async fn put(
     db: &DatabaseConnection,
@@ -107,7 +116,7 @@ pub async fn list(
     for r in rows {
         let q = queries::by_id(db, r.query_id).await?;
         out.push(ExpertExample {
-            query: queries::info(&q, p),
+            query: queries::info(&q, p, false),
             label: serde_json::from_str(&r.label).unwrap_or(serde_json::Value::Null),
             analysis_html: app::markdown::render_markdown(&r.analysis),
             analysis: r.analysis,

@@ -1,19 +1,22 @@
 //! Gold queries and the ex-ante filter (the paper's expert validation set): expert answers on
-//! some queries, each annotator's accuracy on them, and who falls under the project's threshold
-//! (flagged; optionally paused; their labels kept but left out of exports and training).
+//! some queries, each annotator's record on them, and `labels.counted` kept in line with the
+//! standing that record gives ([`crate::crowd::gold`] has the rules): labels of annotators who
+//! have not qualified yet, or are flagged, are kept but count toward no overlap, export or
+//! training set.
 
 use std::collections::{HashMap, HashSet};
 
-use app::wire::{AnnotatorQuality, FeedbackType, GoldItem, QualityReport};
+use app::wire::{AnnotatorQuality, GoldItem, QualityReport};
 use sea_orm::{
-    ActiveValue::Set, ColumnTrait, ConnectionTrait, DatabaseConnection, EntityTrait, QueryFilter,
-    QueryOrder,
+    ActiveValue::Set, ColumnTrait, ConnectionTrait, DatabaseConnection, EntityTrait,
+    PaginatorTrait, QueryFilter, QueryOrder, QuerySelect, Statement,
 };
 use serde_json::Value;
 
-use super::entities::{gold_answer, project};
-use super::{StoreError, StoreResult, datasets, labels, projects, queries};
-use crate::{crowd, feedback, now_ms};
+use super::entities::{gold_answer, label, project, user};
+use super::{StoreError, StoreResult, datasets, labels, ph, projects, queries};
+use crate::crowd::gold::{self, Record, Standing};
+use crate::{feedback, now_ms};
 
 /// Stores or replaces the expert answers named (a `null` label removes a query from the gold
 /// set), validated like any label of the project. All or nothing.
@@ -53,6 +56,8 @@ pub async fn put(
         .await?;
         stored += 1;
     }
+    // A new gold set judges everyone anew.
+    refresh_counted(&txn, p, None).await?;
     txn.commit().await?;
     Ok(stored)
 }
@@ -81,134 +86,65 @@ pub async fn is_gold(db: &impl ConnectionTrait, query_id: i32) -> StoreResult<bo
         .is_some())
 }
 
-/// How right `answer` is against `gold`, in `0..=1`: categorical types compare categories
-/// (ties are a category of their own, so "equal" is right only where the expert said equal;
-/// attribute labels score the share of attributes right); key points and boxes score the F1 of
-/// matches (a key step within 2 steps; a box of the same frame and class with IoU ≥ 0.5).
-pub fn score(kind: FeedbackType, answer: &Value, gold: &Value) -> Option<f64> {
-    match kind {
-        FeedbackType::Comparative | FeedbackType::Attribute | FeedbackType::Evaluative => {
-            let (a, g) = (
-                crowd::categories(kind, answer)?,
-                crowd::categories(kind, gold)?,
-            );
-            if a.len() != g.len() || g.is_empty() {
-                return None;
-            }
-            Some(a.iter().zip(&g).filter(|(x, y)| x == y).count() as f64 / g.len() as f64)
-        }
-        FeedbackType::Keypoint => {
-            let steps = |v: &Value| -> Option<Vec<i64>> {
-                v.as_array()?.iter().map(Value::as_i64).collect()
-            };
-            let (a, g) = (steps(answer)?, steps(gold)?);
-            Some(f1(a.len(), g.len(), |used| {
-                let mut used_g = vec![false; g.len()];
-                let mut hits = 0;
-                for x in &a {
-                    if let Some(j) = (0..g.len()).find(|&j| !used_g[j] && (g[j] - x).abs() <= 2) {
-                        used_g[j] = true;
-                        hits += 1;
-                    }
-                }
-                *used = hits;
-            }))
-        }
-        FeedbackType::Visual => {
-            let boxes = |v: &Value| -> Option<Vec<(i64, String, [f64; 4])>> {
-                v.as_array()?
-                    .iter()
-                    .map(|b| {
-                        let r = b.get("box")?.as_array()?;
-                        let c = |i: usize| r.get(i).and_then(Value::as_f64);
-                        Some((
-                            b.get("t")?.as_i64()?,
-                            b.get("class")?.as_str()?.to_owned(),
-                            [c(0)?, c(1)?, c(2)?, c(3)?],
-                        ))
-                    })
-                    .collect()
-            };
-            let (a, g) = (boxes(answer)?, boxes(gold)?);
-            Some(f1(a.len(), g.len(), |used| {
-                let mut used_g = vec![false; g.len()];
-                let mut hits = 0;
-                for (t, c, b) in &a {
-                    if let Some(j) = (0..g.len()).find(|&j| {
-                        !used_g[j] && g[j].0 == *t && g[j].1 == *c && iou(b, &g[j].2) >= 0.5
-                    }) {
-                        used_g[j] = true;
-                        hits += 1;
-                    }
-                }
-                *used = hits;
-            }))
-        }
-    }
-}
-
-fn f1(answered: usize, expected: usize, count_hits: impl FnOnce(&mut usize)) -> f64 {
-    if answered == 0 && expected == 0 {
-        return 1.0;
-    }
-    let mut hits = 0;
-    count_hits(&mut hits);
-    2.0 * hits as f64 / (answered + expected) as f64
-}
-
-fn iou(a: &[f64; 4], b: &[f64; 4]) -> f64 {
-    let w = (a[2].min(b[2]) - a[0].max(b[0])).max(0.0);
-    let h = (a[3].min(b[3]) - a[1].max(b[1])).max(0.0);
-    let inter = w * h;
-    let union = (a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - inter;
-    if union > 0.0 { inter / union } else { 0.0 }
-}
-
 /// Every annotator of the project against the gold set.
 pub async fn report(db: &impl ConnectionTrait, p: &project::Model) -> StoreResult<QualityReport> {
     let rows = labels::rows(db, p.id, None).await?;
     report_on(db, p, &rows).await
 }
 
-/// The report over `rows` (all of the project's labels, or one annotator's).
+/// The report for the annotators of `rows` (all of the project's labels, or one annotator's)
+/// and everyone with a gold record.
 pub(super) async fn report_on(
     db: &impl ConnectionTrait,
     p: &project::Model,
     rows: &[labels::LabelRow],
 ) -> StoreResult<QualityReport> {
     let settings = projects::quality(p);
-    let kind = projects::feedback_type(p);
-    let gold = answers(db, p.id).await?;
-    // user -> (name, labels, gold answered, correct)
-    let mut per: HashMap<i32, (String, usize, usize, f64)> = HashMap::new();
+    let gold_queries = count(db, p.id).await?;
+    let only = match rows {
+        [first, rest @ ..] if rest.iter().all(|r| r.label.user_id == first.label.user_id) => {
+            Some(first.label.user_id)
+        }
+        _ => None,
+    };
+    let records = records(db, p, only).await?;
+    // user -> (name, labels)
+    let mut per: HashMap<i32, (String, usize)> = HashMap::new();
     for r in rows {
-        let e = per
-            .entry(r.label.user_id)
-            .or_insert_with(|| (r.annotator.clone(), 0, 0, 0.0));
-        e.1 += 1;
-        if let Some(g) = gold.get(&r.query.id) {
-            let answer: Value = serde_json::from_str(&r.label.value).unwrap_or(Value::Null);
-            if let Some(s) = score(kind, &answer, g) {
-                e.2 += 1;
-                e.3 += s;
-            }
+        per.entry(r.label.user_id)
+            .or_insert_with(|| (r.annotator.clone(), 0))
+            .1 += 1;
+    }
+    let missing: Vec<i32> = records
+        .keys()
+        .filter(|u| !per.contains_key(u))
+        .copied()
+        .collect();
+    if !missing.is_empty() {
+        for u in user::Entity::find()
+            .filter(user::Column::Id.is_in(missing))
+            .all(db)
+            .await?
+        {
+            per.insert(u.id, (u.name, 0));
         }
     }
     let mut annotators: Vec<AnnotatorQuality> = per
         .into_iter()
-        .map(|(user_id, (name, labels, answered, correct))| {
-            let accuracy = (answered > 0).then(|| correct / answered as f64);
-            let flagged = answered >= settings.min_gold as usize
-                && accuracy.is_some_and(|a| a < settings.accuracy_threshold);
+        .map(|(user_id, (name, labels))| {
+            let record = records.get(&user_id).copied().unwrap_or_default();
+            let st = Standing::of(record, &settings, gold_queries);
             AnnotatorQuality {
                 user_id,
                 name,
                 labels,
-                gold_answered: answered,
-                gold_correct: correct,
-                accuracy,
-                flagged,
-                paused: flagged && settings.pause_below,
+                gold_answered: record.answered,
+                gold_correct: record.correct,
+                accuracy: record.accuracy(),
+                flagged: st.flagged,
+                paused: st.paused,
+                qualified: st.qualified,
+                counted: st.counts(),
             }
         })
         .collect();
@@ -225,88 +161,196 @@ pub(super) async fn report_on(
     let (accuracy_all, accuracy_kept) = (share(&|_| true), share(&|a| !a.flagged));
     Ok(QualityReport {
         settings,
-        gold_queries: gold.len(),
+        gold_queries,
         annotators,
         accuracy_all,
         accuracy_kept,
     })
 }
 
-/// The labels that count (exports, training): those of unflagged annotators.
+/// How many gold queries the project has.
+pub async fn count(db: &impl ConnectionTrait, project_id: i32) -> StoreResult<usize> {
+    Ok(gold_answer::Entity::find()
+        .filter(gold_answer::Column::ProjectId.eq(project_id))
+        .count(db)
+        .await? as usize)
+}
+
+/// The gold records of the project's annotators (of one, if given): each answer to a gold query
+/// scored against the expert's, each gold query skipped while it was gold a miss (a skip
+/// records its time in `leased_at`). Walks the gold set (small), not
+/// the labels: from each gold answer to its labels and skips (CROSS JOIN keeps that order in
+/// SQLite), so it is cheap enough for every label submission.
+pub async fn records(
+    db: &impl ConnectionTrait,
+    p: &project::Model,
+    only_user: Option<i32>,
+) -> StoreResult<HashMap<i32, Record>> {
+    let backend = db.get_database_backend();
+    let (p1, p2) = (ph(backend, 1), ph(backend, 2));
+    let (label_user, skip_user) = if only_user.is_some() {
+        (
+            format!("AND l.user_id = {p2}"),
+            format!("AND a.user_id = {p2}"),
+        )
+    } else {
+        (String::new(), String::new())
+    };
+    let sql = format!(
+        "SELECT l.user_id AS user_id, g.label AS gold, l.value AS answer \
+         FROM gold_answers g CROSS JOIN labels l \
+         WHERE g.project_id = {p1} AND l.query_id = g.query_id {label_user} \
+         UNION ALL \
+         SELECT a.user_id AS user_id, g.label AS gold, NULL AS answer \
+         FROM gold_answers g CROSS JOIN assignments a \
+         WHERE g.project_id = {p1} AND a.query_id = g.query_id AND a.status = '{SKIPPED}' \
+         AND a.leased_at >= g.created_at {skip_user}",
+        SKIPPED = queries::SKIPPED,
+    );
+    let mut values: Vec<sea_orm::Value> = vec![p.id.into()];
+    if let Some(u) = only_user {
+        values.push(u.into());
+    }
+    let kind = projects::feedback_type(p);
+    let mut out: HashMap<i32, Record> = HashMap::new();
+    for r in db
+        .query_all_raw(Statement::from_sql_and_values(backend, sql, values))
+        .await?
+    {
+        let user_id: i32 = r.try_get("", "user_id")?;
+        let answer: Option<String> = r.try_get("", "answer")?;
+        let score = match answer {
+            // A skipped gold query is a miss: skipping must not dodge the check.
+            None => Some(0.0),
+            Some(a) => {
+                let gold: String = r.try_get("", "gold")?;
+                let (a, g) = (
+                    serde_json::from_str::<Value>(&a).unwrap_or(Value::Null),
+                    serde_json::from_str::<Value>(&gold).unwrap_or(Value::Null),
+                );
+                gold::score(kind, &a, &g)
+            }
+        };
+        if let Some(s) = score {
+            out.entry(user_id).or_default().add(s);
+        }
+    }
+    Ok(out)
+}
+
+/// Where `user_id` stands on `p`'s gold set.
+pub async fn standing(
+    db: &impl ConnectionTrait,
+    p: &project::Model,
+    user_id: i32,
+) -> StoreResult<Standing> {
+    let gold_queries = count(db, p.id).await?;
+    let record = if gold_queries == 0 {
+        Record::default()
+    } else {
+        records(db, p, Some(user_id))
+            .await?
+            .remove(&user_id)
+            .unwrap_or_default()
+    };
+    Ok(Standing::of(record, &projects::quality(p), gold_queries))
+}
+
+/// Brings `labels.counted` of the annotators' labels in `p` (one annotator, if given) in line
+/// with their standing, and the project's complete-query counter with it; flagged annotators'
+/// ordinary leases end. Returns whether anything changed: queries may then be open again
+/// before a cached frontier
+/// (`AppState::reset_open_from`). Called in the writing transaction after whatever can change a
+/// standing: a gold label, a skip or withdrawal, a change to the gold set or the settings.
+pub async fn refresh_counted(
+    txn: &impl ConnectionTrait,
+    p: &project::Model,
+    only_user: Option<i32>,
+) -> StoreResult<bool> {
+    let settings = projects::quality(p);
+    let gold_queries = count(txn, p.id).await?;
+    let records = if gold_queries == 0 {
+        HashMap::new()
+    } else {
+        records(txn, p, only_user).await?
+    };
+    let users: Vec<i32> = match only_user {
+        Some(u) => vec![u],
+        None => {
+            label::Entity::find()
+                .select_only()
+                .column(label::Column::UserId)
+                .distinct()
+                .filter(label::Column::ProjectId.eq(p.id))
+                .into_tuple()
+                .all(txn)
+                .await?
+        }
+    };
+    let backend = txn.get_database_backend();
+    let sql = format!(
+        "UPDATE labels SET counted = {p1} WHERE project_id = {p2} AND user_id = {p3} \
+         AND counted <> {p1}",
+        p1 = ph(backend, 1),
+        p2 = ph(backend, 2),
+        p3 = ph(backend, 3),
+    );
+    // A flagged annotator gets no more ordinary queries: the ones they hold go back at once.
+    let release = format!(
+        "UPDATE assignments SET expires_at = {p1} WHERE user_id = {p2} \
+         AND status = '{LEASED}' AND expires_at > {p1} \
+         AND query_id IN (SELECT q.id FROM queries q WHERE q.project_id = {p3} AND {ORDINARY})",
+        p1 = ph(backend, 1),
+        p2 = ph(backend, 2),
+        p3 = ph(backend, 3),
+        LEASED = queries::LEASED,
+        ORDINARY = queries::ORDINARY,
+    );
+    let now = now_ms();
+    let mut changed = 0;
+    for u in users {
+        let record = records.get(&u).copied().unwrap_or_default();
+        let standing = Standing::of(record, &settings, gold_queries);
+        let counts = i32::from(standing.counts());
+        changed += txn
+            .execute_raw(Statement::from_sql_and_values(
+                backend,
+                sql.clone(),
+                [counts.into(), p.id.into(), u.into()],
+            ))
+            .await?
+            .rows_affected();
+        if standing.flagged {
+            changed += txn
+                .execute_raw(Statement::from_sql_and_values(
+                    backend,
+                    release.clone(),
+                    [now.into(), u.into(), p.id.into()],
+                ))
+                .await?
+                .rows_affected();
+        }
+    }
+    if changed > 0 {
+        labels::recount_complete(txn, p.id).await?;
+    }
+    Ok(changed > 0)
+}
+
+/// The labels that count (exports, training): those of annotators who have qualified on gold
+/// and are not flagged.
 pub async fn usable_rows(
     db: &impl ConnectionTrait,
     p: &project::Model,
 ) -> StoreResult<Vec<labels::LabelRow>> {
     let mut rows = labels::rows(db, p.id, None).await?;
-    let flagged: HashSet<i32> = report_on(db, p, &rows)
+    let counted: HashSet<i32> = report_on(db, p, &rows)
         .await?
         .annotators
         .into_iter()
-        .filter(|a| a.flagged)
+        .filter(|a| a.counted)
         .map(|a| a.user_id)
         .collect();
-    rows.retain(|r| !flagged.contains(&r.label.user_id));
+    rows.retain(|r| counted.contains(&r.label.user_id));
     Ok(rows)
-}
-
-/// Whether `user_id` is paused in `p`; on every `next`, so only their own labels are read.
-pub async fn is_paused(
-    db: &impl ConnectionTrait,
-    p: &project::Model,
-    user_id: i32,
-) -> StoreResult<bool> {
-    if !projects::quality(p).pause_below {
-        return Ok(false);
-    }
-    let mine = labels::rows(db, p.id, Some(user_id)).await?;
-    Ok(report_on(db, p, &mine)
-        .await?
-        .annotators
-        .iter()
-        .any(|a| a.user_id == user_id && a.paused))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use serde_json::json;
-
-    #[test]
-    fn scores_handle_ties_attributes_keys_and_boxes() {
-        let c = FeedbackType::Comparative;
-        assert_eq!(score(c, &json!([1, 0]), &json!([1, 0])), Some(1.0));
-        assert_eq!(
-            score(c, &json!([0.5, 0.5]), &json!([1, 0])),
-            Some(0.0),
-            "a tie is not a side"
-        );
-        assert_eq!(score(c, &json!([0.5, 0.5]), &json!([0.5, 0.5])), Some(1.0));
-        let a = FeedbackType::Attribute;
-        assert_eq!(
-            score(a, &json!([[1, 0], [0, 1]]), &json!([[1, 0], [1, 0]])),
-            Some(0.5)
-        );
-        assert_eq!(
-            score(FeedbackType::Evaluative, &json!(2), &json!(1)),
-            Some(0.0)
-        );
-        let k = FeedbackType::Keypoint;
-        assert_eq!(score(k, &json!([3, 20]), &json!([4, 40])), Some(0.5));
-        assert_eq!(score(k, &json!([]), &json!([])), Some(1.0));
-        let v = FeedbackType::Visual;
-        let b =
-            |x0: f64, class: &str| json!({"t": 1, "class": class, "box": [x0, 0.0, x0 + 4.0, 4.0]});
-        assert_eq!(
-            score(v, &json!([b(0.0, "a")]), &json!([b(0.5, "a")])),
-            Some(1.0)
-        );
-        assert_eq!(
-            score(v, &json!([b(0.0, "a")]), &json!([b(3.0, "a")])),
-            Some(0.0)
-        );
-        assert_eq!(
-            score(v, &json!([b(0.0, "b")]), &json!([b(0.0, "a")])),
-            Some(0.0)
-        );
-    }
 }

@@ -2,7 +2,7 @@
 //! annotator and query) return the stored label instead of adding one. Also the rows exports
 //! read and the JSONL import.
 
-use super::entities::{label, project, query, user};
+use super::entities::{assignment, label, project, query, user};
 use super::{StoreError, StoreResult, ph, queries};
 use crate::{now_ms, rfc3339};
 use app::wire::{FeedbackType, LabelInfo};
@@ -37,7 +37,21 @@ pub fn info(l: &label::Model, annotator: &str, created: bool) -> LabelInfo {
     }
 }
 
-/// Stores a normalized label. Returns the label and whether it was created now.
+/// What [`submit`] did.
+pub struct Submitted {
+    pub label: label::Model,
+    /// Stored now (not the answer to a retry).
+    pub created: bool,
+    /// The label changed its annotator's standing so that queries may be open again before a
+    /// cached frontier (`AppState::reset_open_from`).
+    pub reopened: bool,
+}
+
+/// Stores a normalized crowd label, under the crowd rules: only to a query handed to the
+/// annotator (leased to them now, or within one more lease period after the lease ran out, so
+/// slow work is not lost), never after skipping it, not from a paused annotator, and for an
+/// ordinary query not from a flagged one nor past its overlap. A gold answer updates the
+/// annotator's standing at once.
 pub async fn submit(
     db: &super::Hot,
     p: &project::Model,
@@ -45,13 +59,23 @@ pub async fn submit(
     user_id: i32,
     value: &serde_json::Value,
     key: Option<&IdempotencyKey>,
-) -> StoreResult<(label::Model, bool)> {
+) -> StoreResult<Submitted> {
     let txn = db.begin_write().await?;
     super::lock_project(&txn, p.id).await?;
-    match insert_in(&txn, p, q, user_id, value, key, now_ms(), true).await {
-        Ok(out) => {
+    match insert_in(&txn, p, q, user_id, value, key, now_ms(), Mode::Crowd).await {
+        Ok(Inserted {
+            label,
+            created,
+            gold,
+        }) => {
+            let reopened =
+                created && gold && super::gold::refresh_counted(&txn, p, Some(user_id)).await?;
             txn.commit().await?;
-            Ok(out)
+            Ok(Submitted {
+                label,
+                created,
+                reopened,
+            })
         }
         Err(StoreError::Db(e)) if super::is_unique_violation(&e) => {
             // A concurrent retry won the race: answer with what it stored.
@@ -62,7 +86,11 @@ pub async fn submit(
                 .one(&db.reads())
                 .await?;
             match existing {
-                Some(l) => Ok((l, false)),
+                Some(label) => Ok(Submitted {
+                    label,
+                    created: false,
+                    reopened: false,
+                }),
                 None => Err(StoreError::Conflict(
                     "this idempotency key was used for another query".into(),
                 )),
@@ -70,6 +98,21 @@ pub async fn submit(
         }
         Err(e) => Err(e),
     }
+}
+
+/// Who a label comes from: the crowd (its rules apply) or an admin's import (labels given
+/// elsewhere, stored as they are).
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Mode {
+    Crowd,
+    Import,
+}
+
+struct Inserted {
+    label: label::Model,
+    created: bool,
+    /// The query is gold.
+    gold: bool,
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -81,8 +124,8 @@ async fn insert_in(
     value: &serde_json::Value,
     key: Option<&IdempotencyKey>,
     created_at: i64,
-    enforce_overlap: bool,
-) -> StoreResult<(label::Model, bool)> {
+    mode: Mode,
+) -> StoreResult<Inserted> {
     let value_text = value.to_string();
     // The caller's label of this query and the one under their idempotency key, in one read.
     let mut mine = sea_orm::Condition::any().add(label::Column::QueryId.eq(q.id));
@@ -104,7 +147,11 @@ async fn insert_in(
                 "this idempotency key was used for another query".into(),
             ));
         }
-        return Ok((l.clone(), false));
+        return Ok(Inserted {
+            label: l.clone(),
+            created: false,
+            gold: false,
+        });
     }
     if let Some(l) = found.into_iter().find(|l| l.query_id == q.id) {
         let same = serde_json::from_str::<serde_json::Value>(&l.value)
@@ -112,33 +159,63 @@ async fn insert_in(
             .as_ref()
             == Some(value);
         if same {
-            return Ok((l, false));
+            return Ok(Inserted {
+                label: l,
+                created: false,
+                gold: false,
+            });
         }
         return Err(StoreError::Conflict(
             "you have already labelled this query".into(),
         ));
     }
-    if enforce_overlap {
-        // Gold queries are answered by everyone: no overlap limit.
-        let backend = txn.get_database_backend();
-        let sql = format!(
-            "SELECT (SELECT COUNT(*) FROM gold_answers g WHERE g.query_id = {p}) AS gold, \
-             (SELECT COUNT(*) FROM labels l WHERE l.query_id = {p}) AS n",
-            p = ph(backend, 1)
-        );
-        let row = txn
-            .query_one_raw(Statement::from_sql_and_values(backend, sql, [q.id.into()]))
-            .await?;
-        let (gold, n) = match row {
-            Some(r) => (r.try_get::<i64>("", "gold")?, r.try_get::<i64>("", "n")?),
-            None => (0, 0),
-        };
-        if gold == 0 && n >= i64::from(p.overlap) {
-            return Err(StoreError::Conflict(
-                "this query already has all the labels it needs".into(),
-            ));
+    let backend = txn.get_database_backend();
+    let sql = format!(
+        "SELECT (SELECT COUNT(*) FROM gold_answers g WHERE g.query_id = {p}) AS gold, \
+         (SELECT COUNT(*) FROM labels l WHERE l.query_id = {p} AND l.counted = 1) AS n",
+        p = ph(backend, 1)
+    );
+    let row = txn
+        .query_one_raw(Statement::from_sql_and_values(backend, sql, [q.id.into()]))
+        .await?;
+    let (gold, n) = match row {
+        Some(r) => (
+            r.try_get::<i64>("", "gold")? > 0,
+            r.try_get::<i64>("", "n")?,
+        ),
+        None => (false, 0),
+    };
+    let counted = match mode {
+        // Imported labels count as they come; the import judges everyone at its end.
+        Mode::Import => true,
+        Mode::Crowd => {
+            check_handed_out(txn, q, user_id, created_at).await?;
+            let standing = super::gold::standing(txn, p, user_id).await?;
+            if standing.paused {
+                return Err(StoreError::Forbidden(
+                    "you are paused in this project: your accuracy on checked answers is below \
+                     the project's threshold"
+                        .into(),
+                ));
+            }
+            if !gold {
+                if standing.flagged {
+                    return Err(StoreError::Forbidden(
+                        "your accuracy on checked answers is below this project's threshold: \
+                         your labels no longer count here"
+                            .into(),
+                    ));
+                }
+                // Gold queries are answered by everyone: no overlap limit.
+                if n >= i64::from(p.overlap) {
+                    return Err(StoreError::Conflict(
+                        "this query already has all the labels it needs".into(),
+                    ));
+                }
+            }
+            standing.counts()
         }
-    }
+    };
     let l = label::ActiveModel {
         query_id: Set(q.id),
         project_id: Set(p.id),
@@ -147,11 +224,12 @@ async fn insert_in(
         value: Set(value_text),
         idempotency_key: Set(key.map(|k| k.0.clone())),
         created_at: Set(created_at),
+        counted: Set(i32::from(counted)),
         ..Default::default()
     }
     .insert(txn)
     .await?;
-    count_label(txn, p.id, q.id, 1).await?;
+    count_label(txn, p.id, q.id, 1, counted).await?;
     queries::set_assignment(
         txn,
         q.id,
@@ -161,32 +239,81 @@ async fn insert_in(
         created_at,
     )
     .await?;
-    Ok((l, true))
+    Ok(Inserted {
+        label: l,
+        created: true,
+        gold,
+    })
+}
+
+/// A crowd label needs the query handed to its annotator: leased to them now, or leased within
+/// one more lease period (the lease ran out while they worked), and not skipped since. Without
+/// this anyone could label any query of the project: gold they have spotted, or the same
+/// easy query over and over under other accounts.
+async fn check_handed_out(
+    txn: &impl ConnectionTrait,
+    q: &query::Model,
+    user_id: i32,
+    now: i64,
+) -> StoreResult<()> {
+    let a = assignment::Entity::find()
+        .filter(assignment::Column::QueryId.eq(q.id))
+        .filter(assignment::Column::UserId.eq(user_id))
+        .one(txn)
+        .await?;
+    let Some(a) = a else {
+        return Err(StoreError::Forbidden(format!(
+            "query {} was not handed to you: label the queries `next` gives you",
+            q.id
+        )));
+    };
+    match a.status.as_str() {
+        queries::SKIPPED => Err(StoreError::Conflict(format!(
+            "you skipped query {}: skipped queries cannot be labelled",
+            q.id
+        ))),
+        queries::LEASED if now > a.expires_at.saturating_add(a.expires_at - a.leased_at) => {
+            Err(StoreError::Conflict(format!(
+                "your lease on query {} ran out long ago: ask for your next query",
+                q.id
+            )))
+        }
+        _ => Ok(()),
+    }
 }
 
 /// Keeps the project's counters (`label_count`, `complete_count`) for a label of query `q`
 /// that is stored now: called right after inserting it (`delta` 1) or right before deleting it
-/// (`delta` -1), so the query's label count includes it. The query is complete while that
-/// count is at least `overlap`, so it changes completeness exactly when it equals `overlap`.
+/// (`delta` -1), so the query's count of counted labels includes it. The query is complete
+/// while that count is at least `overlap`, so a counted label changes completeness exactly
+/// when the count equals `overlap`; a label that does not count never does.
 async fn count_label(
     txn: &impl ConnectionTrait,
     project_id: i32,
     query_id: i32,
     delta: i64,
+    counted: bool,
 ) -> StoreResult<()> {
     let backend = txn.get_database_backend();
     let sql = format!(
         "UPDATE projects SET label_count = label_count + {p1}, complete_count = complete_count + \
-         CASE WHEN (SELECT COUNT(*) FROM labels l WHERE l.query_id = {p2}) = overlap \
+         CASE WHEN {p4} = 1 AND (SELECT COUNT(*) FROM labels l WHERE l.query_id = {p2} \
+             AND l.counted = 1) = overlap \
          THEN {p1} ELSE 0 END WHERE id = {p3}",
         p1 = ph(backend, 1),
         p2 = ph(backend, 2),
         p3 = ph(backend, 3),
+        p4 = ph(backend, 4),
     );
     txn.execute_raw(Statement::from_sql_and_values(
         backend,
         sql,
-        [delta.into(), query_id.into(), project_id.into()],
+        [
+            delta.into(),
+            query_id.into(),
+            project_id.into(),
+            i32::from(counted).into(),
+        ],
     ))
     .await?;
     Ok(())
@@ -198,7 +325,8 @@ pub async fn recount_complete(db: &impl ConnectionTrait, project_id: i32) -> Sto
     let sql = format!(
         "UPDATE projects SET complete_count = (SELECT COUNT(*) FROM queries q \
          WHERE q.project_id = projects.id \
-         AND (SELECT COUNT(*) FROM labels l WHERE l.query_id = q.id) >= projects.overlap) \
+         AND (SELECT COUNT(*) FROM labels l WHERE l.query_id = q.id AND l.counted = 1) \
+             >= projects.overlap) \
          WHERE id = {}",
         ph(backend, 1)
     );
@@ -249,8 +377,13 @@ pub async fn withdraw(
             "a label can be withdrawn only in the 10 minutes after it was given".into(),
         ));
     }
-    count_label(&txn, l.project_id, l.query_id, -1).await?;
+    count_label(&txn, l.project_id, l.query_id, -1, l.counted == 1).await?;
     label::Entity::delete_by_id(l.id).exec(&txn).await?;
+    // A withdrawn gold answer leaves the annotator's record.
+    if super::gold::is_gold(&txn, l.query_id).await? {
+        let p = super::projects::by_id(&txn, l.project_id).await?;
+        super::gold::refresh_counted(&txn, &p, Some(user_id)).await?;
+    }
     queries::set_assignment(
         &txn,
         l.query_id,
@@ -398,13 +531,26 @@ pub async fn import(
             }
         };
         let created_at = item.created_at.unwrap_or_else(now_ms);
-        match insert_in(&txn, p, &q, user_id, &item.value, None, created_at, false).await {
-            Ok((_, true)) => summary.imported += 1,
-            Ok((_, false)) => summary.duplicates += 1,
+        match insert_in(
+            &txn,
+            p,
+            &q,
+            user_id,
+            &item.value,
+            None,
+            created_at,
+            Mode::Import,
+        )
+        .await
+        {
+            Ok(Inserted { created: true, .. }) => summary.imported += 1,
+            Ok(Inserted { created: false, .. }) => summary.duplicates += 1,
             Err(StoreError::Conflict(_)) => summary.duplicates += 1,
             Err(e) => return Err(e),
         }
     }
+    // Imported annotators stand on the gold set like everyone else.
+    super::gold::refresh_counted(&txn, p, None).await?;
     txn.commit().await?;
     Ok(summary)
 }

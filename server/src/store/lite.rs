@@ -544,7 +544,7 @@ mod tests {
         let url = format!("sqlite://{}?mode=rwc", dir.path().join("t.db").display());
         let db = connect(&url).await.unwrap();
         migrate(&db).await.unwrap();
-        bootstrap::ensure_demo(&db).await.unwrap();
+        bootstrap::ensure_demo(&db, None).await.unwrap();
         let hot = Hot::new(db.clone(), &url).unwrap();
         assert!(hot.lite.is_some(), "a SQLite file gets the fast path");
         (dir, db, hot)
@@ -579,14 +579,24 @@ mod tests {
         .unwrap();
         let p = super::super::projects::by_id(&db, 1).await.unwrap();
         // A lease and a label through the fast path's writer.
-        let (q, _) = queries::lease_next(&hot, &p, ann.id, 60_000, None, Default::default())
-            .await
-            .unwrap();
+        let standing = super::super::gold::standing(&db, &p, ann.id).await.unwrap();
+        let (q, _) = queries::lease_next(
+            &hot,
+            &p,
+            ann.id,
+            &standing,
+            60_000,
+            None,
+            Default::default(),
+        )
+        .await
+        .unwrap();
         let q = q.expect("the demo has queries");
-        let (l, created) = labels::submit(&hot, &p, &q, ann.id, &serde_json::json!([1, 0]), None)
+        let submitted = labels::submit(&hot, &p, &q, ann.id, &serde_json::json!([1, 0]), None)
             .await
             .unwrap();
-        assert!(created);
+        assert!(submitted.created);
+        let l = submitted.label;
         let reader = hot.reads();
         macro_rules! same {
             ($($entity:ident),+) => {$(

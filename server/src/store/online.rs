@@ -36,7 +36,13 @@ pub fn settings(p: &project::Model) -> Option<OnlineSettings> {
 }
 
 /// Checks a request and creates the run's dataset and project, all or nothing.
-pub async fn create(db: &DatabaseConnection, req: CreateOnlineRun) -> StoreResult<project::Model> {
+/// Creates the run's empty dataset and project; `gold_key` as in
+/// [`crate::config::Settings::gold_key`].
+pub async fn create(
+    db: &DatabaseConnection,
+    req: CreateOnlineRun,
+    gold_key: Option<&str>,
+) -> StoreResult<project::Model> {
     let bad = |m: String| StoreError::Invalid(m);
     if !(1..=4096).contains(&req.obs_dim) || !(0..=1024).contains(&req.act_dim) {
         return Err(bad("obs_dim must be 1 to 4096 and act_dim 0 to 1024".into()));
@@ -153,6 +159,10 @@ pub async fn create(db: &DatabaseConnection, req: CreateOnlineRun) -> StoreResul
         instructions: Set(valid.instructions),
         archived: Set(false),
         created_at: Set(now_ms()),
+        gold_secret: Set(Some(crate::crowd::gold::project_secret(
+            gold_key,
+            &valid.name,
+        ))),
         due_at: Set(None),
         feedback_config: Set("{}".into()),
         quality: Set(serde_json::to_string(&valid.quality)

@@ -151,9 +151,9 @@ pub async fn update(
         }
         m.overlap = Set(o);
     }
-    if let Some(q) = patch.quality {
-        validate_quality(&q).map_err(bad)?;
-        m.quality = Set(serde_json::to_string(&q).map_err(|e| bad(e.to_string()))?);
+    if let Some(q) = &patch.quality {
+        validate_quality(q).map_err(bad)?;
+        m.quality = Set(serde_json::to_string(q).map_err(|e| bad(e.to_string()))?);
     }
     if let Some(a) = patch.archived {
         m.archived = Set(a);
@@ -175,6 +175,7 @@ pub async fn update(
         }
     }
     let overlap_changed = patch.overlap.is_some_and(|o| o != p0.overlap);
+    let quality_changed = patch.quality.as_ref().is_some_and(|q| *q != quality(&p0));
     let updated = m.update(db).await.map_err(|e| {
         if super::is_unique_violation(&e) {
             StoreError::Conflict(format!(
@@ -184,8 +185,14 @@ pub async fn update(
             StoreError::from(e)
         }
     })?;
+    // New settings judge everyone anew (and recount when anything changed).
+    if quality_changed {
+        super::gold::refresh_counted(db, &updated, None).await?;
+    }
     if overlap_changed {
         super::labels::recount_complete(db, id).await?;
+    }
+    if overlap_changed || quality_changed {
         return by_id(db, id).await;
     }
     Ok(updated)
@@ -371,7 +378,13 @@ pub async fn episode_spans(
 }
 
 /// Creates the project and its queries, all or nothing.
-pub async fn create(db: &DatabaseConnection, p: ValidProject) -> StoreResult<project::Model> {
+/// Creates the project and samples its queries; `gold_key` as in
+/// [`crate::config::Settings::gold_key`].
+pub async fn create(
+    db: &DatabaseConnection,
+    p: ValidProject,
+    gold_key: Option<&str>,
+) -> StoreResult<project::Model> {
     let txn = super::begin_write(db).await?;
     let ds = datasets::by_id(&txn, p.dataset_id)
         .await
@@ -410,6 +423,7 @@ pub async fn create(db: &DatabaseConnection, p: ValidProject) -> StoreResult<pro
         instructions: Set(p.instructions),
         archived: Set(false),
         created_at: Set(now),
+        gold_secret: Set(Some(crate::crowd::gold::project_secret(gold_key, &p.name))),
         due_at: Set(p.due_at),
         active: Set(p
             .active
@@ -568,11 +582,13 @@ pub async fn progress(
     })
 }
 
+/// The project as `user_id` sees it; the quality settings go to `admin` callers only.
 pub async fn info(
     db: &impl ConnectionTrait,
     p: &project::Model,
     ds: &dataset::Model,
     user_id: i32,
+    admin: bool,
 ) -> StoreResult<ProjectInfo> {
     Ok(ProjectInfo {
         id: p.id,
@@ -587,7 +603,7 @@ pub async fn info(
         overlap: p.overlap,
         instructions: p.instructions.clone(),
         instructions_html: app::markdown::render_markdown(&p.instructions),
-        quality: quality(p),
+        quality: admin.then(|| quality(p)),
         due: p.due_at.map(crate::rfc3339),
         active: active_settings(p),
         archived: p.archived,

@@ -3,6 +3,7 @@
 
 use super::entities::{assignment, project, query};
 use super::{StoreError, StoreResult, ph};
+use crate::crowd::gold::{self, Standing};
 use crate::now_ms;
 use app::wire::{FeedbackType, QueryInfo, SegmentRef};
 use sea_orm::{
@@ -30,11 +31,12 @@ pub fn starts(q: &query::Model) -> Vec<i64> {
     }
 }
 
-pub fn info(q: &query::Model, p: &project::Model) -> QueryInfo {
+/// The query as a client sees it; `admin` callers also learn its position.
+pub fn info(q: &query::Model, p: &project::Model, admin: bool) -> QueryInfo {
     QueryInfo {
         id: q.id,
         project_id: q.project_id,
-        index: q.ordinal,
+        index: admin.then_some(q.ordinal),
         feedback_type: FeedbackType::parse(&p.feedback_type).unwrap_or(FeedbackType::Comparative),
         segments: starts(q)
             .into_iter()
@@ -64,7 +66,7 @@ pub async fn first_open(
     let sql = format!(
         "SELECT q.ordinal AS ordinal FROM queries q WHERE q.project_id = {p1} AND q.ordinal >= {p2} \
          AND {ORDINARY} \
-         AND (SELECT COUNT(*) FROM labels l WHERE l.query_id = q.id) < {p3} \
+         AND (SELECT COUNT(*) FROM labels l WHERE l.query_id = q.id AND l.counted = 1) < {p3} \
          ORDER BY q.ordinal LIMIT 1",
         p1 = ph(backend, 1),
         p2 = ph(backend, 2),
@@ -127,10 +129,12 @@ impl Frontier {
 /// frontier to cache. It yields to label submissions ([`super::Hot::begin_yielding_write`]):
 /// under load an answer waits behind one lease, not behind every annotator asking for more
 /// work, and the browser prefetches the next query while its annotator works.
+#[allow(clippy::too_many_arguments)]
 pub async fn lease_next(
     db: &super::Hot,
     p: &project::Model,
     user_id: i32,
+    standing: &Standing,
     lease_ms: i64,
     after: Option<i32>,
     from: Frontier,
@@ -141,20 +145,23 @@ pub async fn lease_next(
         open: first_open(&txn, p, from.open).await?,
         ..from
     };
-    let (q, from) = next_for(&txn, p, user_id, lease_ms, after, from).await?;
+    let (q, from) = next_for(&txn, p, user_id, standing, lease_ms, after, from).await?;
     txn.commit().await?;
     Ok((q, from))
 }
 
 /// The caller's next query: the one they already hold under an unexpired lease, else the first
 /// (by ordinal) they have not labelled or skipped that still lacks labels once the active leases
-/// of others are counted. The lease is taken (or renewed) here; callers serialize this (see
-/// [`lease_next`]). `from.open` is a lower bound from [`first_open`]. Returns the query and the
-/// frontier after it.
+/// of others are counted, or a gold query on a gold turn ([`gold::gold_turn`]). A flagged
+/// caller (`standing`) gets gold only. The lease is taken (or renewed) here; callers serialize
+/// this (see [`lease_next`]). `from.open` is a lower bound from [`first_open`]. Returns the
+/// query and the frontier after it.
+#[allow(clippy::too_many_arguments)]
 pub async fn next_for(
     db: &impl ConnectionTrait,
     p: &project::Model,
     user_id: i32,
+    standing: &Standing,
     lease_ms: i64,
     after: Option<i32>,
     from: Frontier,
@@ -165,11 +172,17 @@ pub async fn next_for(
     // while the browser prefetches the next). A fresh query is never one the caller holds.
     // From the caller's few assignments to their queries: SQLite keeps a CROSS JOIN's order,
     // where it would otherwise walk every query of the project (10 ms at 100k queries).
+    // A flagged caller keeps only gold: their ordinary leases were given back.
+    let gold_only = if standing.flagged {
+        "AND EXISTS (SELECT 1 FROM gold_answers g WHERE g.query_id = q.id)"
+    } else {
+        ""
+    };
     let held = format!(
         "SELECT q.id AS id FROM assignments a CROSS JOIN queries q \
          WHERE q.id = a.query_id AND q.project_id = {p1} AND a.user_id = {p2} \
          AND a.status = '{LEASED}' AND a.expires_at > {p3} \
-         AND q.id <> {p4} ORDER BY q.ordinal LIMIT 1",
+         AND q.id <> {p4} {gold_only} ORDER BY q.ordinal LIMIT 1",
         p1 = ph(backend, 1),
         p2 = ph(backend, 2),
         p3 = ph(backend, 3),
@@ -208,7 +221,9 @@ pub async fn next_for(
     };
     let id = match held {
         Some(id) => Some(id),
-        None if gold_turn(db, p, user_id).await? => {
+        // Their labels no longer count: only gold, which may lift them back over the threshold.
+        None if standing.flagged => unanswered_gold(db, p, user_id, now).await?,
+        None if gold_turn(db, p, user_id, standing).await? => {
             match unanswered_gold(db, p, user_id, now).await? {
                 Some(g) => Some(g),
                 None => take_fresh().await?,
@@ -227,18 +242,18 @@ pub async fn next_for(
     Ok((Some(by_id(db, id).await?), frontier))
 }
 
-/// Whether the caller's next query should be gold: every `round(1 / gold_rate)`-th one they
-/// get, so the mix is steady and the same for everyone.
+/// Whether the caller's next query should be gold: a keyed draw on how many queries they have
+/// answered or skipped ([`gold::gold_turn`]), so no rule gives gold away.
 async fn gold_turn(
     db: &impl ConnectionTrait,
     p: &project::Model,
     user_id: i32,
+    standing: &Standing,
 ) -> StoreResult<bool> {
-    let rate = super::projects::quality(p).gold_rate;
-    if rate <= 0.0 {
+    let settings = super::projects::quality(p);
+    if settings.gold_rate <= 0.0 {
         return Ok(false);
     }
-    let period = (1.0 / rate).round().max(1.0) as i64;
     let backend = db.get_database_backend();
     let sql = format!(
         "SELECT COUNT(*) AS n FROM assignments a CROSS JOIN queries q \
@@ -258,7 +273,14 @@ async fn gold_turn(
         .map(|r| r.try_get::<i64>("", "n"))
         .transpose()?
         .unwrap_or(0);
-    Ok((done + 1) % period == 0)
+    Ok(gold::gold_turn(
+        p.gold_secret.as_deref().unwrap_or_default(),
+        p.id,
+        user_id,
+        u64::try_from(done).unwrap_or_default(),
+        &settings,
+        standing.qualified,
+    ))
 }
 
 /// The first gold query the caller has not answered or skipped (gold is for everyone: no
@@ -366,7 +388,7 @@ async fn fresh_after(
          AND {ORDINARY} \
          AND NOT EXISTS (SELECT 1 FROM assignments a WHERE a.query_id = q.id AND a.user_id = {p2} \
              AND (a.status <> '{LEASED}' OR a.expires_at > {p3})) \
-         AND (SELECT COUNT(*) FROM labels l WHERE l.query_id = q.id) \
+         AND (SELECT COUNT(*) FROM labels l WHERE l.query_id = q.id AND l.counted = 1) \
            + (SELECT COUNT(*) FROM assignments a WHERE a.query_id = q.id AND a.status = '{LEASED}' \
               AND a.expires_at > {p3} AND a.user_id <> {p2}) < {p4} \
          ORDER BY q.ordinal {order} LIMIT 1",
@@ -488,11 +510,39 @@ pub async fn set_assignment(
     Ok(())
 }
 
-/// Marks the query skipped by the user; it will not be offered to them again.
-pub async fn skip(db: &DatabaseConnection, q: &query::Model, user_id: i32) -> StoreResult<()> {
+/// Whether query `query_id` was ever handed to `user_id` (leased, answered or skipped): what
+/// an annotator may look at.
+pub async fn handed_to(
+    db: &impl ConnectionTrait,
+    query_id: i32,
+    user_id: i32,
+) -> StoreResult<bool> {
+    Ok(assignment::Entity::find()
+        .filter(assignment::Column::QueryId.eq(query_id))
+        .filter(assignment::Column::UserId.eq(user_id))
+        .one(db)
+        .await?
+        .is_some())
+}
+
+/// Marks the query skipped by the user; it will not be offered to them again. Only a query
+/// handed to them can be skipped, and a skipped gold query counts as a miss on their record.
+/// Returns whether their standing changed labels (see [`super::gold::refresh_counted`]).
+pub async fn skip(
+    db: &DatabaseConnection,
+    p: &project::Model,
+    q: &query::Model,
+    user_id: i32,
+) -> StoreResult<bool> {
     let now = now_ms();
     let txn = super::begin_write(db).await?;
     super::lock_project(&txn, q.project_id).await?;
+    if !handed_to(&txn, q.id, user_id).await? {
+        return Err(StoreError::Forbidden(format!(
+            "query {} was not handed to you: skip the queries `next` gives you",
+            q.id
+        )));
+    }
     // A skip must not turn an answered query into a skipped one (the label would stay, but
     // the assignment would no longer say so).
     let answered = super::entities::label::Entity::find()
@@ -507,6 +557,8 @@ pub async fn skip(db: &DatabaseConnection, q: &query::Model, user_id: i32) -> St
         )));
     }
     set_assignment(&txn, q.id, user_id, SKIPPED, now, now).await?;
+    let changed = super::gold::is_gold(&txn, q.id).await?
+        && super::gold::refresh_counted(&txn, p, Some(user_id)).await?;
     txn.commit().await?;
-    Ok(())
+    Ok(changed)
 }

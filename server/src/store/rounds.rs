@@ -44,7 +44,8 @@ async fn ordinary_queries(
     let backend = db.get_database_backend();
     let sql = format!(
         "SELECT COUNT(*) AS n, \
-           COALESCE(SUM(CASE WHEN (SELECT COUNT(*) FROM labels l WHERE l.query_id = q.id) < {p2} \
+           COALESCE(SUM(CASE WHEN (SELECT COUNT(*) FROM labels l WHERE l.query_id = q.id \
+             AND l.counted = 1) < {p2} \
              THEN 1 ELSE 0 END), 0) AS open \
          FROM queries q WHERE q.project_id = {p1} \
          AND {ORDINARY}",

@@ -123,7 +123,7 @@ async fn pairs(app: &TestApp, project: i32) -> Vec<(i64, i64)> {
 
 #[tokio::test]
 async fn active_rounds_beat_random_with_a_script_teacher() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+    let app = spawn(Backend::Sqlite).await;
     let token = admin_token(&app).await;
     let (mut random, mut active) = (Vec::new(), Vec::new());
     for seed in [1i64, 2, 3] {
@@ -225,7 +225,7 @@ async fn active_rounds_beat_random_with_a_script_teacher() {
 
 #[tokio::test]
 async fn active_settings_are_checked() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+    let app = spawn(Backend::Sqlite).await;
     let bad = [
         (
             json!({"name": "x", "dataset_id": 1, "sampler": "entropy", "segment_length": 20,
@@ -285,7 +285,7 @@ async fn active_settings_are_checked() {
 
 #[tokio::test]
 async fn custom_scores_choose_the_queries() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+    let app = spawn(Backend::Sqlite).await;
     let (s, p) = create(
         &app,
         json!({"name": "custom", "dataset_id": 1, "sampler": "custom", "segment_length": 20,

@@ -7,7 +7,7 @@ use serde_json::json;
 
 #[tokio::test]
 async fn anonymous_callers_get_401_json() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+    let app = spawn(Backend::Sqlite).await;
     let anon = client();
     for path in [
         "/api/v1/me",
@@ -41,7 +41,7 @@ async fn anonymous_callers_get_401_json() {
 
 #[tokio::test]
 async fn roles_and_projects_are_enforced() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+    let app = spawn(Backend::Sqlite).await;
     let demo = app.demo_project().await;
     let pid = demo["id"].as_i64().unwrap();
     let member = app.annotator("alice", &[pid]).await;
@@ -140,7 +140,7 @@ async fn roles_and_projects_are_enforced() {
 
 #[tokio::test]
 async fn api_tokens_work_without_cookies() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+    let app = spawn(Backend::Sqlite).await;
     let (s, t) = post(
         &app.admin,
         app.at("/api/v1/tokens"),
@@ -170,7 +170,7 @@ async fn api_tokens_work_without_cookies() {
 
 #[tokio::test]
 async fn form_login_sets_a_safe_cookie_and_redirects() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+    let app = spawn(Backend::Sqlite).await;
     let c = client();
     let r = c
         .post(app.at("/auth/login"))
@@ -219,7 +219,7 @@ async fn form_login_sets_a_safe_cookie_and_redirects() {
 
 #[tokio::test]
 async fn pages_render_on_the_server() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+    let app = spawn(Backend::Sqlite).await;
     let r = client().get(app.at("/login")).send().await.unwrap();
     assert_eq!(r.status(), StatusCode::OK);
     let html = r.text().await.unwrap();
@@ -231,7 +231,7 @@ async fn pages_render_on_the_server() {
 
 #[tokio::test]
 async fn cross_site_writes_with_the_session_cookie_are_refused() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+    let app = spawn(Backend::Sqlite).await;
     let body = serde_json::json!({"name": "x"});
     let try_with = |headers: Vec<(&'static str, String)>| {
         let (app, body) = (&app, body.clone());
@@ -307,7 +307,7 @@ async fn cross_site_writes_with_the_session_cookie_are_refused() {
 
 #[tokio::test]
 async fn wrong_passwords_lock_the_account_name_for_a_while() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+    let app = spawn(Backend::Sqlite).await;
     let (s, _) = post(
         &app.admin,
         app.at("/api/v1/users"),

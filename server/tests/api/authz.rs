@@ -4,11 +4,15 @@
 //! that is gone fails here until it leaves the table.
 //!
 //! Path parameters name objects of project P (its dataset, a query, a label of its member), so
-//! an annotator of another project must be refused. A refused caller gets 401 (anonymous) or
-//! 403, or 404 where the handler hides what is not the caller's (someone else's label); an
-//! allowed caller gets anything but 401/403 (a 404 or 422 after the authorization check is
-//! fine: bodies are often `{}`), and nobody gets a 5xx. Run with `--nocapture` for the matrix.
+//! an annotator of another project must be refused, and so must a member taken off P, the
+//! token of a deactivated account, and a member paused by P's gold filter wherever the crowd
+//! rules apply. A refused caller gets 401 (anonymous) or 403, or 404 where the handler hides
+//! what is not the caller's (someone else's label); an allowed caller reaches the handler's
+//! work: a 2xx, or a 4xx other than 401/403 that the route documents for the body sent (bodies
+//! are often `{}`). Nobody gets a 5xx. It runs on SQLite and PostgreSQL; run with
+//! `--nocapture` for the matrix.
 
+use crate::both_backends;
 use crate::helpers::*;
 use reqwest::{Method, StatusCode};
 use serde_json::{Value, json};
@@ -28,6 +32,12 @@ enum Caller {
     MemberToken,
     /// An annotator who is a member of Q only (session cookie).
     Outsider,
+    /// A member of P paused by its gold filter (session cookie).
+    Paused,
+    /// An annotator who labelled in P, then was taken off it (session cookie).
+    Removed,
+    /// The API token of a member of P whose account was deactivated since.
+    Deactivated,
     /// The admin's session cookie.
     Admin,
     /// The admin's API token.
@@ -36,7 +46,17 @@ enum Caller {
 
 use Caller::*;
 
-const CALLERS: [Caller; 6] = [Anonymous, Member, MemberToken, Outsider, Admin, AdminToken];
+const CALLERS: [Caller; 9] = [
+    Anonymous,
+    Member,
+    MemberToken,
+    Outsider,
+    Paused,
+    Removed,
+    Deactivated,
+    Admin,
+    AdminToken,
+];
 
 impl Caller {
     fn column(self) -> &'static str {
@@ -45,6 +65,9 @@ impl Caller {
             Member => "member",
             MemberToken => "m-token",
             Outsider => "other",
+            Paused => "paused",
+            Removed => "removed",
+            Deactivated => "deact",
             Admin => "admin",
             AdminToken => "a-token",
         }
@@ -55,6 +78,8 @@ impl Caller {
         match self {
             Member => Some(("member", "annotator-pw")),
             Outsider => Some(("outsider", "annotator-pw")),
+            Paused => Some(("paused", "annotator-pw")),
+            Removed => Some(("removed", "annotator-pw")),
             Admin => Some(("admin", ADMIN_PASSWORD)),
             _ => None,
         }
@@ -70,6 +95,11 @@ enum Who {
     User,
     /// Admins, and members of the project the ids belong to.
     Members,
+    /// Admins, and members the query was handed to (the member, not the paused annotator).
+    Seen,
+    /// Only the member the query was handed to: labels and skips follow the crowd rules, which
+    /// bind admins too (their answers go to gold and examples).
+    Holder,
     /// Admins only.
     Admins,
     /// Only the account that owns the object; the others are told it does not exist (404).
@@ -80,8 +110,10 @@ impl Who {
     fn allows(self, c: Caller) -> bool {
         match self {
             Who::Public => true,
-            Who::User => c != Anonymous,
-            Who::Members => matches!(c, Member | MemberToken | Admin | AdminToken),
+            Who::User => !matches!(c, Anonymous | Deactivated),
+            Who::Members => matches!(c, Member | MemberToken | Paused | Admin | AdminToken),
+            Who::Seen => matches!(c, Member | MemberToken | Admin | AdminToken),
+            Who::Holder => matches!(c, Member | MemberToken),
             Who::Admins => matches!(c, Admin | AdminToken),
             Who::Owner => matches!(c, Member | MemberToken),
         }
@@ -92,6 +124,8 @@ impl Who {
             Who::Public => "public",
             Who::User => "user",
             Who::Members => "members",
+            Who::Seen => "seen",
+            Who::Holder => "holder",
             Who::Admins => "admins",
             Who::Owner => "owner",
         }
@@ -101,6 +135,7 @@ impl Who {
     fn refusal(self, c: Caller) -> StatusCode {
         match (self, c) {
             (_, Anonymous) => StatusCode::UNAUTHORIZED,
+            (_, Deactivated) => StatusCode::FORBIDDEN,
             (Who::Owner, _) => StatusCode::NOT_FOUND,
             _ => StatusCode::FORBIDDEN,
         }
@@ -223,7 +258,7 @@ fn table() -> Vec<Route> {
         route("get", "/api/v1/datasets", Admins),
         route("post", "/api/v1/datasets", Admins).json(json!({})),
         route("get", "/api/v1/datasets/{id}", Members),
-        route("get", "/api/v1/datasets/{id}/segments", Members).query("start=0&length=5"),
+        route("get", "/api/v1/datasets/{id}/segments", Admins).query("start=0&length=5"),
         route("put", "/api/v1/datasets/{id}/proposals", Admins).json(json!({"proposals": []})),
         // Projects.
         route("get", "/api/v1/projects", User),
@@ -239,10 +274,10 @@ fn table() -> Vec<Route> {
             .json(json!({"candidates": [], "take": 1})),
         // The annotator's queue and labels.
         route("get", "/api/v1/projects/{id}/next", Members),
-        route("get", "/api/v1/queries/{id}", Members),
-        route("get", "/api/v1/queries/{id}/segments", Members),
-        route("post", "/api/v1/queries/{id}/labels", Members).json(json!({"label": [1, 0]})),
-        route("post", "/api/v1/queries/{id}/skip", Members),
+        route("get", "/api/v1/queries/{id}", Seen),
+        route("get", "/api/v1/queries/{id}/segments", Seen),
+        route("post", "/api/v1/queries/{id}/labels", Holder).json(json!({"label": [1, 0]})),
+        route("post", "/api/v1/queries/{id}/skip", Holder),
         route("get", "/api/v1/projects/{id}/labels", Members),
         route("get", "/api/v1/projects/{id}/examples", Members),
         // Crowd and quality.
@@ -285,6 +320,9 @@ struct World {
     anonymous: reqwest::Client,
     member: reqwest::Client,
     outsider: reqwest::Client,
+    paused: reqwest::Client,
+    removed: reqwest::Client,
+    deactivated_token: String,
     /// No cookie store: for the bearer tokens.
     plain: reqwest::Client,
     member_token: String,
@@ -339,8 +377,8 @@ fn write_npz(path: &std::path::Path) {
 }
 
 impl World {
-    async fn build() -> World {
-        let app = spawn(Backend::Sqlite).await.unwrap();
+    async fn build(backend: Backend) -> World {
+        let app = spawn(backend).await;
         let npz = app.dir.path().join("small.npz");
         write_npz(&npz);
 
@@ -351,7 +389,9 @@ impl World {
             &app.admin,
             app.at("/api/v1/projects"),
             json!({"name": "P", "dataset_id": dataset, "segment_length": 10,
-                "num_queries": 40, "overlap": 3, "seed": 1}),
+                "num_queries": 40, "overlap": 3, "seed": 1,
+                "quality": {"gold_rate": 0.3, "min_gold": 1, "accuracy_threshold": 0.7,
+                    "pause_below": true}}),
             StatusCode::CREATED,
         )
         .await;
@@ -366,9 +406,87 @@ impl World {
             StatusCode::CREATED,
         )
         .await;
+        // Two gold queries, answered [1, 0] by the expert: the member agrees, the paused
+        // annotator does not.
+        let mut gold = Vec::new();
+        let mut after = String::new();
+        for _ in 0..2 {
+            let (_, n) = get(
+                &app.admin,
+                app.at(&format!("/api/v1/projects/{project}/expert-queue{after}")),
+            )
+            .await;
+            let q = id(&n["query"], "id");
+            gold.push(json!({"query_id": q, "label": [1, 0]}));
+            after = format!("?after={q}");
+        }
+        let r = app
+            .admin
+            .put(app.at(&format!("/api/v1/projects/{project}/gold")))
+            .json(&json!({ "gold": gold }))
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(r.status(), StatusCode::OK);
         let member = app.annotator("member", &[project]).await;
         let outsider = app.annotator("outsider", &[id(&q, "id")]).await;
         let member_id = id(&get(&member, app.at("/api/v1/me")).await.1, "id");
+        let paused = app.annotator("paused", &[project]).await;
+        let mut seen_by_paused = BTreeSet::new();
+        for _ in 0..40 {
+            let (_, n) = get(&paused, app.at(&format!("/api/v1/projects/{project}/next"))).await;
+            if n["paused"] == true {
+                break;
+            }
+            let q = id(&n["query"], "id");
+            seen_by_paused.insert(q);
+            ok(
+                &paused,
+                app.at(&format!("/api/v1/queries/{q}/labels")),
+                json!({"label": [0, 1]}),
+                StatusCode::CREATED,
+            )
+            .await;
+        }
+        let (_, n) = get(&paused, app.at(&format!("/api/v1/projects/{project}/next"))).await;
+        assert_eq!(n["paused"], true, "the gold filter paused them: {n}");
+        // Labelled in P, then taken off it.
+        let removed = app.annotator("removed", &[project]).await;
+        let (_, n) = get(
+            &removed,
+            app.at(&format!("/api/v1/projects/{project}/next")),
+        )
+        .await;
+        let removed_id = id(&get(&removed, app.at("/api/v1/me")).await.1, "id");
+        assert!(n["query"].is_object(), "{n}");
+        let r = app
+            .admin
+            .delete(app.at(&format!("/api/v1/projects/{project}/members/{removed_id}")))
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(r.status(), StatusCode::NO_CONTENT);
+        // A token made while active, then the account deactivated.
+        let gone = app.annotator("gone", &[project]).await;
+        let deactivated_token = ok(
+            &gone,
+            app.at("/api/v1/tokens"),
+            json!({}),
+            StatusCode::CREATED,
+        )
+        .await["token"]
+            .as_str()
+            .unwrap()
+            .to_owned();
+        let gone_id = id(&get(&gone, app.at("/api/v1/me")).await.1, "id");
+        let r = app
+            .admin
+            .patch(app.at(&format!("/api/v1/users/{gone_id}")))
+            .json(&json!({"active": false}))
+            .send()
+            .await
+            .unwrap();
+        assert!(r.status().is_success(), "{}", r.status());
 
         let member_token = ok(
             &member,
@@ -396,6 +514,9 @@ impl World {
             anonymous: client(),
             member,
             outsider,
+            paused,
+            removed,
+            deactivated_token,
             plain: reqwest::Client::new(),
             member_token,
             admin_token,
@@ -410,14 +531,32 @@ impl World {
             serial: AtomicUsize::new(0),
         };
 
-        // The member labels a few queries: the first is the query and label the paths name,
-        // all of them train the reward model.
-        for i in 0..6 {
+        // The member labels a few queries: the first the paused annotator never saw is the
+        // query and label the paths name, all of them train the reward model. Their labels
+        // count once they met gold.
+        for i in 0..40 {
             let (label, query) = world.member_label().await;
-            if i == 0 {
+            if world.query == 0 && !seen_by_paused.contains(&query) {
                 (world.label, world.query) = (label, query);
             }
+            let app = &world.app;
+            let (_, r) = get(
+                &app.admin,
+                app.at(&format!("/api/v1/projects/{project}/quality")),
+            )
+            .await;
+            let counted = r["annotators"].as_array().is_some_and(|a| {
+                a.iter()
+                    .any(|a| a["name"] == "member" && a["counted"] == true)
+            });
+            if i >= 5 && counted && world.query != 0 {
+                break;
+            }
         }
+        assert_ne!(
+            world.query, 0,
+            "the member labelled only what the paused one saw"
+        );
         let app = &world.app;
         let run = ok(
             &app.admin,
@@ -561,13 +700,16 @@ impl World {
         let throwaway;
         let (c, token) = match caller {
             Anonymous => (&self.anonymous, None),
-            Member | Outsider | Admin if r.ends_session => {
+            Member | Outsider | Paused | Removed | Admin if r.ends_session => {
                 let (name, pw) = caller.account().unwrap();
                 throwaway = login(&self.app.url, name, pw).await;
                 (&throwaway, None)
             }
             Member => (&self.member, None),
             Outsider => (&self.outsider, None),
+            Paused => (&self.paused, None),
+            Removed => (&self.removed, None),
+            Deactivated => (&self.plain, Some(&self.deactivated_token)),
             Admin => (&self.app.admin, None),
             MemberToken => (&self.plain, Some(&self.member_token)),
             AdminToken => (&self.plain, Some(&self.admin_token)),
@@ -589,9 +731,10 @@ impl World {
     }
 }
 
-#[tokio::test]
-async fn every_route_refuses_whom_it_should() {
-    let world = World::build().await;
+both_backends!(every_route_refuses_whom_it_should, walk);
+
+async fn walk(backend: Backend) {
+    let world = World::build(backend).await;
     let app = &world.app;
     let table = table();
 
@@ -654,14 +797,17 @@ async fn every_route_refuses_whom_it_should() {
                 false
             } else if allowed {
                 allowed_calls += 1;
-                status != StatusCode::UNAUTHORIZED && status != StatusCode::FORBIDDEN
+                status.is_success()
+                    || (status != StatusCode::UNAUTHORIZED
+                        && status != StatusCode::FORBIDDEN
+                        && answers_documented(&doc, r, status))
             } else {
                 refused_calls += 1;
                 status == r.who.refusal(caller)
             };
             if !good {
                 let want = if allowed {
-                    "anything but 401/403 (and no 5xx)".to_owned()
+                    "a 2xx, or a 4xx the route documents other than 401/403".to_owned()
                 } else {
                     r.who.refusal(caller).as_u16().to_string()
                 };
@@ -705,4 +851,11 @@ async fn every_route_refuses_whom_it_should() {
     );
     let theirs = names(get(&world.outsider, app.at("/api/v1/projects")).await.1);
     assert_eq!(theirs, ["Q"]);
+}
+
+/// Whether the OpenAPI document lists `status` among the route's answers.
+fn answers_documented(doc: &Value, r: &Route, status: StatusCode) -> bool {
+    doc["paths"][r.path][r.method]["responses"]
+        .get(status.as_u16().to_string())
+        .is_some()
 }

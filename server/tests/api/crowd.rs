@@ -3,6 +3,7 @@
 //! under the accuracy threshold, are paused, and their labels leave the export, so agreement
 //! with gold rises — printed as the paper's naive / +filter comparison.
 
+use crate::both_backends;
 use crate::helpers::*;
 use rand::{Rng, SeedableRng};
 use reqwest::StatusCode;
@@ -29,9 +30,8 @@ fn flip(v: &Value) -> Value {
     }
 }
 
-#[tokio::test]
-async fn gold_filter_flags_careless_annotators_and_cleans_the_export() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+async fn gold_filter_flags_careless_annotators_and_cleans_the_export_on(backend: Backend) {
+    let app = spawn(backend).await;
     let (s, p) = post(
         &app.admin,
         app.at("/api/v1/projects"),
@@ -211,6 +211,10 @@ async fn gold_filter_flags_careless_annotators_and_cleans_the_export() {
     let (s, _) = get(&c, app.at(&format!("/api/v1/projects/{pid}/quality"))).await;
     assert_eq!(s, StatusCode::FORBIDDEN);
 }
+both_backends!(
+    gold_filter_flags_careless_annotators_and_cleans_the_export,
+    gold_filter_flags_careless_annotators_and_cleans_the_export_on
+);
 
 /// What a simulated annotator can judge a segment by, from what the page shows (observations
 /// `[x, y, vx, vy, goal_x, goal_y]`; no rewards): closeness to the goal over the segment (what
@@ -256,9 +260,8 @@ async fn judge(app: &TestApp, client: &reqwest::Client, q: i64, c: Criterion) ->
 /// picks the criterion that agrees with most of the experts' answers there; with the ex-ante
 /// filter the careless ones (60 % noise) are also dropped. Each step must raise agreement with
 /// the experts' gold answers.
-#[tokio::test]
-async fn examples_then_the_filter_raise_agreement_with_experts() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+async fn examples_then_the_filter_raise_agreement_with_experts_on(backend: Backend) {
+    let app = spawn(backend).await;
     let crowd = [
         ("guess-closeness", Criterion::Closeness, 0.1),
         ("guess-motion-1", Criterion::Motion, 0.1),
@@ -380,12 +383,15 @@ async fn examples_then_the_filter_raise_agreement_with_experts() {
         "each step must raise agreement: {figures:?}"
     );
 }
+both_backends!(
+    examples_then_the_filter_raise_agreement_with_experts,
+    examples_then_the_filter_raise_agreement_with_experts_on
+);
 
 /// Expert examples: the admin answers and explains two queries; annotators read them (analysis
 /// rendered safely) and never get them to label.
-#[tokio::test]
-async fn expert_examples_are_shown_and_kept_out_of_queues() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+async fn expert_examples_are_shown_and_kept_out_of_queues_on(backend: Backend) {
+    let app = spawn(backend).await;
     let (s, p) = post(
         &app.admin,
         app.at("/api/v1/projects"),
@@ -452,12 +458,15 @@ async fn expert_examples_are_shown_and_kept_out_of_queues() {
     assert_eq!(seen.len(), 3, "{seen:?}");
     assert!(!seen.contains(&first) && !seen.contains(&(first + 1)));
 }
+both_backends!(
+    expert_examples_are_shown_and_kept_out_of_queues,
+    expert_examples_are_shown_and_kept_out_of_queues_on
+);
 
 /// People: the admin sees each member's progress, deactivates an account (logged out at once,
 /// login refused, back when reactivated) and takes someone off a project.
-#[tokio::test]
-async fn admins_manage_people_and_see_their_progress() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+async fn admins_manage_people_and_see_their_progress_on(backend: Backend) {
+    let app = spawn(backend).await;
     let pid = app.demo_project().await["id"].as_i64().unwrap();
     let a = app.annotator("worker-a", &[pid]).await;
     let _b = app.annotator("worker-b", &[pid]).await;
@@ -551,12 +560,15 @@ async fn admins_manage_people_and_see_their_progress() {
         (Some(false), Some(2))
     );
 }
+both_backends!(
+    admins_manage_people_and_see_their_progress,
+    admins_manage_people_and_see_their_progress_on
+);
 
 /// Editing a project: settings change, bad values are refused with reasons and change nothing,
 /// archiving hides it from annotators.
-#[tokio::test]
-async fn admins_edit_and_archive_projects() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+async fn admins_edit_and_archive_projects_on(backend: Backend) {
+    let app = spawn(backend).await;
     let pid = app.demo_project().await["id"].as_i64().unwrap();
     let a = app.annotator("member", &[pid]).await;
     let url = app.at(&format!("/api/v1/projects/{pid}"));
@@ -615,20 +627,25 @@ async fn admins_edit_and_archive_projects() {
     let (s, p) = patch(&app.admin, json!({"archived": false})).await;
     assert_eq!((s, p["archived"].as_bool()), (StatusCode::OK, Some(false)));
 }
+both_backends!(
+    admins_edit_and_archive_projects,
+    admins_edit_and_archive_projects_on
+);
 
 /// What the admin pages need: a project created with a due date and attribute definitions,
 /// whose feedback settings change only while nothing is encoded against them; the expert queue
 /// (neither gold nor example, in order, nothing leased); examples added one at a time; the
 /// timeline; the Markdown preview. None of it is open to annotators.
-#[tokio::test]
-async fn admin_pages_create_vet_and_chart_a_project() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+async fn admin_pages_create_vet_and_chart_a_project_on(backend: Backend) {
+    let app = spawn(backend).await;
     let (s, p) = post(
         &app.admin,
         app.at("/api/v1/projects"),
         json!({"name": "gait", "dataset_id": 1, "feedback_type": "attribute",
             "feedback_config": {"attributes": [{"name": "speed", "description": "how fast"}]},
             "segment_length": 20, "num_queries": 12, "overlap": 2,
+            // No gold turns: the timeline below counts the annotators' first queries.
+            "quality": {"gold_rate": 0.0},
             "due": "2027-02-01T12:00:00Z", "instructions": "Compare *speed*."}),
     )
     .await;
@@ -803,3 +820,7 @@ async fn admin_pages_create_vet_and_chart_a_project() {
     .await;
     assert_eq!(s, StatusCode::UNAUTHORIZED);
 }
+both_backends!(
+    admin_pages_create_vet_and_chart_a_project,
+    admin_pages_create_vet_and_chart_a_project_on
+);

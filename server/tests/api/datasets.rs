@@ -8,7 +8,7 @@ use std::collections::HashSet;
 
 #[tokio::test]
 async fn import_good_file_and_read_segments() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+    let app = spawn(Backend::Sqlite).await;
     let path = app.dir.path().join("hopper-medium-v2.hdf5");
     write_h5(&path, &[30, 12, 58], "");
     let (s, d) = upload(&app, &path, "hopper small").await;
@@ -81,7 +81,7 @@ async fn import_good_file_and_read_segments() {
 
 #[tokio::test]
 async fn bad_files_are_refused_with_the_key_and_leave_nothing() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+    let app = spawn(Backend::Sqlite).await;
     let dir = app.dir.path();
     let cases: Vec<(&str, String, &str)> = vec![
         ("missing.h5", "    del f['actions']".into(), "actions"),
@@ -122,7 +122,7 @@ async fn bad_files_are_refused_with_the_key_and_leave_nothing() {
 
 #[tokio::test]
 async fn npz_imports_too() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+    let app = spawn(Backend::Sqlite).await;
     let path = app.dir.path().join("walker.npz");
     python(&format!(
         r#"
@@ -189,7 +189,7 @@ fn cli_import_names_the_file_and_key() {
 /// upload is a clear 422 naming the file, and the server goes on serving.
 #[tokio::test]
 async fn hdf5_files_that_crash_libhdf5_are_refused_not_fatal() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+    let app = spawn(Backend::Sqlite).await;
     let corpus =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/dataset/source/hdf5_crashes");
     let mut files: Vec<_> = std::fs::read_dir(&corpus)

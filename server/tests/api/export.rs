@@ -29,9 +29,7 @@ fn lines(text: &str) -> Vec<Value> {
 }
 
 async fn round_trip(backend: Backend) {
-    let Some(app) = spawn(backend).await else {
-        return;
-    };
+    let app = spawn(backend).await;
     let pid = label_three(&app).await;
     let text = app
         .admin
@@ -140,7 +138,7 @@ both_backends!(jsonl_export_import_round_trip, round_trip);
 
 #[tokio::test]
 async fn clean_offline_rlhf_pickles_load_in_python() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+    let app = spawn(Backend::Sqlite).await;
     let pid = label_three(&app).await;
     let text = app
         .admin
@@ -190,7 +188,7 @@ print(json.dumps({{"labels": lab.tolist(), "i1": i1.tolist(), "i2": i2.tolist()}
 
 #[tokio::test]
 async fn cli_imports_and_exports_labels() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+    let app = spawn(Backend::Sqlite).await;
     let (s, p) = post(
         &app.admin,
         app.at("/api/v1/projects"),

@@ -56,9 +56,7 @@ async fn export(app: &TestApp, pid: i64) -> Vec<Value> {
 }
 
 async fn feedback_types(backend: Backend) {
-    let Some(app) = spawn(backend).await else {
-        return;
-    };
+    let app = spawn(backend).await;
     let base = json!({"dataset_id": 1, "segment_length": 20, "num_queries": 5});
     let with = |extra: Value| {
         let mut b = base.clone();
@@ -196,9 +194,7 @@ both_backends!(every_feedback_type, feedback_types);
 /// worker, and the run's report compares its rewards with the true ones.
 #[tokio::test]
 async fn evaluative_labels_train_a_reward_model() {
-    let Some(app) = spawn(Backend::Sqlite).await else {
-        return;
-    };
+    let app = spawn(Backend::Sqlite).await;
     let (s, p) = create(
         &app,
         json!({"name": "rated", "dataset_id": 1, "segment_length": 50,
@@ -268,9 +264,7 @@ async fn evaluative_labels_train_a_reward_model() {
 /// pixels, and exported as PASCAL VOC with 1-based pixel boxes.
 #[tokio::test]
 async fn visual_boxes_validate_and_export_as_pascal_voc() {
-    let Some(app) = spawn(Backend::Sqlite).await else {
-        return;
-    };
+    let app = spawn(Backend::Sqlite).await;
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("frames.hdf5");
     python(&format!(
@@ -405,9 +399,7 @@ with h5py.File(r"{}", "w") as f:
 /// nothing), annotators receive them with the segment's data, datasets without frames refuse them.
 #[tokio::test]
 async fn proposal_boxes_are_validated_stored_and_served_with_segments() {
-    let Some(app) = spawn(Backend::Sqlite).await else {
-        return;
-    };
+    let app = spawn(Backend::Sqlite).await;
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("frames.hdf5");
     python(&format!(
@@ -518,14 +510,30 @@ with h5py.File(r"{}", "w") as f:
     let a = app.annotator("ann", &[pid]).await;
     let (s, _) = put(&a, did, frames(vec![(2, json!([]))])).await;
     assert_eq!(s, StatusCode::FORBIDDEN);
-    let (_, segs) = get(
+    let (s, _) = get(
         &a,
         app.at(&format!(
             "/api/v1/datasets/{did}/segments?start=0&length=10"
         )),
     )
     .await;
-    assert_eq!(segs["proposals"][0]["step"], 2);
+    assert_eq!(s, StatusCode::FORBIDDEN, "dataset ranges are for admins");
+    let (_, n) = get(&a, app.at(&format!("/api/v1/projects/{pid}/next"))).await;
+    let q = n["query"]["id"].as_i64().unwrap();
+    let (s, segs) = get(&a, app.at(&format!("/api/v1/queries/{q}/segments"))).await;
+    assert_eq!(s, StatusCode::OK, "{segs}");
+    for seg in segs["segments"].as_array().unwrap() {
+        let start = seg["start"].as_i64().unwrap();
+        let shown = seg["proposals"]
+            .as_array()
+            .is_some_and(|ps| ps.iter().any(|p| p["step"] == 2));
+        assert_eq!(
+            shown,
+            (start..start + 10).contains(&2),
+            "{start}: {}",
+            seg["proposals"]
+        );
+    }
 
     // A dataset of vectors has no frames to put boxes on.
     let (s, e) = put(

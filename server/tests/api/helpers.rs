@@ -23,23 +23,21 @@ pub struct TestApp {
     pub dir: tempfile::TempDir,
 }
 
-/// A database URL for a fresh database, or None (after a loud message) when no PostgreSQL
-/// server answers.
-pub async fn fresh_database(backend: Backend, dir: &Path) -> Option<String> {
+/// A database URL for a fresh database. A PostgreSQL test without a server FAILS (never passes
+/// by skipping): `scripts/test.sh` starts a throwaway server when none answers on
+/// `UNIRLHF_TEST_PG` (default `postgres://postgres@127.0.0.1:5432`).
+pub async fn fresh_database(backend: Backend, dir: &Path) -> String {
     match backend {
-        Backend::Sqlite => Some(format!(
-            "sqlite://{}?mode=rwc",
-            dir.join("test.db").display()
-        )),
+        Backend::Sqlite => format!("sqlite://{}?mode=rwc", dir.join("test.db").display()),
         Backend::Postgres => {
             let base = std::env::var("UNIRLHF_TEST_PG")
                 .unwrap_or_else(|_| "postgres://postgres@127.0.0.1:5432".into());
             let admin = match sea_orm::Database::connect(format!("{base}/postgres")).await {
                 Ok(c) => c,
-                Err(e) => {
-                    eprintln!("\n!!! SKIPPING PostgreSQL test: no server at {base} ({e}) !!!\n");
-                    return None;
-                }
+                Err(e) => panic!(
+                    "no PostgreSQL server at {base} ({e}): run the tests through \
+                     scripts/test.sh, which starts one, or set UNIRLHF_TEST_PG"
+                ),
             };
             let name = format!("unirlhf_test_{}", rand_suffix());
             use sea_orm::ConnectionTrait;
@@ -47,7 +45,7 @@ pub async fn fresh_database(backend: Backend, dir: &Path) -> Option<String> {
                 .execute_unprepared(&format!("CREATE DATABASE {name}"))
                 .await
                 .expect("create test database");
-            Some(format!("{base}/{name}"))
+            format!("{base}/{name}")
         }
     }
 }
@@ -61,12 +59,12 @@ fn rand_suffix() -> String {
     format!("{}_{}", std::process::id(), nanos % 1_000_000_000_000)
 }
 
-pub async fn spawn(backend: Backend) -> Option<TestApp> {
+pub async fn spawn(backend: Backend) -> TestApp {
     spawn_with(backend, |_| {}).await
 }
 
 /// `spawn` with settings changed by `tweak` (e.g. a short lease).
-pub async fn spawn_with(backend: Backend, tweak: impl FnOnce(&mut Settings)) -> Option<TestApp> {
+pub async fn spawn_with(backend: Backend, tweak: impl FnOnce(&mut Settings)) -> TestApp {
     // Server logs in test output on demand (e.g. `UNIRLHF_TEST_LOG=warn`), to see why a 500.
     if let Ok(level) = std::env::var("UNIRLHF_TEST_LOG") {
         let _ = tracing_subscriber::fmt()
@@ -75,24 +73,26 @@ pub async fn spawn_with(backend: Backend, tweak: impl FnOnce(&mut Settings)) -> 
             .try_init();
     }
     let dir = tempfile::tempdir().unwrap();
-    let db_url = fresh_database(backend, dir.path()).await?;
+    let db_url = fresh_database(backend, dir.path()).await;
     let mut settings = Settings::new(db_url.clone());
     settings.addr = "127.0.0.1:0".parse().unwrap();
     settings.admin_password = Some(ADMIN_PASSWORD.into());
     settings.site_root = dir.path().join("site");
     // HDF5 uploads are read by the real binary in a child process, as in production.
     settings.dataset_reader = Some(env!("CARGO_BIN_EXE_unirlhf").into());
+    // Gold positions repeat from run to run (tests assert on what the crowd meets).
+    settings.gold_key = Some("unirlhf-tests".into());
     tweak(&mut settings);
     let app = Application::build(settings).await.expect("build app");
     let url = format!("http://{}", app.addr());
     tokio::spawn(app.run_until_stopped());
     let admin = login(&url, "admin", ADMIN_PASSWORD).await;
-    Some(TestApp {
+    TestApp {
         url,
         db_url,
         admin,
         dir,
-    })
+    }
 }
 
 pub fn client() -> reqwest::Client {

@@ -6,9 +6,7 @@ use reqwest::StatusCode;
 use serde_json::json;
 
 async fn label_flow(backend: Backend) {
-    let Some(app) = spawn(backend).await else {
-        return;
-    };
+    let app = spawn(backend).await;
     let pid = app.demo_project().await["id"].as_i64().unwrap();
     let a = app.annotator("ann", &[pid]).await;
     let next_url = app.at(&format!("/api/v1/projects/{pid}/next"));
@@ -117,7 +115,7 @@ both_backends!(label_flow_and_idempotency, label_flow);
 
 #[tokio::test]
 async fn leases_keep_annotators_apart_and_skips_count() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+    let app = spawn(Backend::Sqlite).await;
     let pid = app.demo_project().await["id"].as_i64().unwrap();
     let a = app.annotator("a1", &[pid]).await;
     let b = app.annotator("b1", &[pid]).await;
@@ -165,7 +163,7 @@ async fn leases_keep_annotators_apart_and_skips_count() {
 /// on every call, and that one becomes the caller's current query once Q is labelled.
 #[tokio::test]
 async fn next_after_prefetches_the_following_query() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+    let app = spawn(Backend::Sqlite).await;
     let pid = app.demo_project().await["id"].as_i64().unwrap();
     let a = app.annotator("a1", &[pid]).await;
     let b = app.annotator("b1", &[pid]).await;
@@ -210,7 +208,7 @@ async fn next_after_prefetches_the_following_query() {
 /// back to them, can be answered again, and nobody else can withdraw it.
 #[tokio::test]
 async fn annotators_withdraw_their_own_recent_labels() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+    let app = spawn(Backend::Sqlite).await;
     let pid = app.demo_project().await["id"].as_i64().unwrap();
     let a = app.annotator("a1", &[pid]).await;
     let b = app.annotator("b1", &[pid]).await;
@@ -288,7 +286,7 @@ async fn annotators_withdraw_their_own_recent_labels() {
 
 #[tokio::test]
 async fn projects_validate_their_settings() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+    let app = spawn(Backend::Sqlite).await;
     let base = json!({"name": "p", "dataset_id": 1, "segment_length": 50, "num_queries": 10});
     for (field, value) in [
         ("segment_length", json!(0)),
@@ -327,7 +325,7 @@ async fn projects_validate_their_settings() {
 /// always takes the other side. The agreement report says so; annotators may not read it.
 #[tokio::test]
 async fn agreement_report_measures_annotators() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+    let app = spawn(Backend::Sqlite).await;
     let (s, p) = post(
         &app.admin,
         app.at("/api/v1/projects"),
@@ -447,7 +445,7 @@ async fn agreement_report_measures_annotators() {
 /// real server: every query ends with exactly 2 labels, from 2 different annotators.
 #[tokio::test]
 async fn concurrent_annotators_never_push_a_query_past_its_overlap() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+    let app = spawn(Backend::Sqlite).await;
     let (s, p) = post(
         &app.admin,
         app.at("/api/v1/projects"),
@@ -507,8 +505,7 @@ async fn expired_leases_return_abandoned_queries() {
     let app = spawn_with(Backend::Sqlite, |s| {
         s.lease_ttl = std::time::Duration::from_millis(1500)
     })
-    .await
-    .unwrap();
+    .await;
     let pid = app.demo_project().await["id"].as_i64().unwrap();
     let next = |c: &reqwest::Client| {
         let (c, url) = (c.clone(), app.at(&format!("/api/v1/projects/{pid}/next")));
@@ -519,12 +516,15 @@ async fn expired_leases_return_abandoned_queries() {
         app.annotator("b1", &[pid]).await,
         app.annotator("c1", &[pid]).await,
     );
+    // Deadlines from the lease's start, so a slow step does not shift the ones after it.
+    let t0 = tokio::time::Instant::now();
     let q = next(&a).await;
     // b's later lease lapses later: the server's fresh-lease frontier must still come back
     // for a's query when a's runs out.
-    tokio::time::sleep(std::time::Duration::from_millis(700)).await;
+    tokio::time::sleep_until(t0 + std::time::Duration::from_millis(700)).await;
     assert_ne!(next(&b).await, q, "held by a");
-    tokio::time::sleep(std::time::Duration::from_millis(1000)).await;
+    // Until a's lease has run out (1500 ms), and while b's still holds (1500 ms after 700).
+    tokio::time::sleep_until(t0 + std::time::Duration::from_millis(1700)).await;
     assert_eq!(next(&c).await, q, "a's lease ran out: the query is back");
     let (s, _) = post(
         &c,
@@ -546,7 +546,7 @@ async fn expired_leases_return_abandoned_queries() {
 /// withdrawal, import and overlap change; they must equal a count of the stored labels.
 #[tokio::test]
 async fn progress_counters_follow_labels_withdrawals_imports_and_overlap() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+    let app = spawn(Backend::Sqlite).await;
     let (s, p) = post(
         &app.admin,
         app.at("/api/v1/projects"),

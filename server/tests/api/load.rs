@@ -9,7 +9,7 @@ use server::loadtest::{LoadArgs, run};
 
 #[tokio::test]
 async fn loadtest_acknowledged_labels_are_stored_once() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+    let app = spawn(Backend::Sqlite).await;
     let (s, t) = post(
         &app.admin,
         app.at("/api/v1/tokens"),
@@ -129,9 +129,29 @@ async fn kill_9_during_load_loses_no_acknowledged_label() {
         queries: 5000,
         token: t["token"].as_str().unwrap().to_owned(),
     }));
-    tokio::time::sleep(std::time::Duration::from_millis(2500)).await;
+    // Kill once labels are flowing (not after a guessed time: a slow machine may still be
+    // creating the load's project then).
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
+    loop {
+        let (_, projects) = get(&admin, format!("{url}/api/v1/projects")).await;
+        let labels: i64 = projects
+            .as_array()
+            .map(|ps| {
+                ps.iter()
+                    .filter_map(|p| p["progress"]["total_labels"].as_i64())
+                    .sum()
+            })
+            .unwrap_or(0);
+        if labels >= 40 {
+            break;
+        }
+        assert!(
+            std::time::Instant::now() < deadline,
+            "no labels under load in 60 s"
+        );
+        tokio::time::sleep(std::time::Duration::from_millis(50)).await;
+    }
     server.kill().await.unwrap(); // SIGKILL: no shutdown, no flush
-    tokio::time::sleep(std::time::Duration::from_millis(300)).await;
     let _server = serve(port, &db, dir.path(), &[]).await;
     let report = load.await.unwrap().unwrap();
     println!("{}", serde_json::to_string(&report).unwrap());

@@ -9,6 +9,7 @@ mod datasets;
 mod export;
 mod feedback;
 mod helpers;
+mod integrity;
 mod labels;
 mod load;
 mod online;

@@ -3,6 +3,7 @@
 //! the run's segment numbering, and `examples/online_client.py` runs its loop end to end while
 //! simulated annotators label and the server retrains.
 
+use crate::both_backends;
 use crate::helpers::*;
 use reqwest::StatusCode;
 use serde_json::{Value, json};
@@ -37,9 +38,8 @@ fn segment(seg: usize, h: usize, obs_dim: usize) -> Value {
     json!({"observations": obs, "actions": act, "rewards": rew})
 }
 
-#[tokio::test]
-async fn pushes_append_across_blocks_and_pair_newest_first() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+async fn pushes_append_across_blocks_and_pair_newest_first_on(backend: Backend) {
+    let app = spawn(backend).await;
     // 2048 observation dims make a step block hold 127 steps, so 25-step pushes cross one.
     let (obs_dim, h) = (2048usize, 25usize);
     let (s, run) = post(
@@ -203,10 +203,13 @@ async fn pushes_append_across_blocks_and_pair_newest_first() {
         "the demo project is not an online run: {e}"
     );
 }
+both_backends!(
+    pushes_append_across_blocks_and_pair_newest_first,
+    pushes_append_across_blocks_and_pair_newest_first_on
+);
 
-#[tokio::test]
-async fn online_client_loop_with_simulated_annotators() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+async fn online_client_loop_with_simulated_annotators_on(backend: Backend) {
+    let app = spawn(backend).await;
     let token = admin_token(&app).await;
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/online_client.py");
     let mut child = tokio::process::Command::new("python3")
@@ -277,17 +280,20 @@ async fn online_client_loop_with_simulated_annotators() {
     let r = summary["pearson"].as_f64().unwrap();
     assert!(r > 0.3, "pearson {r}");
 }
+both_backends!(
+    online_client_loop_with_simulated_annotators,
+    online_client_loop_with_simulated_annotators_on
+);
 
 /// A frame whose bytes say where they belong: pixel byte `k` of step `t` of segment `seg`.
 fn frame_bytes(seg: usize, h: usize, len: usize) -> Vec<u8> {
     (0..h * len).map(|k| ((seg * 31 + k) % 251) as u8).collect()
 }
 
-#[tokio::test]
-async fn frames_ride_with_the_states() {
+async fn frames_ride_with_the_states_on(backend: Backend) {
     use base64::Engine;
     let b64 = |b: &[u8]| base64::engine::general_purpose::STANDARD.encode(b);
-    let app = spawn(Backend::Sqlite).await.unwrap();
+    let app = spawn(backend).await;
     let (obs_dim, h, shape) = (3usize, 6usize, [4usize, 5, 3]);
     let len = shape.iter().product::<usize>();
     let create = |extra: Value| {
@@ -422,3 +428,4 @@ async fn frames_ride_with_the_states() {
         "{e}"
     );
 }
+both_backends!(frames_ride_with_the_states, frames_ride_with_the_states_on);

@@ -116,9 +116,7 @@ fn json_ref<'a>(content: &'a Value, what: &str) -> &'a str {
 
 #[tokio::test]
 async fn openapi_document_covers_the_api() {
-    let Some(app) = spawn(Backend::Sqlite).await else {
-        return;
-    };
+    let app = spawn(Backend::Sqlite).await;
     // Public: no cookie, no token.
     let r = client()
         .get(app.at("/api/openapi.json"))

@@ -27,9 +27,7 @@ async fn admin_token(admin: &reqwest::Client, url: &str) -> String {
 #[tokio::test]
 async fn two_replicas_share_one_postgresql_database() {
     let dir = tempfile::tempdir().unwrap();
-    let Some(db) = fresh_database(Backend::Postgres, dir.path()).await else {
-        return;
-    };
+    let db = fresh_database(Backend::Postgres, dir.path()).await;
     let ports = [free_port(), free_port()];
     // Started together on an empty database: one migrates and bootstraps, the other waits.
     let (_a, _b) = tokio::join!(
@@ -172,8 +170,19 @@ async fn a_training_run_killed_with_its_server_ends_failed() {
     assert_eq!(s, StatusCode::ACCEPTED, "{m}");
     let id = m["id"].as_i64().unwrap();
     wait_for_url(&admin, &url, id, &["running"], Duration::from_secs(60)).await;
-    // Let it record an epoch or two, then kill the process mid-training.
-    tokio::time::sleep(Duration::from_millis(1500)).await;
+    // Once it has recorded an epoch, kill the process mid-training.
+    let deadline = std::time::Instant::now() + Duration::from_secs(60);
+    loop {
+        let (_, m) = get(&admin, format!("{url}/api/v1/reward-models/{id}")).await;
+        if m["epochs"].as_array().is_some_and(|e| !e.is_empty()) {
+            break;
+        }
+        assert!(
+            std::time::Instant::now() < deadline,
+            "no epoch in 60 s: {m}"
+        );
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
     server.kill().await.unwrap();
 
     let _server = serve(port, &db, dir.path(), &env).await;

@@ -52,7 +52,7 @@ async fn wrong_labels(app: &TestApp, pid: i32) -> (usize, usize) {
 
 #[tokio::test]
 async fn simulated_annotators_label_by_the_true_return() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+    let app = spawn(Backend::Sqlite).await;
     let token = admin_token(&app).await;
     let args = |project: i32, noise: f64| SimulateArgs {
         url: app.url.clone(),

@@ -8,9 +8,7 @@ use reqwest::StatusCode;
 
 async fn migrations_round_trip(backend: Backend) {
     let dir = tempfile::tempdir().unwrap();
-    let Some(url) = fresh_database(backend, dir.path()).await else {
-        return;
-    };
+    let url = fresh_database(backend, dir.path()).await;
     // One connection: the round trip checks the migrations, and on SQLite a pool can run a
     // `DROP` on one connection while another still holds the schema it read (seen once in CI:
     // "index idx_sessions_user_id already exists" on the second `up`).
@@ -21,9 +19,7 @@ async fn migrations_round_trip(backend: Backend) {
     Migrator::down(&db, None).await.unwrap();
     Migrator::up(&db, None).await.unwrap();
     drop(db);
-    let Some(app) = spawn(backend).await else {
-        return;
-    };
+    let app = spawn(backend).await;
     let r = client().get(app.at("/healthz")).send().await.unwrap();
     assert_eq!(r.status(), StatusCode::OK);
     let r = client().get(app.at("/readyz")).send().await.unwrap();
@@ -67,7 +63,7 @@ both_backends!(migrations_up_down_up, migrations_round_trip);
 
 #[tokio::test]
 async fn metrics_count_requests_labels_and_runs() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+    let app = spawn(Backend::Sqlite).await;
     let r = client().get(app.at("/metrics")).send().await.unwrap();
     assert_eq!(
         r.status(),

@@ -2,6 +2,7 @@
 //! the run trains on the worker, records its epochs, ends succeeded with a report, and its model
 //! predicts, downloads, relabels; runs can be cancelled; bad requests are refused.
 
+use crate::both_backends;
 use crate::helpers::*;
 use rand::{Rng, SeedableRng};
 use reqwest::StatusCode;
@@ -72,9 +73,8 @@ pub(crate) async fn wait_for_url(
     }
 }
 
-#[tokio::test]
-async fn an_mlp_learns_the_script_teacher_and_serves_its_model() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+async fn an_mlp_learns_the_script_teacher_and_serves_its_model_on(backend: Backend) {
+    let app = spawn(backend).await;
     let pid = taught_project(&app, 400).await;
     let (s, run) = post(&app.admin, app.at("/api/v1/reward-models"), json!({"project_id": pid, "kind": "mlp", "settings": {"epochs": 25, "ensemble_size": 2, "seed": 3}})).await;
     assert_eq!(s, StatusCode::ACCEPTED, "{run}");
@@ -201,10 +201,13 @@ with h5py.File(r"{h5}") as f:
     ));
     assert_eq!(same.trim(), "True");
 }
+both_backends!(
+    an_mlp_learns_the_script_teacher_and_serves_its_model,
+    an_mlp_learns_the_script_teacher_and_serves_its_model_on
+);
 
-#[tokio::test]
-async fn runs_can_be_cancelled_and_bad_requests_are_refused() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
+async fn runs_can_be_cancelled_and_bad_requests_are_refused_on(backend: Backend) {
+    let app = spawn(backend).await;
     let pid = taught_project(&app, 100).await;
     for (body, what) in [
         (json!({"project_id": pid, "kind": "svm"}), "kind"),
@@ -278,6 +281,10 @@ async fn runs_can_be_cancelled_and_bad_requests_are_refused() {
     .await;
     assert_eq!(s, StatusCode::CONFLICT);
 }
+both_backends!(
+    runs_can_be_cancelled_and_bad_requests_are_refused,
+    runs_can_be_cancelled_and_bad_requests_are_refused_on
+);
 
 #[test]
 fn cli_trains_from_files_without_a_server() {

@@ -16,6 +16,9 @@ pub struct Model {
     pub value: String,
     pub idempotency_key: Option<String>,
     pub created_at: i64,
+    /// 1 when the label counts toward the query's overlap (its annotator is qualified on gold
+    /// and not flagged), else 0; kept by `store::standing`.
+    pub counted: i32,
 }
 
 #[derive(Copy, Clone, Debug, EnumIter, DeriveRelation)]

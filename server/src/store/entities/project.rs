@@ -36,6 +36,10 @@ pub struct Model {
     /// Queries with at least `overlap` labels (kept by `store::labels`, recounted when
     /// `overlap` changes).
     pub complete_count: i64,
+    /// Hex secret from which each annotator's gold positions are drawn (`store::standing`);
+    /// never sent to clients.
+    #[sea_orm(column_type = "Text", nullable)]
+    pub gold_secret: Option<String>,
 }
 
 #[derive(Copy, Clone, Debug, EnumIter, DeriveRelation)]
