@@ -13,6 +13,7 @@ pub mod components;
 pub mod markdown;
 pub mod pages;
 pub mod player;
+pub mod redirect;
 pub mod wire;
 
 use leptos::prelude::*;

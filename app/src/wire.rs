@@ -52,6 +52,53 @@ pub struct LoginRequest {
     pub password: String,
 }
 
+/// Body of `POST /api/v1/tokens`.
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
+pub struct CreateToken {
+    /// A label for the owner (1 to 128 characters; `api` if left out).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// The token stops working this many days from now (1 to 3650); never if left out.
+    #[serde(default)]
+    pub expires_in_days: Option<u32>,
+}
+
+/// Answer of `POST /api/v1/tokens`.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
+pub struct TokenCreated {
+    pub id: i32,
+    pub name: String,
+    /// Shown once; the store keeps only its hash.
+    pub token: String,
+    /// RFC 3339; `None` never expires.
+    pub expires_at: Option<String>,
+}
+
+/// One of the caller's API tokens (`GET /api/v1/tokens`); never the secret.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
+pub struct ApiTokenInfo {
+    pub id: i32,
+    pub name: String,
+    /// RFC 3339, as are the others.
+    pub created_at: String,
+    /// `None` never expires.
+    pub expires_at: Option<String>,
+    /// To the minute; `None` never used.
+    pub last_used_at: Option<String>,
+}
+
+/// Body of `POST /api/v1/me/password`.
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
+pub struct ChangePassword {
+    pub current_password: String,
+    /// At least 8 characters.
+    pub new_password: String,
+}
+
 /// The five feedback types of Uni-RLHF.
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
@@ -818,6 +865,9 @@ pub struct PersonProgress {
 pub struct PatchUser {
     #[serde(default)]
     pub active: Option<bool>,
+    /// A new password (at least 8 characters); revokes the user's sessions and API tokens.
+    #[serde(default)]
+    pub password: Option<String>,
 }
 
 /// Body of `PATCH /api/v1/projects/{id}`: the settings that can change once queries exist

@@ -15,6 +15,7 @@ mod m20261216_000006_examples;
 mod m20261216_000007_project_due;
 mod m20261216_000008_active_rounds;
 mod m20261217_000009_label_counts;
+mod m20261218_000010_login_throttle;
 
 /// A foreign key `from_table.from_col -> to_table.id` that cascades deletes.
 pub(crate) fn fk(
@@ -45,6 +46,7 @@ impl MigratorTrait for Migrator {
             Box::new(m20261216_000007_project_due::Migration),
             Box::new(m20261216_000008_active_rounds::Migration),
             Box::new(m20261217_000009_label_counts::Migration),
+            Box::new(m20261218_000010_login_throttle::Migration),
         ]
     }
 }

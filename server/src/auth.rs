@@ -1,6 +1,7 @@
 //! Who is calling: session cookies for the browser, bearer API tokens for REST clients, and the
 //! extractors handlers use to require a caller ([`CurrentUser`]) or an admin ([`Admin`]).
 
+pub mod login;
 pub mod password;
 pub mod throttle;
 pub mod token;
@@ -54,9 +55,11 @@ impl FromRequestParts<AppState> for CurrentUser {
                 .strip_prefix("Bearer ")
                 .ok_or(ApiError::Unauthorized)?
                 .trim();
-            let user = store::users::user_for_api_token(&state.hot.reads(), &token::hash(token))
-                .await?
-                .ok_or(ApiError::Unauthorized)?;
+            let (t, user) =
+                store::users::user_for_api_token(&state.hot.reads(), &token::hash(token))
+                    .await?
+                    .ok_or(ApiError::Unauthorized)?;
+            note_token_use(state, &t);
             return CurrentUser::from_model(user);
         }
         if let Some(token) = cookie_value(&parts.headers, SESSION_COOKIE)
@@ -93,6 +96,34 @@ impl FromRequestParts<AppState> for Admin {
         } else {
             Err(ApiError::Forbidden("admins only".into()))
         }
+    }
+}
+
+/// Keeps `last_used_at` of a token, at most once per [`store::users::TOKEN_USE_RESOLUTION_MS`]:
+/// the request goes on at once and a background task writes (on the pool, off the hot path's
+/// writer); a lost write only leaves the time a little older.
+fn note_token_use(state: &AppState, t: &store::entities::api_token::Model) {
+    let now = crate::now_ms();
+    if t.last_used_at
+        .is_some_and(|at| now - at < store::users::TOKEN_USE_RESOLUTION_MS)
+    {
+        return;
+    }
+    let (db, id) = (state.db.clone(), t.id);
+    tokio::spawn(async move {
+        if let Err(e) = store::users::touch_api_token(&db, id, now).await {
+            tracing::warn!(error = %e, token = id, "could not record the token's use");
+        }
+    });
+}
+
+/// The session a request is authenticated by, if it is a session (a bearer token comes first,
+/// as in [`CurrentUser`]).
+pub fn session_in_use(headers: &HeaderMap) -> Option<&str> {
+    if headers.contains_key(AUTHORIZATION) {
+        None
+    } else {
+        session_token(headers)
     }
 }
 

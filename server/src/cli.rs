@@ -1,5 +1,5 @@
-//! The `unirlhf` command line: `serve`, `user add`, `dataset import`, `labels import|export`,
-//! `openapi`, and the reward-model commands.
+//! The `unirlhf` command line: `serve`, `user add|passwd|unlock`, `dataset import`,
+//! `labels import|export`, `openapi`, and the reward-model commands.
 
 use crate::auth::{password, token};
 use crate::config::Settings;
@@ -78,6 +78,15 @@ enum UserCmd {
         #[arg(long = "project")]
         projects: Vec<String>,
     },
+    /// Set a user's password; revokes their sessions and API tokens.
+    Passwd {
+        name: String,
+        /// The new password; else UNIRLHF_PASSWORD; else one line read from stdin.
+        #[arg(long, env = "UNIRLHF_PASSWORD", hide_env_values = true)]
+        password: Option<String>,
+    },
+    /// Clear a user's failed logins, so they may log in again at once.
+    Unlock { name: String },
 }
 
 #[derive(Subcommand)]
@@ -190,6 +199,10 @@ async fn run(cli: Cli) -> anyhow::Result<()> {
                     password: pw,
                     projects: ps,
                 }) => add_user(&db, &name, admin, pw, &ps).await,
+                Command::User(UserCmd::Passwd { name, password: pw }) => {
+                    set_password(&db, &name, pw).await
+                }
+                Command::User(UserCmd::Unlock { name }) => unlock_user(&db, &name).await,
                 Command::Dataset(DatasetCmd::Import {
                     file,
                     name,
@@ -295,6 +308,82 @@ async fn find_project(
     projects::by_name(db, key)
         .await?
         .ok_or_else(|| anyhow::anyhow!("no project `{key}`"))
+}
+
+async fn find_user(
+    db: &sea_orm::DatabaseConnection,
+    name: &str,
+) -> anyhow::Result<store::entities::user::Model> {
+    let parsed = users::UserName::parse(name).map_err(|e| anyhow::anyhow!("`{name}`: {e}"))?;
+    users::by_name(db, parsed.as_str())
+        .await?
+        .ok_or_else(|| anyhow::anyhow!("no user `{}`", parsed.as_str()))
+}
+
+/// `user passwd`: like an admin's `PATCH /users/{id}` with a password.
+async fn set_password(
+    db: &sea_orm::DatabaseConnection,
+    name: &str,
+    pw: Option<String>,
+) -> anyhow::Result<()> {
+    let user = find_user(db, name).await?;
+    let pw = match pw {
+        Some(p) => p,
+        None => read_password_line()?,
+    };
+    users::check_password(&pw).map_err(anyhow::Error::msg)?;
+    let hash = tokio::task::spawn_blocking(move || password::hash(&pw)).await??;
+    let txn = store::begin_write(db).await?;
+    let revoked = users::replace_password(&txn, user.id, hash, None).await?;
+    txn.commit().await?;
+    println!(
+        "set the password of `{}` (id {}); revoked {} sessions and {} API tokens",
+        user.name, user.id, revoked.sessions, revoked.tokens
+    );
+    Ok(())
+}
+
+/// One line of stdin without its line ending (a prompt on stderr when it is a terminal; the
+/// input is echoed there).
+fn read_password_line() -> anyhow::Result<String> {
+    use std::io::{BufRead, IsTerminal, Write};
+    let stdin = std::io::stdin();
+    if stdin.is_terminal() {
+        eprint!("new password: ");
+        let _ = std::io::stderr().flush();
+    }
+    let mut line = String::new();
+    stdin
+        .lock()
+        .read_line(&mut line)
+        .context("cannot read the password from stdin")?;
+    let pw = line.trim_end_matches(['\n', '\r']).to_owned();
+    if pw.is_empty() {
+        anyhow::bail!("no password given (--password, UNIRLHF_PASSWORD or a line on stdin)");
+    }
+    Ok(pw)
+}
+
+/// `user unlock`: forgets the failed logins that hold the account closed.
+async fn unlock_user(db: &sea_orm::DatabaseConnection, name: &str) -> anyhow::Result<()> {
+    let user = find_user(db, name).await?;
+    let failures = users::clear_login_failures(db, user.id).await?;
+    let blocked_for = user.login_blocked_until - crate::now_ms();
+    if failures == 0 {
+        println!("`{}` had no failed logins; nothing to clear", user.name);
+    } else if blocked_for > 0 {
+        println!(
+            "unlocked `{}`: cleared {failures} failed logins (it was closed for {} more seconds)",
+            user.name,
+            (blocked_for + 999) / 1000
+        );
+    } else {
+        println!(
+            "cleared {failures} failed logins of `{}` (it was not closed)",
+            user.name
+        );
+    }
+    Ok(())
 }
 
 async fn add_user(

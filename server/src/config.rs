@@ -45,6 +45,15 @@ pub struct Settings {
     /// The `unirlhf` binary that reads HDF5 uploads in a child process (libhdf5 can crash on
     /// malformed files); `None` reads them in this process. This binary by default.
     pub dataset_reader: Option<PathBuf>,
+    /// Login attempts on an account without a delay since its last success (K); after the
+    /// n-th, it waits `login_base_delay · 2^(n-K)`, at most `login_max_delay`.
+    pub login_free_failures: u32,
+    pub login_base_delay: Duration,
+    pub login_max_delay: Duration,
+    /// Password hashes checked or computed at once (argon2 takes ~20 MB and a core each).
+    pub password_checks: usize,
+    /// How long a login waits for one of those before it is answered 429.
+    pub password_check_wait: Duration,
 }
 
 pub const DEFAULT_DATABASE_URL: &str = "sqlite://unirlhf.db?mode=rwc";
@@ -69,6 +78,11 @@ impl Settings {
             dataset_reader: std::env::current_exe()
                 .ok()
                 .filter(|p| p.file_stem().is_some_and(|s| s == "unirlhf")),
+            login_free_failures: 5,
+            login_base_delay: Duration::from_secs(1),
+            login_max_delay: Duration::from_secs(15 * 60),
+            password_checks: std::thread::available_parallelism().map_or(2, |n| 2 * n.get()),
+            password_check_wait: Duration::from_secs(2),
         }
     }
 
@@ -112,10 +126,38 @@ impl Settings {
         {
             s.session_ttl = Duration::from_secs(secs);
         }
+        if let Some(n) = env_number::<u32>("UNIRLHF_LOGIN_FREE_FAILURES") {
+            s.login_free_failures = n;
+        }
+        if let Some(secs) = env_number::<u64>("UNIRLHF_LOGIN_DELAY_SECS") {
+            s.login_base_delay = Duration::from_secs(secs);
+        }
+        if let Some(secs) = env_number::<u64>("UNIRLHF_LOGIN_MAX_DELAY_SECS") {
+            s.login_max_delay = Duration::from_secs(secs);
+        }
+        if let Some(n) = env_number::<usize>("UNIRLHF_PASSWORD_CHECKS") {
+            s.password_checks = n.max(1);
+        }
         if let Ok(v) = std::env::var("UNIRLHF_TRAINING_DEVICE") {
             s.training_device = parse_training_device(&v)?;
         }
         Ok(s)
+    }
+}
+
+/// A numeric variable; one that does not parse leaves the default, as the others do.
+fn env_number<T: std::str::FromStr>(name: &str) -> Option<T> {
+    std::env::var(name).ok().and_then(|v| v.trim().parse().ok())
+}
+
+impl Settings {
+    /// The login throttle's policy.
+    pub fn login_policy(&self) -> crate::auth::throttle::Policy {
+        crate::auth::throttle::Policy {
+            free_failures: self.login_free_failures,
+            base_delay: self.login_base_delay,
+            max_delay: self.login_max_delay.max(self.login_base_delay),
+        }
     }
 }
 

@@ -14,6 +14,7 @@ pub struct Metrics {
     pub requests: IntCounterVec,
     pub latency: HistogramVec,
     pub labels_stored: IntCounter,
+    pub password_checks: IntCounter,
     pub labels_in_store: IntGauge,
     pub training_runs: IntGaugeVec,
 }
@@ -42,6 +43,10 @@ impl Metrics {
             "labels_stored_total",
             "Labels stored by this process (retries of a stored label not counted)",
         )?;
+        let password_checks = IntCounter::new(
+            "password_checks_total",
+            "Password hashes verified by this process (logins, password changes)",
+        )?;
         let labels_in_store = IntGauge::new("labels", "Labels in the store, all projects")?;
         let training_runs = IntGaugeVec::new(
             Opts::new(
@@ -53,6 +58,7 @@ impl Metrics {
         registry.register(Box::new(requests.clone()))?;
         registry.register(Box::new(latency.clone()))?;
         registry.register(Box::new(labels_stored.clone()))?;
+        registry.register(Box::new(password_checks.clone()))?;
         registry.register(Box::new(labels_in_store.clone()))?;
         registry.register(Box::new(training_runs.clone()))?;
         Ok(Metrics {
@@ -60,6 +66,7 @@ impl Metrics {
             requests,
             latency,
             labels_stored,
+            password_checks,
             labels_in_store,
             training_runs,
         })

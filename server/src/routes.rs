@@ -13,6 +13,8 @@ mod openapi;
 mod projects;
 mod queries;
 mod reward_models;
+mod tokens;
+mod users;
 
 pub use extract::{ApiJson, ApiPath, ApiQuery};
 pub use labels::validate_import_text;
@@ -42,9 +44,11 @@ fn api_parts(upload_limit: usize) -> (Router<AppState>, utoipa::openapi::OpenApi
         .routes(routes!(auth::create_session))
         .routes(routes!(auth::delete_session))
         .routes(routes!(auth::get_me))
-        .routes(routes!(auth::create_token))
-        .routes(routes!(auth::list_users, auth::create_user))
-        .routes(routes!(auth::patch_user))
+        .routes(routes!(auth::change_password))
+        .routes(routes!(tokens::list_tokens, tokens::create_token))
+        .routes(routes!(tokens::delete_token))
+        .routes(routes!(users::list_users, users::create_user))
+        .routes(routes!(users::patch_user))
         .routes(
             routes!(datasets::list_datasets, datasets::create_dataset)
                 .layer(DefaultBodyLimit::max(upload_limit)),

@@ -67,6 +67,7 @@ impl Application {
                 device,
             );
         }
+        let password_checks = Arc::new(tokio::sync::Semaphore::new(settings.password_checks));
         let state = AppState {
             db,
             hot,
@@ -77,6 +78,7 @@ impl Application {
             metrics: Arc::new(crate::metrics::Metrics::new()?),
             open_from: Arc::default(),
             login_throttle: Arc::default(),
+            password_checks,
             models: Arc::default(),
         };
         Ok(Application {

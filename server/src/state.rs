@@ -26,8 +26,11 @@ pub struct AppState {
     /// withdrawn or the gold set or examples change; another replica's changes are picked up
     /// when it is older than [`OPEN_FROM_TTL`].
     pub open_from: Arc<std::sync::Mutex<OpenFrom>>,
-    /// Wrong-password counts per account name.
-    pub login_throttle: Arc<crate::auth::throttle::LoginThrottle>,
+    /// Login attempts on names no account has (real accounts keep theirs in the store).
+    pub login_throttle: Arc<crate::auth::throttle::UnknownNames>,
+    /// Bounds the argon2 hashes computed at once (`Settings::password_checks`), so a login
+    /// flood cannot take every core and all memory.
+    pub password_checks: Arc<tokio::sync::Semaphore>,
     /// Prometheus counters and histograms of this process.
     pub metrics: Arc<crate::metrics::Metrics>,
     /// Trained models loaded for prediction, by run id.

@@ -63,6 +63,7 @@ pub fn HomePage() -> impl IntoView {
             <Show when=move || is_admin.get()>
                 <DatasetsSection datasets/>
             </Show>
+            <super::tokens::TokensSection/>
         </main>
     }
 }

@@ -4,12 +4,23 @@ use leptos::prelude::*;
 use leptos_meta::Title;
 use leptos_router::hooks::use_query_map;
 
+use crate::redirect::safe_next;
+
 #[component]
 pub fn LoginPage() -> impl IntoView {
     let query = use_query_map();
-    let next = move || safe_next(query.read().get("next").as_deref());
+    let next = move || safe_next(query.read().get("next").as_deref().unwrap_or_default());
     let failed = move || query.read().get("error").is_some_and(|e| e == "1");
     let locked = move || query.read().get("error").is_some_and(|e| e == "locked");
+    let busy = move || query.read().get("error").is_some_and(|e| e == "busy");
+    let wait = move || {
+        let secs = query.read().get("wait").and_then(|w| w.parse::<u64>().ok());
+        match secs {
+            Some(s) if s >= 120 => format!("{} minutes", s.div_ceil(60)),
+            Some(s) => format!("{s} seconds"),
+            None => "a while".to_owned(),
+        }
+    };
     view! {
         <Title text="Sign in · Uni-RLHF"/>
         <main class="auth-page">
@@ -23,7 +34,14 @@ pub fn LoginPage() -> impl IntoView {
                 </Show>
                 <Show when=locked>
                     <p class="error" role="alert" id="login-locked">
-                        "Too many wrong passwords for this account. Please wait 15 minutes and try again."
+                        "Too many wrong passwords for this account. Please wait "
+                        {wait}
+                        " and try again."
+                    </p>
+                </Show>
+                <Show when=busy>
+                    <p class="error" role="alert" id="login-busy">
+                        "The server is busy. Please try again in a moment."
                     </p>
                 </Show>
                 <label for="login-name">"Name"</label>
@@ -51,35 +69,5 @@ pub fn LoginPage() -> impl IntoView {
                 </button>
             </form>
         </main>
-    }
-}
-
-/// The `next` target, if it is a path on this site; anything else (another origin,
-/// `//host`, `javascript:`) becomes `/` so the form cannot be used as an open redirect.
-pub fn safe_next(next: Option<&str>) -> String {
-    match next {
-        Some(n) if n.starts_with('/') && !n.starts_with("//") && !n.starts_with("/\\") => {
-            n.to_string()
-        }
-        _ => "/".to_string(),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::safe_next;
-
-    #[test]
-    fn next_stays_on_site() {
-        assert_eq!(
-            safe_next(Some("/projects/3/annotate")),
-            "/projects/3/annotate"
-        );
-        assert_eq!(safe_next(Some("/?a=1")), "/?a=1");
-        assert_eq!(safe_next(None), "/");
-        assert_eq!(safe_next(Some("https://evil.example")), "/");
-        assert_eq!(safe_next(Some("//evil.example")), "/");
-        assert_eq!(safe_next(Some("/\\evil.example")), "/");
-        assert_eq!(safe_next(Some("javascript:alert(1)")), "/");
     }
 }

@@ -8,12 +8,13 @@ pub mod login;
 pub mod models;
 pub mod people;
 pub mod project_form;
+pub mod tokens;
 
 pub use annotate::AnnotatePage;
 pub use crowd::CrowdPage;
 pub use expert::ExpertPage;
 pub use home::HomePage;
-pub use login::{LoginPage, safe_next};
+pub use login::LoginPage;
 pub use models::{ModelPage, ModelsPage};
 pub use people::PeoplePage;
 pub use project_form::{NewProjectPage, ProjectSettingsPage};

@@ -567,7 +567,7 @@ mod tests {
         super::super::users::create_session(&db, ann.id, "s".repeat(64), 60_000)
             .await
             .unwrap();
-        super::super::users::create_api_token(&db, ann.id, "t", "t".repeat(64))
+        super::super::users::create_api_token(&db, ann.id, "t", "t".repeat(64), Some(i64::MAX))
             .await
             .unwrap();
         project_member::ActiveModel {
@@ -620,7 +620,7 @@ mod tests {
             super::super::users::user_for_api_token(&reader, &"t".repeat(64))
                 .await
                 .unwrap()
-                .map(|u| u.id),
+                .map(|(_, u)| u.id),
             Some(ann.id)
         );
     }

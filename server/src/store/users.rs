@@ -4,12 +4,15 @@ use super::entities::{api_token, session, user};
 use super::{StoreError, StoreResult};
 use crate::now_ms;
 use app::wire::{Role, UserInfo};
+use sea_orm::sea_query::Expr;
 use sea_orm::{
-    ActiveModelTrait, ColumnTrait, ConnectionTrait, EntityTrait, PaginatorTrait, QueryFilter,
-    QueryOrder, Set,
+    ActiveModelTrait, ColumnTrait, Condition, ConnectionTrait, EntityTrait, PaginatorTrait,
+    QueryFilter, QueryOrder, Set,
 };
 
-/// A validated user name: 1-64 characters of letters, digits, `_ - . @`.
+/// A validated user name: 1-64 characters of letters, digits, `_ - . @`, surrounding spaces
+/// trimmed. Accounts are created only under such names, and a login checks the name this way
+/// before anything else (a malformed one cannot be an account: 422 without a look-up).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct UserName(String);
 
@@ -62,6 +65,9 @@ pub async fn create(
         role: Set(role.as_str().to_owned()),
         active: Set(true),
         created_at: Set(now_ms()),
+        // Set, not left to the column default: an insert reads back only what it set.
+        failed_logins: Set(0),
+        login_blocked_until: Set(0),
         ..Default::default()
     };
     model.insert(db).await.map_err(|e| {
@@ -93,16 +99,6 @@ pub async fn list(db: &impl ConnectionTrait) -> StoreResult<Vec<user::Model>> {
         .order_by_asc(user::Column::Id)
         .all(db)
         .await?)
-}
-
-pub async fn set_password(db: &impl ConnectionTrait, id: i32, hash: String) -> StoreResult<()> {
-    let model = user::ActiveModel {
-        id: Set(id),
-        password_hash: Set(Some(hash)),
-        ..Default::default()
-    };
-    model.update(db).await?;
-    Ok(())
 }
 
 /// Activates or deactivates a user; a deactivated one loses their sessions at once (their API
@@ -172,11 +168,13 @@ pub async fn delete_session(db: &impl ConnectionTrait, token_hash: &str) -> Stor
     Ok(())
 }
 
+/// A new API token of `user_id`, valid until `expires_at` (Unix ms) if given.
 pub async fn create_api_token(
     db: &impl ConnectionTrait,
     user_id: i32,
     name: &str,
     token_hash: String,
+    expires_at: Option<i64>,
 ) -> StoreResult<api_token::Model> {
     Ok(api_token::ActiveModel {
         user_id: Set(user_id),
@@ -184,20 +182,149 @@ pub async fn create_api_token(
         token_hash: Set(token_hash),
         created_at: Set(now_ms()),
         last_used_at: Set(None),
+        expires_at: Set(expires_at),
         ..Default::default()
     }
     .insert(db)
     .await?)
 }
 
+/// An unexpired API token and the user it belongs to.
 pub async fn user_for_api_token(
     db: &impl ConnectionTrait,
     token_hash: &str,
-) -> StoreResult<Option<user::Model>> {
+) -> StoreResult<Option<(api_token::Model, user::Model)>> {
     let found = api_token::Entity::find()
         .filter(api_token::Column::TokenHash.eq(token_hash))
         .find_also_related(user::Entity)
         .one(db)
         .await?;
-    Ok(found.and_then(|(_, u)| u))
+    let now = now_ms();
+    Ok(match found {
+        Some((t, Some(u))) if t.expires_at.is_none_or(|e| e > now) => Some((t, u)),
+        _ => None,
+    })
+}
+
+/// How stale `last_used_at` may get: the hot path writes it at most this often per token.
+pub const TOKEN_USE_RESOLUTION_MS: i64 = 60_000;
+
+/// Records that token `id` was used at `now`, unless that was already recorded less than
+/// [`TOKEN_USE_RESOLUTION_MS`] ago (a conditional UPDATE: replicas racing write once).
+pub async fn touch_api_token(db: &impl ConnectionTrait, id: i32, now: i64) -> StoreResult<()> {
+    api_token::Entity::update_many()
+        .col_expr(api_token::Column::LastUsedAt, Expr::value(now))
+        .filter(api_token::Column::Id.eq(id))
+        .filter(
+            Condition::any()
+                .add(api_token::Column::LastUsedAt.is_null())
+                .add(api_token::Column::LastUsedAt.lt(now - TOKEN_USE_RESOLUTION_MS)),
+        )
+        .exec(db)
+        .await?;
+    Ok(())
+}
+
+/// The user's API tokens, oldest first.
+pub async fn list_api_tokens(
+    db: &impl ConnectionTrait,
+    user_id: i32,
+) -> StoreResult<Vec<api_token::Model>> {
+    Ok(api_token::Entity::find()
+        .filter(api_token::Column::UserId.eq(user_id))
+        .order_by_asc(api_token::Column::Id)
+        .all(db)
+        .await?)
+}
+
+/// Revokes token `id` if it is `user_id`'s; whether it was.
+pub async fn delete_api_token(
+    db: &impl ConnectionTrait,
+    user_id: i32,
+    id: i32,
+) -> StoreResult<bool> {
+    let r = api_token::Entity::delete_many()
+        .filter(api_token::Column::Id.eq(id))
+        .filter(api_token::Column::UserId.eq(user_id))
+        .exec(db)
+        .await?;
+    Ok(r.rows_affected > 0)
+}
+
+/// An account's login counter (see `auth::throttle`).
+pub async fn login_state(db: &impl ConnectionTrait, id: i32) -> StoreResult<Option<(i32, i64)>> {
+    Ok(by_id(db, id)
+        .await?
+        .map(|u| (u.failed_logins, u.login_blocked_until)))
+}
+
+/// Sets the login counter to `new` if it still is `seen`; whether it was.
+pub async fn swap_login_state(
+    db: &impl ConnectionTrait,
+    id: i32,
+    seen: (i32, i64),
+    new: (i32, i64),
+) -> StoreResult<bool> {
+    let r = user::Entity::update_many()
+        .col_expr(user::Column::FailedLogins, Expr::value(new.0))
+        .col_expr(user::Column::LoginBlockedUntil, Expr::value(new.1))
+        .filter(user::Column::Id.eq(id))
+        .filter(user::Column::FailedLogins.eq(seen.0))
+        .filter(user::Column::LoginBlockedUntil.eq(seen.1))
+        .exec(db)
+        .await?;
+    Ok(r.rows_affected > 0)
+}
+
+/// Forgets an account's failed logins (a success, an unlock, a new password); the count it had.
+pub async fn clear_login_failures(db: &impl ConnectionTrait, id: i32) -> StoreResult<i32> {
+    let before = login_state(db, id)
+        .await?
+        .ok_or_else(|| StoreError::NotFound(format!("no user {id}")))?;
+    user::Entity::update_many()
+        .col_expr(user::Column::FailedLogins, Expr::value(0))
+        .col_expr(user::Column::LoginBlockedUntil, Expr::value(0i64))
+        .filter(user::Column::Id.eq(id))
+        .exec(db)
+        .await?;
+    Ok(before.0)
+}
+
+/// What a password change revoked.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Revoked {
+    pub sessions: u64,
+    pub tokens: u64,
+}
+
+/// Gives user `id` a new password hash and revokes their sessions but `keep_session` (a
+/// session token hash) and all their API tokens; failed logins are forgotten (the old password
+/// is what was being guessed). Run it in one write transaction.
+pub async fn replace_password(
+    db: &impl ConnectionTrait,
+    id: i32,
+    hash: String,
+    keep_session: Option<&str>,
+) -> StoreResult<Revoked> {
+    let found = user::Entity::update_many()
+        .col_expr(user::Column::PasswordHash, Expr::value(hash))
+        .col_expr(user::Column::FailedLogins, Expr::value(0))
+        .col_expr(user::Column::LoginBlockedUntil, Expr::value(0i64))
+        .filter(user::Column::Id.eq(id))
+        .exec(db)
+        .await?;
+    if found.rows_affected == 0 {
+        return Err(StoreError::NotFound(format!("no user {id}")));
+    }
+    let mut sessions = session::Entity::delete_many().filter(session::Column::UserId.eq(id));
+    if let Some(keep) = keep_session {
+        sessions = sessions.filter(session::Column::Id.ne(keep));
+    }
+    let sessions = sessions.exec(db).await?.rows_affected;
+    let tokens = api_token::Entity::delete_many()
+        .filter(api_token::Column::UserId.eq(id))
+        .exec(db)
+        .await?
+        .rows_affected;
+    Ok(Revoked { sessions, tokens })
 }

@@ -1,9 +1,13 @@
 //! Who may do what: anonymous callers, annotators of this and of another project, admins,
-//! API tokens, and the form login.
+//! API tokens, and the form login; `throttle` has the login throttle and the CLI's unlock,
+//! `tokens` the token list, revocation, expiry and password changes.
+
+mod throttle;
+mod tokens;
 
 use crate::helpers::*;
 use reqwest::StatusCode;
-use serde_json::json;
+use serde_json::{Value, json};
 
 #[tokio::test]
 async fn anonymous_callers_get_401_json() {
@@ -305,63 +309,140 @@ async fn cross_site_writes_with_the_session_cookie_are_refused() {
     assert_eq!(r.status(), StatusCode::FORBIDDEN);
 }
 
-#[tokio::test]
-async fn wrong_passwords_lock_the_account_name_for_a_while() {
-    let app = spawn(Backend::Sqlite).await.unwrap();
-    let (s, _) = post(
+/// A JSON login attempt: status, `Retry-After` (seconds) and the body.
+pub(crate) async fn attempt(
+    app: &TestApp,
+    name: &str,
+    password: &str,
+) -> (StatusCode, Option<u64>, Value) {
+    let r = client()
+        .post(app.at("/api/v1/auth/login"))
+        .json(&json!({"name": name, "password": password}))
+        .send()
+        .await
+        .unwrap();
+    let status = r.status();
+    let retry = r
+        .headers()
+        .get("retry-after")
+        .and_then(|v| v.to_str().ok())
+        .and_then(|v| v.parse().ok());
+    (status, retry, r.json().await.unwrap_or_default())
+}
+
+/// Password hashes the server has verified (its `/metrics` counter).
+pub(crate) async fn password_checks(app: &TestApp) -> u64 {
+    let text = app
+        .admin
+        .get(app.at("/metrics"))
+        .send()
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
+    text.lines()
+        .find_map(|l| l.strip_prefix("unirlhf_password_checks_total "))
+        .and_then(|v| v.trim().parse().ok())
+        .unwrap_or_else(|| panic!("no password counter in /metrics:\n{text}"))
+}
+
+/// Creates an annotator `name` with `password` (as the admin); their id.
+pub(crate) async fn account(app: &TestApp, name: &str, password: &str) -> i64 {
+    let (s, u) = post(
         &app.admin,
         app.at("/api/v1/users"),
-        serde_json::json!({"name": "ann", "password": "right-password-1", "role": "annotator"}),
+        json!({"name": name, "password": password, "role": "annotator"}),
     )
     .await;
-    assert_eq!(s, StatusCode::CREATED);
-    let attempt = |password: &'static str| {
+    assert_eq!(s, StatusCode::CREATED, "{u}");
+    u["id"].as_i64().unwrap()
+}
+
+/// Runs the real `unirlhf` binary on the test's store: (success, stdout, stderr).
+pub(crate) async fn cli(app: &TestApp, args: &[&str], stdin: &str) -> (bool, String, String) {
+    use tokio::io::AsyncWriteExt;
+    let mut child = tokio::process::Command::new(env!("CARGO_BIN_EXE_unirlhf"))
+        .args(args)
+        .env("DATABASE_URL", &app.db_url)
+        .env_remove("UNIRLHF_PASSWORD")
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("run unirlhf");
+    let mut input = child.stdin.take().unwrap();
+    input.write_all(stdin.as_bytes()).await.unwrap();
+    drop(input);
+    let out = child.wait_with_output().await.unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[tokio::test]
+async fn hostile_next_values_fall_back_to_the_root() {
+    let app = spawn(Backend::Sqlite).await.unwrap();
+    let form_login = |next: &'static str| {
         let app = &app;
         async move {
             let r = client()
-                .post(app.at("/api/v1/auth/login"))
-                .json(&serde_json::json!({"name": "ann", "password": password}))
+                .post(app.at("/auth/login"))
+                .form(&[
+                    ("name", "admin"),
+                    ("password", ADMIN_PASSWORD),
+                    ("next", next),
+                ])
                 .send()
                 .await
                 .unwrap();
-            let status = r.status();
-            (
-                status,
-                r.json::<serde_json::Value>().await.unwrap_or_default(),
-            )
+            assert_eq!(r.status(), StatusCode::SEE_OTHER, "{next:?}");
+            r.headers()["location"].to_str().unwrap().to_owned()
         }
     };
-    for _ in 0..server::auth::throttle::MAX_FAILURES {
-        assert_eq!(attempt("guess").await.0, StatusCode::UNAUTHORIZED);
+    for hostile in [
+        "//evil.example",
+        "/%09/evil.example",
+        "/\\evil.example",
+        "\\/\\/evil.example",
+        "https://evil.example",
+        "javascript:alert(1)",
+        "/\t/evil.example",
+        "/\n/evil.example",
+        "/%2F%2Fevil.example",
+        "/..//evil.example",
+        "evil.example",
+    ] {
+        assert_eq!(form_login(hostile).await, "/", "{hostile:?}");
     }
-    // Now even the right password waits: guessing cannot go on at speed.
-    let (s, e) = attempt("right-password-1").await;
-    assert_eq!(s, StatusCode::TOO_MANY_REQUESTS, "{e}");
-    assert!(e["error"].as_str().unwrap().contains("minutes"), "{e}");
-    // The browser form says so on the login page.
+    assert_eq!(
+        form_login("/projects/1/annotate?expert=gold").await,
+        "/projects/1/annotate?expert=gold"
+    );
+    // A failed login sends the form back with the checked target only.
     let r = client()
         .post(app.at("/auth/login"))
         .form(&[
-            ("name", "ann"),
-            ("password", "right-password-1"),
+            ("name", "admin"),
+            ("password", "wrong"),
+            ("next", "//evil.example"),
+        ])
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.headers()["location"], "/login?error=1&next=/");
+    // A malformed name is a wrong name at the form, and a 422 for the JSON login.
+    let r = client()
+        .post(app.at("/auth/login"))
+        .form(&[
+            ("name", "no spaces allowed"),
+            ("password", "x"),
             ("next", "/"),
         ])
         .send()
         .await
         .unwrap();
-    assert_eq!(r.status(), StatusCode::SEE_OTHER);
-    assert!(
-        r.headers()["location"]
-            .to_str()
-            .unwrap()
-            .contains("error=locked")
-    );
-    // Other accounts are not affected.
-    let other = client()
-        .post(app.at("/api/v1/auth/login"))
-        .json(&serde_json::json!({"name": "admin", "password": ADMIN_PASSWORD}))
-        .send()
-        .await
-        .unwrap();
-    assert_eq!(other.status(), StatusCode::OK);
+    assert_eq!(r.headers()["location"], "/login?error=1&next=/");
 }

@@ -130,6 +130,8 @@ enum Id {
     FreshMember,
     /// A fresh label of the member on a query of P.
     FreshLabel,
+    /// A fresh API token of the member.
+    FreshToken,
 }
 
 enum Body {
@@ -216,6 +218,9 @@ fn table() -> Vec<Route> {
         route("post", "/api/v1/auth/login", Public).json(json!({})),
         route("get", "/api/v1/me", User),
         route("post", "/api/v1/tokens", User).json(json!({"name": "authz"})),
+        route("get", "/api/v1/tokens", User),
+        // `{}` is refused (422) after the caller is known: nobody's password changes here.
+        route("post", "/api/v1/me/password", User).json(json!({})),
         route("get", "/api/v1/users", Admins),
         route("post", "/api/v1/users", Admins).json(json!({})),
         route("patch", "/api/v1/users/{id}", Admins).json(json!({})),
@@ -272,6 +277,7 @@ fn table() -> Vec<Route> {
         // Destructive: last, and on throwaway objects or sessions.
         route("post", "/api/v1/reward-models/{id}/cancel", Admins),
         route("delete", "/api/v1/labels/{id}", Owner).param("id", Id::FreshLabel),
+        route("delete", "/api/v1/tokens/{id}", Owner).param("id", Id::FreshToken),
         route("delete", "/api/v1/projects/{id}/members/{user_id}", Admins)
             .param("user_id", Id::FreshMember),
         route("delete", "/api/v1/datasets/{id}", Admins).param("id", Id::FreshDataset),
@@ -527,6 +533,16 @@ impl World {
                 id(&u, "id")
             }
             Id::FreshLabel => self.member_label().await.0,
+            Id::FreshToken => id(
+                &ok(
+                    &self.member,
+                    app.at("/api/v1/tokens"),
+                    json!({"name": format!("throwaway-{n}")}),
+                    StatusCode::CREATED,
+                )
+                .await,
+                "id",
+            ),
         }
     }
 

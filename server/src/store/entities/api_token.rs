@@ -12,7 +12,10 @@ pub struct Model {
     #[sea_orm(unique)]
     pub token_hash: String,
     pub created_at: i64,
+    /// Written at most once a minute per token (`auth::note_token_use`).
     pub last_used_at: Option<i64>,
+    /// Unix ms; `None` never expires.
+    pub expires_at: Option<i64>,
 }
 
 #[derive(Copy, Clone, Debug, EnumIter, DeriveRelation)]

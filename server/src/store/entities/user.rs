@@ -13,6 +13,12 @@ pub struct Model {
     pub role: String,
     pub active: bool,
     pub created_at: i64,
+    /// Login attempts since the last success, each counted before its password is checked
+    /// (`auth::throttle`).
+    pub failed_logins: i32,
+    /// Unix ms: no login attempt before it (the time of the last attempt while below the free
+    /// failures).
+    pub login_blocked_until: i64,
 }
 
 #[derive(Copy, Clone, Debug, EnumIter, DeriveRelation)]
