@@ -1,7 +1,8 @@
 //! The Clean-Offline-RLHF label files: a zip of three pickled numpy arrays named as its loader
 //! expects: `human_label_domain_{domain}_env_{env}_num_{N}_len_{H}_{id}.pkl` (int64 `(N,)`:
 //! 0 = first better, 1 = second better, -1 = equal) and `indices_1_...` / `indices_2_...`
-//! (int32 `(N,)` segment start steps in the dataset's flat order).
+//! (int32 `(N,)` segment start steps in the dataset's flat order). Domain and env are the
+//! dataset's, chosen by whoever uploaded it: they pass through [`super::safe_name`].
 
 use super::pickle;
 use crate::feedback;
@@ -10,6 +11,10 @@ use std::io::Write;
 use zip::write::SimpleFileOptions;
 
 pub fn file_names(domain: &str, env: &str, n: usize, h: i32, id: i32) -> [String; 3] {
+    let (domain, env) = (
+        super::safe_name(domain, "custom"),
+        super::safe_name(env, "custom"),
+    );
     let tail = format!("domain_{domain}_env_{env}_num_{n}_len_{h}_{id}.pkl");
     [
         format!("human_label_{tail}"),
@@ -48,4 +53,21 @@ pub fn write_zip(
         zip.write_all(&bytes)?;
     }
     Ok(zip.finish()?.into_inner())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::file_names;
+
+    #[test]
+    fn hostile_domain_and_env_stay_inside_the_file_name() {
+        let names = file_names("../../evil", "C:\\x/y", 3, 50, 7);
+        assert_eq!(
+            names[0],
+            "human_label_domain_evil_env_C_x_y_num_3_len_50_7.pkl"
+        );
+        for n in &names {
+            assert!(!n.contains(['/', '\\', ':']) && !n.contains(".."), "{n}");
+        }
+    }
 }

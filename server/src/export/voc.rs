@@ -2,7 +2,9 @@
 //! frame, the boxes of every label on that frame), `JPEGImages/{id}.jpg` (the frame),
 //! `ImageSets/Main/trainval.txt` (the image ids) with one `{class}_trainval.txt` per class
 //! (`id 1` when the image has that class, `id -1` otherwise, as in the devkit), and
-//! `labelmap.txt` (`name:r,g,b::`, the CVAT/Datumaro layout, background first).
+//! `labelmap.txt` (`name:r,g,b::`, the CVAT/Datumaro layout, background first). Class names
+//! are the project's, free text: in file names they pass through [`super::safe_name`] (and a
+//! suffix when two come out alike); in the XML and the label map they are kept as written.
 //!
 //! Stored boxes are continuous pixel edges `[x0, x1) × [y0, y1)` of the original frame; VOC
 //! wants 1-based inclusive integer pixels, so a box covers `floor(x0)+1 ..= ceil(x1)`, clamped
@@ -116,6 +118,25 @@ pub fn by_frame(
     frames
 }
 
+/// Each class's name in `ImageSets/Main/{name}_trainval.txt`: one safe path component, unique
+/// (a zip may not hold two entries of one name).
+fn class_files(classes: &[String]) -> Vec<String> {
+    let mut seen = std::collections::HashSet::new();
+    classes
+        .iter()
+        .map(|c| {
+            let base = super::safe_name(c, "class");
+            let mut name = base.clone();
+            let mut n = 2;
+            while !seen.insert(name.to_ascii_lowercase()) {
+                name = format!("{base}_{n}");
+                n += 1;
+            }
+            name
+        })
+        .collect()
+}
+
 /// Builds the zip.
 pub fn write_zip(
     images: &[VocImage],
@@ -142,8 +163,8 @@ pub fn write_zip(
             .collect::<String>()
             .as_bytes(),
     )?;
-    for c in classes {
-        zip.start_file(format!("ImageSets/Main/{c}_trainval.txt"), deflate)?;
+    for (c, file) in classes.iter().zip(class_files(classes)) {
+        zip.start_file(format!("ImageSets/Main/{file}_trainval.txt"), deflate)?;
         let lines: String = images
             .iter()
             .zip(&ids)
@@ -223,6 +244,39 @@ mod tests {
             assert!(x.contains(field), "missing {field} in\n{x}");
         }
         assert_eq!(x.matches("<object>").count(), 1);
+    }
+
+    #[test]
+    fn hostile_class_names_stay_inside_image_sets() -> anyhow::Result<()> {
+        let px = vec![0u8; 4 * 4 * 3];
+        let images = [VocImage {
+            step: 1,
+            pixels: &px,
+            boxes: vec![b("a/b", [0.0, 0.0, 2.0, 2.0])],
+        }];
+        let classes: Vec<String> = ["../../evil", "a/b", "a_b", "C:\\x", "..", "\0"]
+            .map(String::from)
+            .to_vec();
+        let bytes = write_zip(&images, (4, 4, 3), &classes, "../../db")?;
+        let z = zip::ZipArchive::new(std::io::Cursor::new(bytes))?;
+        let mut sets: Vec<&str> = z
+            .file_names()
+            .filter_map(|n| n.strip_prefix("ImageSets/Main/"))
+            .collect();
+        sets.sort();
+        assert_eq!(
+            sets,
+            [
+                "C_x_trainval.txt",
+                "a_b_2_trainval.txt",
+                "a_b_trainval.txt",
+                "class_2_trainval.txt",
+                "class_trainval.txt",
+                "evil_trainval.txt",
+                "trainval.txt",
+            ]
+        );
+        Ok(())
     }
 
     #[test]

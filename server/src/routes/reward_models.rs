@@ -349,7 +349,7 @@ pub async fn get_relabeled(
     let raw = datasets::read_steps(&state.db, &d, 0, d.num_steps).await?;
     let name = format!(
         "{}_relabeled_{id}.{ext}",
-        d.name.replace(|c: char| !c.is_ascii_alphanumeric(), "_")
+        crate::export::safe_name(&d.name, "dataset")
     );
     let d2 = d.clone();
     let file = tokio::task::spawn_blocking(move || -> anyhow::Result<tempfile::TempPath> {

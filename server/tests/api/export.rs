@@ -265,3 +265,67 @@ async fn cli_imports_and_exports_labels() {
         "{err}"
     );
 }
+
+/// A dataset and project with hostile names (path separators, `..`, a drive letter): every
+/// entry of the Clean-Offline-RLHF zip is one plain file name, and the download's file name
+/// header carries nothing of them.
+#[tokio::test]
+async fn hostile_names_cannot_escape_the_export_zip() {
+    let app = spawn(Backend::Sqlite).await.unwrap();
+    let path = app.dir.path().join("small.hdf5");
+    write_h5(&path, &[60, 60], "");
+    let form = reqwest::multipart::Form::new()
+        .text("name", "../../evil")
+        .text("domain", "a/b")
+        .text("env", "C:\\x\\..\\..")
+        .part(
+            "file",
+            reqwest::multipart::Part::bytes(std::fs::read(&path).unwrap()).file_name("small.hdf5"),
+        );
+    let r = app
+        .admin
+        .post(app.at("/api/v1/datasets"))
+        .multipart(form)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::CREATED);
+    let d: Value = r.json().await.unwrap();
+    let (s, p) = post(
+        &app.admin,
+        app.at("/api/v1/projects"),
+        json!({"name": "../\"x\r\ny", "dataset_id": d["id"], "segment_length": 10, "num_queries": 5}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED, "{p}");
+    let pid = p["id"].as_i64().unwrap();
+    app.label_next(&app.admin, pid, json!([1, 0])).await;
+
+    let r = app
+        .admin
+        .get(app.at(&format!(
+            "/api/v1/projects/{pid}/export?format=clean-offline-rlhf"
+        )))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::OK);
+    assert_eq!(
+        r.headers()["content-disposition"],
+        format!("attachment; filename=\"project_{pid}_clean_offline_rlhf.zip\"").as_str()
+    );
+    let bytes = r.bytes().await.unwrap();
+    let z = zip::ZipArchive::new(std::io::Cursor::new(bytes.to_vec())).unwrap();
+    let names: Vec<String> = z.file_names().map(String::from).collect();
+    assert_eq!(names.len(), 3, "{names:?}");
+    for n in &names {
+        assert!(
+            !n.contains(['/', '\\', ':', '\0']) && !n.contains("..") && !n.starts_with('.'),
+            "{n}"
+        );
+        assert!(
+            n.ends_with(&format!("_domain_a_b_env_C_x_num_1_len_10_{pid}.pkl")),
+            "{n}"
+        );
+    }
+}
