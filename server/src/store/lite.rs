@@ -2,8 +2,11 @@
 //! to the same database file. sqlx runs every SQLite statement on its connection's own worker
 //! thread, so each one costs two thread hand-offs; on 2 cores under load those, not SQLite, were
 //! the server's time (≈30 statements per label cycle, NOTES.md #7). Here a statement takes a
-//! few microseconds on the calling thread, short enough for the async executor: WAL with
-//! `synchronous=NORMAL` never waits for the disk on commit.
+//! few microseconds on the calling thread, short enough for the async executor. Commits are
+//! the exception: WAL with `synchronous=FULL` makes each COMMIT wait for an fsync of the WAL, so
+//! an acknowledged label survives a power loss, not only a killed process (`NORMAL` would lose
+//! the last commits before a checkpoint); the group commit below shares that one fsync among
+//! every transaction queued for the writer.
 //!
 //! [`Conn`] implements sea-orm's [`ConnectionTrait`], so the store's functions are one code for
 //! the pool, for these connections, and for PostgreSQL. Rows come back as sea-orm proxy rows
@@ -262,7 +265,7 @@ impl Conn {
         // Memory-mapped reads share the OS page cache between the connections, instead of
         // copying each page (and the step blocks' overflow pages) in with `pread`.
         c.execute_batch(
-            "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL; PRAGMA foreign_keys = ON; \
+            "PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL; PRAGMA foreign_keys = ON; \
              PRAGMA mmap_size = 268435456;",
         )
         .map_err(conn_err)?;
@@ -555,6 +558,39 @@ mod tests {
         super::super::users::create(db, &name, None, app::wire::Role::Annotator)
             .await
             .unwrap()
+    }
+
+    /// Acknowledged commits must survive a power loss: every connection that can commit, the
+    /// lite writer and the pool's, runs `synchronous=FULL` (2); the readers match.
+    #[tokio::test]
+    async fn every_connection_syncs_commits_fully() {
+        use sea_orm::TransactionTrait;
+        let (_dir, db, hot) = store().await;
+        let lite = hot.lite.as_ref().unwrap();
+        let sync = |c: &Conn| -> i64 {
+            c.raw(|c| c.query_row("PRAGMA synchronous", [], |r| r.get(0)))
+                .unwrap()
+        };
+        assert_eq!(sync(&lite.writer.lock().await.conn), 2, "writer");
+        for r in lite.readers.iter() {
+            assert_eq!(sync(r), 2, "reader");
+        }
+        // Open transactions each hold their own pool connection.
+        let mut txns = Vec::new();
+        for _ in 0..3 {
+            txns.push(db.begin().await.unwrap());
+        }
+        for t in &txns {
+            let row = t
+                .query_one_raw(Statement::from_string(
+                    DbBackend::Sqlite,
+                    "PRAGMA synchronous",
+                ))
+                .await
+                .unwrap()
+                .unwrap();
+            assert_eq!(row.try_get::<i64>("", "synchronous").unwrap(), 2, "pool");
+        }
     }
 
     /// Every entity reads back through these connections exactly as through sqlx, rows written
