@@ -61,7 +61,11 @@ enum Command {
     /// Internal: read a dataset file and write it to stdout for the server, which reads HDF5
     /// uploads in a child process (`dataset::isolated`).
     #[command(hide = true)]
-    ReadDataset { file: PathBuf },
+    ReadDataset {
+        file: PathBuf,
+        #[arg(long, default_value_t = crate::dataset::source::cap::DEFAULT_MAX_ARRAY_BYTES)]
+        max_array_bytes: u64,
+    },
 }
 
 #[derive(Subcommand)]
@@ -122,9 +126,13 @@ struct LabelsImport {
 
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
-    if let Command::ReadDataset { file } = &cli.command {
+    if let Command::ReadDataset {
+        file,
+        max_array_bytes,
+    } = &cli.command
+    {
         // Before logging starts: stdout is the pipe to the server.
-        return ExitCode::from(crate::dataset::isolated::serve_child(file) as u8);
+        return ExitCode::from(crate::dataset::isolated::serve_child(file, *max_array_bytes) as u8);
     }
     crate::telemetry::init();
     let runtime = match tokio::runtime::Builder::new_multi_thread()
@@ -212,6 +220,7 @@ async fn run(cli: Cli) -> anyhow::Result<()> {
                             render: None,
                             // A crash reading the file ends this command alone.
                             reader: None,
+                            limits: Default::default(),
                         },
                     )
                     .await

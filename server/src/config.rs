@@ -4,6 +4,7 @@ use std::net::SocketAddr;
 use std::path::PathBuf;
 use std::time::Duration;
 
+use crate::dataset::isolated::ReaderLimits;
 use crate::reward::device::{DeviceError, TrainingDevice};
 
 /// A setting from the environment that is present but not valid. Settings whose bad values
@@ -45,6 +46,8 @@ pub struct Settings {
     /// The `unirlhf` binary that reads HDF5 uploads in a child process (libhdf5 can crash on
     /// malformed files); `None` reads them in this process. This binary by default.
     pub dataset_reader: Option<PathBuf>,
+    /// Array cap, memory and time of a dataset read (`UNIRLHF_DATASET_*`).
+    pub dataset_limits: ReaderLimits,
 }
 
 pub const DEFAULT_DATABASE_URL: &str = "sqlite://unirlhf.db?mode=rwc";
@@ -69,6 +72,7 @@ impl Settings {
             dataset_reader: std::env::current_exe()
                 .ok()
                 .filter(|p| p.file_stem().is_some_and(|s| s == "unirlhf")),
+            dataset_limits: ReaderLimits::default(),
         }
     }
 
@@ -111,6 +115,16 @@ impl Settings {
             .and_then(|v| v.parse().ok())
         {
             s.session_ttl = Duration::from_secs(secs);
+        }
+        let number = |name: &str| std::env::var(name).ok().and_then(|v| v.parse::<u64>().ok());
+        if let Some(b) = number("UNIRLHF_DATASET_MAX_ARRAY_BYTES") {
+            s.dataset_limits.max_array_bytes = b;
+        }
+        if let Some(b) = number("UNIRLHF_DATASET_READER_MEMORY_BYTES") {
+            s.dataset_limits.memory_bytes = (b > 0).then_some(b);
+        }
+        if let Some(secs) = number("UNIRLHF_DATASET_READER_SECS") {
+            s.dataset_limits.timeout = Duration::from_secs(secs.max(1));
         }
         if let Ok(v) = std::env::var("UNIRLHF_TRAINING_DEVICE") {
             s.training_device = parse_training_device(&v)?;

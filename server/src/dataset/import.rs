@@ -28,8 +28,10 @@ pub struct ImportRequest {
     /// Shown as the dataset's source (the uploaded or given file name).
     pub source: String,
     pub render: Option<RenderHint>,
-    /// Read HDF5 in a child process running this `unirlhf` binary ([`super::isolated`]).
+    /// Read the file in a child process running this `unirlhf` binary ([`super::isolated`]).
     pub reader: Option<PathBuf>,
+    /// The array cap applies in process too; memory and time only to the child.
+    pub limits: super::isolated::ReaderLimits,
 }
 
 /// The player's default view of a dataset: images when it has them; the side view of a planar
@@ -124,10 +126,10 @@ pub async fn import_file(
         .into());
     }
     let path = req.path.clone();
-    let reader = req.reader.clone();
+    let (reader, limits) = (req.reader.clone(), req.limits);
     let raw = tokio::task::spawn_blocking(move || match reader {
-        Some(exe) => super::isolated::read_dataset(&exe, &path),
-        None => source::read_dataset(&path),
+        Some(exe) => super::isolated::read_dataset(&exe, &path, &limits),
+        None => source::read_dataset_capped(&path, limits.max_array_bytes),
     })
     .await??;
     for w in &raw.warnings {

@@ -1,19 +1,48 @@
-//! Reading HDF5 uploads in a child process. libhdf5 (C) is not memory-safe on malformed files:
+//! Reading uploads in a child process. libhdf5 (C) is not memory-safe on malformed files:
 //! the fuzz tests crashed it with SIGSEGV, SIGBUS and stack-smashing aborts on files a few
 //! flipped bytes away from valid ones (`source/hdf5_crashes/`). In the server's own process
 //! one such upload would take every annotator's session down with it, so the server runs
 //! `unirlhf read-dataset FILE` and reads the validated arrays back over a pipe; a crash there
-//! is a clear 422 about the file. NPZ is read by Rust code and stays in process.
+//! is a clear 422 about the file. NPZ goes the same way: its reader is Rust, but inflating a
+//! crafted archive can still take the memory or the time of the whole server.
+//!
+//! The child runs under [`ReaderLimits`]: no array larger than a cap, checked from the
+//! headers before allocating (`source::cap`); an address-space limit (`RLIMIT_AS`, set between
+//! fork and exec), so whatever else allocates fails in the child alone; no core dumps; and a
+//! wall-clock limit, after which it is killed and the upload refused as too slow to read.
 //!
 //! The pipe carries one JSON header line ([`Header`]) and then the arrays, little-endian, in
 //! the header's order: observations (`f32` or `u8`), actions, rewards, terminals and timeouts
 //! (`u8`), qpos, qvel.
 
-use super::source::{self, ImportError};
+use super::source::{self, ImportError, cap};
 use super::{Observations, RawDataset};
 use serde::{Deserialize, Serialize};
 use std::io::{self, BufRead, BufReader, Read, Write};
 use std::path::Path;
+use std::time::{Duration, Instant};
+
+/// What one read may take (`Settings::dataset_limits`; README, Deploying).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ReaderLimits {
+    /// No array may be larger once read (`UNIRLHF_DATASET_MAX_ARRAY_BYTES`).
+    pub max_array_bytes: u64,
+    /// The child's address space (`UNIRLHF_DATASET_READER_MEMORY_BYTES`; `None`: no limit).
+    /// It includes the mapped binary and libraries, so far above the arrays it reads.
+    pub memory_bytes: Option<u64>,
+    /// The child is killed after this long (`UNIRLHF_DATASET_READER_SECS`).
+    pub timeout: Duration,
+}
+
+impl Default for ReaderLimits {
+    fn default() -> Self {
+        ReaderLimits {
+            max_array_bytes: cap::DEFAULT_MAX_ARRAY_BYTES,
+            memory_bytes: Some(32 << 30),
+            timeout: Duration::from_secs(300),
+        }
+    }
+}
 
 #[derive(Serialize, Deserialize)]
 struct Header {
@@ -139,10 +168,10 @@ pub fn decode(r: &mut impl Read) -> Result<RawDataset, String> {
     })
 }
 
-/// The child's side (`unirlhf read-dataset FILE`): the dataset on stdout, or the reader's
-/// message on stderr and exit status 2.
-pub fn serve_child(path: &Path) -> i32 {
-    match source::read_dataset(path) {
+/// The child's side (`unirlhf read-dataset FILE --max-array-bytes N`): the dataset on stdout,
+/// or the reader's message on stderr and exit status 2.
+pub fn serve_child(path: &Path, max_array_bytes: u64) -> i32 {
+    match source::read_dataset_capped(path, max_array_bytes) {
         Ok(raw) => {
             let stdout = io::stdout();
             let mut out = io::BufWriter::with_capacity(1 << 20, stdout.lock());
@@ -161,27 +190,42 @@ pub fn serve_child(path: &Path) -> i32 {
     }
 }
 
-/// Reads a dataset file, HDF5 in a child process running `reader` (the `unirlhf` binary).
-pub fn read_dataset(reader: &Path, path: &Path) -> Result<RawDataset, ImportError> {
-    if source::sniff_format(path)? != source::Format::Hdf5 {
-        return source::read_dataset(path);
-    }
+/// Reads a dataset file in a child process running `reader` (the `unirlhf` binary), under
+/// `limits`.
+pub fn read_dataset(
+    reader: &Path,
+    path: &Path,
+    limits: &ReaderLimits,
+) -> Result<RawDataset, ImportError> {
+    let format = match source::sniff_format(path)? {
+        source::Format::Hdf5 => "HDF5",
+        source::Format::Npz => "NPZ",
+    };
     let corrupt = |reason: String| ImportError::Corrupt {
         path: path.to_path_buf(),
-        format: "HDF5",
+        format,
         reason,
     };
-    let mut child = std::process::Command::new(reader)
-        .arg("read-dataset")
+    let reader_err = |e: io::Error| ImportError::Io {
+        path: reader.to_path_buf(),
+        source: e,
+    };
+    let mut cmd = std::process::Command::new(reader);
+    cmd.arg("read-dataset")
         .arg(path)
+        .arg("--max-array-bytes")
+        .arg(limits.max_array_bytes.to_string())
         .stdin(std::process::Stdio::null())
         .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .map_err(|e| ImportError::Io {
-            path: reader.to_path_buf(),
-            source: e,
-        })?;
+        .stderr(std::process::Stdio::piped());
+    limit_child(&mut cmd, limits.memory_bytes);
+    // Also when exec fails under the memory limit: about the upload, not the server's binary.
+    let mut child = cmd.spawn().map_err(|e| {
+        ImportError::Reported(format!(
+            "{}: the reader process could not start: {e}",
+            path.display()
+        ))
+    })?;
     let mut stderr = child.stderr.take();
     // Drained on its own thread, so a chatty child cannot block on a full pipe.
     let errors = std::thread::spawn(move || {
@@ -191,12 +235,33 @@ pub fn read_dataset(reader: &Path, path: &Path) -> Result<RawDataset, ImportErro
         }
         s
     });
-    let decoded = child.stdout.take().map(|mut out| decode(&mut out));
-    let status = child.wait().map_err(|e| ImportError::Io {
-        path: reader.to_path_buf(),
-        source: e,
-    })?;
+    // Decoded on another, so this one can watch the clock; a killed child closes the pipe.
+    let stdout = child.stdout.take();
+    let decoded = std::thread::spawn(move || stdout.map(|mut out| decode(&mut out)));
+    let deadline = Instant::now() + limits.timeout;
+    let mut pause = Duration::from_millis(1);
+    let status = loop {
+        if let Some(status) = child.try_wait().map_err(reader_err)? {
+            break Some(status);
+        }
+        let now = Instant::now();
+        if now >= deadline {
+            // Not yet reaped, so the pid is still this child's.
+            let _ = child.kill();
+            let _ = child.wait();
+            break None;
+        }
+        std::thread::sleep(pause.min(deadline - now));
+        pause = (pause * 2).min(Duration::from_millis(50));
+    };
+    let decoded = decoded.join().unwrap_or(None);
     let message = errors.join().unwrap_or_default();
+    let Some(status) = status else {
+        return Err(ImportError::TooSlow {
+            path: path.to_path_buf(),
+            limit: limits.timeout,
+        });
+    };
     match (status.code(), decoded) {
         (Some(0), Some(Ok(raw))) => Ok(raw),
         (Some(0), Some(Err(e))) => Err(corrupt(format!("the reader's output: {e}"))),
@@ -209,10 +274,52 @@ pub fn read_dataset(reader: &Path, path: &Path) -> Result<RawDataset, ImportErro
                 Some(s) => format!("signal {s}"),
                 None => format!("{status}"),
             };
+            let within = limits
+                .memory_bytes
+                .map(|m| {
+                    format!(
+                        ", or reading it needs more than {} of memory",
+                        cap::human(m)
+                    )
+                })
+                .unwrap_or_default();
+            let who = if format == "HDF5" {
+                "libhdf5"
+            } else {
+                "the reader"
+            };
             Err(corrupt(format!(
-                "libhdf5 crashed reading it ({how}); the file is malformed"
+                "{who} crashed reading it ({how}); the file is malformed{within}"
             )))
         }
+    }
+}
+
+/// Between fork and exec: the address-space limit, and no core files (a crashing reader
+/// would dump its whole heap to disk).
+fn limit_child(cmd: &mut std::process::Command, memory_bytes: Option<u64>) {
+    use std::os::unix::process::CommandExt;
+    let set = |resource, bytes: u64| {
+        let lim = libc::rlimit {
+            rlim_cur: bytes as libc::rlim_t,
+            rlim_max: bytes as libc::rlim_t,
+        };
+        // SAFETY: setrlimit only reads `lim`; it is async-signal-safe, so fine after fork.
+        if unsafe { libc::setrlimit(resource, &lim) } == 0 {
+            Ok(())
+        } else {
+            Err(io::Error::last_os_error())
+        }
+    };
+    // SAFETY: the closure only calls setrlimit: no allocation, no locks.
+    unsafe {
+        cmd.pre_exec(move || {
+            set(libc::RLIMIT_CORE, 0)?;
+            if let Some(m) = memory_bytes {
+                set(libc::RLIMIT_AS, m)?;
+            }
+            Ok(())
+        });
     }
 }
 

@@ -4,8 +4,10 @@
 //! reports the shape and dtype of every key, all of that is checked, and only
 //! then is data read, each array straight into the `Vec` that ends up in
 //! [`RawDataset`]. So a malformed file is rejected before large reads, and the
-//! two formats produce the same error messages.
+//! two formats produce the same error messages. No array may be larger than a
+//! cap once read ([`cap`]), also checked from the headers alone.
 
+pub mod cap;
 #[cfg(test)]
 mod fuzz;
 mod hdf5;
@@ -18,9 +20,9 @@ use std::fs::File;
 use std::io::{self, Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
 
-pub use self::hdf5::read_hdf5;
-pub use self::npz::read_npz;
+pub use self::hdf5::{read_hdf5, read_hdf5_capped};
 pub(super) use self::npz::{NPY_MAGIC, read_npy_header_bytes};
+pub use self::npz::{read_npz, read_npz_capped};
 
 /// A dataset as read from a file, validated, in memory once (no extra copies).
 #[derive(Debug, Clone, PartialEq)]
@@ -132,6 +134,16 @@ pub enum ImportError {
     /// What the reader in a child process (`dataset::isolated`) said; it starts with the path.
     #[error("{0}")]
     Reported(String),
+    /// The reader child ran past its time limit and was killed.
+    #[error(
+        "{}: reading the file took too long (over the limit of {:?}); it was stopped",
+        .path.display(),
+        .limit
+    )]
+    TooSlow {
+        path: PathBuf,
+        limit: std::time::Duration,
+    },
     /// The key exists but its data cannot be used: unreadable, inconsistent
     /// sizes, or stored where this importer deliberately does not look.
     #[error("{}: key `{key}`: {reason}", .path.display())]
@@ -145,9 +157,14 @@ pub enum ImportError {
 /// Reads a dataset, choosing the format from the file's first bytes, or from
 /// its extension when the content is not recognized.
 pub fn read_dataset(path: &Path) -> Result<RawDataset, ImportError> {
+    read_dataset_capped(path, cap::DEFAULT_MAX_ARRAY_BYTES)
+}
+
+/// [`read_dataset`] refusing any array larger than `max_array_bytes` once read.
+pub fn read_dataset_capped(path: &Path, max_array_bytes: u64) -> Result<RawDataset, ImportError> {
     match sniff_format(path)? {
-        Format::Hdf5 => read_hdf5(path),
-        Format::Npz => read_npz(path),
+        Format::Hdf5 => read_hdf5_capped(path, max_array_bytes),
+        Format::Npz => read_npz_capped(path, max_array_bytes),
     }
 }
 
@@ -247,7 +264,7 @@ enum ObsLayout {
 }
 
 /// Validates every key's shape and dtype, then reads the data.
-fn assemble<B: Backend>(b: &mut B) -> Result<RawDataset, ImportError> {
+fn assemble<B: Backend>(b: &mut B, max_array_bytes: u64) -> Result<RawDataset, ImportError> {
     let path = b.path().to_path_buf();
     let mut warnings = Vec::new();
 
@@ -258,6 +275,22 @@ fn assemble<B: Backend>(b: &mut B) -> Result<RawDataset, ImportError> {
     let tout = b.info(TIMEOUTS)?;
     let qpos = b.info(QPOS)?;
     let qvel = b.info(QVEL)?;
+    // Before any other check, so that no message depends on a bomb's other arrays.
+    let image = obs.dtype == Dtype::UINT8 && obs.shape.len() > 2;
+    let sizes = [
+        (OBSERVATIONS, Some(&obs), if image { 1 } else { 4 }),
+        (ACTIONS, Some(&act), 4),
+        (REWARDS, Some(&rew), 4),
+        (TERMINALS, Some(&term), 1),
+        (TIMEOUTS, tout.as_ref(), 1),
+        (QPOS, qpos.as_ref(), 4),
+        (QVEL, qvel.as_ref(), 4),
+    ];
+    for (key, info, out_bytes) in sizes {
+        if let Some(info) = info {
+            cap::check(&path, key, info, out_bytes, max_array_bytes)?;
+        }
+    }
 
     let obs_layout = match (&obs.dtype, obs.shape.as_slice()) {
         (&Dtype::UINT8, &[_, height, width]) => ObsLayout::Image {

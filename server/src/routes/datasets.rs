@@ -131,6 +131,7 @@ pub async fn create_dataset(
             source: file_name.clone(),
             render,
             reader: state.settings.dataset_reader.clone(),
+            limits: state.settings.dataset_limits,
         },
     )
     .await
@@ -184,18 +185,30 @@ pub async fn get_dataset(
     )))
 }
 
-/// `DELETE /api/v1/datasets/{id}` (admin); its projects, queries and labels go with it.
+#[derive(Deserialize, utoipa::IntoParams)]
+#[into_params(parameter_in = Query)]
+pub struct DeleteParams {
+    /// Also when labels would go with it (else that is a 409).
+    #[serde(default)]
+    force: bool,
+}
+
+/// `DELETE /api/v1/datasets/{id}[?force=true]` (admin); its projects, queries and labels go
+/// with it, labels only when forced.
 #[utoipa::path(
     delete,
     path = "/datasets/{id}",
     tag = "datasets",
     summary = "Delete a dataset",
-    description = "Admin only. Its projects, queries, labels and reward models go with it.",
-    params(("id" = i32, Path, description = "Dataset id")),
+    description = "Admin only. Its projects, queries, labels and reward models go with it. \
+        When any project on it has labels, the request is a 409 saying how many labels and \
+        projects would go, unless it has `?force=true`.",
+    params(("id" = i32, Path, description = "Dataset id"), DeleteParams),
     responses(
         (status = 204, description = "Deleted"),
         (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
         (status = 404, description = "No such dataset", body = app::wire::ErrorBody),
+        (status = 409, description = "It has labels and `force` is not set (nothing deleted)", body = app::wire::ErrorBody),
     ),
     security(("bearer" = []), ("session" = [])),
 )]
@@ -203,8 +216,9 @@ pub async fn delete_dataset(
     State(state): State<AppState>,
     _admin: Admin,
     ApiPath(id): ApiPath<i32>,
+    ApiQuery(params): ApiQuery<DeleteParams>,
 ) -> ApiResult<StatusCode> {
-    datasets::delete(&state.db, id).await?;
+    datasets::delete(&state.db, id, params.force).await?;
     Ok(StatusCode::NO_CONTENT)
 }
 

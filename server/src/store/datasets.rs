@@ -1,15 +1,15 @@
 //! Datasets in the store: import (one transaction: metadata, episodes, step blocks), metadata
 //! look-ups, and reading the steps of a segment back.
 
-use super::entities::{dataset, dataset_block, episode};
+use super::entities::{dataset, dataset_block, episode, label, project};
 use super::{StoreError, StoreResult};
 use crate::dataset::blocks::{Layout, Steps};
 use crate::dataset::{self as files, RawDataset};
 use crate::{now_ms, rfc3339};
 use app::wire::{DatasetInfo, RenderHint};
 use sea_orm::{
-    ActiveModelTrait, ColumnTrait, ConnectionTrait, DatabaseConnection, EntityTrait, QueryFilter,
-    QueryOrder, Set,
+    ActiveModelTrait, ColumnTrait, ConnectionTrait, DatabaseConnection, EntityTrait,
+    PaginatorTrait, QueryFilter, QueryOrder, QuerySelect, Set,
 };
 
 /// A validated dataset name: 1-128 printable characters.
@@ -160,11 +160,44 @@ pub async fn list(db: &impl ConnectionTrait) -> StoreResult<Vec<dataset::Model>>
         .await?)
 }
 
-pub async fn delete(db: &impl ConnectionTrait, id: i32) -> StoreResult<()> {
-    let res = dataset::Entity::delete_by_id(id).exec(db).await?;
-    if res.rows_affected == 0 {
+/// Deletes a dataset with its projects, queries, labels and reward models (the foreign keys
+/// cascade). Labels are people's work: unless `force`, a dataset with any is a conflict that
+/// says what would go. Counted and deleted in one write transaction, so no label stored
+/// between the two is deleted unasked.
+pub async fn delete(db: &DatabaseConnection, id: i32, force: bool) -> StoreResult<()> {
+    let txn = super::begin_write(db).await?;
+    if dataset::Entity::find_by_id(id).one(&txn).await?.is_none() {
         return Err(StoreError::NotFound(format!("no dataset {id}")));
     }
+    if !force {
+        let projects: Vec<i32> = project::Entity::find()
+            .select_only()
+            .column(project::Column::Id)
+            .filter(project::Column::DatasetId.eq(id))
+            .into_tuple()
+            .all(&txn)
+            .await?;
+        let labels = if projects.is_empty() {
+            0
+        } else {
+            label::Entity::find()
+                .filter(label::Column::ProjectId.is_in(projects.clone()))
+                .count(&txn)
+                .await?
+        };
+        if labels > 0 {
+            let plural =
+                |n: u64, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
+            return Err(StoreError::Conflict(format!(
+                "deleting dataset {id} would delete {} in {} with it; \
+                 send the DELETE again with `?force=true` to do that",
+                plural(labels, "label", "labels"),
+                plural(projects.len() as u64, "project", "projects"),
+            )));
+        }
+    }
+    dataset::Entity::delete_by_id(id).exec(&txn).await?;
+    txn.commit().await?;
     Ok(())
 }
 

@@ -1,6 +1,7 @@
 //! Dataset import through the REST API and the CLI, segment data, and the random sampler's
 //! invariants on an imported dataset.
 
+use crate::both_backends;
 use crate::helpers::*;
 use reqwest::StatusCode;
 use serde_json::{Value, json};
@@ -219,4 +220,164 @@ async fn hdf5_files_that_crash_libhdf5_are_refused_not_fatal() {
     assert_eq!(d["num_steps"], 40);
     let (_, list) = get(&app.admin, app.at("/api/v1/datasets")).await;
     assert_eq!(list.as_array().unwrap().len(), 2, "demo + the sound file");
+}
+
+/// Deleting a dataset whose projects hold labels needs `?force=true`; without it nothing goes.
+async fn delete_needs_force_when_labels_would_go(backend: Backend) {
+    let Some(app) = spawn(backend).await else {
+        return;
+    };
+    let project = app.demo_project().await;
+    let (pid, did) = (
+        project["id"].as_i64().unwrap(),
+        project["dataset_id"].as_i64().unwrap(),
+    );
+    let delete = |query: &'static str| {
+        let url = app.at(&format!("/api/v1/datasets/{did}{query}"));
+        let c = app.admin.clone();
+        async move { c.delete(url).send().await.unwrap() }
+    };
+    // No labels yet: deleting needs no force (a second, label-free dataset).
+    let path = app.dir.path().join("spare.hdf5");
+    write_h5(&path, &[20], "");
+    let (s, spare) = upload(&app, &path, "spare").await;
+    assert_eq!(s, StatusCode::CREATED, "{spare}");
+    let r = app
+        .admin
+        .delete(app.at(&format!("/api/v1/datasets/{}", spare["id"])))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::NO_CONTENT);
+
+    app.label_next(&app.admin, pid, json!([1, 0])).await;
+    app.label_next(&app.admin, pid, json!([0, 1])).await;
+    for query in ["", "?force=false"] {
+        let r = delete(query).await;
+        assert_eq!(r.status(), StatusCode::CONFLICT, "{query}");
+        let body: Value = r.json().await.unwrap();
+        let msg = body["error"].as_str().unwrap();
+        assert!(
+            msg.contains("2 labels") && msg.contains("1 project") && msg.contains("?force=true"),
+            "{msg}"
+        );
+    }
+    let (s, _) = get(&app.admin, app.at(&format!("/api/v1/datasets/{did}"))).await;
+    assert_eq!(s, StatusCode::OK, "still there");
+    let text = app
+        .admin
+        .get(app.at(&format!("/api/v1/projects/{pid}/export?format=jsonl")))
+        .send()
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
+    assert_eq!(text.lines().count(), 2, "both labels kept: {text}");
+
+    assert_eq!(
+        delete("?force=maybe").await.status(),
+        StatusCode::BAD_REQUEST
+    );
+    assert_eq!(delete("?force=true").await.status(), StatusCode::NO_CONTENT);
+    let (s, _) = get(&app.admin, app.at(&format!("/api/v1/datasets/{did}"))).await;
+    assert_eq!(s, StatusCode::NOT_FOUND);
+    let (s, _) = get(&app.admin, app.at(&format!("/api/v1/projects/{pid}"))).await;
+    assert_eq!(s, StatusCode::NOT_FOUND, "its project went with it");
+    assert_eq!(delete("?force=true").await.status(), StatusCode::NOT_FOUND);
+}
+both_backends!(
+    delete_with_labels_needs_force,
+    delete_needs_force_when_labels_would_go
+);
+
+/// An NPZ "zip bomb": 12.8 MB of zero observations deflated to a few KB. With a 1 MiB cap per
+/// array it is refused from the member's header, naming the array, and nothing is stored.
+#[tokio::test]
+async fn npz_arrays_past_the_cap_are_refused_before_reading() {
+    let app = spawn_with(Backend::Sqlite, |s| {
+        s.dataset_limits.max_array_bytes = 1 << 20;
+    })
+    .await
+    .unwrap();
+    let path = app.dir.path().join("bomb.npz");
+    python(&format!(
+        r#"
+import numpy as np
+n = 200_000
+np.savez_compressed(r"{}", observations=np.zeros((n, 16), np.float32), actions=np.zeros((n, 1), np.float32),
+    rewards=np.zeros(n, np.float32), terminals=np.zeros(n, bool), timeouts=np.zeros(n, bool))
+"#,
+        path.display()
+    ));
+    let size = std::fs::metadata(&path).unwrap().len();
+    assert!(size < 64 << 10, "a few KB: {size}");
+    let (s, body) = upload(&app, &path, "bomb").await;
+    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{body}");
+    let e = body["error"].as_str().unwrap();
+    assert!(
+        e.starts_with("bomb.npz: key `observations`: shape [200000, 16]")
+            && e.contains("over the limit of 1 MiB per array"),
+        "{e}"
+    );
+    let (_, list) = get(&app.admin, app.at("/api/v1/datasets")).await;
+    assert_eq!(list.as_array().unwrap().len(), 1, "only the demo: {list}");
+}
+
+fn write_npz(path: &std::path::Path, n: usize) {
+    python(&format!(
+        r#"
+import numpy as np
+n = {n}
+np.savez_compressed(r"{}", observations=np.ones((n, 4), np.float32), actions=np.zeros((n, 2), np.float32),
+    rewards=np.arange(n, dtype=np.float64), terminals=np.zeros(n, bool), timeouts=np.zeros(n, bool))
+"#,
+        path.display()
+    ));
+}
+
+/// The reader child runs under a wall-clock limit: past it the child is killed, the upload is
+/// a 422 saying it took too long, and nothing is stored. NPZ and HDF5 alike go through it.
+#[tokio::test]
+async fn a_reader_past_its_time_limit_is_killed() {
+    let app = spawn_with(Backend::Sqlite, |s| {
+        // Less than starting the process takes.
+        s.dataset_limits.timeout = std::time::Duration::from_millis(1);
+    })
+    .await
+    .unwrap();
+    let npz = app.dir.path().join("slow.npz");
+    write_npz(&npz, 40);
+    let h5 = app.dir.path().join("slow.hdf5");
+    write_h5(&h5, &[20], "");
+    for (path, name) in [(&npz, "slow.npz"), (&h5, "slow.hdf5")] {
+        let (s, body) = upload(&app, path, name).await;
+        assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{body}");
+        let e = body["error"].as_str().unwrap();
+        assert!(
+            e.starts_with(&format!("{name}: ")) && e.contains("took too long"),
+            "{e}"
+        );
+    }
+    let (_, list) = get(&app.admin, app.at("/api/v1/datasets")).await;
+    assert_eq!(list.as_array().unwrap().len(), 1, "only the demo: {list}");
+}
+
+/// The child's address space is limited: one too small for even the binary fails the upload
+/// with a 422 about memory (with no limit the same file imports: `npz_imports_too`).
+#[tokio::test]
+async fn a_reader_past_its_memory_limit_fails_alone() {
+    let app = spawn_with(Backend::Sqlite, |s| {
+        s.dataset_limits.memory_bytes = Some(16 << 20);
+    })
+    .await
+    .unwrap();
+    let npz = app.dir.path().join("small.npz");
+    write_npz(&npz, 40);
+    let (s, body) = upload(&app, &npz, "small").await;
+    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{body}");
+    let e = body["error"].as_str().unwrap();
+    assert!(e.starts_with("small.npz: ") && e.contains("memory"), "{e}");
+    let (_, list) = get(&app.admin, app.at("/api/v1/datasets")).await;
+    assert_eq!(list.as_array().unwrap().len(), 1, "only the demo: {list}");
 }

@@ -24,6 +24,11 @@ const EXPANSION_SLACK: u64 = 1 << 20;
 
 /// Reads a D4RL-layout HDF5 file.
 pub fn read_hdf5(path: &Path) -> Result<RawDataset, ImportError> {
+    read_hdf5_capped(path, super::cap::DEFAULT_MAX_ARRAY_BYTES)
+}
+
+/// [`read_hdf5`] refusing any array larger than `max_array_bytes` once read.
+pub fn read_hdf5_capped(path: &Path, max_array_bytes: u64) -> Result<RawDataset, ImportError> {
     let file_len = std::fs::metadata(path)
         .map_err(|source| ImportError::Io {
             path: path.to_path_buf(),
@@ -46,7 +51,7 @@ pub fn read_hdf5(path: &Path) -> Result<RawDataset, ImportError> {
         file_len,
         datasets: HashMap::new(),
     };
-    super::assemble(&mut backend)
+    super::assemble(&mut backend, max_array_bytes)
 }
 
 struct Hdf5Backend<'a> {

@@ -35,6 +35,11 @@ const BATCH: usize = 8192;
 
 /// Reads a D4RL-layout `.npz` archive.
 pub fn read_npz(path: &Path) -> Result<RawDataset, ImportError> {
+    read_npz_capped(path, super::cap::DEFAULT_MAX_ARRAY_BYTES)
+}
+
+/// [`read_npz`] refusing any array larger than `max_array_bytes` once read.
+pub fn read_npz_capped(path: &Path, max_array_bytes: u64) -> Result<RawDataset, ImportError> {
     let io_err = |source| ImportError::Io {
         path: path.to_path_buf(),
         source,
@@ -52,7 +57,7 @@ pub fn read_npz(path: &Path) -> Result<RawDataset, ImportError> {
         file_len,
         members: HashMap::new(),
     };
-    super::assemble(&mut backend)
+    super::assemble(&mut backend, max_array_bytes)
 }
 
 type Archive = ZipArchive<BufReader<File>>;
