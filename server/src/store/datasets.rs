@@ -162,8 +162,9 @@ pub async fn list(db: &impl ConnectionTrait) -> StoreResult<Vec<dataset::Model>>
 
 /// Deletes a dataset with its projects, queries, labels and reward models (the foreign keys
 /// cascade). Labels are people's work: unless `force`, a dataset with any is a conflict that
-/// says what would go. Counted and deleted in one write transaction, so no label stored
-/// between the two is deleted unasked.
+/// says what would go. Counted and deleted in one write transaction: on SQLite its write lock
+/// keeps labels out in between; on PostgreSQL one committed in that one-statement window goes
+/// too.
 pub async fn delete(db: &DatabaseConnection, id: i32, force: bool) -> StoreResult<()> {
     let txn = super::begin_write(db).await?;
     if dataset::Entity::find_by_id(id).one(&txn).await?.is_none() {
@@ -181,7 +182,7 @@ pub async fn delete(db: &DatabaseConnection, id: i32, force: bool) -> StoreResul
             0
         } else {
             label::Entity::find()
-                .filter(label::Column::ProjectId.is_in(projects.clone()))
+                .filter(label::Column::ProjectId.is_in(projects.iter().copied()))
                 .count(&txn)
                 .await?
         };
@@ -189,10 +190,10 @@ pub async fn delete(db: &DatabaseConnection, id: i32, force: bool) -> StoreResul
             let plural =
                 |n: u64, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
             return Err(StoreError::Conflict(format!(
-                "deleting dataset {id} would delete {} in {} with it; \
+                "deleting dataset {id} would delete its {} and their {} with it; \
                  send the DELETE again with `?force=true` to do that",
-                plural(labels, "label", "labels"),
                 plural(projects.len() as u64, "project", "projects"),
+                plural(labels, "label", "labels"),
             )));
         }
     }
