@@ -9,6 +9,7 @@ python3 -c "import h5py, numpy" 2>/dev/null || pip install --quiet h5py numpy
 eval "$(bash scripts/test-postgres.sh)"
 
 cargo fmt --all -- --check
+bash scripts/guards.sh patches
 # The app crate is built once for the server (ssr) and once for the browser (hydrate, WASM);
 # the two feature sets must never meet in one cargo invocation.
 cargo clippy -p migrations -p server --all-targets -- -D warnings
@@ -17,5 +18,8 @@ cargo clippy -p frontend --target wasm32-unknown-unknown -- -D warnings
 cargo test -p migrations -p server
 cargo test -p app --features ssr
 bash scripts/build-site.sh
+bash scripts/guards.sh wasm
 cargo build -p server
+# The benchmark command still runs end to end (a tiny workload; the figures are not judged).
+target/debug/unirlhf bench --pairs 8 --relabel-steps 2000
 (cd end2end && node --test tests/)

@@ -4,6 +4,7 @@ use std::net::SocketAddr;
 use std::path::PathBuf;
 use std::time::Duration;
 
+use crate::dataset::isolated::ReaderLimits;
 use crate::reward::device::{DeviceError, TrainingDevice};
 
 /// A setting from the environment that is present but not valid. Settings whose bad values
@@ -58,6 +59,8 @@ pub struct Settings {
     pub password_checks: usize,
     /// How long a login waits for one of those before it is answered 429.
     pub password_check_wait: Duration,
+    /// Array cap, memory and time of a dataset read (`UNIRLHF_DATASET_*`).
+    pub dataset_limits: ReaderLimits,
 }
 
 pub const DEFAULT_DATABASE_URL: &str = "sqlite://unirlhf.db?mode=rwc";
@@ -88,6 +91,7 @@ impl Settings {
             login_max_delay: Duration::from_secs(15 * 60),
             password_checks: std::thread::available_parallelism().map_or(2, |n| 2 * n.get()),
             password_check_wait: Duration::from_secs(2),
+            dataset_limits: ReaderLimits::default(),
         }
     }
 
@@ -145,6 +149,15 @@ impl Settings {
         }
         if let Some(n) = env_number::<usize>("UNIRLHF_PASSWORD_CHECKS") {
             s.password_checks = n.max(1);
+        }
+        if let Some(b) = env_number::<u64>("UNIRLHF_DATASET_MAX_ARRAY_BYTES") {
+            s.dataset_limits.max_array_bytes = b;
+        }
+        if let Some(b) = env_number::<u64>("UNIRLHF_DATASET_READER_MEMORY_BYTES") {
+            s.dataset_limits.memory_bytes = (b > 0).then_some(b);
+        }
+        if let Some(secs) = env_number::<u64>("UNIRLHF_DATASET_READER_SECS") {
+            s.dataset_limits.timeout = Duration::from_secs(secs.max(1));
         }
         if let Ok(v) = std::env::var("UNIRLHF_TRAINING_DEVICE") {
             s.training_device = parse_training_device(&v)?;
