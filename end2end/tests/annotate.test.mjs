@@ -5,7 +5,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
 import path from 'node:path';
-import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD } from './server.mjs';
+import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD, painted } from './server.mjs';
 
 const artifacts = path.join(repo, 'end2end', 'artifacts');
 mkdirSync(artifacts, { recursive: true });
@@ -98,7 +98,9 @@ test('an annotator labels comparative queries by key, swipe, button and touch', 
   // The instructions arrive as HTML the server rendered from the project's Markdown.
   assert.equal((await page.textContent('.instructions h1, .instructions h2, details h1, details h2')).trim(), 'Task: reach the goal');
   assert.equal(await page.locator('details strong', { hasText: 'dot' }).count() >= 1, true);
-  await page.waitForTimeout(600); // let the players run a little for the screenshot
+  // Let the players run a little for the screenshot: past their first frame.
+  await page.waitForFunction(() => [...document.querySelectorAll('#frame-label')].some((e) => !e.textContent.trim().startsWith('1 /')));
+  await painted(page);
   await page.screenshot({ path: path.join(artifacts, '02-annotate.png'), fullPage: true });
 
   // 1. Keyboard: left is better.

@@ -7,7 +7,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
 import path from 'node:path';
-import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD, logIn } from './server.mjs';
+import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD, logIn, painted } from './server.mjs';
 
 const artifacts = path.join(repo, 'end2end', 'artifacts');
 mkdirSync(artifacts, { recursive: true });
@@ -102,7 +102,7 @@ test('an annotator sets attributes by drag, touch, keys and button', async () =>
   assert.equal(await page.locator('#submit-attrs').isDisabled(), true);
   await page.keyboard.press('Control+Shift+z');
   assert.equal(await page.locator('#attr-2-equal.chosen').count(), 1);
-  await page.waitForTimeout(300);
+  await painted(page);
   await page.screenshot({ path: path.join(artifacts, '40-attribute.png'), fullPage: true });
   // Change directness with its button: right.
   await page.click('#attr-1-right');

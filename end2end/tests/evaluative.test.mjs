@@ -5,7 +5,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
 import path from 'node:path';
-import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD, logIn } from './server.mjs';
+import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD, logIn, painted } from './server.mjs';
 
 const artifacts = path.join(repo, 'end2end', 'artifacts');
 mkdirSync(artifacts, { recursive: true });
@@ -74,7 +74,7 @@ test('an annotator rates single segments by key and by button', async () => {
   assert.equal(await page.locator('.player').count(), 1);
   const names = await page.locator('.rating .choice-text').allTextContents();
   assert.deepEqual(names, ['bad', 'average', 'good']);
-  await page.waitForTimeout(500);
+  await painted(page);
   await page.screenshot({ path: path.join(artifacts, '20-evaluative.png'), fullPage: true });
 
   const expected = new Map();
@@ -83,14 +83,19 @@ test('an annotator rates single segments by key and by button', async () => {
     (after) => performance.getEntriesByType('resource').some((e) => e.name.includes(`/next?after=${after}`)),
     q,
   );
-  await page.waitForTimeout(300);
+  // ...and its segments have arrived.
+  await page.waitForFunction(
+    (cur) => performance.getEntriesByType('resource').some((e) => /\/queries\/\d+\/segments/.test(e.name) && !e.name.includes(`/queries/${cur}/`)),
+    q,
+  );
   const before = calls.length;
   await page.keyboard.press('3'); // good
   expected.set(q, 2);
   const first = q;
   q = await readyQuery(page, q);
   // It is shown without asking the server for it again: the only /next after the label is the
-  // prefetch of the query after the new one.
+  // prefetch of the query after the new one. (A window for requests that must NOT come: no
+  // condition can say they never will.)
   await page.waitForTimeout(300);
   const later = calls.slice(before);
   assert.equal(later[0], `POST /api/v1/queries/${first}/labels`, later.join('\n'));

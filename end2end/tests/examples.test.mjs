@@ -6,7 +6,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
 import path from 'node:path';
-import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD, logIn } from './server.mjs';
+import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD, logIn, painted } from './server.mjs';
 
 const artifacts = path.join(repo, 'end2end', 'artifacts');
 mkdirSync(artifacts, { recursive: true });
@@ -64,7 +64,7 @@ test('an annotator replays expert examples, then labels', async () => {
   await page.click('#example-1');
   await page.waitForFunction((id) => Number(document.querySelector('#example-view')?.dataset.exampleQuery) === id, exampleIds[1]);
   assert.equal((await page.textContent('#example-answer')).trim(), 'Equal');
-  await page.waitForTimeout(300);
+  await painted(page);
   await page.screenshot({ path: path.join(artifacts, '80-examples.png'), fullPage: true });
 
   // The task's keys still act on the task: a label for the queue's query.

@@ -6,7 +6,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
 import path from 'node:path';
-import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD, logIn } from './server.mjs';
+import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD, logIn, painted } from './server.mjs';
 
 const artifacts = path.join(repo, 'end2end', 'artifacts');
 mkdirSync(artifacts, { recursive: true });
@@ -62,7 +62,7 @@ test('an annotator captures, jumps to, removes and submits key points', async ()
   await page.keyboard.press('K');
   await page.waitForFunction(() => document.querySelectorAll('.key-chip').length === 3);
   assert.deepEqual(await page.locator('.key-marker').evaluateAll((els) => els.map((e) => Number(e.dataset.step))), [3, 10, 17]);
-  await page.waitForTimeout(300);
+  await painted(page);
   await page.screenshot({ path: path.join(artifacts, '30-keypoint.png'), fullPage: true });
 
   // Jump back to 10 through its thumbnail, and remove it there with Delete; remove 3 with ×.

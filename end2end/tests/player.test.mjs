@@ -10,7 +10,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
 import path from 'node:path';
-import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD, logIn, uploadDataset } from './server.mjs';
+import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD, logIn, uploadDataset, painted, textIs } from './server.mjs';
 
 const artifacts = path.join(repo, 'end2end', 'artifacts');
 mkdirSync(artifacts, { recursive: true });
@@ -119,13 +119,13 @@ for (const [name, extraArgs, allowed] of [
         el.value = '0';
         el.dispatchEvent(new Event('input', { bubbles: true }));
       });
-      await page.waitForTimeout(150);
-      assert.equal((await page.textContent('#frame-label')).trim(), '1 / 40');
+      await textIs(page, '#frame-label', '1 / 40');
+      await painted(page);
       const shot = () => page.locator('.player[data-side="left"] .player-stage').screenshot();
       const before = await shot();
       for (let i = 0; i < 10; i++) await page.click('#step-forward');
-      await page.waitForTimeout(150);
-      assert.equal((await page.textContent('#frame-label')).trim(), '11 / 40');
+      await textIs(page, '#frame-label', '11 / 40');
+      await painted(page);
       const after = await shot();
       assert.notDeepEqual(before, after, 'stepping must change the picture');
 

@@ -116,3 +116,17 @@ export async function waitForQuery(page, previous) {
   }, previous ?? null, { timeout: 20_000 });
   return Number(await page.getAttribute('[data-query-id]', 'data-query-id'));
 }
+
+/// Waits until the page has painted `frames` more animation frames (players draw on those):
+/// what a screenshot needs, instead of a guessed pause.
+export async function painted(page, frames = 3) {
+  await page.evaluate((n) => new Promise((resolve) => {
+    const step = (left) => (left === 0 ? resolve() : requestAnimationFrame(() => step(left - 1)));
+    step(n);
+  }), frames);
+}
+
+/// Waits until the text of `selector` is `text`.
+export async function textIs(page, selector, text) {
+  await page.waitForFunction(([sel, t]) => document.querySelector(sel)?.textContent.trim() === t, [selector, text]);
+}

@@ -6,7 +6,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
 import path from 'node:path';
-import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD, logIn, uploadDataset } from './server.mjs';
+import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD, logIn, uploadDataset, painted } from './server.mjs';
 
 const artifacts = path.join(repo, 'end2end', 'artifacts');
 mkdirSync(artifacts, { recursive: true });
@@ -117,7 +117,7 @@ test('an annotator draws, moves, resizes, deletes and submits boxes', async () =
   // Select the remaining box and make it a goal.
   await mouseDrag(page, [5, 6], [5, 6]);
   await page.selectOption('#box-class', 'goal');
-  await page.waitForTimeout(200);
+  await painted(page);
   await page.screenshot({ path: path.join(artifacts, '50-visual.png'), fullPage: true });
   await page.keyboard.press('Enter');
   await page.waitForFunction(

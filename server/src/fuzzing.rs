@@ -5,19 +5,22 @@
 
 use proptest::test_runner::{Config, RngSeed};
 
-/// `default` cases per property, kept small so the suite stays fast in debug builds;
-/// `PROPTEST_CASES=20000 cargo test -p server --lib fuzz` fuzzes longer.
+/// `default` cases per property, kept small so the suite stays fast in debug builds, drawn from
+/// a fixed seed so that CI runs the same inputs every time (a red build is reproducible, and
+/// never a new input's luck). A longer run on fresh inputs is one command:
+/// `PROPTEST_CASES=20000 PROPTEST_RNG_SEED=$RANDOM cargo test -p server --lib fuzz`
+/// (failures are written to `server/proptest-regressions/`; commit them).
 pub(crate) fn cases(default: u32) -> Config {
+    fixed_seed(default, 0x756e_6972_6c68_66)
+}
+
+/// Like [`cases`], with this property's own fixed `seed` unless `PROPTEST_RNG_SEED` is set:
+/// for inputs that a C library parses and might crash on.
+pub(crate) fn fixed_seed(default: u32, seed: u64) -> Config {
     let n = std::env::var("PROPTEST_CASES")
         .ok()
         .and_then(|v| v.parse().ok());
-    Config::with_cases(n.unwrap_or(default))
-}
-
-/// Like [`cases`], with the same inputs on every run (`seed`) unless `PROPTEST_RNG_SEED`
-/// is set: for inputs that a C library parses and might crash on.
-pub(crate) fn fixed_seed(default: u32, seed: u64) -> Config {
-    let mut config = cases(default);
+    let mut config = Config::with_cases(n.unwrap_or(default));
     if std::env::var_os("PROPTEST_RNG_SEED").is_none() {
         config.rng_seed = RngSeed::Fixed(seed);
     }

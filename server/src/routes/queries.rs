@@ -166,11 +166,12 @@ pub async fn get_expert_queue(
     path = "/queries/{id}",
     tag = "queries",
     summary = "A query",
-    description = "Members of the query's project and admins.",
+    description = "Admins, and members of the query's project it was handed to (by `next`) or \
+        that is an expert example. `index` (its position) only for admins.",
     params(("id" = i32, Path, description = "Query id")),
     responses(
         (status = 200, description = "The query", body = QueryInfo),
-        (status = 403, description = "Not a member of the query's project", body = app::wire::ErrorBody),
+        (status = 403, description = "Not a member of the query's project, or it was not handed to the caller", body = app::wire::ErrorBody),
         (status = 404, description = "No such query", body = app::wire::ErrorBody),
     ),
     security(("bearer" = []), ("session" = [])),
@@ -191,12 +192,13 @@ pub async fn get_query(
     path = "/queries/{id}/segments",
     tag = "queries",
     summary = "The step data of a query's segments",
-    description = "Members of the query's project and admins. One segment, or two for paired \
-        feedback; ground-truth rewards only for admins.",
+    description = "Admins, and members of the query's project it was handed to (by `next`) or \
+        that is an expert example. One segment, or two for paired feedback; ground-truth \
+        rewards only for admins.",
     params(("id" = i32, Path, description = "Query id")),
     responses(
         (status = 200, description = "The segments and how to draw them", body = QuerySegments),
-        (status = 403, description = "Not a member of the query's project", body = app::wire::ErrorBody),
+        (status = 403, description = "Not a member of the query's project, or it was not handed to the caller", body = app::wire::ErrorBody),
         (status = 404, description = "No such query", body = app::wire::ErrorBody),
     ),
     security(("bearer" = []), ("session" = [])),

@@ -47,7 +47,8 @@ async fn label_all(app: &TestApp, token: &str, project: i32, seed: u64) {
         count: 1,
         noise: 0.0,
         max_labels: Some(BUDGET as usize),
-        wait_seconds: 120,
+        // Generous: rounds train while the rest of the suite (both stores) shares the cores.
+        wait_seconds: 600,
         seed,
         token: token.to_owned(),
     })
@@ -85,7 +86,7 @@ async fn final_quality(app: &TestApp, project: i32, seed: i64) -> Quality {
         app,
         run["id"].as_i64().unwrap(),
         &["succeeded", "failed"],
-        Duration::from_secs(120),
+        Duration::from_secs(600),
     )
     .await;
     assert_eq!(done["status"], "succeeded", "{done}");
