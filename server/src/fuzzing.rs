@@ -11,7 +11,7 @@ use proptest::test_runner::{Config, RngSeed};
 /// `PROPTEST_CASES=20000 PROPTEST_RNG_SEED=$RANDOM cargo test -p server --lib fuzz`
 /// (failures are written to `server/proptest-regressions/`; commit them).
 pub(crate) fn cases(default: u32) -> Config {
-    fixed_seed(default, 0x756e_6972_6c68_66)
+    fixed_seed(default, 0x0075_6e69_726c_6866)
 }
 
 /// Like [`cases`], with this property's own fixed `seed` unless `PROPTEST_RNG_SEED` is set:

@@ -332,15 +332,7 @@ pub(crate) async fn attempt(
 
 /// Password hashes the server has verified (its `/metrics` counter).
 pub(crate) async fn password_checks(app: &TestApp) -> u64 {
-    let text = app
-        .admin
-        .get(app.at("/metrics"))
-        .send()
-        .await
-        .unwrap()
-        .text()
-        .await
-        .unwrap();
+    let text = get_text(&app.admin, app.at("/metrics")).await;
     text.lines()
         .find_map(|l| l.strip_prefix("unirlhf_password_checks_total "))
         .and_then(|v| v.trim().parse().ok())

@@ -262,15 +262,11 @@ async fn delete_needs_force_when_labels_would_go(backend: Backend) {
     }
     let (s, _) = get(&app.admin, app.at(&format!("/api/v1/datasets/{did}"))).await;
     assert_eq!(s, StatusCode::OK, "still there");
-    let text = app
-        .admin
-        .get(app.at(&format!("/api/v1/projects/{pid}/export?format=jsonl")))
-        .send()
-        .await
-        .unwrap()
-        .text()
-        .await
-        .unwrap();
+    let text = get_text(
+        &app.admin,
+        app.at(&format!("/api/v1/projects/{pid}/export?format=jsonl")),
+    )
+    .await;
     assert_eq!(text.lines().count(), 2, "both labels kept: {text}");
 
     assert_eq!(

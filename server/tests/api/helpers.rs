@@ -174,6 +174,11 @@ pub async fn get(c: &reqwest::Client, url: String) -> (StatusCode, Value) {
     (s, r.json().await.unwrap_or(Value::Null))
 }
 
+/// GET returning the body as text (exports, `/metrics`).
+pub async fn get_text(c: &reqwest::Client, url: String) -> String {
+    c.get(url).send().await.unwrap().text().await.unwrap()
+}
+
 /// POST JSON returning (status, JSON).
 pub async fn post(c: &reqwest::Client, url: String, body: Value) -> (StatusCode, Value) {
     let r = c.post(url).json(&body).send().await.unwrap();

@@ -345,15 +345,11 @@ async fn flagged_labels_do_not_stall(backend: Backend) {
         (r["qualified"].clone(), r["counted"].clone()),
         (json!(true), json!(true))
     );
-    let export = app
-        .admin
-        .get(app.at(&format!("/api/v1/projects/{pid}/export?format=jsonl")))
-        .send()
-        .await
-        .unwrap()
-        .text()
-        .await
-        .unwrap();
+    let export = get_text(
+        &app.admin,
+        app.at(&format!("/api/v1/projects/{pid}/export?format=jsonl")),
+    )
+    .await;
     assert!(!export.contains("\"cheat\""), "{export}");
     assert_eq!(export.lines().count(), ordinary + gold.len());
 }
