@@ -160,7 +160,8 @@ test('an admin creates and runs a project in the browser; an annotator follows i
   assert.equal(await ann.textContent('#instructions h1'), 'Rate the reach');
   assert.equal(await ann.locator('#instructions script').count(), 0);
   const q = await waitForQuery(ann);
-  assert.ok(![exampleQuery, g1, g3].includes(q), 'the first query is an ordinary one, never the example');
+  // Ordinary or gold (a new annotator meets gold early, at keyed positions), never the example.
+  assert.notEqual(q, exampleQuery, 'an example is never a query to label');
   await ann.click('#example-0');
   await ann.waitForSelector('#example-answer');
   assert.equal((await ann.textContent('#example-answer')).trim(), 'great');

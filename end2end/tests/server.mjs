@@ -19,6 +19,8 @@ export async function startServer() {
       DATABASE_URL: `sqlite://${path.join(dir, 'e2e.db')}?mode=rwc`,
       UNIRLHF_ADMIN_PASSWORD: ADMIN_PASSWORD,
       UNIRLHF_SITE_ROOT: path.join(repo, 'target', 'site'),
+      // Gold positions repeat from run to run (they are keyed draws).
+      UNIRLHF_GOLD_KEY: 'unirlhf-e2e',
       RUST_LOG: 'warn',
     },
     stdio: ['ignore', 'pipe', 'inherit'],

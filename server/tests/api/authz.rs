@@ -5,8 +5,9 @@
 //!
 //! Path parameters name objects of project P (its dataset, a query, a label of its member), so
 //! an annotator of another project must be refused, and so must a member taken off P, the
-//! token of a deactivated account, and a member paused by P's gold filter wherever the crowd
-//! rules apply. A refused caller gets 401 (anonymous) or 403, or 404 where the handler hides
+//! token of a deactivated account, a member only of an archived project on P's dataset, and a
+//! member under P's gold threshold (paused, or only flagged: the walk runs both ways) wherever
+//! the crowd rules apply. A refused caller gets 401 (anonymous) or 403, or 404 where the handler hides
 //! what is not the caller's (someone else's label); an allowed caller reaches the handler's
 //! work: a 2xx, or a 4xx other than 401/403 that the route documents for the body sent (bodies
 //! are often `{}`). Nobody gets a 5xx. It runs on SQLite and PostgreSQL; run with
@@ -32,12 +33,15 @@ enum Caller {
     MemberToken,
     /// An annotator who is a member of Q only (session cookie).
     Outsider,
-    /// A member of P paused by its gold filter (session cookie).
-    Paused,
+    /// A member of P under its gold filter's threshold (session cookie): paused in the walk
+    /// where P pauses, only flagged in the one where it does not.
+    Judged,
     /// An annotator who labelled in P, then was taken off it (session cookie).
     Removed,
     /// The API token of a member of P whose account was deactivated since.
     Deactivated,
+    /// A member only of an archived project on P's dataset (session cookie).
+    Archived,
     /// The admin's session cookie.
     Admin,
     /// The admin's API token.
@@ -46,14 +50,15 @@ enum Caller {
 
 use Caller::*;
 
-const CALLERS: [Caller; 9] = [
+const CALLERS: [Caller; 10] = [
     Anonymous,
     Member,
     MemberToken,
     Outsider,
-    Paused,
+    Judged,
     Removed,
     Deactivated,
+    Archived,
     Admin,
     AdminToken,
 ];
@@ -65,9 +70,10 @@ impl Caller {
             Member => "member",
             MemberToken => "m-token",
             Outsider => "other",
-            Paused => "paused",
+            Judged => "judged",
             Removed => "removed",
             Deactivated => "deact",
+            Archived => "archived",
             Admin => "admin",
             AdminToken => "a-token",
         }
@@ -78,7 +84,8 @@ impl Caller {
         match self {
             Member => Some(("member", "annotator-pw")),
             Outsider => Some(("outsider", "annotator-pw")),
-            Paused => Some(("paused", "annotator-pw")),
+            Judged => Some(("judged", "annotator-pw")),
+            Archived => Some(("archived", "annotator-pw")),
             Removed => Some(("removed", "annotator-pw")),
             Admin => Some(("admin", ADMIN_PASSWORD)),
             _ => None,
@@ -95,7 +102,7 @@ enum Who {
     User,
     /// Admins, and members of the project the ids belong to.
     Members,
-    /// Admins, and members the query was handed to (the member, not the paused annotator).
+    /// Admins, and members the query was handed to (the member, not the judged annotator).
     Seen,
     /// Only the member the query was handed to: labels and skips follow the crowd rules, which
     /// bind admins too (their answers go to gold and examples).
@@ -111,7 +118,7 @@ impl Who {
         match self {
             Who::Public => true,
             Who::User => !matches!(c, Anonymous | Deactivated),
-            Who::Members => matches!(c, Member | MemberToken | Paused | Admin | AdminToken),
+            Who::Members => matches!(c, Member | MemberToken | Judged | Admin | AdminToken),
             Who::Seen => matches!(c, Member | MemberToken | Admin | AdminToken),
             Who::Holder => matches!(c, Member | MemberToken),
             Who::Admins => matches!(c, Admin | AdminToken),
@@ -326,7 +333,8 @@ struct World {
     anonymous: reqwest::Client,
     member: reqwest::Client,
     outsider: reqwest::Client,
-    paused: reqwest::Client,
+    judged: reqwest::Client,
+    archived: reqwest::Client,
     removed: reqwest::Client,
     deactivated_token: String,
     /// No cookie store: for the bearer tokens.
@@ -383,7 +391,7 @@ fn write_npz(path: &std::path::Path) {
 }
 
 impl World {
-    async fn build(backend: Backend) -> World {
+    async fn build(backend: Backend, pause_below: bool) -> World {
         let app = spawn(backend).await;
         let npz = app.dir.path().join("small.npz");
         write_npz(&npz);
@@ -395,9 +403,9 @@ impl World {
             &app.admin,
             app.at("/api/v1/projects"),
             json!({"name": "P", "dataset_id": dataset, "segment_length": 10,
-                "num_queries": 40, "overlap": 3, "seed": 1,
+                "num_queries": 40, "overlap": 1, "seed": 1,
                 "quality": {"gold_rate": 0.3, "min_gold": 1, "accuracy_threshold": 0.7,
-                    "pause_below": true}}),
+                    "pause_below": pause_below}}),
             StatusCode::CREATED,
         )
         .await;
@@ -412,7 +420,9 @@ impl World {
             StatusCode::CREATED,
         )
         .await;
-        // Two gold queries, answered [1, 0] by the expert: the member agrees, the paused
+        // Overlap 1: the member's labelled queries are never handed to anyone else (the admin's
+        // own `next` in the walk included), so only the member holds them.
+        // Two gold queries, answered [1, 0] by the expert: the member agrees, the judged
         // annotator does not.
         let mut gold = Vec::new();
         let mut after = String::new();
@@ -437,25 +447,43 @@ impl World {
         let member = app.annotator("member", &[project]).await;
         let outsider = app.annotator("outsider", &[id(&q, "id")]).await;
         let member_id = id(&get(&member, app.at("/api/v1/me")).await.1, "id");
-        let paused = app.annotator("paused", &[project]).await;
-        let mut seen_by_paused = BTreeSet::new();
+        let judged = app.annotator("judged", &[project]).await;
+        let mut seen_by_judged = BTreeSet::new();
         for _ in 0..40 {
-            let (_, n) = get(&paused, app.at(&format!("/api/v1/projects/{project}/next"))).await;
+            let (_, n) = get(&judged, app.at(&format!("/api/v1/projects/{project}/next"))).await;
             if n["paused"] == true {
                 break;
             }
             let q = id(&n["query"], "id");
-            seen_by_paused.insert(q);
+            seen_by_judged.insert(q);
             ok(
-                &paused,
+                &judged,
                 app.at(&format!("/api/v1/queries/{q}/labels")),
                 json!({"label": [0, 1]}),
                 StatusCode::CREATED,
             )
             .await;
         }
-        let (_, n) = get(&paused, app.at(&format!("/api/v1/projects/{project}/next"))).await;
-        assert_eq!(n["paused"], true, "the gold filter paused them: {n}");
+        let (_, n) = get(&judged, app.at(&format!("/api/v1/projects/{project}/next"))).await;
+        // Paused, or flagged and out of gold: nothing left to do either way.
+        assert_eq!(n["paused"], true, "the gold filter stopped them: {n}");
+        // A member of an archived project on P's dataset only.
+        let a = ok(
+            &app.admin,
+            app.at("/api/v1/projects"),
+            json!({"name": "A", "dataset_id": dataset, "segment_length": 10, "num_queries": 3}),
+            StatusCode::CREATED,
+        )
+        .await;
+        let archived = app.annotator("archived", &[id(&a, "id")]).await;
+        let r = app
+            .admin
+            .patch(app.at(&format!("/api/v1/projects/{}", id(&a, "id"))))
+            .json(&json!({"archived": true}))
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(r.status(), StatusCode::OK);
         // Labelled in P, then taken off it.
         let removed = app.annotator("removed", &[project]).await;
         let (_, n) = get(
@@ -520,7 +548,8 @@ impl World {
             anonymous: client(),
             member,
             outsider,
-            paused,
+            judged,
+            archived,
             removed,
             deactivated_token,
             plain: reqwest::Client::new(),
@@ -537,12 +566,12 @@ impl World {
             serial: AtomicUsize::new(0),
         };
 
-        // The member labels a few queries: the first the paused annotator never saw is the
+        // The member labels a few queries: the first the judged annotator never saw is the
         // query and label the paths name, all of them train the reward model. Their labels
         // count once they met gold.
         for i in 0..40 {
             let (label, query) = world.member_label().await;
-            if world.query == 0 && !seen_by_paused.contains(&query) {
+            if world.query == 0 && !seen_by_judged.contains(&query) {
                 (world.label, world.query) = (label, query);
             }
             let app = &world.app;
@@ -561,7 +590,7 @@ impl World {
         }
         assert_ne!(
             world.query, 0,
-            "the member labelled only what the paused one saw"
+            "the member labelled only what the judged one saw"
         );
         let app = &world.app;
         let run = ok(
@@ -716,14 +745,15 @@ impl World {
         let throwaway;
         let (c, token) = match caller {
             Anonymous => (&self.anonymous, None),
-            Member | Outsider | Paused | Removed | Admin if r.ends_session => {
+            Member | Outsider | Judged | Removed | Archived | Admin if r.ends_session => {
                 let (name, pw) = caller.account().unwrap();
                 throwaway = login(&self.app.url, name, pw).await;
                 (&throwaway, None)
             }
             Member => (&self.member, None),
             Outsider => (&self.outsider, None),
-            Paused => (&self.paused, None),
+            Judged => (&self.judged, None),
+            Archived => (&self.archived, None),
             Removed => (&self.removed, None),
             Deactivated => (&self.plain, Some(&self.deactivated_token)),
             Admin => (&self.app.admin, None),
@@ -749,8 +779,16 @@ impl World {
 
 both_backends!(every_route_refuses_whom_it_should, walk);
 
+/// The walk where P pauses those under its threshold, then the one where it only flags them.
 async fn walk(backend: Backend) {
-    let world = World::build(backend).await;
+    for pause_below in [true, false] {
+        walk_once(backend, pause_below).await;
+    }
+}
+
+async fn walk_once(backend: Backend, pause_below: bool) {
+    println!("P pauses those under the threshold: {pause_below}");
+    let world = World::build(backend, pause_below).await;
     let app = &world.app;
     let table = table();
 
@@ -867,6 +905,11 @@ async fn walk(backend: Backend) {
     );
     let theirs = names(get(&world.outsider, app.at("/api/v1/projects")).await.1);
     assert_eq!(theirs, ["Q"]);
+    let archived = names(get(&world.archived, app.at("/api/v1/projects")).await.1);
+    assert!(
+        archived.is_empty(),
+        "an archived project is listed: {archived:?}"
+    );
 }
 
 /// Whether the OpenAPI document lists `status` among the route's answers.
