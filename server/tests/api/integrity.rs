@@ -185,7 +185,8 @@ both_backends!(
 /// A label after the lease ran out is kept for one more lease period (slow work is not lost),
 /// then refused.
 async fn lease_window(backend: Backend) {
-    let ttl = Duration::from_millis(600);
+    // Long enough that a loaded CI machine answers well inside each window.
+    let ttl = Duration::from_millis(1500);
     let app = spawn_with(backend, |s| s.lease_ttl = ttl).await;
     let pid = project(&app, "window", 6, json!({"gold_rate": 0.0})).await;
     let a = app.annotator("slow", &[pid]).await;
