@@ -6,7 +6,7 @@
 
 use std::collections::{HashMap, HashSet};
 
-use app::wire::{AnnotatorQuality, GoldItem, QualityReport};
+use app::wire::{AnnotatorQuality, GoldItem, QualityReport, QualitySettings};
 use sea_orm::{
     ActiveValue::Set, ColumnTrait, ConnectionTrait, DatabaseConnection, EntityTrait,
     PaginatorTrait, QueryFilter, QueryOrder, QuerySelect, Statement,
@@ -238,22 +238,31 @@ pub async fn records(
     Ok(out)
 }
 
+/// What judges `p`'s annotators (one, if given): the settings, the size of the gold set and
+/// their records (none to read without gold).
+async fn judging(
+    db: &impl ConnectionTrait,
+    p: &project::Model,
+    only_user: Option<i32>,
+) -> StoreResult<(QualitySettings, usize, HashMap<i32, Record>)> {
+    let gold_queries = count(db, p.id).await?;
+    let records = if gold_queries == 0 {
+        HashMap::new()
+    } else {
+        records(db, p, only_user).await?
+    };
+    Ok((projects::quality(p), gold_queries, records))
+}
+
 /// Where `user_id` stands on `p`'s gold set.
 pub async fn standing(
     db: &impl ConnectionTrait,
     p: &project::Model,
     user_id: i32,
 ) -> StoreResult<Standing> {
-    let gold_queries = count(db, p.id).await?;
-    let record = if gold_queries == 0 {
-        Record::default()
-    } else {
-        records(db, p, Some(user_id))
-            .await?
-            .remove(&user_id)
-            .unwrap_or_default()
-    };
-    Ok(Standing::of(record, &projects::quality(p), gold_queries))
+    let (settings, gold_queries, mut records) = judging(db, p, Some(user_id)).await?;
+    let record = records.remove(&user_id).unwrap_or_default();
+    Ok(Standing::of(record, &settings, gold_queries))
 }
 
 /// Brings `labels.counted` of the annotators' labels in `p` (one annotator, if given) in line
@@ -267,13 +276,7 @@ pub async fn refresh_counted(
     p: &project::Model,
     only_user: Option<i32>,
 ) -> StoreResult<bool> {
-    let settings = projects::quality(p);
-    let gold_queries = count(txn, p.id).await?;
-    let records = if gold_queries == 0 {
-        HashMap::new()
-    } else {
-        records(txn, p, only_user).await?
-    };
+    let (settings, gold_queries, records) = judging(txn, p, only_user).await?;
     let users: Vec<i32> = match only_user {
         Some(u) => vec![u],
         None => {

@@ -2,7 +2,7 @@
 //! annotator and query) return the stored label instead of adding one. Also the rows exports
 //! read and the JSONL import.
 
-use super::entities::{assignment, label, project, query, user};
+use super::entities::{label, project, query, user};
 use super::{StoreError, StoreResult, ph, queries};
 use crate::{now_ms, rfc3339};
 use app::wire::{FeedbackType, LabelInfo};
@@ -256,12 +256,7 @@ async fn check_handed_out(
     user_id: i32,
     now: i64,
 ) -> StoreResult<()> {
-    let a = assignment::Entity::find()
-        .filter(assignment::Column::QueryId.eq(q.id))
-        .filter(assignment::Column::UserId.eq(user_id))
-        .one(txn)
-        .await?;
-    let Some(a) = a else {
+    let Some(a) = queries::assignment_of(txn, q.id, user_id).await? else {
         return Err(StoreError::Forbidden(format!(
             "query {} was not handed to you: label the queries `next` gives you",
             q.id

@@ -510,19 +510,27 @@ pub async fn set_assignment(
     Ok(())
 }
 
-/// Whether query `query_id` was ever handed to `user_id` (leased, answered or skipped): what
-/// an annotator may look at.
+/// `user_id`'s assignment of query `query_id` (leased, answered or skipped), if it was ever
+/// handed to them.
+pub async fn assignment_of(
+    db: &impl ConnectionTrait,
+    query_id: i32,
+    user_id: i32,
+) -> StoreResult<Option<assignment::Model>> {
+    Ok(assignment::Entity::find()
+        .filter(assignment::Column::QueryId.eq(query_id))
+        .filter(assignment::Column::UserId.eq(user_id))
+        .one(db)
+        .await?)
+}
+
+/// Whether query `query_id` was ever handed to `user_id`: what an annotator may look at.
 pub async fn handed_to(
     db: &impl ConnectionTrait,
     query_id: i32,
     user_id: i32,
 ) -> StoreResult<bool> {
-    Ok(assignment::Entity::find()
-        .filter(assignment::Column::QueryId.eq(query_id))
-        .filter(assignment::Column::UserId.eq(user_id))
-        .one(db)
-        .await?
-        .is_some())
+    Ok(assignment_of(db, query_id, user_id).await?.is_some())
 }
 
 /// Marks the query skipped by the user; it will not be offered to them again. Only a query

@@ -436,14 +436,7 @@ impl World {
             gold.push(json!({"query_id": q, "label": [1, 0]}));
             after = format!("?after={q}");
         }
-        let r = app
-            .admin
-            .put(app.at(&format!("/api/v1/projects/{project}/gold")))
-            .json(&json!({ "gold": gold }))
-            .send()
-            .await
-            .unwrap();
-        assert_eq!(r.status(), StatusCode::OK);
+        app.put_gold(project, json!(gold)).await;
         let member = app.annotator("member", &[project]).await;
         let outsider = app.annotator("outsider", &[id(&q, "id")]).await;
         let member_id = id(&get(&member, app.at("/api/v1/me")).await.1, "id");

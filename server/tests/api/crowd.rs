@@ -308,14 +308,7 @@ async fn examples_then_the_filter_raise_agreement_with_experts_on(backend: Backe
         for q in first + 5..first + 15 {
             gold.push(json!({"query_id": q, "label": teacher(&app, q).await}));
         }
-        let r = app
-            .admin
-            .put(app.at(&format!("/api/v1/projects/{pid}/gold")))
-            .json(&json!({ "gold": gold }))
-            .send()
-            .await
-            .unwrap();
-        assert_eq!(r.status(), StatusCode::OK);
+        app.put_gold(pid, json!(gold)).await;
 
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
         for (name, guess, noise) in crowd {
@@ -700,14 +693,11 @@ async fn admin_pages_create_vet_and_chart_a_project_on(backend: Backend) {
         (StatusCode::CREATED, Some(1)),
         "{r}"
     );
-    let r = app
-        .admin
-        .put(app.at(&format!("/api/v1/projects/{pid}/gold")))
-        .json(&json!({"gold": [{"query_id": q0 + 1, "label": [[0, 1], [1, 0]]}]}))
-        .send()
-        .await
-        .unwrap();
-    assert_eq!(r.status(), StatusCode::OK);
+    app.put_gold(
+        pid,
+        json!([{"query_id": q0 + 1, "label": [[0, 1], [1, 0]]}]),
+    )
+    .await;
     let (_, n) = queue(None).await;
     assert_eq!(
         n["query"]["id"].as_i64(),

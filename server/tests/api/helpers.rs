@@ -153,6 +153,19 @@ impl TestApp {
         login(&self.url, name, "annotator-pw").await
     }
 
+    /// As the admin, sets project `pid`'s gold answers (`[{query_id, label}]`), which must be
+    /// stored.
+    pub async fn put_gold(&self, pid: i64, gold: Value) {
+        let r = self
+            .admin
+            .put(self.at(&format!("/api/v1/projects/{pid}/gold")))
+            .json(&json!({ "gold": gold }))
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(r.status(), StatusCode::OK);
+    }
+
     pub async fn demo_project(&self) -> Value {
         let projects: Value = self
             .admin

@@ -50,14 +50,7 @@ async fn make_gold(app: &TestApp, pid: i64, ids: &[i64]) {
         .iter()
         .map(|q| json!({"query_id": q, "label": GOOD}))
         .collect();
-    let r = app
-        .admin
-        .put(app.at(&format!("/api/v1/projects/{pid}/gold")))
-        .json(&json!({ "gold": gold }))
-        .send()
-        .await
-        .unwrap();
-    assert_eq!(r.status(), StatusCode::OK);
+    app.put_gold(pid, json!(gold)).await;
 }
 
 async fn next(app: &TestApp, c: &reqwest::Client, pid: i64) -> Value {
