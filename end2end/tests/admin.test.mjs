@@ -160,16 +160,21 @@ test('an admin creates and runs a project in the browser; an annotator follows i
   assert.equal(await ann.textContent('#instructions h1'), 'Rate the reach');
   assert.equal(await ann.locator('#instructions script').count(), 0);
   const q = await waitForQuery(ann);
+  // The annotator's numbers for queries are their own (admins see real ids).
+  const rater = await apiSession(server.url, 'rater', 'rater-password-1');
+  const shown = (await rater('GET', `/api/v1/projects/${pid}/examples`)).body;
+  assert.equal(shown.length, 1);
   // Ordinary or gold (a new annotator meets gold early, at keyed positions), never the example.
-  assert.notEqual(q, exampleQuery, 'an example is never a query to label');
+  assert.notEqual(q, shown[0].query.id, 'an example is never a query to label');
   await ann.click('#example-0');
   await ann.waitForSelector('#example-answer');
   assert.equal((await ann.textContent('#example-answer')).trim(), 'great');
   assert.equal(await ann.textContent('#example-view .example-analysis strong'), 'on');
   await ann.keyboard.press('3');
   await waitForQuery(ann, q);
-  const labels = (await admin('GET', `/api/v1/projects/${pid}/labels`)).body;
+  const labels = (await rater('GET', `/api/v1/projects/${pid}/labels`)).body;
   assert.deepEqual(labels.map((l) => [l.query_id, l.label, l.annotator]), [[q, 2, 'rater']]);
+  assert.equal((await admin('GET', `/api/v1/projects/${pid}/labels`)).body.length, 1);
 
   // The dashboard and the people page show the label.
   await page.goto(`${server.url}/projects/${pid}/people`);
@@ -189,7 +194,6 @@ test('an admin creates and runs a project in the browser; an annotator follows i
   await page.waitForSelector('#archive-project');
   await page.click('#archive-project');
   await page.waitForFunction(() => document.querySelector('#archive-project')?.textContent.trim() === 'Reopen');
-  const rater = await apiSession(server.url, 'rater', 'rater-password-1');
   assert.equal((await rater('GET', `/api/v1/projects/${pid}`)).status, 403);
   assert.deepEqual(errors, []);
 });

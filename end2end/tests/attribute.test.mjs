@@ -120,7 +120,9 @@ test('an annotator sets attributes by drag, touch, keys and button', async () =>
   assert.equal(await marker(page, 0), '1', 'a new query starts unset (marker in the middle)');
   assert.equal(await page.locator('#submit-attrs').isDisabled(), true);
 
-  const r = await admin('GET', `/api/v1/projects/${projectId}/labels`);
+  // The annotator's own list: it numbers queries as their page does (admins see real ids).
+  const judge = await apiSession(server.url, 'judge', 'judge-password');
+  const r = await judge('GET', `/api/v1/projects/${projectId}/labels`);
   assert.equal(r.status, 200);
   assert.equal(r.body.length, 1, JSON.stringify(r.body));
   assert.equal(r.body[0].query_id, q);

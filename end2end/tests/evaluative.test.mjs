@@ -112,7 +112,9 @@ test('an annotator rates single segments by key and by button', async () => {
   expected.set(q, 1);
   await readyQuery(page, q);
 
-  const r = await admin('GET', `/api/v1/projects/${projectId}/labels`);
+  // The annotator's own list: it numbers queries as their page does (admins see real ids).
+  const rater = await apiSession(server.url, 'rater', 'rater-password');
+  const r = await rater('GET', `/api/v1/projects/${projectId}/labels`);
   assert.equal(r.status, 200);
   assert.equal(r.body.length, 3, JSON.stringify(r.body));
   for (const l of r.body) {

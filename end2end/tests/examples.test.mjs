@@ -14,14 +14,15 @@ mkdirSync(artifacts, { recursive: true });
 let server;
 let context;
 let admin;
+// The examples as the annotator numbers them (admins see real ids).
 const exampleIds = [];
+let learner;
 
 before(async () => {
   server = await startServer();
   admin = await apiSession(server.url, 'admin', ADMIN_PASSWORD);
   const n = await admin('GET', '/api/v1/projects/1/next');
   const first = n.body.query.id;
-  exampleIds.push(first, first + 1);
   const put = await admin('PUT', '/api/v1/projects/1/examples', {
     examples: [
       { query_id: first, label: [1, 0], analysis: 'The **left** dot reaches its ring and stays there.' },
@@ -31,6 +32,11 @@ before(async () => {
   assert.equal(put.status, 200, JSON.stringify(put.body));
   const u = await admin('POST', '/api/v1/users', { name: 'learner', password: 'learner-password', role: 'annotator', projects: [1] });
   assert.equal(u.status, 201, JSON.stringify(u.body));
+  learner = await apiSession(server.url, 'learner', 'learner-password');
+  const listed = await learner('GET', '/api/v1/projects/1/examples');
+  assert.equal(listed.status, 200);
+  exampleIds.push(...listed.body.map((e) => e.query.id));
+  assert.equal(exampleIds.length, 2);
   context = await launchBrowser();
 });
 
@@ -70,7 +76,7 @@ test('an annotator replays expert examples, then labels', async () => {
   // The task's keys still act on the task: a label for the queue's query.
   await page.keyboard.press('ArrowLeft');
   await page.waitForFunction((prev) => Number(document.querySelector('[data-query-id]')?.dataset.queryId) !== prev, q);
-  const labels = await admin('GET', '/api/v1/projects/1/labels');
+  const labels = await learner('GET', '/api/v1/projects/1/labels');
   assert.deepEqual(labels.body.map((l) => [l.query_id, l.label]), [[q, [1, 0]]]);
   assert.deepEqual(errors, []);
 });

@@ -96,7 +96,9 @@ test('an annotator captures, jumps to, removes and submits key points', async ()
   );
   assert.equal(await page.locator('.key-chip').count(), 0, 'a new query starts with no key points');
 
-  const r = await admin('GET', `/api/v1/projects/${projectId}/labels`);
+  // The annotator's own list: it numbers queries as their page does (admins see real ids).
+  const me = await apiSession(server.url, 'marker', 'marker-password');
+  const r = await me('GET', `/api/v1/projects/${projectId}/labels`);
   assert.equal(r.status, 200);
   assert.equal(r.body.length, 1, JSON.stringify(r.body));
   assert.equal(r.body[0].query_id, q);

@@ -6,6 +6,7 @@
 pub mod aggregate;
 pub mod agreement;
 pub mod gold;
+pub mod handles;
 
 use std::collections::BTreeMap;
 

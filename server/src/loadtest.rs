@@ -112,7 +112,7 @@ pub async fn run(args: LoadArgs) -> anyhow::Result<LoadReport> {
     let mut clients = Vec::with_capacity(args.annotators);
     for i in 0..args.annotators {
         let name = format!("load-{project}-{run_tag:08x}-{i}");
-        let me = crate::simulate::fresh_annotator(&admin, &base, project, &name).await?;
+        let (me, _) = crate::simulate::fresh_annotator(&admin, &base, project, &name).await?;
         clients.push(me);
     }
 

@@ -79,6 +79,7 @@ fn api_parts(upload_limit: usize) -> (Router<AppState>, utoipa::openapi::OpenApi
         .routes(routes!(labels::import_labels))
         .routes(routes!(labels::export_labels))
         .routes(routes!(queries::get_query))
+        .routes(routes!(queries::get_user_query))
         .routes(routes!(queries::get_query_segments))
         .routes(routes!(labels::create_label))
         .routes(routes!(labels::delete_label))

@@ -200,9 +200,9 @@ pub(crate) async fn fresh_annotator(
     base: &str,
     project: i32,
     name: &str,
-) -> anyhow::Result<reqwest::Client> {
+) -> anyhow::Result<(reqwest::Client, i64)> {
     let password = format!("{:032x}", rand::thread_rng().r#gen::<u128>());
-    ok_json(
+    let created = ok_json(
         admin
             .post(format!("{base}/api/v1/users"))
             .json(
@@ -226,7 +226,10 @@ pub(crate) async fn fresh_annotator(
     )
     .await
     .with_context(|| format!("logging in as {name}"))?;
-    Ok(me)
+    let id = created["id"]
+        .as_i64()
+        .with_context(|| format!("the server gave {name} no id"))?;
+    Ok((me, id))
 }
 
 pub async fn run(args: SimulateArgs) -> anyhow::Result<SimulateReport> {
@@ -248,11 +251,11 @@ pub async fn run(args: SimulateArgs) -> anyhow::Result<SimulateReport> {
     let mut tasks = Vec::new();
     for i in 0..args.count {
         let name = format!("sim-{}-{run_tag:08x}-{i}", args.project);
-        let me = fresh_annotator(&admin, &base, args.project, &name).await?;
+        let (me, user_id) = fresh_annotator(&admin, &base, args.project, &name).await?;
         let (admin, base, args, teacher) =
             (admin.clone(), base.clone(), args.clone(), teacher.clone());
         tasks.push(tokio::spawn(async move {
-            annotate(admin, me, base, args, teacher, i, name).await
+            annotate(admin, (me, user_id), base, args, teacher, i, name).await
         }));
     }
     let mut report = SimulateReport {
@@ -276,7 +279,7 @@ pub async fn run(args: SimulateArgs) -> anyhow::Result<SimulateReport> {
 /// `wait_seconds`) or `max_labels` is reached. Returns (labels, flipped, errors).
 async fn annotate(
     admin: reqwest::Client,
-    me: reqwest::Client,
+    (me, user_id): (reqwest::Client, i64),
     base: String,
     args: SimulateArgs,
     teacher: Teacher,
@@ -313,10 +316,20 @@ async fn annotate(
             continue;
         };
         idle_since = None;
-        // The true rewards, which only an admin may read.
+        // The true rewards, which only an admin may read, of the query behind the
+        // annotator's own number for it.
+        let real: Value = ok_json(
+            admin
+                .get(format!("{base}/api/v1/users/{user_id}/queries/{q}"))
+                .send()
+                .await?,
+        )
+        .await
+        .with_context(|| format!("resolving query number {q}"))?;
+        let real = real["id"].as_i64().context("a query without an id")?;
         let segs: Value = ok_json(
             admin
-                .get(format!("{base}/api/v1/queries/{q}/segments"))
+                .get(format!("{base}/api/v1/queries/{real}/segments"))
                 .send()
                 .await?,
         )

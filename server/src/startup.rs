@@ -51,6 +51,10 @@ impl Application {
             store::bootstrap::ensure_demo(&db, settings.gold_key.as_deref()).await?;
         }
         startup.release().await?;
+        let handles = crate::crowd::handles::QueryHandles::from_hex(
+            &store::secrets::query_handles(&db).await?,
+        )
+        .context("the query-handle key in server_secrets")?;
         let hot = store::Hot::new(db.clone(), &settings.database_url)?;
         let leptos = LeptosOptions::builder()
             .output_name("unirlhf")
@@ -80,6 +84,7 @@ impl Application {
             login_throttle: Arc::default(),
             password_checks,
             models: Arc::default(),
+            handles: Arc::new(handles),
         };
         Ok(Application {
             listener,

@@ -37,6 +37,8 @@ pub struct AppState {
     pub models: Arc<
         std::sync::Mutex<std::collections::HashMap<i32, Arc<crate::reward::artifact::Artifact>>>,
     >,
+    /// The numbers annotators see for queries ([`crate::crowd::handles`]).
+    pub handles: Arc<crate::crowd::handles::QueryHandles>,
 }
 
 /// See [`AppState::open_from`].

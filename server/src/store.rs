@@ -15,6 +15,7 @@ pub mod proposals;
 pub mod queries;
 pub mod reward_models;
 pub mod rounds;
+pub mod secrets;
 pub mod timeline;
 pub mod users;
 

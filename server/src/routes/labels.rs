@@ -2,7 +2,7 @@
 
 use super::openapi::Stored;
 use super::projects::accessible;
-use super::queries::accessible_query;
+use super::queries::{accessible_query, wire_id};
 use super::{ApiJson, ApiPath, ApiQuery};
 use crate::auth::{Admin, CurrentUser};
 use crate::error::{ApiError, ApiResult};
@@ -96,7 +96,11 @@ pub async fn create_label(
     } else {
         StatusCode::OK
     };
-    Ok((status, Json(labels::info(&label, &user.name, created))))
+    let info = LabelInfo {
+        query_id: wire_id(&state, &user, label.query_id),
+        ..labels::info(&label, &user.name, created)
+    };
+    Ok((status, Json(info)))
 }
 
 /// A label that completes an active project's queries starts its next round. The label
@@ -348,7 +352,11 @@ pub async fn list_examples(
     ApiPath(id): ApiPath<i32>,
 ) -> ApiResult<Json<Vec<ExpertExample>>> {
     let p = accessible(&state, &user, id).await?;
-    Ok(Json(examples::list(&state.db, &p).await?))
+    let mut list = examples::list(&state.db, &p).await?;
+    for e in &mut list {
+        e.query.id = wire_id(&state, &user, e.query.id);
+    }
+    Ok(Json(list))
 }
 
 /// `GET /api/v1/projects/{id}/quality` (admin): each annotator's accuracy on gold against the
@@ -447,7 +455,10 @@ pub async fn list_labels(
     let rows = labels::rows(&state.db, p.id, only).await?;
     Ok(Json(
         rows.iter()
-            .map(|r| labels::info(&r.label, &r.annotator, false))
+            .map(|r| LabelInfo {
+                query_id: wire_id(&state, &user, r.label.query_id),
+                ..labels::info(&r.label, &r.annotator, false)
+            })
             .collect(),
     ))
 }

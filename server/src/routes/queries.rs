@@ -14,13 +14,51 @@ use axum::extract::State;
 use axum::http::StatusCode;
 use serde::Deserialize;
 
-/// The query and its project, if the caller may work on it.
+/// The number `user` sees for query `id` ([`crate::crowd::handles`]): the id itself for admins.
+pub(super) fn wire_id(state: &AppState, user: &CurrentUser, id: i32) -> i32 {
+    if user.is_admin() {
+        id
+    } else {
+        state.handles.seal(user.id, id)
+    }
+}
+
+/// The query behind a number `user` sent, if any.
+fn real_id(state: &AppState, user: &CurrentUser, wire: i32) -> Option<i32> {
+    if user.is_admin() {
+        Some(wire)
+    } else {
+        state.handles.open(user.id, wire)
+    }
+}
+
+/// The query as `user` sees it.
+pub(super) fn info_for(
+    state: &AppState,
+    user: &CurrentUser,
+    q: &query::Model,
+    p: &project::Model,
+) -> QueryInfo {
+    QueryInfo {
+        id: wire_id(state, user, q.id),
+        ..queries::info(q, p, user.is_admin())
+    }
+}
+
+/// The query behind the number `wire` the caller sent, and its project, if the caller may
+/// work on it. Errors name the number the caller sent, never the id behind it.
 pub(super) async fn accessible_query(
     state: &AppState,
     user: &CurrentUser,
-    id: i32,
+    wire: i32,
 ) -> ApiResult<(query::Model, project::Model)> {
-    let q = queries::by_id(&state.hot.reads(), id).await?;
+    let missing = || ApiError::NotFound(format!("no query {wire}"));
+    let id = real_id(state, user, wire).ok_or_else(missing)?;
+    let q = match queries::by_id(&state.hot.reads(), id).await {
+        Ok(q) => q,
+        Err(crate::store::StoreError::NotFound(_)) => return Err(missing()),
+        Err(e) => return Err(e.into()),
+    };
     let p = accessible(state, user, q.project_id).await?;
     Ok((q, p))
 }
@@ -92,7 +130,7 @@ pub async fn get_next_query(
             user.id,
             &standing,
             lease_ms,
-            params.after,
+            params.after.and_then(|a| real_id(&state, &user, a)),
             from,
         )
         .await?;
@@ -112,7 +150,7 @@ pub async fn get_next_query(
         online::settings(&p).is_some()
     };
     Ok(Json(NextQuery {
-        query: next.map(|q| queries::info(&q, &p, user.is_admin())),
+        query: next.map(|q| info_for(&state, &user, &q, &p)),
         progress,
         paused,
         more_coming,
@@ -182,7 +220,50 @@ pub async fn get_query(
     ApiPath(id): ApiPath<i32>,
 ) -> ApiResult<Json<QueryInfo>> {
     let (q, p) = visible_query(&state, &user, id).await?;
-    Ok(Json(queries::info(&q, &p, user.is_admin())))
+    Ok(Json(info_for(&state, &user, &q, &p)))
+}
+
+/// `GET /api/v1/users/{id}/queries/{number}` (admin): the query behind a number annotator `id`
+/// was given (annotators see opaque numbers, [`crate::crowd::handles`]), e.g. to look into an
+/// annotator's report about "query 1441606197", or for a simulated annotator's teacher.
+#[utoipa::path(
+    get,
+    path = "/users/{id}/queries/{number}",
+    tag = "queries",
+    summary = "The query behind an annotator's query number",
+    description = "Admin only. Annotators see each query under a number of their own; this \
+        gives the query (with its real id) behind the number user `id` was shown.",
+    params(("id" = i32, Path, description = "User id"),
+        ("number" = i32, Path, description = "The query number that user was given")),
+    responses(
+        (status = 200, description = "The query", body = QueryInfo),
+        (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
+        (status = 404, description = "No such user, or no query behind that number", body = app::wire::ErrorBody),
+    ),
+    security(("bearer" = []), ("session" = [])),
+)]
+pub async fn get_user_query(
+    State(state): State<AppState>,
+    _admin: Admin,
+    ApiPath((user_id, number)): ApiPath<(i32, i32)>,
+) -> ApiResult<Json<QueryInfo>> {
+    let u = crate::store::users::by_id(&state.db, user_id)
+        .await?
+        .ok_or_else(|| ApiError::NotFound(format!("no user {user_id}")))?;
+    let missing = || ApiError::NotFound(format!("no query behind number {number} for {}", u.name));
+    let id = if u.role == app::wire::Role::Admin.as_str() {
+        Some(number)
+    } else {
+        state.handles.open(user_id, number)
+    }
+    .ok_or_else(missing)?;
+    let q = match queries::by_id(&state.db, id).await {
+        Ok(q) => q,
+        Err(crate::store::StoreError::NotFound(_)) => return Err(missing()),
+        Err(e) => return Err(e.into()),
+    };
+    let p = projects::by_id(&state.db, q.project_id).await?;
+    Ok(Json(queries::info(&q, &p, true)))
 }
 
 /// `GET /api/v1/queries/{id}/segments`: the segments' step data (one or two), ready for the
@@ -225,7 +306,7 @@ pub async fn get_query_segments(
         ));
     }
     Ok(Json(QuerySegments {
-        query_id: q.id,
+        query_id: wire_id(&state, &user, q.id),
         render: datasets::render_hint(&d),
         segments,
     }))

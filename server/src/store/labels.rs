@@ -257,21 +257,19 @@ async fn check_handed_out(
     now: i64,
 ) -> StoreResult<()> {
     let Some(a) = queries::assignment_of(txn, q.id, user_id).await? else {
-        return Err(StoreError::Forbidden(format!(
-            "query {} was not handed to you: label the queries `next` gives you",
-            q.id
-        )));
+        // The messages never name the id: an annotator knows the query by its handle.
+        return Err(StoreError::Forbidden(
+            "this query was not handed to you: label the queries `next` gives you".into(),
+        ));
     };
     match a.status.as_str() {
-        queries::SKIPPED => Err(StoreError::Conflict(format!(
-            "you skipped query {}: skipped queries cannot be labelled",
-            q.id
-        ))),
+        queries::SKIPPED => Err(StoreError::Conflict(
+            "you skipped this query: skipped queries cannot be labelled".into(),
+        )),
         queries::LEASED if now > a.expires_at.saturating_add(a.expires_at - a.leased_at) => {
-            Err(StoreError::Conflict(format!(
-                "your lease on query {} ran out long ago: ask for your next query",
-                q.id
-            )))
+            Err(StoreError::Conflict(
+                "your lease on this query ran out long ago: ask for your next query".into(),
+            ))
         }
         _ => Ok(()),
     }

@@ -546,10 +546,9 @@ pub async fn skip(
     let txn = super::begin_write(db).await?;
     super::lock_project(&txn, q.project_id).await?;
     if !handed_to(&txn, q.id, user_id).await? {
-        return Err(StoreError::Forbidden(format!(
-            "query {} was not handed to you: skip the queries `next` gives you",
-            q.id
-        )));
+        return Err(StoreError::Forbidden(
+            "this query was not handed to you: skip the queries `next` gives you".into(),
+        ));
     }
     // A skip must not turn an answered query into a skipped one (the label would stay, but
     // the assignment would no longer say so).
@@ -559,10 +558,9 @@ pub async fn skip(
         .one(&txn)
         .await?;
     if answered.is_some() {
-        return Err(StoreError::Conflict(format!(
-            "you have already labelled query {}; withdraw the label instead",
-            q.id
-        )));
+        return Err(StoreError::Conflict(
+            "you have already labelled this query; withdraw the label instead".into(),
+        ));
     }
     set_assignment(&txn, q.id, user_id, SKIPPED, now, now).await?;
     let changed = super::gold::is_gold(&txn, q.id).await?

@@ -82,10 +82,12 @@ async fn roles_and_projects_are_enforced() {
     let (s, list) = get(&outsider, app.at("/api/v1/projects")).await;
     assert_eq!(s, StatusCode::OK);
     assert_eq!(list.as_array().unwrap().len(), 0);
+    // Query 1 under the number the outsider would be given for it.
+    let q1 = app.handle_for(&outsider, 1).await;
     for path in [
         format!("/api/v1/projects/{pid}"),
         format!("/api/v1/projects/{pid}/next"),
-        "/api/v1/queries/1/segments".into(),
+        format!("/api/v1/queries/{q1}/segments"),
         "/api/v1/datasets/1/segments?start=0&length=5".into(),
     ] {
         let (s, _) = get(&outsider, app.at(&path)).await;
@@ -93,7 +95,7 @@ async fn roles_and_projects_are_enforced() {
     }
     let (s, _) = post(
         &outsider,
-        app.at("/api/v1/queries/1/labels"),
+        app.at(&format!("/api/v1/queries/{q1}/labels")),
         json!({"label": [1, 0]}),
     )
     .await;
@@ -106,9 +108,11 @@ async fn roles_and_projects_are_enforced() {
     let (s, seg) = get(&member, app.at(&format!("/api/v1/queries/{qid}/segments"))).await;
     assert_eq!(s, StatusCode::OK);
     assert!(seg["segments"][0]["rewards"].is_null());
+    // The admin knows it by its real id.
+    let real = app.real_id(&member, qid).await;
     let (_, seg) = get(
         &app.admin,
-        app.at(&format!("/api/v1/queries/{qid}/segments")),
+        app.at(&format!("/api/v1/queries/{real}/segments")),
     )
     .await;
     assert_eq!(f32s(&seg["segments"][0]["rewards"]).len(), 50);
@@ -124,7 +128,7 @@ async fn roles_and_projects_are_enforced() {
     let carol = app.annotator("carol", &[pid]).await;
     let (_, next) = get(&carol, app.at(&format!("/api/v1/projects/{pid}/next"))).await;
     let q2 = next["query"]["id"].as_i64().unwrap();
-    assert_ne!(q2, qid);
+    assert_ne!(app.real_id(&carol, q2).await, real);
     post(
         &carol,
         app.at(&format!("/api/v1/queries/{q2}/labels")),

@@ -158,6 +158,8 @@ enum Id {
     Project,
     /// A query of P the member has labelled.
     Query,
+    /// The member's number for that query, whoever calls.
+    MemberQueryNumber,
     /// The member's label on that query.
     Label,
     /// The member's account.
@@ -287,6 +289,8 @@ fn table() -> Vec<Route> {
         // The annotator's queue and labels.
         route("get", "/api/v1/projects/{id}/next", Members),
         route("get", "/api/v1/queries/{id}", Seen),
+        route("get", "/api/v1/users/{id}/queries/{number}", Admins)
+            .param("number", Id::MemberQueryNumber),
         route("get", "/api/v1/queries/{id}/segments", Seen),
         route("post", "/api/v1/queries/{id}/labels", Holder).json(json!({"label": [1, 0]})),
         route("post", "/api/v1/queries/{id}/skip", Holder),
@@ -342,6 +346,9 @@ struct World {
     member_token: String,
     admin_token: String,
     member_id: i64,
+    /// The account behind each annotator caller: they know queries by their own numbers
+    /// (`crowd::handles`), admins by the real ids.
+    accounts: Vec<(Caller, i64)>,
     dataset: i64,
     project: i64,
     query: i64,
@@ -439,8 +446,10 @@ impl World {
         app.put_gold(project, json!(gold)).await;
         let member = app.annotator("member", &[project]).await;
         let outsider = app.annotator("outsider", &[id(&q, "id")]).await;
+        let outsider_id = i64::from(app.user_id(&outsider).await);
         let member_id = id(&get(&member, app.at("/api/v1/me")).await.1, "id");
         let judged = app.annotator("judged", &[project]).await;
+        let judged_id = app.user_id(&judged).await;
         let mut seen_by_judged = BTreeSet::new();
         for _ in 0..40 {
             let (_, n) = get(&judged, app.at(&format!("/api/v1/projects/{project}/next"))).await;
@@ -448,7 +457,7 @@ impl World {
                 break;
             }
             let q = id(&n["query"], "id");
-            seen_by_judged.insert(q);
+            seen_by_judged.insert(i64::from(app.handles.open(judged_id, q as i32).unwrap()));
             ok(
                 &judged,
                 app.at(&format!("/api/v1/queries/{q}/labels")),
@@ -469,6 +478,7 @@ impl World {
         )
         .await;
         let archived = app.annotator("archived", &[id(&a, "id")]).await;
+        let archived_id = i64::from(app.user_id(&archived).await);
         let r = app
             .admin
             .patch(app.at(&format!("/api/v1/projects/{}", id(&a, "id"))))
@@ -549,6 +559,15 @@ impl World {
             member_token,
             admin_token,
             member_id,
+            accounts: vec![
+                (Member, member_id),
+                (MemberToken, member_id),
+                (Outsider, outsider_id),
+                (Judged, i64::from(judged_id)),
+                (Archived, archived_id),
+                (Removed, removed_id),
+                (Deactivated, gone_id),
+            ],
             dataset,
             project,
             query: 0,
@@ -564,6 +583,13 @@ impl World {
         // count once they met gold.
         for i in 0..40 {
             let (label, query) = world.member_label().await;
+            let query = i64::from(
+                world
+                    .app
+                    .handles
+                    .open(member_id as i32, query as i32)
+                    .unwrap(),
+            );
             if world.query == 0 && !seen_by_judged.contains(&query) {
                 (world.label, world.query) = (label, query);
             }
@@ -650,13 +676,24 @@ impl World {
         (id(&label, "id"), query)
     }
 
-    async fn resolve(&self, what: Id) -> i64 {
+    async fn resolve(&self, what: Id, caller: Caller) -> i64 {
         let app = &self.app;
         let n = self.serial.fetch_add(1, Ordering::Relaxed);
         match what {
             Id::Dataset => self.dataset,
             Id::Project => self.project,
-            Id::Query => self.query,
+            // The caller's own number for the query (the real id for admins and strangers).
+            Id::Query => match self.accounts.iter().find(|(c, _)| *c == caller) {
+                Some((_, user)) => {
+                    i64::from(self.app.handles.seal(*user as i32, self.query as i32))
+                }
+                None => self.query,
+            },
+            Id::MemberQueryNumber => i64::from(
+                self.app
+                    .handles
+                    .seal(self.member_id as i32, self.query as i32),
+            ),
             Id::Label => self.label,
             Id::User => self.member_id,
             Id::RewardModel => self.reward_model,
@@ -708,7 +745,7 @@ impl World {
     }
 
     /// The route's URL with its parameters filled in (fresh objects made now).
-    async fn url(&self, r: &Route) -> String {
+    async fn url(&self, r: &Route, caller: Caller) -> String {
         let mut path = r.path.to_owned();
         while let Some(open) = path.find('{') {
             let close = open + path[open..].find('}').expect("a closing brace");
@@ -722,7 +759,7 @@ impl World {
                     assert_eq!(name, "id", "{}: say what `{{{name}}}` names", r.path);
                     default_id(r.path)
                 });
-            let value = self.resolve(what).await.to_string();
+            let value = self.resolve(what, caller).await.to_string();
             path.replace_range(open..=close, &value);
         }
         if !r.query.is_empty() {
@@ -734,7 +771,7 @@ impl World {
     /// Sends the route's request as `caller`. Browser-like callers send their own origin, so
     /// cookie writes pass the CSRF check and it is the authorization that is tested.
     async fn call(&self, r: &Route, caller: Caller) -> (StatusCode, String) {
-        let url = self.url(r).await;
+        let url = self.url(r, caller).await;
         let throwaway;
         let (c, token) = match caller {
             Anonymous => (&self.anonymous, None),

@@ -128,8 +128,9 @@ async fn gold_filter_flags_careless_annotators_and_cleans_the_export_on(backend:
             let Some(q) = n["query"]["id"].as_i64() else {
                 break;
             };
-            *gold_seen.entry(name.clone()).or_default() += usize::from(gold_ids.contains(&q));
-            let truth = teacher(&app, q).await;
+            let real = app.real_id(&c, q).await;
+            *gold_seen.entry(name.clone()).or_default() += usize::from(gold_ids.contains(&real));
+            let truth = teacher(&app, real).await;
             let answer = if rng.gen_bool(*noise) {
                 flip(&truth)
             } else {
@@ -426,7 +427,11 @@ async fn expert_examples_are_shown_and_kept_out_of_queues_on(backend: Backend) {
     assert_eq!(s, StatusCode::OK);
     let list = list.as_array().unwrap();
     assert_eq!(list.len(), 2);
-    assert_eq!(list[0]["query"]["id"], first);
+    assert_eq!(
+        app.real_id(&a, list[0]["query"]["id"].as_i64().unwrap())
+            .await,
+        first
+    );
     assert_eq!(list[0]["label"], json!([1.0, 0.0]));
     let html = list[0]["analysis_html"].as_str().unwrap();
     assert!(
@@ -439,7 +444,7 @@ async fn expert_examples_are_shown_and_kept_out_of_queues_on(backend: Backend) {
         let Some(q) = n["query"]["id"].as_i64() else {
             break;
         };
-        seen.push(q);
+        seen.push(app.real_id(&a, q).await);
         let (s, _) = post(
             &a,
             app.at(&format!("/api/v1/queries/{q}/labels")),

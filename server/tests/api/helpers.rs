@@ -21,6 +21,8 @@ pub struct TestApp {
     /// Logged in as the admin.
     pub admin: reqwest::Client,
     pub dir: tempfile::TempDir,
+    /// The server's query numbering for annotators (`crowd::handles`).
+    pub handles: std::sync::Arc<server::crowd::handles::QueryHandles>,
 }
 
 /// A database URL for a fresh database. A PostgreSQL test without a server FAILS (never passes
@@ -85,6 +87,7 @@ pub async fn spawn_with(backend: Backend, tweak: impl FnOnce(&mut Settings)) -> 
     tweak(&mut settings);
     let app = Application::build(settings).await.expect("build app");
     let url = format!("http://{}", app.addr());
+    let handles = app.state().handles.clone();
     tokio::spawn(app.run_until_stopped());
     let admin = login(&url, "admin", ADMIN_PASSWORD).await;
     TestApp {
@@ -92,6 +95,7 @@ pub async fn spawn_with(backend: Backend, tweak: impl FnOnce(&mut Settings)) -> 
         db_url,
         admin,
         dir,
+        handles,
     }
 }
 
@@ -164,6 +168,25 @@ impl TestApp {
             .await
             .unwrap();
         assert_eq!(r.status(), StatusCode::OK);
+    }
+
+    /// The id of the account `c` is logged in as.
+    pub async fn user_id(&self, c: &reqwest::Client) -> i32 {
+        let (s, me) = get(c, self.at("/api/v1/me")).await;
+        assert_eq!(s, StatusCode::OK, "{me}");
+        me["id"].as_i64().unwrap() as i32
+    }
+
+    /// The number annotator `c` would be given for query `id` (an admin's view: the real id).
+    pub async fn handle_for(&self, c: &reqwest::Client, id: i64) -> i64 {
+        let user = self.user_id(c).await;
+        i64::from(self.handles.seal(user, id as i32))
+    }
+
+    /// The query id behind the number `handle` annotator `c` was given.
+    pub async fn real_id(&self, c: &reqwest::Client, handle: i64) -> i64 {
+        let user = self.user_id(c).await;
+        i64::from(self.handles.open(user, handle as i32).unwrap())
     }
 
     pub async fn demo_project(&self) -> Value {

@@ -99,21 +99,24 @@ async fn labels_only_on_queries_handed_out(backend: Backend) {
     let a = app.annotator("ann-a", &[pid]).await;
     let b = app.annotator("ann-b", &[pid]).await;
 
-    // Never handed out: refused, with a clear error, and nothing stored.
-    let (s, e) = label(&app, &a, qs[5], GOOD).await;
+    // Never handed out: refused, with a clear error, and nothing stored. (An annotator knows
+    // queries only by the numbers they are given; the attacker here even knows the number
+    // they would be given.)
+    let unseen = app.handle_for(&a, qs[5]).await;
+    let (s, e) = label(&app, &a, unseen, GOOD).await;
     assert_eq!(s, StatusCode::FORBIDDEN, "{e}");
     assert!(
         e["error"].as_str().unwrap().contains("not handed to you"),
         "{e}"
     );
     for path in [
-        format!("/api/v1/queries/{}/segments", qs[5]),
-        format!("/api/v1/queries/{}", qs[5]),
+        format!("/api/v1/queries/{unseen}/segments"),
+        format!("/api/v1/queries/{unseen}"),
     ] {
         let (s, e) = get(&a, app.at(&path)).await;
         assert_eq!(s, StatusCode::FORBIDDEN, "{path}: {e}");
     }
-    assert_eq!(skip(&app, &a, qs[5]).await, StatusCode::FORBIDDEN);
+    assert_eq!(skip(&app, &a, unseen).await, StatusCode::FORBIDDEN);
     // Arbitrary dataset ranges are for admins.
     let (s, _) = get(&a, app.at("/api/v1/datasets/1/segments?start=0&length=10")).await;
     assert_eq!(s, StatusCode::FORBIDDEN);
@@ -128,9 +131,10 @@ async fn labels_only_on_queries_handed_out(backend: Backend) {
     let qa = next(&app, &a, pid).await["query"]["id"].as_i64().unwrap();
     let (s, segs) = get(&a, app.at(&format!("/api/v1/queries/{qa}/segments"))).await;
     assert_eq!(s, StatusCode::OK, "{segs}");
-    let (s, e) = label(&app, &b, qa, BAD).await;
+    let qa_for_b = app.handle_for(&b, app.real_id(&a, qa).await).await;
+    let (s, e) = label(&app, &b, qa_for_b, BAD).await;
     assert_eq!(s, StatusCode::FORBIDDEN, "{e}");
-    let (s, e) = get(&b, app.at(&format!("/api/v1/queries/{qa}/segments"))).await;
+    let (s, e) = get(&b, app.at(&format!("/api/v1/queries/{qa_for_b}/segments"))).await;
     assert_eq!(s, StatusCode::FORBIDDEN, "{e}");
     let (s, l) = label(&app, &a, qa, GOOD).await;
     assert_eq!(s, StatusCode::CREATED, "{l}");
@@ -145,15 +149,18 @@ async fn labels_only_on_queries_handed_out(backend: Backend) {
     assert_eq!(s, StatusCode::CONFLICT, "{e}");
 
     // Expert examples are shown to every member.
-    let example = qs[4];
     let r = app
         .admin
         .put(app.at(&format!("/api/v1/projects/{pid}/examples")))
-        .json(&json!({"examples": [{"query_id": example, "label": GOOD, "analysis": "left"}]}))
+        .json(&json!({"examples": [{"query_id": qs[4], "label": GOOD, "analysis": "left"}]}))
         .send()
         .await
         .unwrap();
     assert_eq!(r.status(), StatusCode::OK);
+    let (s, listed) = get(&b, app.at(&format!("/api/v1/projects/{pid}/examples"))).await;
+    assert_eq!(s, StatusCode::OK, "{listed}");
+    let example = listed[0]["query"]["id"].as_i64().unwrap();
+    assert_eq!(app.real_id(&b, example).await, qs[4]);
     let (s, _) = get(&b, app.at(&format!("/api/v1/queries/{example}/segments"))).await;
     assert_eq!(s, StatusCode::OK);
     let (s, _) = label(&app, &b, example, GOOD).await;
@@ -238,7 +245,8 @@ async fn gold_skips_are_misses(backend: Backend) {
         let Some(q) = n["query"]["id"].as_i64() else {
             break;
         };
-        if qs[..4].contains(&q) {
+        // The test knows what no annotator can: which number is gold.
+        if qs[..4].contains(&app.real_id(&a, q).await) {
             assert_eq!(skip(&app, &a, q).await, StatusCode::NO_CONTENT);
             skipped += 1;
         } else {
@@ -288,12 +296,13 @@ async fn flagged_labels_do_not_stall(backend: Backend) {
         let (s, e) = label(&app, &cheat, q, BAD).await;
         if s == StatusCode::FORBIDDEN {
             assert!(e["error"].as_str().unwrap().contains("threshold"), "{e}");
-            held_ordinary = Some(q);
+            held_ordinary = Some(app.real_id(&cheat, q).await);
             break;
         }
         assert_eq!(s, StatusCode::CREATED, "{e}");
         cheat_labels += 1;
         let r = quality_of(&app, pid, "cheat").await;
+        let q = app.real_id(&cheat, q).await;
         if !gold.contains(&q) {
             assert_eq!(r["counted"], false, "not qualified yet: {r}");
         }
@@ -317,6 +326,7 @@ async fn flagged_labels_do_not_stall(backend: Backend) {
         };
         let (s, l) = label(&app, &honest, q, GOOD).await;
         assert_eq!(s, StatusCode::CREATED, "{l}");
+        let q = app.real_id(&honest, q).await;
         if !gold.contains(&q) {
             answered.insert(q);
         }
@@ -350,4 +360,105 @@ async fn flagged_labels_do_not_stall(backend: Backend) {
 both_backends!(
     flagged_annotators_do_not_stall_the_project,
     flagged_labels_do_not_stall
+);
+
+/// The numbers annotators see for queries say nothing: not the order queries were made in (so
+/// gold made of early queries does not stand out among later ones), and not which query two
+/// annotators share (so colluders cannot find the gold everyone is given). Admins see ids.
+async fn query_numbers_are_opaque(backend: Backend) {
+    let app = spawn(backend).await;
+    let (s, p) = post(
+        &app.admin,
+        app.at("/api/v1/projects"),
+        json!({"name": "opaque", "dataset_id": 1, "segment_length": 10, "num_queries": 12,
+            "overlap": 2, "quality": {"gold_rate": 0.3, "min_gold": 1}}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED, "{p}");
+    let pid = p["id"].as_i64().unwrap();
+    let qs = first_queries(&app, pid, 12).await;
+    make_gold(&app, pid, &qs[..2]).await;
+    let a = app.annotator("pal-a", &[pid]).await;
+    let b = app.annotator("pal-b", &[pid]).await;
+    let mut seen = Vec::new();
+    for c in [&a, &b] {
+        let mut mine = std::collections::BTreeMap::new();
+        for _ in 0..30 {
+            let Some(q) = next(&app, c, pid).await["query"]["id"].as_i64() else {
+                break;
+            };
+            let real = app.real_id(c, q).await;
+            assert!(qs.contains(&real), "{q} opens to {real}");
+            mine.insert(real, q);
+            let (s, l) = label(&app, c, q, GOOD).await;
+            assert_eq!(s, StatusCode::CREATED, "{l}");
+            // What the annotator is told about their label uses their number too.
+            assert_eq!(l["query_id"], q, "{l}");
+            let (s, segs) = get(c, app.at(&format!("/api/v1/queries/{q}/segments"))).await;
+            assert_eq!(s, StatusCode::OK, "{segs}");
+            assert_eq!(segs["query_id"], q);
+        }
+        assert_eq!(
+            mine.len(),
+            qs.len(),
+            "everyone answers every query at overlap 2"
+        );
+        let handles: Vec<i64> = mine.values().copied().collect();
+        assert!(
+            handles.iter().zip(&qs).filter(|(h, id)| h == id).count() <= 1,
+            "numbers are not the ids: {handles:?} vs {qs:?}"
+        );
+        let rising = handles.windows(2).filter(|w| w[1] > w[0]).count();
+        assert!(
+            rising < handles.len() - 1,
+            "numbers follow the ids: {handles:?}"
+        );
+        let (_, own) = get(c, app.at(&format!("/api/v1/projects/{pid}/labels"))).await;
+        let mut listed: Vec<i64> = own
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|l| l["query_id"].as_i64().unwrap())
+            .collect();
+        listed.sort_unstable();
+        let mut expected = handles.clone();
+        expected.sort_unstable();
+        assert_eq!(
+            listed, expected,
+            "an annotator's own labels list their numbers"
+        );
+        seen.push(mine);
+    }
+    // The same query has different numbers for the two annotators.
+    for (real, qa) in &seen[0] {
+        assert_ne!(seen[1][real], *qa, "query {real}");
+    }
+    // Another annotator's number is nothing to this one, and real ids are no way in either.
+    let qa = seen[0][&qs[5]];
+    let (s, e) = get(&b, app.at(&format!("/api/v1/queries/{qa}"))).await;
+    assert!(
+        s == StatusCode::FORBIDDEN || s == StatusCode::NOT_FOUND,
+        "{s} {e}"
+    );
+    // The admin's view and the export use real ids.
+    let (_, all) = get(
+        &app.admin,
+        app.at(&format!("/api/v1/projects/{pid}/labels")),
+    )
+    .await;
+    let mut ids: Vec<i64> = all
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| l["query_id"].as_i64().unwrap())
+        .collect();
+    ids.sort_unstable();
+    ids.dedup();
+    let mut want = qs.clone();
+    want.sort_unstable();
+    assert_eq!(ids, want);
+}
+both_backends!(
+    annotators_see_opaque_query_numbers,
+    query_numbers_are_opaque
 );

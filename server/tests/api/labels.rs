@@ -355,7 +355,7 @@ async fn agreement_report_measures_annotators() {
         for (who, v) in people.iter().zip([ab, ab, c]) {
             let (_, n) = get(who, app.at(&format!("/api/v1/projects/{pid}/next"))).await;
             let q = n["query"]["id"].as_i64().unwrap();
-            shown.push(q);
+            shown.push(app.real_id(who, q).await);
             let (s, l) = post(
                 who,
                 app.at(&format!("/api/v1/queries/{q}/labels")),
@@ -458,6 +458,7 @@ async fn concurrent_annotators_never_push_a_query_past_its_overlap() {
     let mut workers = Vec::new();
     for i in 0..12 {
         let c = app.annotator(&format!("w{i}"), &[pid]).await;
+        let (handles, user) = (app.handles.clone(), app.user_id(&c).await);
         let base = app.at("");
         workers.push(tokio::spawn(async move {
             let mut done = Vec::new();
@@ -474,12 +475,12 @@ async fn concurrent_annotators_never_push_a_query_past_its_overlap() {
                 )
                 .await;
                 assert_eq!(s, StatusCode::CREATED, "{l}");
-                done.push(q);
+                done.push(handles.open(user, q as i32).unwrap());
             }
             done
         }));
     }
-    let mut per_query = std::collections::HashMap::<i64, usize>::new();
+    let mut per_query = std::collections::HashMap::<i32, usize>::new();
     for w in workers {
         let done = w.await.unwrap();
         let unique: std::collections::HashSet<_> = done.iter().collect();
@@ -522,13 +523,24 @@ async fn expired_leases_return_abandoned_queries() {
     // b's later lease lapses later: the server's fresh-lease frontier must still come back
     // for a's query when a's runs out.
     tokio::time::sleep_until(t0 + std::time::Duration::from_millis(700)).await;
-    assert_ne!(next(&b).await, q, "held by a");
+    let (ua, ub, uc) = (
+        app.user_id(&a).await,
+        app.user_id(&b).await,
+        app.user_id(&c).await,
+    );
+    let real = |user: i32, q: i64| app.handles.open(user, q as i32).unwrap();
+    assert_ne!(real(ub, next(&b).await), real(ua, q), "held by a");
     // Until a's lease has run out (1500 ms), and while b's still holds (1500 ms after 700).
     tokio::time::sleep_until(t0 + std::time::Duration::from_millis(1700)).await;
-    assert_eq!(next(&c).await, q, "a's lease ran out: the query is back");
+    let qc = next(&c).await;
+    assert_eq!(
+        real(uc, qc),
+        real(ua, q),
+        "a's lease ran out: the query is back"
+    );
     let (s, _) = post(
         &c,
-        app.at(&format!("/api/v1/queries/{q}/labels")),
+        app.at(&format!("/api/v1/queries/{qc}/labels")),
         serde_json::json!({"label": [1, 0]}),
     )
     .await;
