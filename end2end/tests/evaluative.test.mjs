@@ -5,7 +5,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
 import path from 'node:path';
-import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD, logIn, painted } from './server.mjs';
+import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD, logIn, painted, until } from './server.mjs';
 
 const artifacts = path.join(repo, 'end2end', 'artifacts');
 mkdirSync(artifacts, { recursive: true });
@@ -93,24 +93,32 @@ test('an annotator rates single segments by key and by button', async () => {
   expected.set(q, 2);
   const first = q;
   q = await readyQuery(page, q);
-  // It is shown without asking the server for it again: the only /next after the label is the
-  // prefetch of the query after the new one. (A window for requests that must NOT come: no
-  // condition can say they never will.)
-  await page.waitForTimeout(300);
-  const later = calls.slice(before);
-  assert.equal(later[0], `POST /api/v1/queries/${first}/labels`, later.join('\n'));
-  assert.deepEqual(later.filter((c) => c.includes('/next')), [`GET /api/v1/projects/${projectId}/next?after=${q}`], later.join('\n'));
+  // The prefetch of the query after the new one comes...
+  const prefetch = `GET /api/v1/projects/${projectId}/next?after=${q}`;
+  await until(() => calls.includes(prefetch), 'the prefetch after the new query');
   assert.ok(calls.includes(`GET /api/v1/queries/${q}/segments`), 'the new query\'s data came with the prefetch');
+  const second = q;
   await page.click('#rating-0'); // bad
   expected.set(q, 0);
   q = await readyQuery(page, q);
+  // ...and up to the next label it was the only /next: the new query was shown without asking
+  // the server for it again. (The next label fences the window, no pause is guessed.)
+  const fence = calls.indexOf(`POST /api/v1/queries/${second}/labels`, before);
+  assert.ok(fence > before, calls.slice(before).join('\n'));
+  const later = calls.slice(before, fence);
+  assert.equal(later[0], `POST /api/v1/queries/${first}/labels`, later.join('\n'));
+  assert.deepEqual(later.filter((c) => c.includes('/next')), [prefetch], later.join('\n'));
+  // Keys the type has no use for do nothing: the label after them is the one '2' gives, and it
+  // is the only one sent for this query (keys are handled in order, so a label from '4' or
+  // ArrowLeft would have come first).
+  const third = q;
+  const sent = calls.length;
   await page.keyboard.press('4'); // no fourth level: nothing happens
   await page.keyboard.press('ArrowLeft'); // comparative keys mean nothing here
-  await page.waitForTimeout(300);
-  assert.equal(Number(await page.getAttribute('[data-query-id]', 'data-query-id')), q);
   await page.keyboard.press('2'); // average
   expected.set(q, 1);
   await readyQuery(page, q);
+  assert.deepEqual(calls.slice(sent).filter((c) => c.startsWith('POST')), [`POST /api/v1/queries/${third}/labels`]);
 
   // The annotator's own list: it numbers queries as their page does (admins see real ids).
   const rater = await apiSession(server.url, 'rater', 'rater-password');

@@ -132,3 +132,13 @@ export async function painted(page, frames = 3) {
 export async function textIs(page, selector, text) {
   await page.waitForFunction(([sel, t]) => document.querySelector(sel)?.textContent.trim() === t, [selector, text]);
 }
+
+/// Waits until `condition()` (a test-side check, e.g. on recorded requests) holds, checking every
+/// 20 ms; fails after `timeout` ms naming `what`.
+export async function until(condition, what, timeout = 20_000) {
+  const deadline = Date.now() + timeout;
+  while (!condition()) {
+    if (Date.now() > deadline) throw new Error(`timed out waiting for ${what}`);
+    await new Promise((resolve) => setTimeout(resolve, 20));
+  }
+}

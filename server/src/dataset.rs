@@ -5,6 +5,7 @@ pub mod blocks;
 pub mod demo;
 pub mod import;
 pub mod isolated;
+pub mod qlearning;
 pub mod relabel;
 pub mod segment;
 pub mod source;
