@@ -23,13 +23,27 @@ pub(super) fn wire_id(state: &AppState, user: &CurrentUser, id: i32) -> i32 {
     }
 }
 
-/// The query behind a number `user` sent, if any.
-fn real_id(state: &AppState, user: &CurrentUser, wire: i32) -> Option<i32> {
-    if user.is_admin() {
+/// The query id behind a number account `user_id` was given, if any (admins see real ids).
+fn real_id(state: &AppState, user_id: i32, admin: bool, wire: i32) -> Option<i32> {
+    if admin {
         Some(wire)
     } else {
-        state.handles.open(user.id, wire)
+        state.handles.open(user_id, wire)
     }
+}
+
+/// The query behind number `wire` of account `user_id`; `missing` words the "not found".
+async fn query_behind(
+    state: &AppState,
+    user_id: i32,
+    admin: bool,
+    wire: i32,
+    missing: impl Fn() -> ApiError,
+) -> ApiResult<query::Model> {
+    let id = real_id(state, user_id, admin, wire).ok_or_else(&missing)?;
+    queries::find(&state.hot.reads(), id)
+        .await?
+        .ok_or_else(missing)
 }
 
 /// The query as `user` sees it.
@@ -52,13 +66,10 @@ pub(super) async fn accessible_query(
     user: &CurrentUser,
     wire: i32,
 ) -> ApiResult<(query::Model, project::Model)> {
-    let missing = || ApiError::NotFound(format!("no query {wire}"));
-    let id = real_id(state, user, wire).ok_or_else(missing)?;
-    let q = match queries::by_id(&state.hot.reads(), id).await {
-        Ok(q) => q,
-        Err(crate::store::StoreError::NotFound(_)) => return Err(missing()),
-        Err(e) => return Err(e.into()),
-    };
+    let q = query_behind(state, user.id, user.is_admin(), wire, || {
+        ApiError::NotFound(format!("no query {wire}"))
+    })
+    .await?;
     let p = accessible(state, user, q.project_id).await?;
     Ok((q, p))
 }
@@ -130,7 +141,9 @@ pub async fn get_next_query(
             user.id,
             &standing,
             lease_ms,
-            params.after.and_then(|a| real_id(&state, &user, a)),
+            params
+                .after
+                .and_then(|a| real_id(&state, user.id, user.is_admin(), a)),
             from,
         )
         .await?;
@@ -250,18 +263,11 @@ pub async fn get_user_query(
     let u = crate::store::users::by_id(&state.db, user_id)
         .await?
         .ok_or_else(|| ApiError::NotFound(format!("no user {user_id}")))?;
-    let missing = || ApiError::NotFound(format!("no query behind number {number} for {}", u.name));
-    let id = if u.role == app::wire::Role::Admin.as_str() {
-        Some(number)
-    } else {
-        state.handles.open(user_id, number)
-    }
-    .ok_or_else(missing)?;
-    let q = match queries::by_id(&state.db, id).await {
-        Ok(q) => q,
-        Err(crate::store::StoreError::NotFound(_)) => return Err(missing()),
-        Err(e) => return Err(e.into()),
-    };
+    let admin = app::wire::Role::parse(&u.role) == Some(app::wire::Role::Admin);
+    let q = query_behind(&state, user_id, admin, number, || {
+        ApiError::NotFound(format!("no query behind number {number} for {}", u.name))
+    })
+    .await?;
     let p = projects::by_id(&state.db, q.project_id).await?;
     Ok(Json(queries::info(&q, &p, true)))
 }

@@ -16,10 +16,14 @@ pub const LABELLED: &str = "labelled";
 pub const SKIPPED: &str = "skipped";
 
 pub async fn by_id(db: &impl ConnectionTrait, id: i32) -> StoreResult<query::Model> {
-    query::Entity::find_by_id(id)
-        .one(db)
+    find(db, id)
         .await?
         .ok_or_else(|| StoreError::NotFound(format!("no query {id}")))
+}
+
+/// The query, if there is one (for callers that word their own "not found").
+pub async fn find(db: &impl ConnectionTrait, id: i32) -> StoreResult<Option<query::Model>> {
+    Ok(query::Entity::find_by_id(id).one(db).await?)
 }
 
 /// The starts of the segments a query shows (one or two).
