@@ -18,6 +18,7 @@ mod m20261217_000009_label_counts;
 mod m20261218_000010_login_throttle;
 mod m20261218_000011_counted_labels;
 mod m20261218_000012_server_secrets;
+mod m20261218_000013_episode_timeouts;
 
 /// A foreign key `from_table.from_col -> to_table.id` that cascades deletes.
 pub(crate) fn fk(
@@ -51,6 +52,7 @@ impl MigratorTrait for Migrator {
             Box::new(m20261218_000010_login_throttle::Migration),
             Box::new(m20261218_000011_counted_labels::Migration),
             Box::new(m20261218_000012_server_secrets::Migration),
+            Box::new(m20261218_000013_episode_timeouts::Migration),
         ]
     }
 }

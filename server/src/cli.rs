@@ -269,17 +269,28 @@ async fn run(cli: Cli) -> anyhow::Result<()> {
                 }) => {
                     let p = find_project(&db, &project).await?;
                     let rows = store::gold::usable_rows(&db, &p).await?;
-                    let bytes = match format.as_str() {
-                        "jsonl" => crate::export::jsonl::write(&rows).into_bytes(),
+                    let (bytes, written) = match format.as_str() {
+                        "jsonl" => (crate::export::jsonl::write(&rows).into_bytes(), rows.len()),
                         "clean-offline-rlhf" => {
                             let d = store::datasets::by_id(&db, p.dataset_id).await?;
-                            crate::export::clean_offline::write_zip(
+                            let index = store::datasets::qindex(&db, &d).await?;
+                            let e = crate::export::clean_offline::write_zip(
                                 &rows,
                                 &d.domain,
                                 &d.env,
                                 p.segment_length,
                                 p.id,
-                            )?
+                                &index,
+                            )?;
+                            if e.left_out > 0 {
+                                eprintln!(
+                                    "left out {} labels: a segment holds a step that D4RL's \
+                                     qlearning_dataset drops (a timeout or the last step), so \
+                                     it has no position in that format (JSONL keeps them)",
+                                    e.left_out
+                                );
+                            }
+                            (e.zip, e.written)
                         }
                         other => {
                             anyhow::bail!("unknown format `{other}` (jsonl or clean-offline-rlhf)")
@@ -287,7 +298,7 @@ async fn run(cli: Cli) -> anyhow::Result<()> {
                     };
                     std::fs::write(&out, bytes)
                         .with_context(|| format!("cannot write {}", out.display()))?;
-                    println!("wrote {} labels to {}", rows.len(), out.display());
+                    println!("wrote {written} labels to {}", out.display());
                     Ok(())
                 }
                 Command::Serve { .. }

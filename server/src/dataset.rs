@@ -12,16 +12,31 @@ pub mod source;
 
 pub use source::{ImportError, Observations, RawDataset};
 
+/// One episode of a raw dataset, as [`split_episodes`] finds it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct EpisodeBounds {
+    pub start: usize,
+    pub length: usize,
+    /// Its last step has `terminals` set.
+    pub terminal: bool,
+    /// Its last step has `timeouts` set (D4RL's `qlearning_dataset` drops that step).
+    pub timeout: bool,
+}
+
 /// Where episodes end: at `terminals | timeouts`, and at the last step.
-/// Returns `(start, length, ended_by_terminal)` for each episode.
-pub fn split_episodes(raw: &RawDataset) -> Vec<(usize, usize, bool)> {
+pub fn split_episodes(raw: &RawDataset) -> Vec<EpisodeBounds> {
     let mut out = Vec::new();
     let mut start = 0;
     for i in 0..raw.num_steps {
-        let term = raw.terminals.get(i).copied().unwrap_or(false);
-        let tmo = raw.timeouts.get(i).copied().unwrap_or(false);
-        if term || tmo || i + 1 == raw.num_steps {
-            out.push((start, i + 1 - start, term));
+        let terminal = raw.terminals.get(i).copied().unwrap_or(false);
+        let timeout = raw.timeouts.get(i).copied().unwrap_or(false);
+        if terminal || timeout || i + 1 == raw.num_steps {
+            out.push(EpisodeBounds {
+                start,
+                length: i + 1 - start,
+                terminal,
+                timeout,
+            });
             start = i + 1;
         }
     }

@@ -13,7 +13,10 @@ pub struct EpisodeSpan {
 
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum SamplerError {
-    #[error("no episode has {0} steps or more: choose a shorter segment length")]
+    #[error(
+        "no episode has {0} steps or more (not counting a last step that ends in a timeout or \
+         ends the data: D4RL's qlearning_dataset drops those): choose a shorter segment length"
+    )]
     NoSegments(i64),
     #[error(
         "{requested} queries asked for, but only {available} distinct pairs of segments of length {length} exist"

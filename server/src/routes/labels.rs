@@ -20,7 +20,7 @@ use app::wire::{
 use axum::Json;
 use axum::extract::State;
 use axum::http::header::{CONTENT_DISPOSITION, CONTENT_TYPE};
-use axum::http::{HeaderMap, StatusCode};
+use axum::http::{HeaderMap, HeaderName, StatusCode};
 use axum::response::{IntoResponse, Response};
 use serde::Deserialize;
 
@@ -477,6 +477,9 @@ pub struct ExportParams {
     aggregate: Option<String>,
 }
 
+/// How many labels a Clean-Offline-RLHF export left out ([`clean_offline::Export::left_out`]).
+pub const LEFT_OUT_HEADER: &str = "x-unirlhf-left-out";
+
 fn jsonl_format() -> String {
     "jsonl".into()
 }
@@ -494,7 +497,8 @@ fn jsonl_format() -> String {
     params(("id" = i32, Path, description = "Project id"), ExportParams),
     responses(
         (status = 200, description = "The export, as an attachment",
-            headers(("content-disposition" = String, description = "`attachment; filename=...`")),
+            headers(("content-disposition" = String, description = "`attachment; filename=...`"),
+                ("x-unirlhf-left-out" = String, description = "`clean-offline-rlhf`: labels left out because a segment holds a step D4RL's `qlearning_dataset` drops (a timeout or the last step)")),
             content((String = "application/x-ndjson"), ("application/zip"))),
         (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
         (status = 404, description = "No such project", body = app::wire::ErrorBody),
@@ -548,8 +552,10 @@ pub async fn export_labels(
                 ));
             }
             let d = datasets::by_id(&state.db, p.dataset_id).await?;
-            let zip = clean_offline::write_zip(&rows, &d.domain, &d.env, p.segment_length, p.id)
-                .map_err(ApiError::Internal)?;
+            let index = datasets::qindex(&state.db, &d).await?;
+            let export =
+                clean_offline::write_zip(&rows, &d.domain, &d.env, p.segment_length, p.id, &index)
+                    .map_err(ApiError::Internal)?;
             let disposition = format!(
                 "attachment; filename=\"project_{}_clean_offline_rlhf.zip\"",
                 p.id
@@ -558,8 +564,12 @@ pub async fn export_labels(
                 [
                     (CONTENT_TYPE, "application/zip".to_owned()),
                     (CONTENT_DISPOSITION, disposition),
+                    (
+                        HeaderName::from_static(LEFT_OUT_HEADER),
+                        export.left_out.to_string(),
+                    ),
                 ],
-                zip,
+                export.zip,
             )
                 .into_response())
         }

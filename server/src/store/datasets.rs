@@ -4,6 +4,7 @@
 use super::entities::{dataset, dataset_block, episode, label, project};
 use super::{StoreError, StoreResult};
 use crate::dataset::blocks::{Layout, Steps};
+use crate::dataset::qlearning::QIndex;
 use crate::dataset::{self as files, RawDataset};
 use crate::{now_ms, rfc3339};
 use app::wire::{DatasetInfo, RenderHint};
@@ -94,7 +95,8 @@ pub async fn insert_in(
 
     for chunk in episodes.chunks(500).enumerate() {
         let (c, eps) = chunk;
-        let rows = eps.iter().enumerate().map(|(i, &(start, len, terminal))| {
+        let rows = eps.iter().enumerate().map(|(i, e)| {
+            let (start, len) = (e.start, e.length);
             let ret: f64 = raw.rewards[start..start + len]
                 .iter()
                 .map(|&r| f64::from(r))
@@ -104,7 +106,8 @@ pub async fn insert_in(
                 ordinal: Set((c * 500 + i) as i32),
                 start: Set(start as i64),
                 length: Set(len as i32),
-                terminal: Set(terminal),
+                terminal: Set(e.terminal),
+                timeout: Set(e.timeout),
                 total_reward: Set(ret),
                 ..Default::default()
             }
@@ -211,6 +214,23 @@ pub async fn episodes(
         .order_by_asc(episode::Column::Ordinal)
         .all(db)
         .await?)
+}
+
+/// The `qlearning_dataset` index space of a dataset with these episodes (in order) and
+/// `num_steps` steps: every timeout step and the last step are dropped.
+pub fn qindex_of(num_steps: i64, episodes: &[episode::Model]) -> QIndex {
+    QIndex::new(
+        num_steps,
+        episodes
+            .iter()
+            .filter(|e| e.timeout)
+            .map(|e| e.start + i64::from(e.length) - 1),
+    )
+}
+
+/// [`qindex_of`] the dataset, from its episodes.
+pub async fn qindex(db: &impl ConnectionTrait, d: &dataset::Model) -> StoreResult<QIndex> {
+    Ok(qindex_of(d.num_steps, &episodes(db, d.id).await?))
 }
 
 pub fn render_hint(d: &dataset::Model) -> RenderHint {

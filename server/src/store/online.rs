@@ -346,6 +346,7 @@ pub async fn push(
             start: Set(seg_start),
             length: Set(h as i32),
             terminal: Set(false),
+            timeout: Set(false),
             total_reward: Set(s
                 .rewards
                 .as_ref()

@@ -377,6 +377,34 @@ pub async fn episode_spans(
         .collect())
 }
 
+/// The episodes as the samplers draw from them: each without a last step that D4RL's
+/// `qlearning_dataset` drops (a timeout, or the dataset's last step), so every sampled segment
+/// has a position in the index space of the Clean-Offline-RLHF label files
+/// (`dataset::qlearning`). Offline datasets only: an online run pairs its pushes itself.
+pub async fn sampling_spans(
+    db: &impl ConnectionTrait,
+    d: &dataset::Model,
+) -> StoreResult<Vec<EpisodeSpan>> {
+    let episodes = datasets::episodes(db, d.id).await?;
+    let index = datasets::qindex_of(d.num_steps, &episodes);
+    Ok(episodes
+        .into_iter()
+        .map(|e| {
+            let length = i64::from(e.length);
+            let last = e.start + length - 1;
+            EpisodeSpan {
+                start: e.start,
+                length: if index.keeps(last, 1) {
+                    length
+                } else {
+                    length - 1
+                },
+            }
+        })
+        .filter(|e| e.length > 0)
+        .collect())
+}
+
 /// Creates the project and its queries, all or nothing.
 /// Creates the project and samples its queries; `gold_key` as in
 /// [`crate::config::Settings::gold_key`].
@@ -389,7 +417,7 @@ pub async fn create(
     let ds = datasets::by_id(&txn, p.dataset_id)
         .await
         .map_err(|_| StoreError::Invalid(format!("no dataset {}", p.dataset_id)))?;
-    let spans = episode_spans(&txn, ds.id).await?;
+    let spans = sampling_spans(&txn, &ds).await?;
     if p.feedback_type == FeedbackType::Visual && ds.frame_shape.is_none() {
         return Err(StoreError::Invalid(format!(
             "visual feedback needs image frames, and dataset `{}` has none",

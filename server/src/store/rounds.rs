@@ -141,7 +141,8 @@ pub async fn plan(
     let (have, _) = ordinary_queries(db, &p).await?;
     let take = (i64::from(p.num_queries) - have).clamp(0, i64::from(settings.per_round)) as usize;
     let existing = existing_pairs(db, p.id).await?;
-    let spans: Vec<EpisodeSpan> = projects::episode_spans(db, p.dataset_id).await?;
+    let d = super::datasets::by_id(db, p.dataset_id).await?;
+    let spans: Vec<EpisodeSpan> = projects::sampling_spans(db, &d).await?;
     let want = settings.pool as u64 + existing.len() as u64;
     let seed = (p.seed as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ round as u64;
     let h = i64::from(p.segment_length);

@@ -136,20 +136,72 @@ async fn round_trip(backend: Backend) {
 }
 both_backends!(jsonl_export_import_round_trip, round_trip);
 
+/// The Clean-Offline-RLHF export points its loader at the steps the annotator was shown. The
+/// loader indexes D4RL's `qlearning_dataset` output (the last step dropped, every timeout step
+/// skipped), not the raw file; an independent NumPy re-implementation of that function and of
+/// `load_queries_with_indices` reads each exported label's observations, which must equal the
+/// ones `/queries/{id}/segments` gave the annotator. A label of a raw segment holding a dropped
+/// step has no position there: it is left out and counted.
 #[tokio::test]
-async fn clean_offline_rlhf_pickles_load_in_python() {
+async fn clean_offline_rlhf_indices_point_where_the_annotator_looked() {
     let app = spawn(Backend::Sqlite).await;
-    let pid = label_three(&app).await;
-    let text = app
+    let h5 = app.dir.path().join("timeouts.hdf5");
+    // Episodes ending in timeouts, one in a terminal (kept by qlearning_dataset).
+    write_h5(
+        &h5,
+        &[37, 25, 60, 41, 30],
+        r#"
+with h5py.File(r"PATH", "r+") as f:
+    f["timeouts"][61] = False
+    f["terminals"][61] = True
+"#
+        .replace("PATH", &h5.display().to_string())
+        .as_str(),
+    );
+    let (s, d) = upload(&app, &h5, "with-timeouts").await;
+    assert_eq!(s, StatusCode::CREATED, "{d}");
+    let (s, p) = post(
+        &app.admin,
+        app.at("/api/v1/projects"),
+        json!({"name": "indexed", "dataset_id": d["id"], "segment_length": 10,
+            "num_queries": 30, "overlap": 1, "quality": {"gold_rate": 0.0}}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED, "{p}");
+    let pid = p["id"].as_i64().unwrap();
+    let a = app.annotator("looker", &[pid]).await;
+    // What the annotator saw, label by label.
+    let mut shown = Vec::new();
+    let codes = [json!([1, 0]), json!([0, 1]), json!([0.5, 0.5])];
+    for i in 0..30 {
+        let (_, n) = get(&a, app.at(&format!("/api/v1/projects/{pid}/next"))).await;
+        let q = n["query"]["id"].as_i64().unwrap();
+        let (s, segs) = get(&a, app.at(&format!("/api/v1/queries/{q}/segments"))).await;
+        assert_eq!(s, StatusCode::OK, "{segs}");
+        let obs: Vec<Vec<f32>> = (0..2)
+            .map(|k| f32s(&segs["segments"][k]["observations"]))
+            .collect();
+        let (s, l) = post(
+            &a,
+            app.at(&format!("/api/v1/queries/{q}/labels")),
+            json!({ "label": codes[i % 3] }),
+        )
+        .await;
+        assert_eq!(s, StatusCode::CREATED, "{l}");
+        shown.push((i % 3, obs));
+    }
+    // One more label, imported on raw steps 27..37: step 36 ends episode 0 in a timeout.
+    let line = json!({"feedback": "comparative", "start_0": 27, "start_1": 40, "length": 10,
+        "label": [1, 0]});
+    let r = app
         .admin
-        .get(app.at(&format!("/api/v1/projects/{pid}/export?format=jsonl")))
+        .post(app.at(&format!("/api/v1/projects/{pid}/labels/import")))
+        .body(format!("{line}\n"))
         .send()
         .await
-        .unwrap()
-        .text()
-        .await
         .unwrap();
-    let exported = lines(&text);
+    assert_eq!(r.status(), StatusCode::OK, "{}", r.text().await.unwrap());
+
     let r = app
         .admin
         .get(app.at(&format!(
@@ -160,30 +212,64 @@ async fn clean_offline_rlhf_pickles_load_in_python() {
         .unwrap();
     assert_eq!(r.status(), StatusCode::OK);
     assert_eq!(r.headers()["content-type"], "application/zip");
+    // Only the imported one: the sampler draws no segment holding a dropped step.
+    assert_eq!(r.headers()["x-unirlhf-left-out"], "1");
     let zip_path = app.dir.path().join("labels.zip");
     std::fs::write(&zip_path, r.bytes().await.unwrap()).unwrap();
     let out = python(&format!(
         r#"
-import pickle, zipfile, json, numpy as np
-z = zipfile.ZipFile(r"{}")
-names = sorted(z.namelist())
-tail = "domain_demo_env_pointmass_num_3_len_50_{pid}.pkl"
-assert names == sorted(["human_label_" + tail, "indices_1_" + tail, "indices_2_" + tail]), names
-lab = pickle.loads(z.read("human_label_" + tail))
-i1 = pickle.loads(z.read("indices_1_" + tail))
-i2 = pickle.loads(z.read("indices_2_" + tail))
-assert isinstance(lab, np.ndarray) and lab.dtype == np.int64 and lab.shape == (3,), (lab.dtype, lab.shape)
-assert i1.dtype == np.int32 and i1.shape == (3,) and i2.dtype == np.int32 and i2.shape == (3,)
-print(json.dumps({{"labels": lab.tolist(), "i1": i1.tolist(), "i2": i2.tolist()}}))
+import glob, json, os, pickle, zipfile
+import h5py, numpy as np
+
+def qlearning_dataset(f):
+    # D4RL's qlearning_dataset with terminate_on_end=False, as Clean-Offline-RLHF calls it.
+    n = f["rewards"].shape[0]
+    obs = []
+    for i in range(n - 1):
+        if f["timeouts"][i]:
+            continue
+        obs.append(f["observations"][i].astype(np.float32))
+    return {{"observations": np.array(obs)}}
+
+def load_queries_with_indices(dataset, label_dir, env, length):
+    # The released loader: files by pattern, label / indices_1 / indices_2 in sorted order.
+    pattern = os.path.join(label_dir, env + "_human_labels", "*_len_" + str(length) + "_*")
+    files = sorted(glob.glob(pattern))
+    assert len(files) == 3, files
+    lab, i1, i2 = (pickle.load(open(p, "rb")) for p in files)
+    o1 = np.stack([dataset["observations"][s:s + length] for s in i1])
+    o2 = np.stack([dataset["observations"][s:s + length] for s in i2])
+    return lab, o1, o2
+
+out = r"{dir}"
+zipfile.ZipFile(r"{zip}").extractall(out)
+env = [d[:-len("_human_labels")] for d in os.listdir(out) if d.endswith("_human_labels")]
+assert len(env) == 1, os.listdir(out)
+with h5py.File(r"{h5}", "r") as f:
+    ds = qlearning_dataset(f)
+lab, o1, o2 = load_queries_with_indices(ds, out, env[0], 10)
+assert lab.dtype == np.int64 and lab.shape == (30,), (lab.dtype, lab.shape)
+print(json.dumps({{"labels": lab.tolist(), "o1": o1.reshape(30, -1).tolist(),
+    "o2": o2.reshape(30, -1).tolist()}}))
 "#,
-        zip_path.display()
+        dir = app.dir.path().join("unzipped").display(),
+        zip = zip_path.display(),
+        h5 = h5.display(),
     ));
     let got: Value = serde_json::from_str(out.trim()).unwrap();
-    assert_eq!(got["labels"], json!([0, -1, 1]));
-    let i1: Vec<Value> = exported.iter().map(|l| l["start_0"].clone()).collect();
-    let i2: Vec<Value> = exported.iter().map(|l| l["start_1"].clone()).collect();
-    assert_eq!(got["i1"], Value::Array(i1));
-    assert_eq!(got["i2"], Value::Array(i2));
+    let as_f32 = |v: &Value| -> Vec<f32> {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap() as f32)
+            .collect()
+    };
+    // The export keeps the store's label order, which is the order they were given in.
+    for (i, (code, obs)) in shown.iter().enumerate() {
+        assert_eq!(got["labels"][i], json!([0, 1, -1][*code]), "label {i}");
+        assert_eq!(as_f32(&got["o1"][i]), obs[0], "label {i}, first segment");
+        assert_eq!(as_f32(&got["o2"][i]), obs[1], "label {i}, second segment");
+    }
 }
 
 #[tokio::test]
@@ -317,12 +403,17 @@ async fn hostile_names_cannot_escape_the_export_zip() {
     let names: Vec<String> = z.file_names().map(String::from).collect();
     assert_eq!(names.len(), 3, "{names:?}");
     for n in &names {
+        // One folder, as the released loader expects (`{env}_human_labels/`), then the file.
+        let (dir, file) = n.split_once('/').unwrap();
+        assert_eq!(dir, "C_x_human_labels", "{n}");
         assert!(
-            !n.contains(['/', '\\', ':', '\0']) && !n.contains("..") && !n.starts_with('.'),
+            !file.contains(['/', '\\', ':', '\0'])
+                && !file.contains("..")
+                && !file.starts_with('.'),
             "{n}"
         );
         assert!(
-            n.ends_with(&format!("_domain_a_b_env_C_x_num_1_len_10_{pid}.pkl")),
+            file.ends_with(&format!("_domain_a_b_env_C_x_num_1_len_10_{pid}.pkl")),
             "{n}"
         );
     }

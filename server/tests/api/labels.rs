@@ -305,10 +305,16 @@ async fn projects_validate_their_settings() {
             "{field}={value}: {err}"
         );
     }
-    // More queries than distinct pairs exist.
+    // The demo's episodes have 100 steps, the last a timeout that no segment may hold.
     let mut body = base.clone();
     body["segment_length"] = json!(100);
-    body["num_queries"] = json!(1000);
+    let (s, err) = post(&app.admin, app.at("/api/v1/projects"), body).await;
+    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY);
+    assert!(err["error"].as_str().unwrap().contains("timeout"), "{err}");
+    // More queries than distinct pairs exist (80 segments of 99 steps: 3160 pairs).
+    let mut body = base.clone();
+    body["segment_length"] = json!(99);
+    body["num_queries"] = json!(4000);
     let (s, err) = post(&app.admin, app.at("/api/v1/projects"), body).await;
     assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY);
     assert!(

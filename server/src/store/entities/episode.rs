@@ -12,6 +12,8 @@ pub struct Model {
     pub start: i64,
     pub length: i32,
     pub terminal: bool,
+    /// The last step's `timeouts` flag (`dataset::qlearning` drops such steps).
+    pub timeout: bool,
     pub total_reward: f64,
 }
 
