@@ -80,6 +80,18 @@ pub async fn post_text<T: DeserializeOwned>(url: &str, body: String) -> Result<T
     decode(send(r).await?).await
 }
 
+/// A POST of a file the user picked (label imports), sent as it is.
+pub async fn post_file<T: DeserializeOwned>(
+    url: &str,
+    content_type: &str,
+    file: &web_sys::File,
+) -> Result<T, ApiError> {
+    let r = request(Method::POST, url)
+        .header("content-type", content_type)
+        .body(wasm_bindgen::JsValue::from(file.clone()));
+    decode(send(r).await?).await
+}
+
 /// A DELETE whose answer has no content we need.
 pub async fn delete(url: &str) -> Result<(), ApiError> {
     send(request(Method::DELETE, url).build()).await.map(drop)

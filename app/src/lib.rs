@@ -25,7 +25,7 @@ use leptos_router::{
 
 use crate::components::CurrentUser;
 use crate::pages::{
-    AnnotatePage, CrowdPage, ExpertPage, HomePage, LoginPage, ModelPage, ModelsPage,
+    AnnotatePage, CrowdPage, ExpertPage, HomePage, ImportPage, LoginPage, ModelPage, ModelsPage,
     NewProjectPage, NotFound, PeoplePage, ProjectSettingsPage,
 };
 
@@ -76,6 +76,7 @@ pub fn App() -> impl IntoView {
                 <Route path=path!("/projects/:id/expert") view=ExpertPage/>
                 <Route path=path!("/projects/:id/people") view=PeoplePage/>
                 <Route path=path!("/projects/:id/crowd") view=CrowdPage/>
+                <Route path=path!("/projects/:id/import") view=ImportPage/>
                 <Route path=path!("/models") view=ModelsPage/>
                 <Route path=path!("/models/:id") view=ModelPage/>
             </Routes>

@@ -932,3 +932,13 @@ pub struct MarkdownPreview {
 pub struct RenderedMarkdown {
     pub html: String,
 }
+
+/// What a label import did.
+#[derive(Debug, Default, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
+pub struct ImportSummary {
+    pub imported: usize,
+    /// Labels already present (same annotator and query).
+    pub duplicates: usize,
+    pub queries_created: usize,
+}

@@ -1,9 +1,11 @@
 //! The `unirlhf` command line: `serve`, `user add|passwd|unlock`, `dataset import`,
-//! `labels import|export`, `openapi`, and the reward-model commands.
+//! `labels import|export|generate`, `openapi`, and the reward-model commands.
 
 use crate::auth::{password, token};
 use crate::config::Settings;
 use crate::dataset::import::{ImportRequest, import_file};
+use crate::export::clean_offline::read;
+use crate::imports::ImportFormat;
 use crate::startup::Application;
 use crate::store::{self, projects, users};
 use anyhow::Context;
@@ -109,8 +111,11 @@ enum DatasetCmd {
 
 #[derive(Subcommand)]
 enum LabelsCmd {
-    /// Import labels from JSONL (the export format) into a project.
+    /// Import labels into a project: JSONL (the export format) or a Clean-Offline-RLHF label
+    /// set (the released Uni-RLHF sets, or our own export).
     Import(LabelsImport),
+    /// Make a scripted teacher's labels for a dataset (the paper's ST labels) as JSONL.
+    Generate(crate::teacher::generate::GenerateArgs),
     /// Export a project's labels as JSONL or the Clean-Offline-RLHF zip.
     Export {
         #[arg(long)]
@@ -124,7 +129,11 @@ enum LabelsCmd {
 
 #[derive(Args)]
 struct LabelsImport {
+    /// A JSONL file; for `clean-offline-rlhf`, a folder or zip holding the label set.
     file: PathBuf,
+    /// What the file holds.
+    #[arg(long, value_enum, default_value_t = ImportFormat::Jsonl)]
+    format: ImportFormat,
     /// Project id or name.
     #[arg(long)]
     project: String,
@@ -168,6 +177,9 @@ async fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Train(args) => crate::cli_reward::train(&cli.database_url, args).await,
         Command::Relabel(args) => crate::cli_reward::relabel(&cli.database_url, args).await,
         Command::Bench(args) => crate::cli_reward::bench(args).await,
+        Command::Labels(LabelsCmd::Generate(args)) => {
+            crate::teacher::generate::run(&cli.database_url, args).await
+        }
         Command::Openapi => {
             println!("{}", crate::routes::api_document_json());
             Ok(())
@@ -250,11 +262,26 @@ async fn run(cli: Cli) -> anyhow::Result<()> {
                 }
                 Command::Labels(LabelsCmd::Import(args)) => {
                     let p = find_project(&db, &args.project).await?;
-                    let text = std::fs::read_to_string(&args.file)
-                        .with_context(|| format!("cannot read {}", args.file.display()))?;
-                    let items = crate::routes::validate_import_text(&db, &p, &text)
-                        .await
-                        .map_err(|e| anyhow::anyhow!("{}: {e}", args.file.display()))?;
+                    let path = args.file.display();
+                    let items = match args.format {
+                        ImportFormat::Jsonl => {
+                            let text = std::fs::read_to_string(&args.file)
+                                .with_context(|| format!("cannot read {path}"))?;
+                            crate::imports::validate_jsonl(&db, &p, &text).await
+                        }
+                        ImportFormat::CleanOfflineRlhf => {
+                            let entries = if args.file.is_dir() {
+                                read::entries_from_dir(&args.file)
+                            } else {
+                                let bytes = std::fs::read(&args.file)
+                                    .with_context(|| format!("cannot read {path}"))?;
+                                read::entries_from_zip(&bytes)
+                            }
+                            .map_err(|e| anyhow::anyhow!("{path}: {e}"))?;
+                            crate::imports::validate_clean_offline(&db, &p, entries).await
+                        }
+                    }
+                    .map_err(|e| anyhow::anyhow!("{path}: {e}"))?;
                     let s = store::labels::import(&db, &p, items, &args.annotator).await?;
                     println!(
                         "imported {} labels into project {} ({} duplicates skipped, {} new queries)",
@@ -308,7 +335,8 @@ async fn run(cli: Cli) -> anyhow::Result<()> {
                 | Command::Openapi
                 | Command::Loadtest(_)
                 | Command::ReadDataset { .. }
-                | Command::SimulateAnnotators(_) => {
+                | Command::SimulateAnnotators(_)
+                | Command::Labels(LabelsCmd::Generate(_)) => {
                     unreachable!("handled above")
                 }
             }

@@ -12,6 +12,7 @@ pub mod export;
 pub mod feedback;
 #[cfg(test)]
 mod fuzzing;
+pub mod imports;
 pub mod loadtest;
 pub mod metrics;
 pub mod reward;
@@ -21,6 +22,7 @@ pub mod simulate;
 pub mod startup;
 pub mod state;
 pub mod store;
+pub mod teacher;
 pub mod telemetry;
 pub mod training;
 

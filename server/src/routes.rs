@@ -17,7 +17,6 @@ mod tokens;
 mod users;
 
 pub use extract::{ApiJson, ApiPath, ApiQuery};
-pub use labels::validate_import_text;
 
 use crate::error::ApiError;
 use crate::state::AppState;
@@ -76,7 +75,7 @@ fn api_parts(upload_limit: usize) -> (Router<AppState>, utoipa::openapi::OpenApi
             labels::put_examples,
             labels::add_example
         ))
-        .routes(routes!(labels::import_labels))
+        .routes(routes!(labels::import_labels).layer(DefaultBodyLimit::max(upload_limit)))
         .routes(routes!(labels::export_labels))
         .routes(routes!(queries::get_query))
         .routes(routes!(queries::get_user_query))

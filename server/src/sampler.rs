@@ -79,6 +79,27 @@ pub fn criterion(name: &str) -> Option<active::Criterion> {
     active::Criterion::parse(name)
 }
 
+/// The episodes as the samplers draw from them: each without a last step that D4RL's
+/// `qlearning_dataset` drops (a timeout, or the dataset's last step, per `index`), so every
+/// segment drawn has a position in the Clean-Offline-RLHF label files.
+pub fn kept_spans(
+    episodes: impl IntoIterator<Item = EpisodeSpan>,
+    index: &crate::dataset::qlearning::QIndex,
+) -> Vec<EpisodeSpan> {
+    episodes
+        .into_iter()
+        .map(|e| EpisodeSpan {
+            start: e.start,
+            length: if index.keeps(e.start + e.length - 1, 1) {
+                e.length
+            } else {
+                e.length - 1
+            },
+        })
+        .filter(|e| e.length > 0)
+        .collect()
+}
+
 /// True when `[start, start + h)` lies inside one episode.
 pub fn segment_fits(episodes: &[EpisodeSpan], start: i64, h: i64) -> bool {
     let i = episodes.partition_point(|e| e.start + e.length <= start);

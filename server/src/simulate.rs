@@ -1,8 +1,9 @@
-//! `unirlhf simulate-annotators`: script teachers standing in for a crowd. Each simulated
-//! annotator is a real account that logs in and labels through the REST API like a browser
-//! (next → segments → label) by the dataset's ground-truth return: comparative queries by the
-//! larger return, evaluative ones by the return's quantile among random segments of the
-//! dataset (so every rating level is used about equally), with a given share of wrong answers.
+//! `unirlhf simulate-annotators`: scripted teachers ([`crate::teacher`]) standing in for a
+//! crowd. Each simulated annotator is a real account that logs in and labels through the REST
+//! API like a browser (next → segments → label) by the dataset's ground truth: comparative
+//! queries by the larger return (ties within `--threshold`), evaluative ones by the return's
+//! quantile among random segments of the dataset (so every rating level is used about
+//! equally), keypoint ones by reward rises, with a given share of wrong answers.
 //! An admin API token creates the accounts and reads the true rewards, which annotators never
 //! see. Used by CI for the online loop and by crowd tests.
 
@@ -11,6 +12,8 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, bail};
 use rand::{Rng, SeedableRng};
 use serde_json::{Value, json};
+
+use crate::teacher::Teacher;
 
 /// What to simulate.
 #[derive(Clone, Debug, clap::Args)]
@@ -27,6 +30,10 @@ pub struct SimulateArgs {
     /// Share of wrong answers (comparative: the other side; evaluative: another level).
     #[arg(long, default_value_t = 0.0)]
     pub noise: f64,
+    /// Comparative: returns this close count as equal (the reference: 10 for MuJoCo
+    /// locomotion, 0 for sparse rewards).
+    #[arg(long, default_value_t = 0.0)]
+    pub threshold: f64,
     /// Stop after this many labels per annotator (default: until the queue is empty).
     #[arg(long)]
     pub max_labels: Option<usize>,
@@ -51,77 +58,6 @@ pub struct SimulateReport {
     pub seconds: f64,
 }
 
-/// The comparative answer of a script teacher: the segment with the larger return, equal
-/// when the returns match to 1e-6.
-pub fn compare(return_0: f64, return_1: f64) -> Value {
-    if (return_0 - return_1).abs() <= 1e-6 * return_0.abs().max(return_1.abs()).max(1.0) {
-        json!([0.5, 0.5])
-    } else if return_0 > return_1 {
-        json!([1, 0])
-    } else {
-        json!([0, 1])
-    }
-}
-
-/// How a script teacher answers.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Teacher {
-    /// Comparative: the larger return ([`compare`]).
-    Compare,
-    /// Evaluative: the level is the number of `cuts` (ascending returns) at or below the
-    /// segment's return.
-    Rate { cuts: Vec<f64> },
-}
-
-impl Teacher {
-    /// Rating cuts that split `returns` into `levels` groups of equal size (quantiles).
-    pub fn rate_by_quantiles(mut returns: Vec<f64>, levels: usize) -> Teacher {
-        returns.sort_by(f64::total_cmp);
-        let n = returns.len();
-        let cuts = (1..levels)
-            .filter_map(|k| {
-                returns
-                    .get((k * n / levels).min(n.saturating_sub(1)))
-                    .copied()
-            })
-            .collect();
-        Teacher::Rate { cuts }
-    }
-
-    fn levels(&self) -> usize {
-        match self {
-            Teacher::Compare => 0,
-            Teacher::Rate { cuts } => cuts.len() + 1,
-        }
-    }
-
-    /// The true answer for the returns of the query's segments, or `None` when the query
-    /// shows a different number of segments than this feedback type has.
-    pub fn truth(&self, returns: &[f64]) -> Option<Value> {
-        match (self, returns) {
-            (Teacher::Compare, [a, b]) => Some(compare(*a, *b)),
-            (Teacher::Rate { cuts }, [r]) => Some(json!(cuts.iter().filter(|&&c| c <= *r).count())),
-            _ => None,
-        }
-    }
-
-    /// A wrong answer instead of `truth`: the other side (a tie stays a tie), or another level.
-    fn wrong(&self, truth: Value, rng: &mut impl Rng) -> Value {
-        match self {
-            Teacher::Compare => json!([truth[1], truth[0]]),
-            Teacher::Rate { .. } => {
-                let n = self.levels();
-                let t = truth.as_u64().unwrap_or(0) as usize;
-                if n < 2 {
-                    return truth;
-                }
-                let other = rng.gen_range(0..n - 1);
-                json!(if other >= t { other + 1 } else { other })
-            }
-        }
-    }
-}
-
 /// Segments sampled to place an evaluative teacher's rating cuts.
 const RATING_SAMPLE: usize = 200;
 
@@ -131,10 +67,13 @@ async fn teacher_for(
     admin: &reqwest::Client,
     base: &str,
     p: &Value,
-    seed: u64,
+    args: &SimulateArgs,
 ) -> anyhow::Result<Teacher> {
+    let seed = args.seed;
     match p["feedback_type"].as_str().unwrap_or_default() {
-        "comparative" => Ok(Teacher::Compare),
+        "comparative" => Ok(Teacher::Compare {
+            threshold: args.threshold,
+        }),
         "evaluative" => {
             let levels = p["feedback_config"]["rating_levels"]
                 .as_array()
@@ -169,12 +108,15 @@ async fn teacher_for(
                 )
                 .await
                 .context("sampling segments for the rating cuts")?;
-                returns.push(segment_return(&seg)?);
+                returns.push(segment_rewards(&seg)?.iter().sum());
             }
             Ok(Teacher::rate_by_quantiles(returns, levels))
         }
+        "keypoint" => Ok(Teacher::Keypoints {
+            threshold: args.threshold,
+        }),
         other => bail!(
-            "simulate-annotators answers comparative and evaluative queries by return; project {} \
+            "simulate-annotators answers comparative, evaluative and keypoint queries; project {} \
              is {other}",
             p["id"]
         ),
@@ -244,7 +186,7 @@ pub async fn run(args: SimulateArgs) -> anyhow::Result<SimulateReport> {
     )
     .await
     .context("reading the project")?;
-    let teacher = teacher_for(&admin, &base, &p, args.seed).await?;
+    let teacher = teacher_for(&admin, &base, &p, &args).await?;
 
     // Fresh accounts per run, so runs never share a queue position.
     let run_tag: u32 = rand::thread_rng().r#gen();
@@ -335,17 +277,19 @@ async fn annotate(
         )
         .await
         .with_context(|| format!("reading query {q}"))?;
-        let returns: Vec<f64> = segs["segments"]
+        let rewards: Vec<Vec<f64>> = segs["segments"]
             .as_array()
-            .map(|s| s.iter().map(segment_return).collect::<anyhow::Result<_>>())
+            .map(|s| s.iter().map(segment_rewards).collect::<anyhow::Result<_>>())
             .transpose()?
             .unwrap_or_default();
-        let Some(truth) = teacher.truth(&returns) else {
-            bail!("query {q} shows {} segments", returns.len());
+        let shown: Vec<&[f64]> = rewards.iter().map(Vec::as_slice).collect();
+        let Some(truth) = teacher.truth(&shown) else {
+            bail!("query {q} shows {} segments", rewards.len());
         };
+        let length = rewards.first().map_or(0, |r| r.len() as i64);
         let wrong = rng.gen_bool(args.noise.clamp(0.0, 1.0));
         let label = if wrong {
-            teacher.wrong(truth, &mut rng)
+            teacher.wrong(truth, length, &mut rng)
         } else {
             truth
         };
@@ -364,13 +308,13 @@ async fn annotate(
     Ok((labels, flipped, errors))
 }
 
-/// The sum of a segment's `rewards`.
-fn segment_return(s: &Value) -> anyhow::Result<f64> {
+/// A segment's per-step `rewards`.
+fn segment_rewards(s: &Value) -> anyhow::Result<Vec<f64>> {
     let b64 = s["rewards"]
         .as_str()
         .context("the segment has no rewards: is the token an admin's?")?;
     let r = app::wire::decode_f32(b64).map_err(anyhow::Error::msg)?;
-    Ok(r.iter().map(|&x| f64::from(x)).sum())
+    Ok(r.iter().map(|&x| f64::from(x)).collect())
 }
 
 /// The JSON body of a 2xx answer (`null` when empty), else an error with the server's reason.
@@ -389,42 +333,4 @@ pub(crate) async fn ok_json(r: reqwest::Response) -> anyhow::Result<Value> {
     } else {
         serde_json::from_str(&text)?
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn teachers_answer_by_return() {
-        assert_eq!(compare(-1.0, -2.0), json!([1, 0]));
-        assert_eq!(compare(0.5, 3.0), json!([0, 1]));
-        assert_eq!(compare(2.0, 2.0), json!([0.5, 0.5]));
-    }
-
-    #[test]
-    fn raters_use_every_level_about_equally() {
-        let t = Teacher::rate_by_quantiles((0..300).map(f64::from).collect(), 3);
-        assert_eq!(
-            t,
-            Teacher::Rate {
-                cuts: vec![100.0, 200.0]
-            }
-        );
-        let counts = (0..300).fold([0; 3], |mut c, r| {
-            c[t.truth(&[f64::from(r)]).unwrap().as_u64().unwrap() as usize] += 1;
-            c
-        });
-        assert_eq!(counts, [100, 100, 100]);
-        assert_eq!(t.truth(&[-5.0]), Some(json!(0)));
-        assert_eq!(t.truth(&[1e9]), Some(json!(2)));
-        assert_eq!(t.truth(&[1.0, 2.0]), None, "a rating shows one segment");
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
-        for truth in 0..3u64 {
-            for _ in 0..20 {
-                let w = t.wrong(json!(truth), &mut rng).as_u64().unwrap();
-                assert!(w < 3 && w != truth);
-            }
-        }
-    }
 }

@@ -343,6 +343,7 @@ pub fn ProjectLinks(id: i32) -> impl IntoView {
             <a id=format!("expert-{id}") href=format!("/projects/{id}/expert")>"Examples & gold"</a>
             <a id=format!("people-{id}") href=format!("/projects/{id}/people")>"People"</a>
             <a id=format!("crowd-{id}") href=format!("/projects/{id}/crowd")>"Crowd quality"</a>
+            <a id=format!("import-{id}") href=format!("/projects/{id}/import")>"Import labels"</a>
         </nav>
     }
 }

@@ -7,6 +7,8 @@
 //! cannot be written there and is left out (the caller reports how many). Domain and env are
 //! the dataset's, chosen by whoever uploaded it: they pass through [`super::safe_name`].
 
+pub mod read;
+
 use super::pickle;
 use crate::dataset::qlearning::QIndex;
 use crate::feedback;

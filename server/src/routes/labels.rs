@@ -7,10 +7,10 @@ use super::{ApiJson, ApiPath, ApiQuery};
 use crate::auth::{Admin, CurrentUser};
 use crate::error::{ApiError, ApiResult};
 use crate::export::{aggregated, clean_offline, jsonl};
-use crate::sampler::segment_fits;
+use crate::imports::{self, ImportFormat};
 use crate::state::AppState;
 use crate::store::entities::project;
-use crate::store::labels::{IdempotencyKey, ImportItem, ImportSummary};
+use crate::store::labels::{IdempotencyKey, ImportSummary};
 use crate::store::{datasets, examples, gold, labels, online, projects, rounds};
 use crate::{crowd, feedback};
 use app::wire::{
@@ -18,14 +18,12 @@ use app::wire::{
     PutGold, QualityReport,
 };
 use axum::Json;
+use axum::body::Bytes;
 use axum::extract::State;
 use axum::http::header::{CONTENT_DISPOSITION, CONTENT_TYPE};
 use axum::http::{HeaderMap, HeaderName, StatusCode};
 use axum::response::{IntoResponse, Response};
 use serde::Deserialize;
-
-#[cfg(test)]
-mod import_fuzz;
 
 /// `POST /api/v1/queries/{id}/labels`: the key may come as `idempotency_key` in the body or as
 /// an `Idempotency-Key` header. 201 when stored now, 200 when it answers a retry.
@@ -646,117 +644,40 @@ async fn voc_zip(
     crate::export::voc::write_zip(&images, (w, h, c), &classes, &d.name).map_err(ApiError::Internal)
 }
 
-/// Checks JSONL lines against a project; errors name the line.
-pub async fn validate_import_text(
-    state_db: &sea_orm::DatabaseConnection,
-    p: &crate::store::entities::project::Model,
-    text: &str,
-) -> Result<Vec<ImportItem>, ApiError> {
-    let lines = jsonl::parse(text).map_err(ApiError::Unprocessable)?;
-    let d = datasets::by_id(state_db, p.dataset_id).await?;
-    let spans = projects::episode_spans(state_db, d.id).await?;
-    let config = projects::feedback_config(p);
-    let target = ImportTarget {
-        kind: projects::feedback_type(p),
-        ctx: feedback::LabelContext {
-            config: &config,
-            segment_length: i64::from(p.segment_length),
-            frame_size: datasets::frame_size(&d),
-        },
-        segment_length: p.segment_length,
-        spans: &spans,
-    };
-    check_import_lines(&target, lines).map_err(ApiError::Unprocessable)
+/// `?format=` of a label import.
+#[derive(Debug, Default, Deserialize, utoipa::IntoParams)]
+#[into_params(parameter_in = Query)]
+pub struct ImportParams {
+    /// `jsonl` (the default) or `clean-offline-rlhf`.
+    #[param(value_type = Option<String>)]
+    #[serde(default)]
+    pub format: ImportFormat,
 }
 
-/// What imported lines are checked against: the project's settings and its dataset's
-/// episodes, loaded once by [`validate_import_text`].
-pub struct ImportTarget<'a> {
-    pub kind: FeedbackType,
-    pub ctx: feedback::LabelContext<'a>,
-    pub segment_length: i32,
-    pub spans: &'a [crate::sampler::EpisodeSpan],
-}
-
-/// Checks parsed JSONL lines (`(line number, line)`, from [`jsonl::parse`]) against the
-/// project, without touching the store; the first bad line's error starts with `line N: `.
-pub fn check_import_lines(
-    target: &ImportTarget,
-    lines: Vec<(usize, jsonl::JsonlLabel)>,
-) -> Result<Vec<ImportItem>, String> {
-    let kind = target.kind;
-    let arity = feedback::arity(kind);
-    let mut items = Vec::with_capacity(lines.len());
-    for (n, line) in lines {
-        let err = |m: String| format!("line {n}: {m}");
-        if line.feedback != kind.as_str() {
-            return Err(err(format!(
-                "feedback `{}` does not match the project's `{}`",
-                line.feedback,
-                kind.as_str()
-            )));
-        }
-        if line.length != target.segment_length {
-            return Err(err(format!(
-                "length {} differs from the project's segment length {}",
-                line.length, target.segment_length
-            )));
-        }
-        let start_1 = match (arity, line.start_1) {
-            (2, Some(s)) => Some(s),
-            (2, None) => return Err(err(format!("{} labels need `start_1`", kind.as_str()))),
-            (_, Some(s)) if s != line.start_0 => {
-                return Err(err(format!(
-                    "{} labels have one segment: no `start_1`",
-                    kind.as_str()
-                )));
-            }
-            _ => None,
-        };
-        for s in std::iter::once(line.start_0).chain(start_1) {
-            if !segment_fits(target.spans, s, i64::from(line.length)) {
-                return Err(err(format!(
-                    "segment at {s} of length {} does not lie inside one episode",
-                    line.length
-                )));
-            }
-        }
-        let value = feedback::normalize(kind, &target.ctx, &line.label).map_err(err)?;
-        // The store creates unknown annotators; a name it would refuse is this line's
-        // error, not a line-less failure of the whole import. (Every stored name passed
-        // this check, so known annotators are never refused here.)
-        if let Some(name) = &line.annotator {
-            crate::store::users::UserName::parse(name)
-                .map_err(|e| err(format!("annotator `{name}`: {e}")))?;
-        }
-        let created_at = line.created_at.as_deref().and_then(jsonl::parse_time);
-        items.push(ImportItem {
-            start_0: line.start_0,
-            start_1,
-            value,
-            annotator: line.annotator,
-            created_at,
-        });
-    }
-    Ok(items)
-}
-
-/// `POST /api/v1/projects/{id}/labels/import` (admin): a JSONL body.
+/// `POST /api/v1/projects/{id}/labels/import` (admin): a JSONL body, or the zip of a
+/// Clean-Offline-RLHF label set.
 #[utoipa::path(
     post,
     path = "/projects/{id}/labels/import",
     tag = "labels",
-    summary = "Import labels as JSONL",
-    description = "Admin only. Lines in the JSONL export's format; queries are matched by their \
-        segments or created, unknown annotators are created (without a password). All or \
-        nothing; labels already present are counted as duplicates.",
-    params(("id" = i32, Path, description = "Project id")),
-    request_body(content = String, content_type = "application/x-ndjson", description = "JSON Lines"),
+    summary = "Import labels (JSONL or a Clean-Offline-RLHF label set)",
+    description = "Admin only. `format=jsonl` (default): lines in the JSONL export's format, raw \
+        step positions. `format=clean-offline-rlhf`: a zip holding `human_label*`, \
+        `indices_1*` and `indices_2*` pickled numpy arrays (the released Uni-RLHF sets, or this \
+        server's own export), whose starts are `qlearning_dataset` positions; where several \
+        sets lie in the zip, the one whose file names give the dataset's env and the project's \
+        segment length. Queries are matched by their segments or created, unknown annotators \
+        are created (without a password). All or nothing; labels already present are counted \
+        as duplicates.",
+    params(("id" = i32, Path, description = "Project id"), ImportParams),
+    request_body(content = String, content_type = "application/x-ndjson", description = "JSON Lines, or (clean-offline-rlhf) a zip"),
     responses(
         (status = 200, description = "What was imported", body = ImportSummary),
+        (status = 400, description = "An unknown format", body = app::wire::ErrorBody),
         (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
         (status = 404, description = "No such project", body = app::wire::ErrorBody),
-        (status = 422, description = "A line does not parse or does not fit the project (named in the message)", body = app::wire::ErrorBody),
+        (status = 413, description = "The body is larger than the upload limit", body = app::wire::ErrorBody),
+        (status = 422, description = "A line, file or array entry does not parse or does not fit the project (named in the message)", body = app::wire::ErrorBody),
     ),
     security(("bearer" = []), ("session" = [])),
 )]
@@ -764,11 +685,26 @@ pub async fn import_labels(
     State(state): State<AppState>,
     Admin(admin): Admin,
     ApiPath(id): ApiPath<i32>,
-    body: String,
+    ApiQuery(params): ApiQuery<ImportParams>,
+    body: Bytes,
 ) -> ApiResult<Json<ImportSummary>> {
     let p = projects::by_id(&state.db, id).await?;
-    let items = validate_import_text(&state.db, &p, &body).await?;
-    let _guard = state.assign_lock.lock().await;
+    let items = match params.format {
+        ImportFormat::Jsonl => {
+            let text = std::str::from_utf8(&body)
+                .map_err(|_| ApiError::Unprocessable("the JSONL body is not UTF-8".into()))?;
+            imports::validate_jsonl(&state.db, &p, text).await?
+        }
+        ImportFormat::CleanOfflineRlhf => {
+            let entries =
+                clean_offline::read::entries_from_zip(&body).map_err(ApiError::Unprocessable)?;
+            imports::validate_clean_offline(&state.db, &p, entries).await?
+        }
+    };
+    let guard = state.assign_lock.lock().await;
     let summary = labels::import(&state.db, &p, items, &admin.name).await?;
+    drop(guard);
+    // Imported labels count toward overlap: the cached open bound may have moved.
+    state.reset_open_from(Some(p.id));
     Ok(Json(summary))
 }

@@ -447,15 +447,7 @@ pub struct ImportItem {
     pub created_at: Option<i64>,
 }
 
-#[derive(
-    Debug, Default, Clone, PartialEq, serde::Serialize, serde::Deserialize, utoipa::ToSchema,
-)]
-pub struct ImportSummary {
-    pub imported: usize,
-    /// Labels already present (same annotator and query).
-    pub duplicates: usize,
-    pub queries_created: usize,
-}
+pub use app::wire::ImportSummary;
 
 /// Imports labels into a project, all or nothing: queries are matched by their starts or
 /// created; unknown annotators are created as annotators who cannot log in.

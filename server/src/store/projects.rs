@@ -387,25 +387,15 @@ pub async fn sampling_spans(
 ) -> StoreResult<Vec<EpisodeSpan>> {
     let episodes = datasets::episodes(db, d.id).await?;
     let index = datasets::qindex_of(d.num_steps, &episodes);
-    Ok(episodes
-        .into_iter()
-        .map(|e| {
-            let length = i64::from(e.length);
-            let last = e.start + length - 1;
-            EpisodeSpan {
-                start: e.start,
-                length: if index.keeps(last, 1) {
-                    length
-                } else {
-                    length - 1
-                },
-            }
-        })
-        .filter(|e| e.length > 0)
-        .collect())
+    Ok(crate::sampler::kept_spans(
+        episodes.iter().map(|e| EpisodeSpan {
+            start: e.start,
+            length: i64::from(e.length),
+        }),
+        &index,
+    ))
 }
 
-/// Creates the project and its queries, all or nothing.
 /// Creates the project and samples its queries; `gold_key` as in
 /// [`crate::config::Settings::gold_key`].
 pub async fn create(

@@ -46,6 +46,7 @@ async fn label_all(app: &TestApp, token: &str, project: i32, seed: u64) {
         project,
         count: 1,
         noise: 0.0,
+        threshold: 0.0,
         max_labels: Some(BUDGET as usize),
         // Generous: rounds train while the rest of the suite (both stores) shares the cores.
         wait_seconds: 600,

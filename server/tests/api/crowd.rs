@@ -19,7 +19,7 @@ async fn teacher(app: &TestApp, q: i64) -> Value {
             .map(|&r| f64::from(r))
             .sum()
     };
-    server::simulate::compare(ret(0), ret(1))
+    server::teacher::compare(ret(0), ret(1), 0.0)
 }
 
 fn flip(v: &Value) -> Value {

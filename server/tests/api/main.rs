@@ -10,6 +10,7 @@ mod export;
 mod feedback;
 mod helpers;
 mod integrity;
+mod interop;
 mod labels;
 mod load;
 mod online;

@@ -238,6 +238,7 @@ async fn online_client_loop_with_simulated_annotators_on(backend: Backend) {
         project: pid,
         count: 2,
         noise: 0.0,
+        threshold: 0.0,
         max_labels: None,
         wait_seconds: 6,
         seed: 3,

@@ -6,7 +6,8 @@
 use crate::helpers::*;
 use reqwest::StatusCode;
 use serde_json::json;
-use server::simulate::{SimulateArgs, compare, run};
+use server::simulate::{SimulateArgs, run};
+use server::teacher::compare;
 
 async fn admin_token(app: &TestApp) -> String {
     let (s, t) = post(&app.admin, app.at("/api/v1/tokens"), json!({"name": "sim"})).await;
@@ -44,7 +45,7 @@ async fn wrong_labels(app: &TestApp, pid: i32) -> (usize, usize) {
                 .map(|&r| f64::from(r))
                 .sum()
         };
-        let truth = compare(ret(0), ret(1));
+        let truth = compare(ret(0), ret(1), 0.0);
         wrong += usize::from(truth[0].as_f64() != l["label"][0].as_f64());
     }
     (labels.len(), wrong)
@@ -59,6 +60,7 @@ async fn simulated_annotators_label_by_the_true_return() {
         project,
         count: 3,
         noise,
+        threshold: 0.0,
         max_labels: None,
         wait_seconds: 0,
         seed: 7,
@@ -121,10 +123,44 @@ async fn simulated_annotators_label_by_the_true_return() {
         "{by_level:?}"
     );
 
+    // Key steps where the reward rises by more than the threshold, as the offline teacher.
     let keys = project(&app, "keys", "keypoint", 1).await;
-    let e = run(args(keys, 0.0)).await.unwrap_err();
+    let mut keyed = args(keys, 0.0);
+    keyed.threshold = 0.05;
+    let report = run(keyed).await.unwrap();
+    assert_eq!((report.labels, report.errors), (15, 0), "{report:?}");
+    let (_, labels) = get(
+        &app.admin,
+        app.at(&format!("/api/v1/projects/{keys}/labels")),
+    )
+    .await;
+    for l in labels.as_array().unwrap() {
+        let q = l["query_id"].as_i64().unwrap();
+        let (_, segs) = get(&app.admin, app.at(&format!("/api/v1/queries/{q}/segments"))).await;
+        let rewards: Vec<f64> = f32s(&segs["segments"][0]["rewards"])
+            .iter()
+            .map(|&r| f64::from(r))
+            .collect();
+        assert_eq!(
+            l["label"],
+            json!(server::teacher::key_steps(&rewards, 0.05))
+        );
+    }
+    // No rule for attribute strengths (the dataset has no attribute ground truth).
+    let (s, attrs) = post(
+        &app.admin,
+        app.at("/api/v1/projects"),
+        json!({"name": "attrs", "dataset_id": 1, "feedback_type": "attribute",
+            "feedback_config": {"attributes": [{"name": "speed", "description": "how fast"}]},
+            "segment_length": 20, "num_queries": 3}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED, "{attrs}");
+    let e = run(args(attrs["id"].as_i64().unwrap() as i32, 0.0))
+        .await
+        .unwrap_err();
     assert!(
-        format!("{e:#}").contains("comparative and evaluative"),
+        format!("{e:#}").contains("comparative, evaluative and keypoint"),
         "{e:#}"
     );
     let mut bad = args(exact, 0.0);

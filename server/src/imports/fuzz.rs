@@ -1,5 +1,5 @@
 //! Property-based fuzz tests of the JSONL label import (#7), without a database:
-//! `jsonl::parse` then [`check_import_lines`], the two steps of `validate_import_text`,
+//! `jsonl::parse` then [`check_import_lines`], the two steps of `validate_jsonl`,
 //! against random projects (feedback type, settings, segment length, episodes).
 //! Properties: no panic; an error starts with `line N: ` where N is the first line that is
 //! refused on its own; what is accepted is what the store may import (segments inside one
