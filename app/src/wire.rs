@@ -186,6 +186,10 @@ pub struct DatasetInfo {
     pub frame_shape: Option<Vec<usize>>,
     pub render: RenderHint,
     pub created_at: String,
+    /// The observation's named parts (`[name, width]`) in column order, where the file names
+    /// them (Minari dict observations, flattened by key path); empty otherwise.
+    #[serde(default)]
+    pub obs_keys: Vec<(String, usize)>,
 }
 
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]

@@ -190,6 +190,7 @@ mod tests {
             qpos_dim: 1,
             qvel: None,
             qvel_dim: 0,
+            obs_keys: Vec::new(),
             warnings: vec![],
         }
     }

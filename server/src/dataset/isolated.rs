@@ -52,6 +52,9 @@ struct Header {
     act_dim: usize,
     qpos_dim: Option<usize>,
     qvel_dim: Option<usize>,
+    /// Named parts of the observation (`RawDataset::obs_keys`).
+    #[serde(default)]
+    obs_keys: Vec<(String, usize)>,
     warnings: Vec<String>,
 }
 
@@ -72,6 +75,7 @@ pub fn encode(raw: &RawDataset, w: &mut impl Write) -> io::Result<()> {
         act_dim: raw.act_dim,
         qpos_dim: raw.qpos.as_ref().map(|_| raw.qpos_dim),
         qvel_dim: raw.qvel.as_ref().map(|_| raw.qvel_dim),
+        obs_keys: raw.obs_keys.clone(),
         warnings: raw.warnings.clone(),
     };
     serde_json::to_writer(&mut *w, &header)?;
@@ -164,6 +168,7 @@ pub fn decode(r: &mut impl Read) -> Result<RawDataset, String> {
         qpos_dim: h.qpos_dim.unwrap_or(0),
         qvel,
         qvel_dim: h.qvel_dim.unwrap_or(0),
+        obs_keys: h.obs_keys,
         warnings: h.warnings,
     })
 }
@@ -356,6 +361,7 @@ mod tests {
                 qpos_dim: 2,
                 qvel: None,
                 qvel_dim: 0,
+                obs_keys: Vec::new(),
                 warnings: vec!["no timeouts".into()],
             };
             let mut buf = Vec::new();

@@ -11,6 +11,7 @@ pub mod cap;
 #[cfg(test)]
 mod fuzz;
 mod hdf5;
+mod minari;
 mod npz;
 #[cfg(test)]
 mod tests;
@@ -44,6 +45,10 @@ pub struct RawDataset {
     /// From `infos/qvel` `[N, d]`, row-major.
     pub qvel: Option<Vec<f32>>,
     pub qvel_dim: usize,
+    /// Names and widths of the observation's parts in column order (Minari's dict
+    /// observations, flattened by key path, e.g. `achieved_goal` or `arm/joints`); empty when
+    /// the file does not name them.
+    pub obs_keys: Vec<(String, usize)>,
     pub warnings: Vec<String>,
 }
 
@@ -247,6 +252,15 @@ trait Backend {
     fn read_u8(&mut self, key: &str, info: &ArrayInfo) -> Result<Vec<u8>, ImportError>;
     /// Bool, integer or float arrays whose every value must be 0 or 1.
     fn read_flags(&mut self, key: &str, info: &ArrayInfo) -> Result<Vec<bool>, ImportError>;
+    /// Names and widths of the observation's parts, in column order, where the file names
+    /// them (Minari's dict observations); empty otherwise.
+    fn obs_keys(&self) -> Vec<(String, usize)> {
+        Vec::new()
+    }
+    /// Messages about how the file was read, for the import's warnings.
+    fn notes(&self) -> Vec<String> {
+        Vec::new()
+    }
 }
 
 const NUMERIC: &str = "a float or integer type";
@@ -378,6 +392,7 @@ fn assemble<B: Backend>(b: &mut B, max_array_bytes: u64) -> Result<RawDataset, I
     };
     let qpos = qpos.map(|i| read_checked_f32(b, QPOS, &i)).transpose()?;
     let qvel = qvel.map(|i| read_checked_f32(b, QVEL, &i)).transpose()?;
+    warnings.extend(b.notes());
 
     Ok(RawDataset {
         num_steps: n,
@@ -391,6 +406,7 @@ fn assemble<B: Backend>(b: &mut B, max_array_bytes: u64) -> Result<RawDataset, I
         qpos_dim,
         qvel,
         qvel_dim,
+        obs_keys: b.obs_keys(),
         warnings,
     })
 }

@@ -78,6 +78,7 @@ pub async fn insert_in(
             serde_json::to_string(&new.render).map_err(|e| StoreError::Invalid(e.to_string()))?
         ),
         created_at: Set(now_ms()),
+        obs_keys: Set(serde_json::json!(raw.obs_keys).to_string()),
         ..Default::default()
     }
     .insert(txn)
@@ -283,6 +284,7 @@ pub fn info(d: &dataset::Model) -> DatasetInfo {
             .as_deref()
             .and_then(|s| serde_json::from_str(s).ok()),
         render: render_hint(d),
+        obs_keys: serde_json::from_str(&d.obs_keys).unwrap_or_default(),
         created_at: rfc3339(d.created_at),
     }
 }

@@ -479,3 +479,47 @@ async fn scripted_teacher_labels_follow_the_returns_and_the_index_rules() {
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("no episode has 100 steps"));
 }
+
+#[tokio::test]
+async fn minari_datasets_upload_with_their_observation_keys() {
+    let app = spawn(Backend::Sqlite).await;
+    let root = app.dir.path().join("minari");
+    python(&format!(
+        r#"
+import os, warnings
+warnings.simplefilter("ignore")
+os.environ["MINARI_DATASETS_PATH"] = r"{root}"
+import numpy as np, minari
+from gymnasium import spaces
+from minari.data_collector.episode_buffer import EpisodeBuffer
+rng = np.random.default_rng(1)
+space = spaces.Dict({{"arm": spaces.Dict({{"joints": spaces.Box(-1, 1, (3,), np.float32)}}),
+                      "target": spaces.Box(-1, 1, (2,), np.float32)}})
+buffers = [EpisodeBuffer(
+    observations={{"arm": {{"joints": rng.normal(size=(T + 1, 3)).astype(np.float32)}},
+                  "target": rng.normal(size=(T + 1, 2)).astype(np.float32)}},
+    actions=rng.normal(size=(T, 2)).astype(np.float32), rewards=list(rng.normal(size=T)),
+    terminations=[False] * T, truncations=[False] * (T - 1) + [True], infos={{}})
+    for T in (30, 25, 40)]
+minari.create_dataset_from_buffers("arm/reach-v0", buffers, observation_space=space,
+    action_space=spaces.Box(-1, 1, (2,), np.float32), algorithm_name="random", author="t",
+    author_email="t@t.org", code_permalink="https://example.org")
+"#,
+        root = root.display()
+    ));
+    let file = root.join("arm/reach-v0/data/main_data.hdf5");
+    let (s, d) = upload(&app, &file, "arm-reach").await;
+    assert_eq!(s, StatusCode::CREATED, "{d}");
+    assert_eq!(d["num_steps"], 95);
+    assert_eq!(d["num_episodes"], 3);
+    assert_eq!(d["obs_shape"], json!([5]));
+    assert_eq!(d["obs_keys"], json!([["arm/joints", 3], ["target", 2]]));
+    // Each episode ends in a truncation: sampled segments leave its last step out.
+    let (s, p) = post(
+        &app.admin,
+        app.at("/api/v1/projects"),
+        json!({"name": "arm", "dataset_id": d["id"], "segment_length": 24, "num_queries": 3}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED, "{p}");
+}

@@ -45,18 +45,23 @@ pub fn read_hdf5_capped(path: &Path, max_array_bytes: u64) -> Result<RawDataset,
             format: "HDF5",
             reason: e.to_string(),
         })?;
+    let minari = super::minari::is_minari(&file);
     let mut backend = Hdf5Backend {
         path,
         file,
         file_len,
         datasets: HashMap::new(),
     };
+    if minari {
+        let mut m = super::minari::MinariBackend::new(backend)?;
+        return super::assemble(&mut m, max_array_bytes);
+    }
     super::assemble(&mut backend, max_array_bytes)
 }
 
-struct Hdf5Backend<'a> {
-    path: &'a Path,
-    file: File,
+pub(super) struct Hdf5Backend<'a> {
+    pub(super) path: &'a Path,
+    pub(super) file: File,
     file_len: u64,
     /// Opened by `info`, read later.
     datasets: HashMap<String, Dataset>,
@@ -112,7 +117,7 @@ impl Hdf5Backend<'_> {
 
     /// One `H5Dread` into a buffer sized from the (already checked) shape,
     /// converting from the stored type to `T` in libhdf5.
-    fn read_as<T: H5Type + Copy + Default>(
+    pub(super) fn read_as<T: H5Type + Copy + Default>(
         &self,
         key: &str,
         info: &ArrayInfo,

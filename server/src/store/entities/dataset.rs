@@ -28,6 +28,9 @@ pub struct Model {
     #[sea_orm(column_type = "Text")]
     pub render: String,
     pub created_at: i64,
+    /// JSON `[[name, width], ...]`: the observation's named parts in column order.
+    #[sea_orm(column_type = "Text")]
+    pub obs_keys: String,
 }
 
 #[derive(Copy, Clone, Debug, EnumIter, DeriveRelation)]
