@@ -4,6 +4,7 @@
 use crate::auth::{password, token};
 use crate::config::Settings;
 use crate::dataset::import::{ImportRequest, import_file};
+use crate::dataset::source::ImageLayout;
 use crate::export::clean_offline::read;
 use crate::imports::ImportFormat;
 use crate::startup::Application;
@@ -67,6 +68,8 @@ enum Command {
         file: PathBuf,
         #[arg(long, default_value_t = crate::dataset::source::cap::DEFAULT_MAX_ARRAY_BYTES)]
         max_array_bytes: u64,
+        #[arg(long, value_enum, default_value_t = ImageLayout::Auto)]
+        image_layout: ImageLayout,
     },
 }
 
@@ -97,7 +100,7 @@ enum UserCmd {
 
 #[derive(Subcommand)]
 enum DatasetCmd {
-    /// Import a D4RL-layout HDF5 or NPZ file.
+    /// Import a D4RL-layout HDF5 or NPZ file, or a Minari dataset's `main_data.hdf5`.
     Import {
         file: PathBuf,
         #[arg(long)]
@@ -106,6 +109,9 @@ enum DatasetCmd {
         domain: Option<String>,
         #[arg(long)]
         env: Option<String>,
+        /// How uint8 image observations with a channel axis are laid out.
+        #[arg(long, value_enum, default_value_t = ImageLayout::Auto)]
+        image_layout: ImageLayout,
     },
 }
 
@@ -147,10 +153,15 @@ pub fn main() -> ExitCode {
     if let Command::ReadDataset {
         file,
         max_array_bytes,
+        image_layout,
     } = &cli.command
     {
+        let opts = crate::dataset::source::ReadOptions {
+            max_array_bytes: *max_array_bytes,
+            image_layout: *image_layout,
+        };
         // Before logging starts: stdout is the pipe to the server.
-        return ExitCode::from(crate::dataset::isolated::serve_child(file, *max_array_bytes) as u8);
+        return ExitCode::from(crate::dataset::isolated::serve_child(file, &opts) as u8);
     }
     crate::telemetry::init();
     let runtime = match tokio::runtime::Builder::new_multi_thread()
@@ -228,6 +239,7 @@ async fn run(cli: Cli) -> anyhow::Result<()> {
                     name,
                     domain,
                     env,
+                    image_layout,
                 }) => {
                     let source = file
                         .file_name()
@@ -246,6 +258,7 @@ async fn run(cli: Cli) -> anyhow::Result<()> {
                             // A crash reading the file ends this command alone.
                             reader: None,
                             limits: Default::default(),
+                            image_layout,
                         },
                     )
                     .await

@@ -32,6 +32,8 @@ pub struct ImportRequest {
     pub reader: Option<PathBuf>,
     /// The array cap applies in process too; memory and time only to the child.
     pub limits: super::isolated::ReaderLimits,
+    /// How image observations with a channel axis are laid out.
+    pub image_layout: source::ImageLayout,
 }
 
 /// The player's default view of a dataset: images when it has them; the side view of a planar
@@ -126,10 +128,16 @@ pub async fn import_file(
         .into());
     }
     let path = req.path.clone();
-    let (reader, limits) = (req.reader.clone(), req.limits);
+    let (reader, limits, layout) = (req.reader.clone(), req.limits, req.image_layout);
     let raw = tokio::task::spawn_blocking(move || match reader {
-        Some(exe) => super::isolated::read_dataset(&exe, &path, &limits),
-        None => source::read_dataset_capped(&path, limits.max_array_bytes),
+        Some(exe) => super::isolated::read_dataset(&exe, &path, &limits, layout),
+        None => source::read_dataset_with(
+            &path,
+            &source::ReadOptions {
+                max_array_bytes: limits.max_array_bytes,
+                image_layout: layout,
+            },
+        ),
     })
     .await??;
     for w in &raw.warnings {

@@ -173,10 +173,10 @@ pub fn decode(r: &mut impl Read) -> Result<RawDataset, String> {
     })
 }
 
-/// The child's side (`unirlhf read-dataset FILE --max-array-bytes N`): the dataset on stdout,
-/// or the reader's message on stderr and exit status 2.
-pub fn serve_child(path: &Path, max_array_bytes: u64) -> i32 {
-    match source::read_dataset_capped(path, max_array_bytes) {
+/// The child's side (`unirlhf read-dataset FILE --max-array-bytes N --image-layout L`): the
+/// dataset on stdout, or the reader's message on stderr and exit status 2.
+pub fn serve_child(path: &Path, opts: &source::ReadOptions) -> i32 {
+    match source::read_dataset_with(path, opts) {
         Ok(raw) => {
             let stdout = io::stdout();
             let mut out = io::BufWriter::with_capacity(1 << 20, stdout.lock());
@@ -201,6 +201,7 @@ pub fn read_dataset(
     reader: &Path,
     path: &Path,
     limits: &ReaderLimits,
+    layout: source::ImageLayout,
 ) -> Result<RawDataset, ImportError> {
     let format = match source::sniff_format(path)? {
         source::Format::Hdf5 => "HDF5",
@@ -220,6 +221,8 @@ pub fn read_dataset(
         .arg(path)
         .arg("--max-array-bytes")
         .arg(limits.max_array_bytes.to_string())
+        .arg("--image-layout")
+        .arg(layout.as_str())
         .stdin(std::process::Stdio::null())
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped());

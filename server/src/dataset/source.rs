@@ -159,6 +159,64 @@ pub enum ImportError {
     },
 }
 
+/// How uint8 observations with a channel axis are laid out: `[N, H, W, C]` (NHWC, as D4RL and
+/// gymnasium render) or `[N, C, H, W]` (NCHW, as PyTorch pipelines store them); `auto` tells
+/// them apart by which axis has 1, 3 or 4 entries and refuses to guess when both could.
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    Default,
+    PartialEq,
+    Eq,
+    clap::ValueEnum,
+    serde::Serialize,
+    serde::Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum ImageLayout {
+    #[default]
+    Auto,
+    Nhwc,
+    Nchw,
+}
+
+impl ImageLayout {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ImageLayout::Auto => "auto",
+            ImageLayout::Nhwc => "nhwc",
+            ImageLayout::Nchw => "nchw",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "auto" | "" => Some(ImageLayout::Auto),
+            "nhwc" => Some(ImageLayout::Nhwc),
+            "nchw" => Some(ImageLayout::Nchw),
+            _ => None,
+        }
+    }
+}
+
+/// How a file is read.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ReadOptions {
+    /// No array may be larger once read ([`cap`]).
+    pub max_array_bytes: u64,
+    pub image_layout: ImageLayout,
+}
+
+impl ReadOptions {
+    pub fn capped(max_array_bytes: u64) -> Self {
+        ReadOptions {
+            max_array_bytes,
+            image_layout: ImageLayout::Auto,
+        }
+    }
+}
+
 /// Reads a dataset, choosing the format from the file's first bytes, or from
 /// its extension when the content is not recognized.
 pub fn read_dataset(path: &Path) -> Result<RawDataset, ImportError> {
@@ -167,9 +225,14 @@ pub fn read_dataset(path: &Path) -> Result<RawDataset, ImportError> {
 
 /// [`read_dataset`] refusing any array larger than `max_array_bytes` once read.
 pub fn read_dataset_capped(path: &Path, max_array_bytes: u64) -> Result<RawDataset, ImportError> {
+    read_dataset_with(path, &ReadOptions::capped(max_array_bytes))
+}
+
+/// [`read_dataset`] with every reading option.
+pub fn read_dataset_with(path: &Path, opts: &ReadOptions) -> Result<RawDataset, ImportError> {
     match sniff_format(path)? {
-        Format::Hdf5 => read_hdf5_capped(path, max_array_bytes),
-        Format::Npz => read_npz_capped(path, max_array_bytes),
+        Format::Hdf5 => hdf5::read_hdf5_with(path, opts),
+        Format::Npz => npz::read_npz_with(path, opts),
     }
 }
 
@@ -274,11 +337,51 @@ enum ObsLayout {
         height: usize,
         width: usize,
         channels: usize,
+        /// Stored `[N, C, H, W]`: turned into `[N, H, W, C]` once read.
+        channels_first: bool,
     },
 }
 
+/// Whether 4-D uint8 observations `[N, a, b, c]` are channels-first, under `layout`.
+fn channels_first(path: &Path, obs: &ArrayInfo, layout: ImageLayout) -> Result<bool, ImportError> {
+    let like = |d: usize| matches!(d, 1 | 3 | 4);
+    let (a, c) = (obs.shape[1], obs.shape[3]);
+    match layout {
+        ImageLayout::Nhwc => Ok(false),
+        ImageLayout::Nchw => Ok(true),
+        ImageLayout::Auto => match (like(a), like(c)) {
+            (true, false) => Ok(true),
+            (false, _) => Ok(false),
+            (true, true) => Err(bad_key(
+                path,
+                OBSERVATIONS,
+                format_args!(
+                    "uint8 observations of shape {:?} could be NHWC or NCHW images (both axes \
+                     could be channels): choose the image layout (`nhwc` or `nchw`)",
+                    obs.shape
+                ),
+            )),
+        },
+    }
+}
+
+/// `[N, C, H, W]` as `[N, H, W, C]`.
+fn chw_to_hwc(data: &[u8], h: usize, w: usize, c: usize) -> Vec<u8> {
+    let frame = h * w * c;
+    let mut out = vec![0u8; data.len()];
+    for (src, dst) in data.chunks_exact(frame).zip(out.chunks_exact_mut(frame)) {
+        for ch in 0..c {
+            for p in 0..h * w {
+                dst[p * c + ch] = src[ch * h * w + p];
+            }
+        }
+    }
+    out
+}
+
 /// Validates every key's shape and dtype, then reads the data.
-fn assemble<B: Backend>(b: &mut B, max_array_bytes: u64) -> Result<RawDataset, ImportError> {
+fn assemble<B: Backend>(b: &mut B, opts: &ReadOptions) -> Result<RawDataset, ImportError> {
+    let max_array_bytes = opts.max_array_bytes;
     let path = b.path().to_path_buf();
     let mut warnings = Vec::new();
 
@@ -311,12 +414,18 @@ fn assemble<B: Backend>(b: &mut B, max_array_bytes: u64) -> Result<RawDataset, I
             height,
             width,
             channels: 1,
+            channels_first: false,
         },
-        (&Dtype::UINT8, &[_, height, width, channels]) => ObsLayout::Image {
-            height,
-            width,
-            channels,
-        },
+        (&Dtype::UINT8, &[_, a, b, c]) => {
+            let channels_first = channels_first(&path, &obs, opts.image_layout)?;
+            let (height, width, channels) = if channels_first { (b, c, a) } else { (a, b, c) };
+            ObsLayout::Image {
+                height,
+                width,
+                channels,
+                channels_first,
+            }
+        }
         (dtype, _) if !dtype.is_numeric() => {
             return Err(bad_dtype(&path, OBSERVATIONS, dtype, NUMERIC));
         }
@@ -376,12 +485,19 @@ fn assemble<B: Backend>(b: &mut B, max_array_bytes: u64) -> Result<RawDataset, I
             height,
             width,
             channels,
-        } => Observations::Image {
-            data: b.read_u8(OBSERVATIONS, &obs)?,
-            height,
-            width,
-            channels,
-        },
+            channels_first,
+        } => {
+            let mut data = b.read_u8(OBSERVATIONS, &obs)?;
+            if channels_first {
+                data = chw_to_hwc(&data, height, width, channels);
+            }
+            Observations::Image {
+                data,
+                height,
+                width,
+                channels,
+            }
+        }
     };
     let actions = read_checked_f32(b, ACTIONS, &act)?;
     let rewards = read_checked_f32(b, REWARDS, &rew)?;

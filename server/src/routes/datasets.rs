@@ -5,6 +5,7 @@ use super::{ApiJson, ApiPath, ApiQuery};
 use crate::auth::{Admin, CurrentUser};
 use crate::dataset::import::{ImportFileError, ImportRequest, import_file};
 use crate::dataset::segment::segment_data;
+use crate::dataset::source::ImageLayout;
 use crate::error::{ApiError, ApiResult};
 use crate::state::AppState;
 use crate::store::{StoreError, datasets, projects, proposals};
@@ -57,16 +58,17 @@ pub async fn list_datasets(
     ))
 }
 
-/// `POST /api/v1/datasets` (admin), multipart: `file` (HDF5 or NPZ), `name`, optional `domain`,
-/// `env`, `render` (JSON render hint). The file is streamed to a temporary file, not held in memory.
+/// `POST /api/v1/datasets` (admin), multipart: `file` (HDF5, Minari or NPZ), `name`, optional
+/// `domain`, `env`, `image_layout`, `render` (JSON render hint). The file is streamed to a temporary file, not held in memory.
 #[utoipa::path(
     post,
     path = "/datasets",
     tag = "datasets",
     summary = "Upload a dataset",
     description = "Admin only. An HDF5 file in the D4RL layout (`observations`, `actions`, \
-        `rewards`, `terminals`, `timeouts`, optional `infos/qpos`, image observations) or an \
-        NPZ with the same arrays, as a multipart form; the file streams to disk, and the \
+        `rewards`, `terminals`, `timeouts`, optional `infos/qpos`, image observations NHWC or \
+        NCHW), a Minari dataset's `main_data.hdf5` (`episode_{i}` groups; dict observations \
+        flattened, their key paths in `obs_keys`), or an NPZ with the D4RL arrays, as a multipart form; the file streams to disk, and the \
         upload limit (2 GiB by default) is far above the 4 MiB of JSON bodies.",
     request_body(content = inline(super::openapi::DatasetUpload), content_type = "multipart/form-data"),
     responses(
@@ -93,6 +95,7 @@ pub async fn create_dataset(
     };
     let mut file: Option<(tempfile::NamedTempFile, String)> = None;
     let (mut name, mut domain, mut env, mut render) = (None, None, None, None);
+    let mut image_layout = ImageLayout::Auto;
     while let Some(mut field) = form.next_field().await.map_err(bad)? {
         match field.name().unwrap_or_default() {
             "file" => {
@@ -107,6 +110,14 @@ pub async fn create_dataset(
             "name" => name = Some(field.text().await.map_err(bad)?),
             "domain" => domain = Some(field.text().await.map_err(bad)?),
             "env" => env = Some(field.text().await.map_err(bad)?),
+            "image_layout" => {
+                let text = field.text().await.map_err(bad)?;
+                image_layout = ImageLayout::parse(text.trim()).ok_or_else(|| {
+                    ApiError::Unprocessable(format!(
+                        "image_layout `{text}`: use auto, nhwc or nchw"
+                    ))
+                })?;
+            }
             "render" => {
                 let text = field.text().await.map_err(bad)?;
                 let hint: RenderHint = serde_json::from_str(&text)
@@ -134,6 +145,7 @@ pub async fn create_dataset(
             render,
             reader: state.settings.dataset_reader.clone(),
             limits: state.settings.dataset_limits,
+            image_layout,
         },
     )
     .await

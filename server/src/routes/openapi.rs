@@ -53,7 +53,7 @@ struct ApiDoc;
 #[derive(utoipa::ToSchema)]
 #[allow(dead_code)]
 pub struct DatasetUpload {
-    /// The dataset: HDF5 in the D4RL layout, or NPZ.
+    /// The dataset: HDF5 in the D4RL layout, a Minari `main_data.hdf5`, or NPZ.
     #[schema(value_type = String, format = Binary, content_media_type = "application/octet-stream")]
     file: Vec<u8>,
     /// Defaults to the file's name; unique.
@@ -62,6 +62,10 @@ pub struct DatasetUpload {
     domain: Option<String>,
     /// E.g. `hopper-medium-v2`.
     env: Option<String>,
+    /// `auto` (default), `nhwc` or `nchw`: how uint8 image observations with a channel axis are
+    /// laid out; `auto` refuses to guess when both the second and the last axis could be
+    /// channels (1, 3 or 4 entries).
+    image_layout: Option<String>,
     /// How the player draws a step, as JSON; guessed from the data when absent.
     #[schema(value_type = Option<String>, content_media_type = "application/json")]
     render: Option<RenderHint>,

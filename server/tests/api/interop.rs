@@ -523,3 +523,72 @@ minari.create_dataset_from_buffers("arm/reach-v0", buffers, observation_space=sp
     .await;
     assert_eq!(s, StatusCode::CREATED, "{p}");
 }
+
+#[tokio::test]
+async fn image_layouts_are_chosen_at_upload_when_ambiguous() {
+    let app = spawn(Backend::Sqlite).await;
+    let file = app.dir.path().join("either.hdf5");
+    write_h5(
+        &file,
+        &[20, 20],
+        &format!(
+            r#"
+with h5py.File(r"{}", "r+") as f:
+    del f["observations"]
+    f["observations"] = (np.arange(40 * 3 * 6 * 4) % 251).astype(np.uint8).reshape(40, 3, 6, 4)
+"#,
+            file.display()
+        ),
+    );
+    let send = |layout: Option<&str>, name: &str| {
+        let mut form = reqwest::multipart::Form::new()
+            .text("name", name.to_owned())
+            .part(
+                "file",
+                reqwest::multipart::Part::bytes(std::fs::read(&file).unwrap())
+                    .file_name("either.hdf5"),
+            );
+        if let Some(l) = layout {
+            form = form.text("image_layout", l.to_owned());
+        }
+        app.admin
+            .post(app.at("/api/v1/datasets"))
+            .multipart(form)
+            .send()
+    };
+    let r = send(None, "auto").await.unwrap();
+    assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
+    let body: Value = r.json().await.unwrap();
+    assert!(
+        body["error"]
+            .as_str()
+            .unwrap()
+            .contains("could be NHWC or NCHW"),
+        "{body}"
+    );
+    let r = send(Some("sideways"), "bad").await.unwrap();
+    assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
+    let r = send(Some("nchw"), "chosen").await.unwrap();
+    assert_eq!(r.status(), StatusCode::CREATED);
+    let d: Value = r.json().await.unwrap();
+    assert_eq!(d["frame_shape"], json!([6, 4, 3]));
+    // The first frame, channels last: pixel (y, x), channel c was [c, y, x] in the file.
+    let (s, seg) = get(
+        &app.admin,
+        app.at(&format!(
+            "/api/v1/datasets/{}/segments?start=0&length=1",
+            d["id"]
+        )),
+    )
+    .await;
+    assert_eq!(s, StatusCode::OK, "{seg}");
+    let frames = seg["frames"].as_str().expect("frames");
+    use base64::Engine as _;
+    let px = base64::engine::general_purpose::STANDARD
+        .decode(frames)
+        .unwrap();
+    let want: Vec<u8> = (0..6 * 4)
+        .flat_map(|p| (0..3).map(move |c| ((c * 24 + p) % 251) as u8))
+        .collect();
+    assert_eq!(px, want);
+}

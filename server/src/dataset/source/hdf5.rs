@@ -29,6 +29,14 @@ pub fn read_hdf5(path: &Path) -> Result<RawDataset, ImportError> {
 
 /// [`read_hdf5`] refusing any array larger than `max_array_bytes` once read.
 pub fn read_hdf5_capped(path: &Path, max_array_bytes: u64) -> Result<RawDataset, ImportError> {
+    read_hdf5_with(path, &super::ReadOptions::capped(max_array_bytes))
+}
+
+/// [`read_hdf5`] with every reading option.
+pub(super) fn read_hdf5_with(
+    path: &Path,
+    opts: &super::ReadOptions,
+) -> Result<RawDataset, ImportError> {
     let file_len = std::fs::metadata(path)
         .map_err(|source| ImportError::Io {
             path: path.to_path_buf(),
@@ -54,9 +62,9 @@ pub fn read_hdf5_capped(path: &Path, max_array_bytes: u64) -> Result<RawDataset,
     };
     if minari {
         let mut m = super::minari::MinariBackend::new(backend)?;
-        return super::assemble(&mut m, max_array_bytes);
+        return super::assemble(&mut m, opts);
     }
-    super::assemble(&mut backend, max_array_bytes)
+    super::assemble(&mut backend, opts)
 }
 
 pub(super) struct Hdf5Backend<'a> {

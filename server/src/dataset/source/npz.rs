@@ -40,6 +40,14 @@ pub fn read_npz(path: &Path) -> Result<RawDataset, ImportError> {
 
 /// [`read_npz`] refusing any array larger than `max_array_bytes` once read.
 pub fn read_npz_capped(path: &Path, max_array_bytes: u64) -> Result<RawDataset, ImportError> {
+    read_npz_with(path, &super::ReadOptions::capped(max_array_bytes))
+}
+
+/// [`read_npz`] with every reading option.
+pub(super) fn read_npz_with(
+    path: &Path,
+    opts: &super::ReadOptions,
+) -> Result<RawDataset, ImportError> {
     let io_err = |source| ImportError::Io {
         path: path.to_path_buf(),
         source,
@@ -57,7 +65,7 @@ pub fn read_npz_capped(path: &Path, max_array_bytes: u64) -> Result<RawDataset, 
         file_len,
         members: HashMap::new(),
     };
-    super::assemble(&mut backend, max_array_bytes)
+    super::assemble(&mut backend, opts)
 }
 
 type Archive = ZipArchive<BufReader<File>>;

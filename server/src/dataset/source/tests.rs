@@ -213,6 +213,76 @@ for shape in [(5, 8, 8, 3), (5, 8, 8)]:
 }
 
 #[test]
+fn image_layouts_nhwc_nchw_and_the_ambiguous_case() {
+    let fx = Fixture::new(
+        r#"
+for name, shape, axes in [("chw_rgb", (5, 3, 6, 7), (0, 2, 3, 1)),
+                          ("chw_gray", (5, 1, 6, 7), (0, 2, 3, 1)),
+                          ("hwc_rgba", (5, 6, 7, 4), (0, 1, 2, 3)),
+                          ("either", (5, 3, 6, 4), None)]:
+    d = base()
+    d["observations"] = (np.arange(np.prod(shape)) % 251).astype(np.uint8).reshape(shape)
+    both(name, d)
+    if axes:
+        # What the reader must give: the frames as [N, H, W, C].
+        np.save(name + "_hwc.npy", d["observations"].transpose(axes))
+"#,
+    );
+    let hwc = |name: &str| -> Vec<u8> {
+        let bytes = std::fs::read(fx.path(&format!("{name}_hwc.npy"))).unwrap();
+        // A .npy header is padded to a multiple of 64 bytes; the data follows.
+        let header = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+        bytes[10 + header..].to_vec()
+    };
+    for (name, hw_c) in [
+        ("chw_rgb", (6, 7, 3)),
+        ("chw_gray", (6, 7, 1)),
+        ("hwc_rgba", (6, 7, 4)),
+    ] {
+        for ext in ["h5", "npz"] {
+            let ds = read_dataset(&fx.path(&format!("{name}.{ext}")))
+                .unwrap_or_else(|e| panic!("{name}.{ext}: {e}"));
+            assert_eq!(
+                ds.observations,
+                Observations::Image {
+                    data: hwc(name),
+                    height: hw_c.0,
+                    width: hw_c.1,
+                    channels: hw_c.2,
+                },
+                "{name}.{ext}"
+            );
+        }
+    }
+    // [N, 3, 6, 4]: channels first (3) or last (4)? Auto refuses; either choice reads.
+    for ext in ["h5", "npz"] {
+        let path = fx.path(&format!("either.{ext}"));
+        let e = read_dataset(&path).unwrap_err().to_string();
+        assert!(
+            e.contains("could be NHWC or NCHW") && e.contains("nchw"),
+            "{e}"
+        );
+        let with = |image_layout| {
+            let opts = ReadOptions {
+                max_array_bytes: cap::DEFAULT_MAX_ARRAY_BYTES,
+                image_layout,
+            };
+            match read_dataset_with(&path, &opts).unwrap().observations {
+                Observations::Image {
+                    height,
+                    width,
+                    channels,
+                    ..
+                } => (height, width, channels),
+                other => panic!("{other:?}"),
+            }
+        };
+        assert_eq!(with(ImageLayout::Nchw), (6, 4, 3));
+        assert_eq!(with(ImageLayout::Nhwc), (3, 6, 4));
+    }
+}
+
+#[test]
 fn uint8_rank2_is_a_vector() {
     let fx = Fixture::new(
         r#"
