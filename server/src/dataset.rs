@@ -52,7 +52,7 @@ pub fn frame_shape(raw: &RawDataset) -> Option<[usize; 3]> {
             channels,
             ..
         } => Some([height, width, channels]),
-        Observations::Vector { .. } => None,
+        Observations::Vector { .. } => raw.frames.as_ref().map(|f| [f.height, f.width, f.channels]),
     }
 }
 

@@ -35,7 +35,12 @@ pub struct Steps {
 impl Layout {
     pub fn of(raw: &RawDataset) -> Self {
         let (obs_dim, frame_len) = match &raw.observations {
-            Observations::Vector { dim, .. } => (*dim, 0),
+            Observations::Vector { dim, .. } => (
+                *dim,
+                raw.frames
+                    .as_ref()
+                    .map_or(0, |f| f.height * f.width * f.channels),
+            ),
             Observations::Image {
                 height,
                 width,
@@ -87,7 +92,11 @@ impl Layout {
         }
         out.extend(raw.terminals[range.clone()].iter().map(|&b| u8::from(b)));
         out.extend(raw.timeouts[range.clone()].iter().map(|&b| u8::from(b)));
-        if let Observations::Image { data, .. } = &raw.observations {
+        let frames = match &raw.observations {
+            Observations::Image { data, .. } => Some(data),
+            Observations::Vector { .. } => raw.frames.as_ref().map(|f| &f.data),
+        };
+        if let Some(data) = frames {
             out.extend_from_slice(&data[range.start * self.frame_len..range.end * self.frame_len]);
         }
         out
@@ -190,6 +199,7 @@ mod tests {
             qpos_dim: 1,
             qvel: None,
             qvel_dim: 0,
+            frames: None,
             obs_keys: Vec::new(),
             warnings: vec![],
         }

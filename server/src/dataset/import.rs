@@ -42,6 +42,8 @@ pub struct ImportRequest {
 pub fn default_render(raw: &RawDataset, env: &str) -> RenderHint {
     match &raw.observations {
         Observations::Image { .. } => RenderHint::Frames,
+        // Rendered frames beside the states: the annotator watches the render.
+        Observations::Vector { .. } if raw.frames.is_some() => RenderHint::Frames,
         Observations::Vector { dim, .. } => {
             let qpos_dim = if raw.qpos.is_some() { raw.qpos_dim } else { 0 };
             match bodies::builtin(env) {
@@ -67,7 +69,9 @@ fn check_render(render: &RenderHint, raw: &RawDataset) -> Result<(), String> {
             *x < dim && *y < dim && goal.is_none_or(|g| g[0] < dim && g[1] < dim)
         }
         RenderHint::TimeSeries { dims } => !dims.is_empty() && dims.iter().all(|d| *d < dim),
-        RenderHint::Frames => matches!(raw.observations, Observations::Image { .. }),
+        RenderHint::Frames => {
+            matches!(raw.observations, Observations::Image { .. }) || raw.frames.is_some()
+        }
         RenderHint::Skeleton { body } => {
             let spec = body.resolve().ok_or_else(|| {
                 format!(

@@ -13,7 +13,7 @@
 //!
 //! The pipe carries one JSON header line ([`Header`]) and then the arrays, little-endian, in
 //! the header's order: observations (`f32` or `u8`), actions, rewards, terminals and timeouts
-//! (`u8`), qpos, qvel.
+//! (`u8`), qpos, qvel, frames beside vector observations (`u8`).
 
 use super::source::{self, ImportError, cap};
 use super::{Observations, RawDataset};
@@ -55,6 +55,9 @@ struct Header {
     /// Named parts of the observation (`RawDataset::obs_keys`).
     #[serde(default)]
     obs_keys: Vec<(String, usize)>,
+    /// `[height, width, channels]` of frames beside vector observations (`RawDataset::frames`).
+    #[serde(default)]
+    frame_shape: Option<[usize; 3]>,
     warnings: Vec<String>,
 }
 
@@ -76,6 +79,7 @@ pub fn encode(raw: &RawDataset, w: &mut impl Write) -> io::Result<()> {
         qpos_dim: raw.qpos.as_ref().map(|_| raw.qpos_dim),
         qvel_dim: raw.qvel.as_ref().map(|_| raw.qvel_dim),
         obs_keys: raw.obs_keys.clone(),
+        frame_shape: raw.frames.as_ref().map(|f| [f.height, f.width, f.channels]),
         warnings: raw.warnings.clone(),
     };
     serde_json::to_writer(&mut *w, &header)?;
@@ -100,6 +104,9 @@ pub fn encode(raw: &RawDataset, w: &mut impl Write) -> io::Result<()> {
     w.write_all(&flags)?;
     for q in [&raw.qpos, &raw.qvel].into_iter().flatten() {
         floats(w, q)?;
+    }
+    if let Some(f) = &raw.frames {
+        w.write_all(&f.data)?;
     }
     w.flush()
 }
@@ -152,6 +159,18 @@ pub fn decode(r: &mut impl Read) -> Result<RawDataset, String> {
     let timeouts = a.bytes(n)?.into_iter().map(|b| b != 0).collect();
     let qpos = h.qpos_dim.map(|d| a.floats(n * d)).transpose()?;
     let qvel = h.qvel_dim.map(|d| a.floats(n * d)).transpose()?;
+    let frames = h
+        .frame_shape
+        .map(|[height, width, channels]| {
+            a.bytes(n * height * width * channels)
+                .map(|data| super::source::Frames {
+                    data,
+                    height,
+                    width,
+                    channels,
+                })
+        })
+        .transpose()?;
     let mut rest = [0u8; 1];
     if a.0.read(&mut rest).map_err(|e| e.to_string())? != 0 {
         return Err("more data than the header announced".into());
@@ -168,6 +187,7 @@ pub fn decode(r: &mut impl Read) -> Result<RawDataset, String> {
         qpos_dim: h.qpos_dim.unwrap_or(0),
         qvel,
         qvel_dim: h.qvel_dim.unwrap_or(0),
+        frames,
         obs_keys: h.obs_keys,
         warnings: h.warnings,
     })
@@ -364,6 +384,7 @@ mod tests {
                 qpos_dim: 2,
                 qvel: None,
                 qvel_dim: 0,
+                frames: None,
                 obs_keys: Vec::new(),
                 warnings: vec!["no timeouts".into()],
             };

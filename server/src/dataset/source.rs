@@ -45,11 +45,23 @@ pub struct RawDataset {
     /// From `infos/qvel` `[N, d]`, row-major.
     pub qvel: Option<Vec<f32>>,
     pub qvel_dim: usize,
+    /// Rendered frames beside vector observations (`infos/frames`, uint8 `[N, H, W, C]`), for
+    /// annotators to watch while the reward model reads the states.
+    pub frames: Option<Frames>,
     /// Names and widths of the observation's parts in column order (Minari's dict
     /// observations, flattened by key path, e.g. `achieved_goal` or `arm/joints`); empty when
     /// the file does not name them.
     pub obs_keys: Vec<(String, usize)>,
     pub warnings: Vec<String>,
+}
+
+/// uint8 frames `[N, H, W, C]`, row-major.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frames {
+    pub data: Vec<u8>,
+    pub height: usize,
+    pub width: usize,
+    pub channels: usize,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -243,6 +255,7 @@ const TERMINALS: &str = "terminals";
 const TIMEOUTS: &str = "timeouts";
 const QPOS: &str = "infos/qpos";
 const QVEL: &str = "infos/qvel";
+const FRAMES: &str = "infos/frames";
 
 /// Element type of a stored array, as far as validation cares.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -343,7 +356,12 @@ enum ObsLayout {
 }
 
 /// Whether 4-D uint8 observations `[N, a, b, c]` are channels-first, under `layout`.
-fn channels_first(path: &Path, obs: &ArrayInfo, layout: ImageLayout) -> Result<bool, ImportError> {
+fn channels_first(
+    path: &Path,
+    key: &str,
+    obs: &ArrayInfo,
+    layout: ImageLayout,
+) -> Result<bool, ImportError> {
     let like = |d: usize| matches!(d, 1 | 3 | 4);
     let (a, c) = (obs.shape[1], obs.shape[3]);
     match layout {
@@ -354,15 +372,70 @@ fn channels_first(path: &Path, obs: &ArrayInfo, layout: ImageLayout) -> Result<b
             (false, _) => Ok(false),
             (true, true) => Err(bad_key(
                 path,
-                OBSERVATIONS,
+                key,
                 format_args!(
-                    "uint8 observations of shape {:?} could be NHWC or NCHW images (both axes \
+                    "uint8 images of shape {:?} could be NHWC or NCHW (both axes \
                      could be channels): choose the image layout (`nhwc` or `nchw`)",
                     obs.shape
                 ),
             )),
         },
     }
+}
+
+/// Reads `infos/frames`: uint8 `[N, H, W]` or `[N, H, W, C]` (or channels first, as the
+/// observations' layout option says), beside vector observations only.
+fn read_frames<B: Backend>(
+    b: &mut B,
+    info: &ArrayInfo,
+    n: usize,
+    obs: &ObsLayout,
+    layout: ImageLayout,
+) -> Result<Frames, ImportError> {
+    let path = b.path().to_path_buf();
+    if matches!(obs, ObsLayout::Image { .. }) {
+        return Err(bad_key(
+            &path,
+            FRAMES,
+            "the observations are images already; frames go beside vector observations",
+        ));
+    }
+    if info.dtype != Dtype::UINT8 {
+        return Err(bad_dtype(&path, FRAMES, &info.dtype, "uint8"));
+    }
+    let (height, width, channels, first) = match info.shape[..] {
+        [_, h, w] => (h, w, 1, false),
+        [_, a, bb, c] => {
+            let first = channels_first(&path, FRAMES, info, layout)?;
+            if first {
+                (bb, c, a, true)
+            } else {
+                (a, bb, c, false)
+            }
+        }
+        _ => {
+            return Err(bad_shape(
+                &path,
+                FRAMES,
+                info,
+                "uint8 [N, H, W] or [N, H, W, C]",
+            ));
+        }
+    };
+    check_len(&path, FRAMES, info.shape[0], n)?;
+    if height * width * channels == 0 {
+        return Err(bad_shape(&path, FRAMES, info, "no zero-sized dimension"));
+    }
+    let mut data = b.read_u8(FRAMES, info)?;
+    if first {
+        data = chw_to_hwc(&data, height, width, channels);
+    }
+    Ok(Frames {
+        data,
+        height,
+        width,
+        channels,
+    })
 }
 
 /// `[N, C, H, W]` as `[N, H, W, C]`.
@@ -392,6 +465,7 @@ fn assemble<B: Backend>(b: &mut B, opts: &ReadOptions) -> Result<RawDataset, Imp
     let tout = b.info(TIMEOUTS)?;
     let qpos = b.info(QPOS)?;
     let qvel = b.info(QVEL)?;
+    let frames = b.info(FRAMES)?;
     // Before any other check, so that no message depends on a bomb's other arrays.
     let image = obs.dtype == Dtype::UINT8 && obs.shape.len() > 2;
     let sizes = [
@@ -402,6 +476,7 @@ fn assemble<B: Backend>(b: &mut B, opts: &ReadOptions) -> Result<RawDataset, Imp
         (TIMEOUTS, tout.as_ref(), 1),
         (QPOS, qpos.as_ref(), 4),
         (QVEL, qvel.as_ref(), 4),
+        (FRAMES, frames.as_ref(), 1),
     ];
     for (key, info, out_bytes) in sizes {
         if let Some(info) = info {
@@ -417,7 +492,7 @@ fn assemble<B: Backend>(b: &mut B, opts: &ReadOptions) -> Result<RawDataset, Imp
             channels_first: false,
         },
         (&Dtype::UINT8, &[_, a, b, c]) => {
-            let channels_first = channels_first(&path, &obs, opts.image_layout)?;
+            let channels_first = channels_first(&path, OBSERVATIONS, &obs, opts.image_layout)?;
             let (height, width, channels) = if channels_first { (b, c, a) } else { (a, b, c) };
             ObsLayout::Image {
                 height,
@@ -508,6 +583,9 @@ fn assemble<B: Backend>(b: &mut B, opts: &ReadOptions) -> Result<RawDataset, Imp
     };
     let qpos = qpos.map(|i| read_checked_f32(b, QPOS, &i)).transpose()?;
     let qvel = qvel.map(|i| read_checked_f32(b, QVEL, &i)).transpose()?;
+    let frames = frames
+        .map(|info| read_frames(b, &info, n, &obs_layout, opts.image_layout))
+        .transpose()?;
     warnings.extend(b.notes());
 
     Ok(RawDataset {
@@ -522,6 +600,7 @@ fn assemble<B: Backend>(b: &mut B, opts: &ReadOptions) -> Result<RawDataset, Imp
         qpos_dim,
         qvel,
         qvel_dim,
+        frames,
         obs_keys: b.obs_keys(),
         warnings,
     })

@@ -592,3 +592,66 @@ with h5py.File(r"{}", "r+") as f:
         .collect();
     assert_eq!(px, want);
 }
+
+#[tokio::test]
+async fn rendered_frames_beside_vector_observations_reach_the_player() {
+    let app = spawn(Backend::Sqlite).await;
+    let dir = app.dir.path();
+    python(&format!(
+        r#"
+import h5py, numpy as np
+n = 40
+d = {{
+    "observations": np.arange(n * 3, dtype=np.float32).reshape(n, 3),
+    "actions": np.zeros((n, 2), np.float32),
+    "rewards": np.arange(n, dtype=np.float32),
+    "terminals": np.zeros(n, bool),
+    "timeouts": np.arange(n) % 20 == 19,
+    "infos/frames": (np.arange(n * 8 * 6 * 3) % 251).astype(np.uint8).reshape(n, 8, 6, 3),
+}}
+with h5py.File(r"{dir}/framed.hdf5", "w") as f:
+    for k, v in d.items():
+        f[k] = v
+np.savez(r"{dir}/framed.npz", **d)
+d["infos/frames"] = d["infos/frames"][:-1]
+np.savez(r"{dir}/short.npz", **d)
+"#,
+        dir = dir.display()
+    ));
+    for file in ["framed.hdf5", "framed.npz"] {
+        let (s, d) = upload(&app, &dir.join(file), file).await;
+        assert_eq!(s, StatusCode::CREATED, "{d}");
+        assert_eq!(
+            d["obs_shape"],
+            json!([3]),
+            "{file}: the states stay the observations"
+        );
+        assert_eq!(d["frame_shape"], json!([8, 6, 3]), "{file}");
+        assert_eq!(d["render"]["kind"], "frames", "{file}: {d}");
+        let (s, seg) = get(
+            &app.admin,
+            app.at(&format!(
+                "/api/v1/datasets/{}/segments?start=5&length=2",
+                d["id"]
+            )),
+        )
+        .await;
+        assert_eq!(s, StatusCode::OK, "{seg}");
+        use base64::Engine as _;
+        let px = base64::engine::general_purpose::STANDARD
+            .decode(seg["frames"].as_str().unwrap())
+            .unwrap();
+        let want: Vec<u8> = (5 * 144..7 * 144).map(|i| (i % 251) as u8).collect();
+        assert_eq!(px, want, "{file}");
+        assert_eq!(
+            f32s(&seg["observations"]),
+            (15..21).map(|i| i as f32).collect::<Vec<_>>()
+        );
+    }
+    let (s, body) = upload(&app, &dir.join("short.npz"), "short").await;
+    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY);
+    assert!(
+        body["error"].as_str().unwrap().contains("infos/frames"),
+        "{body}"
+    );
+}

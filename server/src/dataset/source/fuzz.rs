@@ -275,6 +275,7 @@ impl Spec {
             qpos_dim: get(QPOS).map_or(0, dim),
             qvel: get(QVEL).map(Col::f32s),
             qvel_dim: get(QVEL).map_or(0, dim),
+            frames: None,
             obs_keys: Vec::new(),
             warnings: if timeouts.is_some() {
                 Vec::new()
@@ -579,7 +580,13 @@ fn read_bytes(bytes: &[u8], ext: &str) -> Result<Result<RawDataset, ImportError>
 }
 
 fn read_checked(path: &Path) -> Result<Result<RawDataset, ImportError>, TestCaseError> {
-    let result = read_dataset(path);
+    // The specs lay images out NHWC, tiny ones included ([N, 1, 1, 1] is ambiguous to `auto`,
+    // which `image_layouts_nhwc_nchw_and_the_ambiguous_case` covers).
+    let opts = ReadOptions {
+        max_array_bytes: cap::DEFAULT_MAX_ARRAY_BYTES,
+        image_layout: ImageLayout::Nhwc,
+    };
+    let result = read_dataset_with(path, &opts);
     match &result {
         Ok(ds) => consistent(ds)?,
         Err(e) => {
