@@ -448,9 +448,13 @@ fn present_keys(names: Vec<String>) -> String {
 // ---------------------------------------------------------------------------
 // HDF5 relabel.
 
-/// What the source's `rewards` dataset allows.
+/// What the source's `rewards` datasets allow: D4RL's one, or a Minari file's one per
+/// episode (`episode_{i}/rewards` in id order, empty episodes left out, as the reader
+/// concatenates them), each with its steps.
 struct Hdf5Rewards {
+    keys: Vec<(String, usize)>,
     steps: usize,
+    /// The narrowest float type among them.
     float_bytes: usize,
 }
 
@@ -468,11 +472,20 @@ fn relabel_hdf5(src: &Path, out: &Path, rewards: &[f32]) -> Result<(), RelabelEr
             .map_err(io_err(out, "cannot copy the source into a temporary file"))?;
         let file = ::hdf5::File::open_rw(tmp_path)
             .map_err(|e| write_file_err(out, format_args!("cannot reopen the copy: {e}")))?;
-        // The dataset handle must be gone before the file is closed, or
+        // The dataset handles must be gone before the file is closed, or
         // libhdf5 (weak close degree) would keep the file open past close.
-        let written = file.dataset(REWARDS).and_then(|ds| ds.write_raw(rewards));
+        let mut written = Ok(());
+        let mut at = 0;
+        for (key, steps) in &info.keys {
+            let part = &rewards[at..at + steps];
+            at += steps;
+            if let Err(e) = file.dataset(key).and_then(|ds| ds.write_raw(part)) {
+                written = Err(write_key_err(out, key, e));
+                break;
+            }
+        }
         let closed = file.close();
-        written.map_err(|e| write_key_err(out, REWARDS, e))?;
+        written?;
         closed.map_err(|e| write_file_err(out, format_args!("cannot close: {e}")))
     })
 }
@@ -483,36 +496,87 @@ fn inspect_hdf5(src: &Path) -> Result<Hdf5Rewards, RelabelError> {
         format: "HDF5",
         reason: e.to_string(),
     })?;
-    let key_err = |e: ::hdf5::Error| bad_key(src, REWARDS, e);
+    let names = file.member_names().unwrap_or_default();
+    let episode = |n: &str| {
+        n.strip_prefix("episode_")
+            .and_then(|i| i.parse::<u64>().ok())
+    };
+    if !names.iter().any(|n| n == REWARDS) && names.iter().any(|n| episode(n).is_some()) {
+        let mut eps: Vec<(u64, String)> = names
+            .iter()
+            .filter_map(|n| episode(n).map(|i| (i, n.clone())))
+            .collect();
+        eps.sort();
+        let (mut keys, mut float_bytes, mut steps) = (Vec::new(), 8, 0);
+        for (_, ep) in eps {
+            let key = format!("{ep}/{REWARDS}");
+            if link_type(&file, &ep).map_err(|e| bad_key(src, &key, e))? != Some(LinkType::Hard) {
+                return Err(bad_key(
+                    src,
+                    &key,
+                    "its episode is a link; writing through it would change another key or file",
+                ));
+            }
+            let group = file.group(&ep).map_err(|e| bad_key(src, &key, e))?;
+            let (n, bytes) = inspect_rewards(src, &group, REWARDS, &key)?;
+            float_bytes = float_bytes.min(bytes);
+            if n > 0 {
+                keys.push((key, n));
+                steps += n;
+            }
+        }
+        return Ok(Hdf5Rewards {
+            keys,
+            steps,
+            float_bytes,
+        });
+    }
+    let (steps, float_bytes) = inspect_rewards(src, &file, REWARDS, REWARDS)?;
+    Ok(Hdf5Rewards {
+        keys: vec![(REWARDS.to_owned(), steps)],
+        steps,
+        float_bytes,
+    })
+}
+
+/// Checks that `name` in `group` (`key` in the file) is a float rewards column that can be
+/// overwritten in place; returns its steps and float size.
+fn inspect_rewards(
+    src: &Path,
+    group: &Group,
+    name: &str,
+    key: &str,
+) -> Result<(usize, usize), RelabelError> {
+    let key_err = |e: ::hdf5::Error| bad_key(src, key, e);
     // Writing goes through links, so only a hard link is safe: a soft link
     // would rewrite another key, an external link another file.
-    match link_type(&file, REWARDS).map_err(key_err)? {
+    match link_type(group, name).map_err(key_err)? {
         None => {
             return Err(RelabelError::MissingKey {
                 path: src.to_path_buf(),
-                key: REWARDS.to_owned(),
-                present: present_keys(file.member_names().unwrap_or_default()),
+                key: key.to_owned(),
+                present: present_keys(group.member_names().unwrap_or_default()),
             });
         }
         Some(LinkType::Hard) => {}
         Some(LinkType::Soft) => {
             return Err(bad_key(
                 src,
-                REWARDS,
+                key,
                 "is a soft link to another key; writing through it would change that key",
             ));
         }
         Some(_) => {
             return Err(bad_key(
                 src,
-                REWARDS,
+                key,
                 "is an external link; writing through it would change another file",
             ));
         }
     }
-    let ds = file
-        .dataset(REWARDS)
-        .map_err(|e| bad_key(src, REWARDS, format_args!("is not a dataset: {e}")))?;
+    let ds = group
+        .dataset(name)
+        .map_err(|e| bad_key(src, key, format_args!("is not a dataset: {e}")))?;
     let dcpl = ds.dcpl().map_err(key_err)?;
     if !matches!(
         dcpl.layout(),
@@ -520,14 +584,14 @@ fn inspect_hdf5(src: &Path) -> Result<Hdf5Rewards, RelabelError> {
     ) {
         return Err(bad_key(
             src,
-            REWARDS,
+            key,
             "is a virtual dataset mapping other files; writing it would change them",
         ));
     }
     if !dcpl.external().is_empty() {
         return Err(bad_key(
             src,
-            REWARDS,
+            key,
             "keeps its data in external files; writing it would change them",
         ));
     }
@@ -535,7 +599,7 @@ fn inspect_hdf5(src: &Path) -> Result<Hdf5Rewards, RelabelError> {
     if links > 1 {
         return Err(bad_key(
             src,
-            REWARDS,
+            key,
             format_args!(
                 "its data is also linked under {} other name(s); writing it would change those keys too",
                 links - 1
@@ -555,7 +619,7 @@ fn inspect_hdf5(src: &Path) -> Result<Hdf5Rewards, RelabelError> {
     if !is_float {
         return Err(RelabelError::UnsupportedDtype {
             path: src.to_path_buf(),
-            key: REWARDS.to_owned(),
+            key: key.to_owned(),
             dtype: describe_h5_dtype(&dtype),
             expected: FLOAT_DTYPES,
         });
@@ -566,13 +630,13 @@ fn inspect_hdf5(src: &Path) -> Result<Hdf5Rewards, RelabelError> {
         _ => {
             return Err(RelabelError::BadShape {
                 path: src.to_path_buf(),
-                key: REWARDS.to_owned(),
+                key: key.to_owned(),
                 shape,
                 expected: COLUMN_SHAPES,
             });
         }
     };
-    Ok(Hdf5Rewards { steps, float_bytes })
+    Ok((steps, float_bytes))
 }
 
 fn link_type(group: &Group, name: &str) -> ::hdf5::Result<Option<LinkType>> {

@@ -930,3 +930,84 @@ np.savez_compressed("big.npz", **d)
          assert np.array_equal(np.load('big_out.npz')['rewards'], exp)",
     );
 }
+
+// ---------------------------------------------------------------------------
+// Minari relabel.
+
+#[test]
+fn minari_files_relabel_into_minari_files_with_nothing_else_changed() {
+    let d = Dir::new();
+    // Written by the minari package itself, then relabeled and read back by Minari's loader.
+    d.python(
+        r#"
+import warnings
+warnings.simplefilter("ignore")
+os.environ["MINARI_DATASETS_PATH"] = os.path.join(sys.argv[1], "minari")
+import minari
+from gymnasium import spaces
+from minari.data_collector.episode_buffer import EpisodeBuffer
+rng = np.random.default_rng(2)
+space = spaces.Dict({"a": spaces.Box(-1, 1, (2,), np.float32),
+                     "b": spaces.Dict({"c": spaces.Box(-1, 1, (1,), np.float32)})})
+bufs = [EpisodeBuffer(
+    observations={"a": rng.normal(size=(T + 1, 2)).astype(np.float32),
+                  "b": {"c": rng.normal(size=(T + 1, 1)).astype(np.float32)}},
+    actions=rng.normal(size=(T, 3)).astype(np.float32), rewards=list(rng.normal(size=T)),
+    terminations=[False] * (T - 1) + [True], truncations=[False] * T, infos={})
+    for T in (12, 7, 30)]
+minari.create_dataset_from_buffers("toy/relabel-v0", bufs, observation_space=space,
+    action_space=spaces.Box(-1, 1, (3,), np.float32), algorithm_name="random", author="t",
+    author_email="t@t.org", code_permalink="https://example.org")
+import shutil
+shutil.copy(os.path.join(sys.argv[1], "minari/toy/relabel-v0/data/main_data.hdf5"), "src.hdf5")
+"#,
+    );
+    let src = d.path("src.hdf5");
+    let before = crate::dataset::source::read_dataset(&src).unwrap();
+    assert_eq!(before.num_steps, 49);
+    let rewards = learned(49);
+    write_relabeled(&src, &d.path("out.hdf5"), &rewards).unwrap();
+    // Our reader sees the new rewards and everything else as before.
+    let after = crate::dataset::source::read_dataset(&d.path("out.hdf5")).unwrap();
+    assert_eq!(after.rewards, rewards);
+    assert_eq!(
+        crate::dataset::source::RawDataset {
+            rewards: before.rewards.clone(),
+            ..after
+        },
+        before
+    );
+    d.write_f32("expected.f32", &rewards);
+    // h5py sees every other dataset and attribute unchanged; Minari's loader reads it.
+    d.python(
+        r#"
+import warnings
+warnings.simplefilter("ignore")
+want = np.fromfile("expected.f32", dtype="<f4")
+a, b = h5py.File("src.hdf5", "r"), h5py.File("out.hdf5", "r")
+seen = []
+def same(name, obj):
+    if isinstance(obj, h5py.Dataset):
+        seen.append(name)
+        if name.endswith("/rewards"):
+            return
+        assert np.array_equal(obj[()], b[name][()]), name
+    assert dict(obj.attrs) == dict(b[name].attrs), name
+a.visititems(same)
+got = np.concatenate([b[f"episode_{i}/rewards"][()] for i in range(3)])
+assert got.dtype == np.float64 and np.array_equal(got, want.astype(np.float64)), got
+os.makedirs("minari/toy/relabeled-v0/data")
+import shutil
+shutil.copy("out.hdf5", "minari/toy/relabeled-v0/data/main_data.hdf5")
+shutil.copy("minari/toy/relabel-v0/data/metadata.json", "minari/toy/relabeled-v0/data/metadata.json")
+os.environ["MINARI_DATASETS_PATH"] = os.path.join(sys.argv[1], "minari")
+import json, minari
+meta = json.load(open("minari/toy/relabeled-v0/data/metadata.json"))
+meta["dataset_id"] = "toy/relabeled-v0"
+json.dump(meta, open("minari/toy/relabeled-v0/data/metadata.json", "w"))
+ds = minari.load_dataset("toy/relabeled-v0")
+loaded = np.concatenate([e.rewards for e in ds.iterate_episodes()])
+assert np.array_equal(loaded, want.astype(np.float64)), loaded
+"#,
+    );
+}
