@@ -15,6 +15,7 @@ mod minari;
 mod npz;
 #[cfg(test)]
 mod tests;
+mod vd4rl;
 
 use std::fmt;
 use std::fs::File;
@@ -242,6 +243,9 @@ pub fn read_dataset_capped(path: &Path, max_array_bytes: u64) -> Result<RawDatas
 
 /// [`read_dataset`] with every reading option.
 pub fn read_dataset_with(path: &Path, opts: &ReadOptions) -> Result<RawDataset, ImportError> {
+    if path.is_dir() {
+        return vd4rl::read_folder(path, opts);
+    }
     match sniff_format(path)? {
         Format::Hdf5 => hdf5::read_hdf5_with(path, opts),
         Format::Npz => npz::read_npz_with(path, opts),

@@ -43,11 +43,21 @@ pub fn read_npz_capped(path: &Path, max_array_bytes: u64) -> Result<RawDataset, 
     read_npz_with(path, &super::ReadOptions::capped(max_array_bytes))
 }
 
-/// [`read_npz`] with every reading option.
+/// [`read_npz`] with every reading option. A zip of `.npz` files (a V-D4RL episode folder,
+/// zipped for upload) is read as that folder.
 pub(super) fn read_npz_with(
     path: &Path,
     opts: &super::ReadOptions,
 ) -> Result<RawDataset, ImportError> {
+    let mut backend = open(path)?;
+    if super::vd4rl::is_episode_zip(&backend.zip) {
+        return super::vd4rl::read_zip(path, backend.zip, opts);
+    }
+    super::assemble(&mut backend, opts)
+}
+
+/// Opens an `.npz` archive for reading its arrays.
+pub(super) fn open(path: &Path) -> Result<NpzBackend<'_>, ImportError> {
     let io_err = |source| ImportError::Io {
         path: path.to_path_buf(),
         source,
@@ -59,20 +69,19 @@ pub(super) fn read_npz_with(
         format: "NPZ (zip)",
         reason: e.to_string(),
     })?;
-    let mut backend = NpzBackend {
+    Ok(NpzBackend {
         path,
         zip,
         file_len,
         members: HashMap::new(),
-    };
-    super::assemble(&mut backend, opts)
+    })
 }
 
-type Archive = ZipArchive<BufReader<File>>;
+pub(super) type Archive = ZipArchive<BufReader<File>>;
 
-struct NpzBackend<'a> {
+pub(super) struct NpzBackend<'a> {
     path: &'a Path,
-    zip: Archive,
+    pub(super) zip: Archive,
     file_len: u64,
     /// Filled by `info`, used by the reads.
     members: HashMap<String, Member>,
