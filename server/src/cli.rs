@@ -70,6 +70,8 @@ enum Command {
         max_array_bytes: u64,
         #[arg(long, value_enum, default_value_t = ImageLayout::Auto)]
         image_layout: ImageLayout,
+        #[arg(long)]
+        frames: Option<PathBuf>,
     },
 }
 
@@ -112,6 +114,10 @@ enum DatasetCmd {
         /// How uint8 image observations with a channel axis are laid out.
         #[arg(long, value_enum, default_value_t = ImageLayout::Auto)]
         image_layout: ImageLayout,
+        /// Rendered frames for annotators beside vector observations: an NPZ or HDF5 file
+        /// whose `frames` array is uint8 [N, H, W, C], one per step.
+        #[arg(long)]
+        frames: Option<PathBuf>,
     },
 }
 
@@ -154,6 +160,7 @@ pub fn main() -> ExitCode {
         file,
         max_array_bytes,
         image_layout,
+        frames,
     } = &cli.command
     {
         let opts = crate::dataset::source::ReadOptions {
@@ -161,7 +168,9 @@ pub fn main() -> ExitCode {
             image_layout: *image_layout,
         };
         // Before logging starts: stdout is the pipe to the server.
-        return ExitCode::from(crate::dataset::isolated::serve_child(file, &opts) as u8);
+        return ExitCode::from(
+            crate::dataset::isolated::serve_child(file, &opts, frames.as_deref()) as u8,
+        );
     }
     crate::telemetry::init();
     let runtime = match tokio::runtime::Builder::new_multi_thread()
@@ -240,6 +249,7 @@ async fn run(cli: Cli) -> anyhow::Result<()> {
                     domain,
                     env,
                     image_layout,
+                    frames,
                 }) => {
                     let source = file
                         .file_name()
@@ -259,6 +269,7 @@ async fn run(cli: Cli) -> anyhow::Result<()> {
                             reader: None,
                             limits: Default::default(),
                             image_layout,
+                            frames,
                         },
                     )
                     .await

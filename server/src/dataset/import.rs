@@ -34,6 +34,8 @@ pub struct ImportRequest {
     pub limits: super::isolated::ReaderLimits,
     /// How image observations with a channel axis are laid out.
     pub image_layout: source::ImageLayout,
+    /// A side file of rendered frames beside vector observations ([`source::attach_frames`]).
+    pub frames: Option<PathBuf>,
 }
 
 /// The player's default view of a dataset: images when it has them; the side view of a planar
@@ -133,15 +135,20 @@ pub async fn import_file(
     }
     let path = req.path.clone();
     let (reader, limits, layout) = (req.reader.clone(), req.limits, req.image_layout);
+    let frames = req.frames.clone();
     let raw = tokio::task::spawn_blocking(move || match reader {
-        Some(exe) => super::isolated::read_dataset(&exe, &path, &limits, layout),
-        None => source::read_dataset_with(
-            &path,
-            &source::ReadOptions {
+        Some(exe) => super::isolated::read_dataset(&exe, &path, &limits, layout, frames.as_deref()),
+        None => {
+            let opts = source::ReadOptions {
                 max_array_bytes: limits.max_array_bytes,
                 image_layout: layout,
-            },
-        ),
+            };
+            let mut raw = source::read_dataset_with(&path, &opts)?;
+            if let Some(f) = &frames {
+                source::attach_frames(&mut raw, f, &opts)?;
+            }
+            Ok(raw)
+        }
     })
     .await??;
     for w in &raw.warnings {

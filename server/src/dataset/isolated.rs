@@ -193,10 +193,16 @@ pub fn decode(r: &mut impl Read) -> Result<RawDataset, String> {
     })
 }
 
-/// The child's side (`unirlhf read-dataset FILE --max-array-bytes N --image-layout L`): the
-/// dataset on stdout, or the reader's message on stderr and exit status 2.
-pub fn serve_child(path: &Path, opts: &source::ReadOptions) -> i32 {
-    match source::read_dataset_with(path, opts) {
+/// The child's side (`unirlhf read-dataset FILE --max-array-bytes N --image-layout L
+/// [--frames F]`): the dataset on stdout, or the reader's message on stderr and exit status 2.
+pub fn serve_child(path: &Path, opts: &source::ReadOptions, frames: Option<&Path>) -> i32 {
+    let read = source::read_dataset_with(path, opts).and_then(|mut raw| {
+        if let Some(f) = frames {
+            source::attach_frames(&mut raw, f, opts)?;
+        }
+        Ok(raw)
+    });
+    match read {
         Ok(raw) => {
             let stdout = io::stdout();
             let mut out = io::BufWriter::with_capacity(1 << 20, stdout.lock());
@@ -222,6 +228,7 @@ pub fn read_dataset(
     path: &Path,
     limits: &ReaderLimits,
     layout: source::ImageLayout,
+    frames: Option<&Path>,
 ) -> Result<RawDataset, ImportError> {
     let format = match source::sniff_format(path)? {
         source::Format::Hdf5 => "HDF5",
@@ -242,8 +249,11 @@ pub fn read_dataset(
         .arg("--max-array-bytes")
         .arg(limits.max_array_bytes.to_string())
         .arg("--image-layout")
-        .arg(layout.as_str())
-        .stdin(std::process::Stdio::null())
+        .arg(layout.as_str());
+    if let Some(f) = frames {
+        cmd.arg("--frames").arg(f);
+    }
+    cmd.stdin(std::process::Stdio::null())
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped());
     limit_child(&mut cmd, limits.memory_bytes);

@@ -391,6 +391,7 @@ fn channels_first(
 /// observations' layout option says), beside vector observations only.
 fn read_frames<B: Backend>(
     b: &mut B,
+    key: &str,
     info: &ArrayInfo,
     n: usize,
     obs: &ObsLayout,
@@ -400,17 +401,17 @@ fn read_frames<B: Backend>(
     if matches!(obs, ObsLayout::Image { .. }) {
         return Err(bad_key(
             &path,
-            FRAMES,
+            key,
             "the observations are images already; frames go beside vector observations",
         ));
     }
     if info.dtype != Dtype::UINT8 {
-        return Err(bad_dtype(&path, FRAMES, &info.dtype, "uint8"));
+        return Err(bad_dtype(&path, key, &info.dtype, "uint8"));
     }
     let (height, width, channels, first) = match info.shape[..] {
         [_, h, w] => (h, w, 1, false),
         [_, a, bb, c] => {
-            let first = channels_first(&path, FRAMES, info, layout)?;
+            let first = channels_first(&path, key, info, layout)?;
             if first {
                 (bb, c, a, true)
             } else {
@@ -420,17 +421,17 @@ fn read_frames<B: Backend>(
         _ => {
             return Err(bad_shape(
                 &path,
-                FRAMES,
+                key,
                 info,
                 "uint8 [N, H, W] or [N, H, W, C]",
             ));
         }
     };
-    check_len(&path, FRAMES, info.shape[0], n)?;
+    check_len(&path, key, info.shape[0], n)?;
     if height * width * channels == 0 {
-        return Err(bad_shape(&path, FRAMES, info, "no zero-sized dimension"));
+        return Err(bad_shape(&path, key, info, "no zero-sized dimension"));
     }
-    let mut data = b.read_u8(FRAMES, info)?;
+    let mut data = b.read_u8(key, info)?;
     if first {
         data = chw_to_hwc(&data, height, width, channels);
     }
@@ -440,6 +441,57 @@ fn read_frames<B: Backend>(
         width,
         channels,
     })
+}
+
+/// Adds rendered frames from a side file (`frames` in an NPZ or HDF5 file, uint8 `[N, H, W]`
+/// or `[N, H, W, C]`, one per step) to vector observations read from another file.
+pub fn attach_frames(
+    raw: &mut RawDataset,
+    frames_file: &Path,
+    opts: &ReadOptions,
+) -> Result<(), ImportError> {
+    const KEY: &str = "frames";
+    let obs = match &raw.observations {
+        Observations::Vector { dim, .. } => ObsLayout::Vector { dim: *dim },
+        Observations::Image { .. } => ObsLayout::Image {
+            height: 0,
+            width: 0,
+            channels: 0,
+            channels_first: false,
+        },
+    };
+    if raw.frames.is_some() {
+        return Err(bad_key(
+            frames_file,
+            KEY,
+            "the dataset has `infos/frames` already; give one source of frames",
+        ));
+    }
+    let n = raw.num_steps;
+    let frames = match sniff_format(frames_file)? {
+        Format::Hdf5 => side(&mut hdf5::open(frames_file)?, KEY, n, &obs, opts)?,
+        Format::Npz => side(&mut npz::open(frames_file)?, KEY, n, &obs, opts)?,
+    };
+    raw.frames = Some(frames);
+    Ok(())
+}
+
+fn side<B: Backend>(
+    b: &mut B,
+    key: &str,
+    n: usize,
+    obs: &ObsLayout,
+    opts: &ReadOptions,
+) -> Result<Frames, ImportError> {
+    let Some(info) = b.info(key)? else {
+        return Err(ImportError::MissingKey {
+            path: b.path().to_path_buf(),
+            key: key.to_owned(),
+            present: b.key_names().join(", "),
+        });
+    };
+    cap::check(b.path(), key, &info, 1, opts.max_array_bytes)?;
+    read_frames(b, key, &info, n, obs, opts.image_layout)
 }
 
 /// `[N, C, H, W]` as `[N, H, W, C]`.
@@ -588,7 +640,7 @@ fn assemble<B: Backend>(b: &mut B, opts: &ReadOptions) -> Result<RawDataset, Imp
     let qpos = qpos.map(|i| read_checked_f32(b, QPOS, &i)).transpose()?;
     let qvel = qvel.map(|i| read_checked_f32(b, QVEL, &i)).transpose()?;
     let frames = frames
-        .map(|info| read_frames(b, &info, n, &obs_layout, opts.image_layout))
+        .map(|info| read_frames(b, FRAMES, &info, n, &obs_layout, opts.image_layout))
         .transpose()?;
     warnings.extend(b.notes());
 

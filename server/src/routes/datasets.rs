@@ -94,6 +94,8 @@ pub async fn create_dataset(
         }
     };
     let mut file: Option<(tempfile::NamedTempFile, String)> = None;
+    let mut frames: Option<tempfile::NamedTempFile> = None;
+    let mut frames_name = String::from("frames");
     let (mut name, mut domain, mut env, mut render) = (None, None, None, None);
     let mut image_layout = ImageLayout::Auto;
     while let Some(mut field) = form.next_field().await.map_err(bad)? {
@@ -106,6 +108,15 @@ pub async fn create_dataset(
                 }
                 tmp.flush().map_err(ApiError::internal)?;
                 file = Some((tmp, file_name));
+            }
+            "frames" => {
+                frames_name = field.file_name().unwrap_or("frames").to_owned();
+                let mut tmp = tempfile::NamedTempFile::new().map_err(ApiError::internal)?;
+                while let Some(chunk) = field.chunk().await.map_err(bad)? {
+                    tmp.write_all(&chunk).map_err(ApiError::internal)?;
+                }
+                tmp.flush().map_err(ApiError::internal)?;
+                frames = Some(tmp);
             }
             "name" => name = Some(field.text().await.map_err(bad)?),
             "domain" => domain = Some(field.text().await.map_err(bad)?),
@@ -146,16 +157,21 @@ pub async fn create_dataset(
             reader: state.settings.dataset_reader.clone(),
             limits: state.settings.dataset_limits,
             image_layout,
+            frames: frames.as_ref().map(|f| f.path().to_owned()),
         },
     )
     .await
     .map_err(|e| match e {
         // The reader names the upload's temporary file; the uploader knows its own name.
-        ImportFileError::Read(e) => ApiError::Unprocessable(e.to_string().replacen(
-            &tmp.path().display().to_string(),
-            &file_name,
-            1,
-        )),
+        ImportFileError::Read(e) => {
+            let mut m = e
+                .to_string()
+                .replacen(&tmp.path().display().to_string(), &file_name, 1);
+            if let Some(f) = &frames {
+                m = m.replacen(&f.path().display().to_string(), &frames_name, 1);
+            }
+            ApiError::Unprocessable(m)
+        }
         e => e.into(),
     })?;
     Ok((StatusCode::CREATED, Json(datasets::info(&model))))

@@ -66,6 +66,10 @@ pub struct DatasetUpload {
     /// laid out; `auto` refuses to guess when both the second and the last axis could be
     /// channels (1, 3 or 4 entries).
     image_layout: Option<String>,
+    /// Rendered frames for annotators beside vector observations: an NPZ or HDF5 file whose
+    /// `frames` array is uint8 `[N, H, W, C]`, one per step.
+    #[schema(value_type = Option<String>, format = Binary, content_media_type = "application/octet-stream")]
+    frames: Option<Vec<u8>>,
     /// How the player draws a step, as JSON; guessed from the data when absent.
     #[schema(value_type = Option<String>, content_media_type = "application/json")]
     render: Option<RenderHint>,

@@ -655,3 +655,97 @@ np.savez(r"{dir}/short.npz", **d)
         "{body}"
     );
 }
+
+#[tokio::test]
+async fn frames_from_a_side_file_go_with_the_upload_and_the_cli() {
+    let app = spawn(Backend::Sqlite).await;
+    let dir = app.dir.path();
+    let h5 = dir.join("states.hdf5");
+    write_h5(&h5, &[25, 15], "");
+    python(&format!(
+        r#"
+import numpy as np
+frames = (np.arange(40 * 6 * 5 * 3) % 253).astype(np.uint8).reshape(40, 6, 5, 3)
+np.savez(r"{d}/frames.npz", frames=frames)
+np.savez(r"{d}/short.npz", frames=frames[:39])
+np.savez(r"{d}/other.npz", pictures=frames)
+"#,
+        d = dir.display()
+    ));
+    let send = |frames: &str, name: &str| {
+        let form = reqwest::multipart::Form::new()
+            .text("name", name.to_owned())
+            .part(
+                "file",
+                reqwest::multipart::Part::bytes(std::fs::read(&h5).unwrap())
+                    .file_name("states.hdf5"),
+            )
+            .part(
+                "frames",
+                reqwest::multipart::Part::bytes(std::fs::read(dir.join(frames)).unwrap())
+                    .file_name(frames.to_owned()),
+            );
+        app.admin
+            .post(app.at("/api/v1/datasets"))
+            .multipart(form)
+            .send()
+    };
+    let r = send("frames.npz", "with-frames").await.unwrap();
+    let st = r.status();
+    let d: Value = r.json().await.unwrap();
+    assert_eq!(st, StatusCode::CREATED, "{d}");
+    assert_eq!(
+        (d["obs_shape"].clone(), d["frame_shape"].clone()),
+        (json!([3]), json!([6, 5, 3]))
+    );
+    let (_, seg) = get(
+        &app.admin,
+        app.at(&format!(
+            "/api/v1/datasets/{}/segments?start=39&length=1",
+            d["id"]
+        )),
+    )
+    .await;
+    use base64::Engine as _;
+    let px = base64::engine::general_purpose::STANDARD
+        .decode(seg["frames"].as_str().unwrap())
+        .unwrap();
+    assert_eq!(
+        px,
+        (39 * 90..40 * 90)
+            .map(|i| (i % 253) as u8)
+            .collect::<Vec<_>>()
+    );
+    for (file, says) in [
+        ("short.npz", "39 steps"),
+        ("other.npz", "`frames` is missing"),
+    ] {
+        let r = send(file, file).await.unwrap();
+        assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
+        let body: Value = r.json().await.unwrap();
+        let msg = body["error"].as_str().unwrap();
+        assert!(msg.starts_with(file) && msg.contains(says), "{msg}");
+    }
+    // The CLI, in process.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_unirlhf"))
+        .args(["dataset", "import"])
+        .arg(&h5)
+        .args(["--name", "cli-frames", "--frames"])
+        .arg(dir.join("frames.npz"))
+        .env("DATABASE_URL", &app.db_url)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (_, list) = get(&app.admin, app.at("/api/v1/datasets")).await;
+    let cli = list
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|d| d["name"] == "cli-frames")
+        .unwrap();
+    assert_eq!(cli["frame_shape"], json!([6, 5, 3]));
+}

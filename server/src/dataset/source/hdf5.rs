@@ -37,6 +37,16 @@ pub(super) fn read_hdf5_with(
     path: &Path,
     opts: &super::ReadOptions,
 ) -> Result<RawDataset, ImportError> {
+    let mut backend = open(path)?;
+    if super::minari::is_minari(&backend.file) {
+        let mut m = super::minari::MinariBackend::new(backend)?;
+        return super::assemble(&mut m, opts);
+    }
+    super::assemble(&mut backend, opts)
+}
+
+/// Opens an HDF5 file for reading its arrays.
+pub(super) fn open(path: &Path) -> Result<Hdf5Backend<'_>, ImportError> {
     let file_len = std::fs::metadata(path)
         .map_err(|source| ImportError::Io {
             path: path.to_path_buf(),
@@ -53,18 +63,12 @@ pub(super) fn read_hdf5_with(
             format: "HDF5",
             reason: e.to_string(),
         })?;
-    let minari = super::minari::is_minari(&file);
-    let mut backend = Hdf5Backend {
+    Ok(Hdf5Backend {
         path,
         file,
         file_len,
         datasets: HashMap::new(),
-    };
-    if minari {
-        let mut m = super::minari::MinariBackend::new(backend)?;
-        return super::assemble(&mut m, opts);
-    }
-    super::assemble(&mut backend, opts)
+    })
 }
 
 pub(super) struct Hdf5Backend<'a> {
