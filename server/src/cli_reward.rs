@@ -91,6 +91,24 @@ enum Source {
     ),
 }
 
+/// The store's dataset named `key`, for commands that take a file or a dataset name.
+pub(crate) async fn store_dataset(
+    database_url: &str,
+    key: &str,
+) -> anyhow::Result<(
+    sea_orm::DatabaseConnection,
+    crate::store::entities::dataset::Model,
+)> {
+    let db = store::connect(database_url)
+        .await
+        .with_context(|| format!("no file `{key}`, and cannot open the store"))?;
+    store::migrate(&db).await?;
+    let d = datasets::by_name(&db, key)
+        .await?
+        .ok_or_else(|| anyhow!("no file or dataset named `{key}`"))?;
+    Ok((db, d))
+}
+
 async fn load(database_url: &str, key: &str) -> anyhow::Result<(Steps, Vec<f32>, Source)> {
     let path = PathBuf::from(key);
     if path.exists() {
@@ -100,13 +118,7 @@ async fn load(database_url: &str, key: &str) -> anyhow::Result<(Steps, Vec<f32>,
             sets::steps_from_raw(raw).map_err(|e| anyhow!("{}: {e}", path.display()))?;
         return Ok((steps, rewards, Source::File(path)));
     }
-    let db = store::connect(database_url)
-        .await
-        .with_context(|| format!("no file `{key}`, and cannot open the store"))?;
-    store::migrate(&db).await?;
-    let d = datasets::by_name(&db, key)
-        .await?
-        .ok_or_else(|| anyhow!("no file or dataset named `{key}`"))?;
+    let (db, d) = store_dataset(database_url, key).await?;
     let raw = datasets::read_steps(&db, &d, 0, d.num_steps).await?;
     let (steps, rewards) = sets::steps_from_store(&d, raw.clone()).map_err(anyhow::Error::msg)?;
     Ok((steps, rewards, Source::Store(Box::new(d), Box::new(raw))))

@@ -1,6 +1,6 @@
 //! Shared settings of the property-based fuzz tests (#7), which live next to the code they
 //! test: `dataset::source::fuzz`, `feedback::fuzz`, `export::jsonl::fuzz`,
-//! `routes::labels::import_fuzz`. Failures proptest finds are kept as seeds in
+//! `imports::fuzz`. Failures proptest finds are kept as seeds in
 //! `server/proptest-regressions/` (committed; they replay first on every run).
 
 use proptest::test_runner::{Config, RngSeed};

@@ -24,6 +24,8 @@ pub mod state;
 pub mod store;
 pub mod teacher;
 pub mod telemetry;
+#[cfg(test)]
+mod testing;
 pub mod training;
 
 /// Milliseconds since the Unix epoch: every timestamp in the store uses it.

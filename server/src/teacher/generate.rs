@@ -9,7 +9,7 @@ use crate::dataset::qlearning::QIndex;
 use crate::dataset::source::read_dataset;
 use crate::export::jsonl::JsonlLabel;
 use crate::sampler::{EpisodeSpan, Sampler, kept_spans, random::RandomSampler};
-use crate::store::{self, datasets, projects};
+use crate::store::{datasets, projects};
 use anyhow::{Context, anyhow};
 use rand::{Rng, SeedableRng};
 use std::path::PathBuf;
@@ -198,13 +198,7 @@ async fn load(database_url: &str, key: &str) -> anyhow::Result<(Vec<f32>, Vec<Ep
         );
         return Ok((raw.rewards, spans));
     }
-    let db = store::connect(database_url)
-        .await
-        .with_context(|| format!("no file `{key}`, and cannot open the store"))?;
-    store::migrate(&db).await?;
-    let d = datasets::by_name(&db, key)
-        .await?
-        .ok_or_else(|| anyhow!("no file or dataset named `{key}`"))?;
+    let (db, d) = crate::cli_reward::store_dataset(database_url, key).await?;
     let steps = datasets::read_steps(&db, &d, 0, d.num_steps).await?;
     let spans = projects::sampling_spans(&db, &d).await?;
     Ok((steps.rewards, spans))

@@ -291,13 +291,7 @@ async fn cli_imports_and_exports_labels() {
          {\"feedback\":\"comparative\",\"start_0\":200,\"start_1\":300,\"length\":20,\"label\":[0.5,0.5],\"annotator\":\"script-teacher\"}\n",
     )
     .unwrap();
-    let run = |args: &[&str]| {
-        std::process::Command::new(env!("CARGO_BIN_EXE_unirlhf"))
-            .args(args)
-            .env("DATABASE_URL", &app.db_url)
-            .output()
-            .unwrap()
-    };
+    let run = |args: &[&str]| app.cli(args);
     let out = run(&[
         "labels",
         "import",

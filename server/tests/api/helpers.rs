@@ -124,6 +124,32 @@ impl TestApp {
         format!("{}{}", self.url, path)
     }
 
+    /// Runs the real `unirlhf` binary on this app's store.
+    pub fn cli<S: AsRef<std::ffi::OsStr>>(&self, args: &[S]) -> std::process::Output {
+        Command::new(env!("CARGO_BIN_EXE_unirlhf"))
+            .args(args)
+            .env("DATABASE_URL", &self.db_url)
+            .output()
+            .expect("the unirlhf binary runs")
+    }
+
+    /// Posts a multipart form to `path` as the admin; the status and the JSON answer.
+    pub async fn post_form(
+        &self,
+        path: &str,
+        form: reqwest::multipart::Form,
+    ) -> (StatusCode, Value) {
+        let r = self
+            .admin
+            .post(self.at(path))
+            .multipart(form)
+            .send()
+            .await
+            .unwrap();
+        let s = r.status();
+        (s, r.json().await.unwrap_or(Value::Null))
+    }
+
     /// As annotator `c`: fetches project `pid`'s next query and answers it with `label`
     /// (which must be stored: 201); returns the query's id.
     pub async fn label_next(&self, c: &reqwest::Client, pid: i64, label: Value) -> i64 {

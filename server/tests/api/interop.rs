@@ -191,13 +191,18 @@ async fn released_label_sets_go_in_and_come_out_the_same() {
     let expected = released_sets(&h5, &sets_dir, &env);
 
     // The CLI, on the released folder (two tasks side by side: this project's env is taken).
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_unirlhf"))
-        .args(["labels", "import", "--format", "clean-offline-rlhf"])
-        .arg(sets_dir.join("human"))
-        .args(["--project", "human", "--annotator", "uni-rlhf-crowd"])
-        .env("DATABASE_URL", &app.db_url)
-        .output()
-        .unwrap();
+    let human = sets_dir.join("human");
+    let out = app.cli(&[
+        "labels",
+        "import",
+        "--format",
+        "clean-offline-rlhf",
+        human.to_str().unwrap(),
+        "--project",
+        "human",
+        "--annotator",
+        "uni-rlhf-crowd",
+    ]);
     assert!(
         out.status.success(),
         "{}",
@@ -368,13 +373,7 @@ async fn scripted_teacher_labels_follow_the_returns_and_the_index_rules() {
     let (_, pid) = setup(&app, "st").await;
     let h5 = app.dir.path().join("timeouts.hdf5");
     let out = app.dir.path().join("st.jsonl");
-    let run = |args: &[&str]| {
-        std::process::Command::new(env!("CARGO_BIN_EXE_unirlhf"))
-            .args(args)
-            .env("DATABASE_URL", &app.db_url)
-            .output()
-            .unwrap()
-    };
+    let run = |args: &[&str]| app.cli(args);
     // Every drawable pair of the file, at threshold 10 (the reference's MuJoCo setting).
     let o = run(&[
         "labels",
@@ -551,14 +550,10 @@ with h5py.File(r"{}", "r+") as f:
         if let Some(l) = layout {
             form = form.text("image_layout", l.to_owned());
         }
-        app.admin
-            .post(app.at("/api/v1/datasets"))
-            .multipart(form)
-            .send()
+        app.post_form("/api/v1/datasets", form)
     };
-    let r = send(None, "auto").await.unwrap();
-    assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
-    let body: Value = r.json().await.unwrap();
+    let (s, body) = send(None, "auto").await;
+    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY);
     assert!(
         body["error"]
             .as_str()
@@ -566,11 +561,10 @@ with h5py.File(r"{}", "r+") as f:
             .contains("could be NHWC or NCHW"),
         "{body}"
     );
-    let r = send(Some("sideways"), "bad").await.unwrap();
-    assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
-    let r = send(Some("nchw"), "chosen").await.unwrap();
-    assert_eq!(r.status(), StatusCode::CREATED);
-    let d: Value = r.json().await.unwrap();
+    let (s, _) = send(Some("sideways"), "bad").await;
+    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY);
+    let (s, d) = send(Some("nchw"), "chosen").await;
+    assert_eq!(s, StatusCode::CREATED, "{d}");
     assert_eq!(d["frame_shape"], json!([6, 4, 3]));
     // The first frame, channels last: pixel (y, x), channel c was [c, y, x] in the file.
     let (s, seg) = get(
@@ -685,14 +679,9 @@ np.savez(r"{d}/other.npz", pictures=frames)
                 reqwest::multipart::Part::bytes(std::fs::read(dir.join(frames)).unwrap())
                     .file_name(frames.to_owned()),
             );
-        app.admin
-            .post(app.at("/api/v1/datasets"))
-            .multipart(form)
-            .send()
+        app.post_form("/api/v1/datasets", form)
     };
-    let r = send("frames.npz", "with-frames").await.unwrap();
-    let st = r.status();
-    let d: Value = r.json().await.unwrap();
+    let (st, d) = send("frames.npz", "with-frames").await;
     assert_eq!(st, StatusCode::CREATED, "{d}");
     assert_eq!(
         (d["obs_shape"].clone(), d["frame_shape"].clone()),
@@ -720,21 +709,22 @@ np.savez(r"{d}/other.npz", pictures=frames)
         ("short.npz", "39 steps"),
         ("other.npz", "`frames` is missing"),
     ] {
-        let r = send(file, file).await.unwrap();
-        assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
-        let body: Value = r.json().await.unwrap();
+        let (s, body) = send(file, file).await;
+        assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY);
         let msg = body["error"].as_str().unwrap();
         assert!(msg.starts_with(file) && msg.contains(says), "{msg}");
     }
     // The CLI, in process.
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_unirlhf"))
-        .args(["dataset", "import"])
-        .arg(&h5)
-        .args(["--name", "cli-frames", "--frames"])
-        .arg(dir.join("frames.npz"))
-        .env("DATABASE_URL", &app.db_url)
-        .output()
-        .unwrap();
+    let frames = dir.join("frames.npz");
+    let out = app.cli(&[
+        "dataset",
+        "import",
+        h5.to_str().unwrap(),
+        "--name",
+        "cli-frames",
+        "--frames",
+        frames.to_str().unwrap(),
+    ]);
     assert!(
         out.status.success(),
         "{}",

@@ -4,7 +4,6 @@
 
 use crate::dataset::source::{Observations, read_dataset};
 use serde_json::Value;
-use std::process::Command;
 
 /// Writes three datasets and prints, per dataset, what the D4RL view of it must hold.
 const SCRIPT: &str = r#"
@@ -76,18 +75,8 @@ print(json.dumps(out))
 
 fn fixtures() -> (tempfile::TempDir, Value) {
     let dir = tempfile::tempdir().expect("temp dir");
-    let out = Command::new("python3")
-        .arg("-c")
-        .arg(SCRIPT)
-        .arg(dir.path())
-        .output()
-        .expect("running python3 (needed to generate fixtures with minari)");
-    assert!(
-        out.status.success(),
-        "fixture script failed (it needs python3 with `minari[hdf5]`)\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v = serde_json::from_slice(&out.stdout).expect("the script's JSON");
+    let out = crate::testing::python(SCRIPT, dir.path(), "`minari[hdf5]`");
+    let v = serde_json::from_slice(&out).expect("the script's JSON");
     (dir, v)
 }
 

@@ -4,7 +4,6 @@
 
 use crate::dataset::source::{Observations, read_dataset};
 use serde_json::Value;
-use std::process::Command;
 
 const SCRIPT: &str = r#"
 import json, os, sys, zipfile
@@ -60,18 +59,8 @@ fn flat(v: &Value) -> Vec<f64> {
 #[test]
 fn episode_folders_and_their_zips_read_as_drq_bc_pairs_them() {
     let dir = tempfile::tempdir().unwrap();
-    let out = Command::new("python3")
-        .arg("-c")
-        .arg(SCRIPT)
-        .arg(dir.path())
-        .output()
-        .expect("python3 with numpy");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let want: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let out = crate::testing::python(SCRIPT, dir.path(), "numpy");
+    let want: Value = serde_json::from_slice(&out).unwrap();
     for path in [dir.path().join("eps"), dir.path().join("eps.zip")] {
         let raw = read_dataset(&path).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(raw.num_steps, 19);

@@ -3,7 +3,6 @@
 
 use super::*;
 use std::path::Path;
-use std::process::Command;
 
 /// Writes the fixtures: `{name}_p{protocol}.pkl` for every protocol 2 to 5.
 const SCRIPT: &str = r#"
@@ -45,17 +44,7 @@ with open(os.path.join(out, "evil.pkl"), "wb") as f:
 
 fn fixtures() -> tempfile::TempDir {
     let dir = tempfile::tempdir().expect("temp dir");
-    let out = Command::new("python3")
-        .arg("-c")
-        .arg(SCRIPT)
-        .arg(dir.path())
-        .output()
-        .expect("running python3 (needed to generate fixtures with numpy)");
-    assert!(
-        out.status.success(),
-        "fixture script failed (it needs python3 with numpy)\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    crate::testing::python(SCRIPT, dir.path(), "numpy");
     dir
 }
 
