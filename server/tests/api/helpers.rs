@@ -301,15 +301,7 @@ pub async fn upload(app: &TestApp, path: &Path, name: &str) -> (StatusCode, Valu
             "file",
             reqwest::multipart::Part::bytes(bytes).file_name(file_name),
         );
-    let r = app
-        .admin
-        .post(app.at("/api/v1/datasets"))
-        .multipart(form)
-        .send()
-        .await
-        .unwrap();
-    let s = r.status();
-    (s, r.json().await.unwrap_or(Value::Null))
+    app.post_form("/api/v1/datasets", form).await
 }
 
 /// Decodes a `f32le-base64` array.
