@@ -8,9 +8,11 @@
 //! cap once read ([`cap`]), also checked from the headers alone.
 
 pub mod cap;
+mod error;
 #[cfg(test)]
 mod fuzz;
 mod hdf5;
+mod images;
 mod minari;
 mod npz;
 #[cfg(test)]
@@ -20,9 +22,12 @@ mod vd4rl;
 use std::fmt;
 use std::fs::File;
 use std::io::{self, Read, Seek, SeekFrom};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
+pub use self::error::ImportError;
 pub use self::hdf5::{read_hdf5, read_hdf5_capped};
+pub use self::images::{ImageLayout, attach_frames};
+use self::images::{channels_first, chw_to_hwc, read_frames};
 pub(super) use self::npz::{NPY_MAGIC, read_npy_header_bytes};
 pub use self::npz::{read_npz, read_npz_capped};
 
@@ -76,141 +81,6 @@ pub enum Observations {
         width: usize,
         channels: usize,
     },
-}
-
-/// Why a file could not be imported. Every message starts with the file's path.
-#[derive(Debug, thiserror::Error)]
-pub enum ImportError {
-    #[error("{}: cannot read file: {source}", .path.display())]
-    Io {
-        path: PathBuf,
-        #[source]
-        source: io::Error,
-    },
-    #[error("{}: file is empty (0 bytes)", .path.display())]
-    EmptyFile { path: PathBuf },
-    #[error(
-        "{}: unrecognized file format: neither HDF5 nor NPZ (zip) content, \
-         and the extension is not .h5/.hdf5/.npz",
-        .path.display()
-    )]
-    UnknownFormat { path: PathBuf },
-    #[error("{}: not a readable {format} file (truncated or corrupt?): {reason}", .path.display())]
-    Corrupt {
-        path: PathBuf,
-        format: &'static str,
-        reason: String,
-    },
-    #[error("{}: required key `{key}` is missing (keys present: {present})", .path.display())]
-    MissingKey {
-        path: PathBuf,
-        key: String,
-        present: String,
-    },
-    #[error("{}: key `{key}`: unsupported dtype {dtype} (expected {expected})", .path.display())]
-    UnsupportedDtype {
-        path: PathBuf,
-        key: String,
-        dtype: String,
-        expected: &'static str,
-    },
-    #[error("{}: key `{key}`: wrong shape {shape:?} (expected {expected})", .path.display())]
-    BadShape {
-        path: PathBuf,
-        key: String,
-        shape: Vec<usize>,
-        expected: &'static str,
-    },
-    #[error(
-        "{}: key `{key}` has {len} steps but `observations` has {expected}",
-        .path.display()
-    )]
-    LengthMismatch {
-        path: PathBuf,
-        key: String,
-        len: usize,
-        expected: usize,
-    },
-    #[error("{}: key `{key}`: {value} at index {index} (all values must be finite)", .path.display())]
-    NonFinite {
-        path: PathBuf,
-        key: String,
-        /// `NaN`, `inf` or `-inf`.
-        value: &'static str,
-        /// numpy-style, e.g. `[3, 5]`.
-        index: String,
-    },
-    #[error("{}: key `{key}`: value {value} at index {index} is not a boolean (0 or 1)", .path.display())]
-    NotBoolean {
-        path: PathBuf,
-        key: String,
-        value: String,
-        index: usize,
-    },
-    #[error("{}: dataset is empty (`observations` has 0 steps)", .path.display())]
-    NoSteps { path: PathBuf },
-    /// What the reader in a child process (`dataset::isolated`) said; it starts with the path.
-    #[error("{0}")]
-    Reported(String),
-    /// The reader child ran past its time limit and was killed.
-    #[error(
-        "{}: reading the file took too long (over the limit of {:?}); it was stopped",
-        .path.display(),
-        .limit
-    )]
-    TooSlow {
-        path: PathBuf,
-        limit: std::time::Duration,
-    },
-    /// The key exists but its data cannot be used: unreadable, inconsistent
-    /// sizes, or stored where this importer deliberately does not look.
-    #[error("{}: key `{key}`: {reason}", .path.display())]
-    BadKey {
-        path: PathBuf,
-        key: String,
-        reason: String,
-    },
-}
-
-/// How uint8 observations with a channel axis are laid out: `[N, H, W, C]` (NHWC, as D4RL and
-/// gymnasium render) or `[N, C, H, W]` (NCHW, as PyTorch pipelines store them); `auto` tells
-/// them apart by which axis has 1, 3 or 4 entries and refuses to guess when both could.
-#[derive(
-    Clone,
-    Copy,
-    Debug,
-    Default,
-    PartialEq,
-    Eq,
-    clap::ValueEnum,
-    serde::Serialize,
-    serde::Deserialize,
-)]
-#[serde(rename_all = "lowercase")]
-pub enum ImageLayout {
-    #[default]
-    Auto,
-    Nhwc,
-    Nchw,
-}
-
-impl ImageLayout {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            ImageLayout::Auto => "auto",
-            ImageLayout::Nhwc => "nhwc",
-            ImageLayout::Nchw => "nchw",
-        }
-    }
-
-    pub fn parse(s: &str) -> Option<Self> {
-        match s {
-            "auto" | "" => Some(ImageLayout::Auto),
-            "nhwc" => Some(ImageLayout::Nhwc),
-            "nchw" => Some(ImageLayout::Nchw),
-            _ => None,
-        }
-    }
 }
 
 /// How a file is read.
@@ -357,155 +227,6 @@ enum ObsLayout {
         /// Stored `[N, C, H, W]`: turned into `[N, H, W, C]` once read.
         channels_first: bool,
     },
-}
-
-/// Whether 4-D uint8 observations `[N, a, b, c]` are channels-first, under `layout`.
-fn channels_first(
-    path: &Path,
-    key: &str,
-    obs: &ArrayInfo,
-    layout: ImageLayout,
-) -> Result<bool, ImportError> {
-    let like = |d: usize| matches!(d, 1 | 3 | 4);
-    let (a, c) = (obs.shape[1], obs.shape[3]);
-    match layout {
-        ImageLayout::Nhwc => Ok(false),
-        ImageLayout::Nchw => Ok(true),
-        ImageLayout::Auto => match (like(a), like(c)) {
-            (true, false) => Ok(true),
-            (false, _) => Ok(false),
-            (true, true) => Err(bad_key(
-                path,
-                key,
-                format_args!(
-                    "uint8 images of shape {:?} could be NHWC or NCHW (both axes \
-                     could be channels): choose the image layout (`nhwc` or `nchw`)",
-                    obs.shape
-                ),
-            )),
-        },
-    }
-}
-
-/// Reads `infos/frames`: uint8 `[N, H, W]` or `[N, H, W, C]` (or channels first, as the
-/// observations' layout option says), beside vector observations only.
-fn read_frames<B: Backend>(
-    b: &mut B,
-    key: &str,
-    info: &ArrayInfo,
-    n: usize,
-    obs: &ObsLayout,
-    layout: ImageLayout,
-) -> Result<Frames, ImportError> {
-    let path = b.path().to_path_buf();
-    if matches!(obs, ObsLayout::Image { .. }) {
-        return Err(bad_key(
-            &path,
-            key,
-            "the observations are images already; frames go beside vector observations",
-        ));
-    }
-    if info.dtype != Dtype::UINT8 {
-        return Err(bad_dtype(&path, key, &info.dtype, "uint8"));
-    }
-    let (height, width, channels, first) = match info.shape[..] {
-        [_, h, w] => (h, w, 1, false),
-        [_, a, bb, c] => {
-            let first = channels_first(&path, key, info, layout)?;
-            if first {
-                (bb, c, a, true)
-            } else {
-                (a, bb, c, false)
-            }
-        }
-        _ => {
-            return Err(bad_shape(
-                &path,
-                key,
-                info,
-                "uint8 [N, H, W] or [N, H, W, C]",
-            ));
-        }
-    };
-    check_len(&path, key, info.shape[0], n)?;
-    if height * width * channels == 0 {
-        return Err(bad_shape(&path, key, info, "no zero-sized dimension"));
-    }
-    let mut data = b.read_u8(key, info)?;
-    if first {
-        data = chw_to_hwc(&data, height, width, channels);
-    }
-    Ok(Frames {
-        data,
-        height,
-        width,
-        channels,
-    })
-}
-
-/// Adds rendered frames from a side file (`frames` in an NPZ or HDF5 file, uint8 `[N, H, W]`
-/// or `[N, H, W, C]`, one per step) to vector observations read from another file.
-pub fn attach_frames(
-    raw: &mut RawDataset,
-    frames_file: &Path,
-    opts: &ReadOptions,
-) -> Result<(), ImportError> {
-    const KEY: &str = "frames";
-    let obs = match &raw.observations {
-        Observations::Vector { dim, .. } => ObsLayout::Vector { dim: *dim },
-        Observations::Image { .. } => ObsLayout::Image {
-            height: 0,
-            width: 0,
-            channels: 0,
-            channels_first: false,
-        },
-    };
-    if raw.frames.is_some() {
-        return Err(bad_key(
-            frames_file,
-            KEY,
-            "the dataset has `infos/frames` already; give one source of frames",
-        ));
-    }
-    let n = raw.num_steps;
-    let frames = match sniff_format(frames_file)? {
-        Format::Hdf5 => side(&mut hdf5::open(frames_file)?, KEY, n, &obs, opts)?,
-        Format::Npz => side(&mut npz::open(frames_file)?, KEY, n, &obs, opts)?,
-    };
-    raw.frames = Some(frames);
-    Ok(())
-}
-
-fn side<B: Backend>(
-    b: &mut B,
-    key: &str,
-    n: usize,
-    obs: &ObsLayout,
-    opts: &ReadOptions,
-) -> Result<Frames, ImportError> {
-    let Some(info) = b.info(key)? else {
-        return Err(ImportError::MissingKey {
-            path: b.path().to_path_buf(),
-            key: key.to_owned(),
-            present: b.key_names().join(", "),
-        });
-    };
-    cap::check(b.path(), key, &info, 1, opts.max_array_bytes)?;
-    read_frames(b, key, &info, n, obs, opts.image_layout)
-}
-
-/// `[N, C, H, W]` as `[N, H, W, C]`.
-fn chw_to_hwc(data: &[u8], h: usize, w: usize, c: usize) -> Vec<u8> {
-    let frame = h * w * c;
-    let mut out = vec![0u8; data.len()];
-    for (src, dst) in data.chunks_exact(frame).zip(out.chunks_exact_mut(frame)) {
-        for ch in 0..c {
-            for p in 0..h * w {
-                dst[p * c + ch] = src[ch * h * w + p];
-            }
-        }
-    }
-    out
 }
 
 /// Validates every key's shape and dtype, then reads the data.
