@@ -8,6 +8,7 @@ mod crowd;
 mod datasets;
 mod export;
 mod feedback;
+mod formats;
 mod helpers;
 mod integrity;
 mod interop;

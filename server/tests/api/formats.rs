@@ -1,0 +1,266 @@
+//! Dataset formats from the ecosystem (#18) through the real upload and CLI: Minari files the
+//! `minari` package writes, image layouts chosen or refused as ambiguous, and rendered frames
+//! beside vector observations (in the file, or a side file).
+
+use crate::helpers::*;
+use reqwest::StatusCode;
+use serde_json::{Value, json};
+
+/// The bytes of a segment's `frames` (base64 in the answer).
+fn frame_bytes(seg: &Value) -> Vec<u8> {
+    use base64::Engine as _;
+    base64::engine::general_purpose::STANDARD
+        .decode(seg["frames"].as_str().expect("frames"))
+        .unwrap()
+}
+
+#[tokio::test]
+async fn minari_datasets_upload_with_their_observation_keys() {
+    let app = spawn(Backend::Sqlite).await;
+    let root = app.dir.path().join("minari");
+    python(&format!(
+        r#"
+import os, warnings
+warnings.simplefilter("ignore")
+os.environ["MINARI_DATASETS_PATH"] = r"{root}"
+import numpy as np, minari
+from gymnasium import spaces
+from minari.data_collector.episode_buffer import EpisodeBuffer
+rng = np.random.default_rng(1)
+space = spaces.Dict({{"arm": spaces.Dict({{"joints": spaces.Box(-1, 1, (3,), np.float32)}}),
+                      "target": spaces.Box(-1, 1, (2,), np.float32)}})
+buffers = [EpisodeBuffer(
+    observations={{"arm": {{"joints": rng.normal(size=(T + 1, 3)).astype(np.float32)}},
+                  "target": rng.normal(size=(T + 1, 2)).astype(np.float32)}},
+    actions=rng.normal(size=(T, 2)).astype(np.float32), rewards=list(rng.normal(size=T)),
+    terminations=[False] * T, truncations=[False] * (T - 1) + [True], infos={{}})
+    for T in (30, 25, 40)]
+minari.create_dataset_from_buffers("arm/reach-v0", buffers, observation_space=space,
+    action_space=spaces.Box(-1, 1, (2,), np.float32), algorithm_name="random", author="t",
+    author_email="t@t.org", code_permalink="https://example.org")
+"#,
+        root = root.display()
+    ));
+    let file = root.join("arm/reach-v0/data/main_data.hdf5");
+    let (s, d) = upload(&app, &file, "arm-reach").await;
+    assert_eq!(s, StatusCode::CREATED, "{d}");
+    assert_eq!(d["num_steps"], 95);
+    assert_eq!(d["num_episodes"], 3);
+    assert_eq!(d["obs_shape"], json!([5]));
+    assert_eq!(d["obs_keys"], json!([["arm/joints", 3], ["target", 2]]));
+    // Each episode ends in a truncation: sampled segments leave its last step out.
+    let (s, p) = post(
+        &app.admin,
+        app.at("/api/v1/projects"),
+        json!({"name": "arm", "dataset_id": d["id"], "segment_length": 24, "num_queries": 3}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED, "{p}");
+}
+
+#[tokio::test]
+async fn image_layouts_are_chosen_at_upload_when_ambiguous() {
+    let app = spawn(Backend::Sqlite).await;
+    let file = app.dir.path().join("either.hdf5");
+    write_h5(
+        &file,
+        &[20, 20],
+        &format!(
+            r#"
+with h5py.File(r"{}", "r+") as f:
+    del f["observations"]
+    f["observations"] = (np.arange(40 * 3 * 6 * 4) % 251).astype(np.uint8).reshape(40, 3, 6, 4)
+"#,
+            file.display()
+        ),
+    );
+    let send = |layout: Option<&str>, name: &str| {
+        let mut form = reqwest::multipart::Form::new()
+            .text("name", name.to_owned())
+            .part(
+                "file",
+                reqwest::multipart::Part::bytes(std::fs::read(&file).unwrap())
+                    .file_name("either.hdf5"),
+            );
+        if let Some(l) = layout {
+            form = form.text("image_layout", l.to_owned());
+        }
+        app.post_form("/api/v1/datasets", form)
+    };
+    let (s, body) = send(None, "auto").await;
+    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY);
+    assert!(
+        body["error"]
+            .as_str()
+            .unwrap()
+            .contains("could be NHWC or NCHW"),
+        "{body}"
+    );
+    let (s, _) = send(Some("sideways"), "bad").await;
+    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY);
+    let (s, d) = send(Some("nchw"), "chosen").await;
+    assert_eq!(s, StatusCode::CREATED, "{d}");
+    assert_eq!(d["frame_shape"], json!([6, 4, 3]));
+    // The first frame, channels last: pixel (y, x), channel c was [c, y, x] in the file.
+    let (s, seg) = get(
+        &app.admin,
+        app.at(&format!(
+            "/api/v1/datasets/{}/segments?start=0&length=1",
+            d["id"]
+        )),
+    )
+    .await;
+    assert_eq!(s, StatusCode::OK, "{seg}");
+    let px = frame_bytes(&seg);
+    let want: Vec<u8> = (0..6 * 4)
+        .flat_map(|p| (0..3).map(move |c| ((c * 24 + p) % 251) as u8))
+        .collect();
+    assert_eq!(px, want);
+}
+
+#[tokio::test]
+async fn rendered_frames_beside_vector_observations_reach_the_player() {
+    let app = spawn(Backend::Sqlite).await;
+    let dir = app.dir.path();
+    python(&format!(
+        r#"
+import h5py, numpy as np
+n = 40
+d = {{
+    "observations": np.arange(n * 3, dtype=np.float32).reshape(n, 3),
+    "actions": np.zeros((n, 2), np.float32),
+    "rewards": np.arange(n, dtype=np.float32),
+    "terminals": np.zeros(n, bool),
+    "timeouts": np.arange(n) % 20 == 19,
+    "infos/frames": (np.arange(n * 8 * 6 * 3) % 251).astype(np.uint8).reshape(n, 8, 6, 3),
+}}
+with h5py.File(r"{dir}/framed.hdf5", "w") as f:
+    for k, v in d.items():
+        f[k] = v
+np.savez(r"{dir}/framed.npz", **d)
+d["infos/frames"] = d["infos/frames"][:-1]
+np.savez(r"{dir}/short.npz", **d)
+"#,
+        dir = dir.display()
+    ));
+    for file in ["framed.hdf5", "framed.npz"] {
+        let (s, d) = upload(&app, &dir.join(file), file).await;
+        assert_eq!(s, StatusCode::CREATED, "{d}");
+        assert_eq!(
+            d["obs_shape"],
+            json!([3]),
+            "{file}: the states stay the observations"
+        );
+        assert_eq!(d["frame_shape"], json!([8, 6, 3]), "{file}");
+        assert_eq!(d["render"]["kind"], "frames", "{file}: {d}");
+        let (s, seg) = get(
+            &app.admin,
+            app.at(&format!(
+                "/api/v1/datasets/{}/segments?start=5&length=2",
+                d["id"]
+            )),
+        )
+        .await;
+        assert_eq!(s, StatusCode::OK, "{seg}");
+        let px = frame_bytes(&seg);
+        let want: Vec<u8> = (5 * 144..7 * 144).map(|i| (i % 251) as u8).collect();
+        assert_eq!(px, want, "{file}");
+        assert_eq!(
+            f32s(&seg["observations"]),
+            (15..21).map(|i| i as f32).collect::<Vec<_>>()
+        );
+    }
+    let (s, body) = upload(&app, &dir.join("short.npz"), "short").await;
+    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY);
+    assert!(
+        body["error"].as_str().unwrap().contains("infos/frames"),
+        "{body}"
+    );
+}
+
+#[tokio::test]
+async fn frames_from_a_side_file_go_with_the_upload_and_the_cli() {
+    let app = spawn(Backend::Sqlite).await;
+    let dir = app.dir.path();
+    let h5 = dir.join("states.hdf5");
+    write_h5(&h5, &[25, 15], "");
+    python(&format!(
+        r#"
+import numpy as np
+frames = (np.arange(40 * 6 * 5 * 3) % 253).astype(np.uint8).reshape(40, 6, 5, 3)
+np.savez(r"{d}/frames.npz", frames=frames)
+np.savez(r"{d}/short.npz", frames=frames[:39])
+np.savez(r"{d}/other.npz", pictures=frames)
+"#,
+        d = dir.display()
+    ));
+    let send = |frames: &str, name: &str| {
+        let form = reqwest::multipart::Form::new()
+            .text("name", name.to_owned())
+            .part(
+                "file",
+                reqwest::multipart::Part::bytes(std::fs::read(&h5).unwrap())
+                    .file_name("states.hdf5"),
+            )
+            .part(
+                "frames",
+                reqwest::multipart::Part::bytes(std::fs::read(dir.join(frames)).unwrap())
+                    .file_name(frames.to_owned()),
+            );
+        app.post_form("/api/v1/datasets", form)
+    };
+    let (st, d) = send("frames.npz", "with-frames").await;
+    assert_eq!(st, StatusCode::CREATED, "{d}");
+    assert_eq!(
+        (d["obs_shape"].clone(), d["frame_shape"].clone()),
+        (json!([3]), json!([6, 5, 3]))
+    );
+    let (_, seg) = get(
+        &app.admin,
+        app.at(&format!(
+            "/api/v1/datasets/{}/segments?start=39&length=1",
+            d["id"]
+        )),
+    )
+    .await;
+    let px = frame_bytes(&seg);
+    assert_eq!(
+        px,
+        (39 * 90..40 * 90)
+            .map(|i| (i % 253) as u8)
+            .collect::<Vec<_>>()
+    );
+    for (file, says) in [
+        ("short.npz", "39 steps"),
+        ("other.npz", "`frames` is missing"),
+    ] {
+        let (s, body) = send(file, file).await;
+        assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY);
+        let msg = body["error"].as_str().unwrap();
+        assert!(msg.starts_with(file) && msg.contains(says), "{msg}");
+    }
+    // The CLI, in process.
+    let frames = dir.join("frames.npz");
+    let out = app.cli(&[
+        "dataset",
+        "import",
+        h5.to_str().unwrap(),
+        "--name",
+        "cli-frames",
+        "--frames",
+        frames.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (_, list) = get(&app.admin, app.at("/api/v1/datasets")).await;
+    let cli = list
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|d| d["name"] == "cli-frames")
+        .unwrap();
+    assert_eq!(cli["frame_shape"], json!([6, 5, 3]));
+}
