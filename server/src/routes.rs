@@ -33,6 +33,9 @@ use utoipa_axum::routes;
 
 /// Labels and other JSON bodies are small; uploads get their own, larger limit.
 const JSON_BODY_LIMIT: usize = 4 << 20;
+/// Label imports (JSONL, or a label set's zip) are read whole: far above a released set
+/// (about 50 KB) or 100k JSONL labels (about 20 MB), far below the dataset upload limit.
+const IMPORT_BODY_LIMIT: usize = 256 << 20;
 
 /// The REST API (paths relative to `/api/v1`) and the OpenAPI paths of the same handlers, from
 /// one list: `routes!` both mounts a handler and adds its `#[utoipa::path]` to the document.
@@ -75,7 +78,7 @@ fn api_parts(upload_limit: usize) -> (Router<AppState>, utoipa::openapi::OpenApi
             labels::put_examples,
             labels::add_example
         ))
-        .routes(routes!(labels::import_labels).layer(DefaultBodyLimit::max(upload_limit)))
+        .routes(routes!(labels::import_labels).layer(DefaultBodyLimit::max(IMPORT_BODY_LIMIT)))
         .routes(routes!(labels::export_labels))
         .routes(routes!(queries::get_query))
         .routes(routes!(queries::get_user_query))

@@ -676,7 +676,7 @@ pub struct ImportParams {
         (status = 400, description = "An unknown format", body = app::wire::ErrorBody),
         (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
         (status = 404, description = "No such project", body = app::wire::ErrorBody),
-        (status = 413, description = "The body is larger than the upload limit", body = app::wire::ErrorBody),
+        (status = 413, description = "The body is larger than 256 MiB", body = app::wire::ErrorBody),
         (status = 422, description = "A line, file or array entry does not parse or does not fit the project (named in the message)", body = app::wire::ErrorBody),
     ),
     security(("bearer" = []), ("session" = [])),

@@ -15,6 +15,8 @@ use std::path::Path;
 
 /// Largest label file read (a released set is about 16 KB per file).
 const MAX_FILE: u64 = 64 << 20;
+/// Most bytes read from one folder or zip, all label files together.
+const MAX_TOTAL: u64 = 512 << 20;
 /// Deepest folder searched below the one given (`collection/feedback/{env}_human_labels/`).
 const MAX_DEPTH: usize = 4;
 
@@ -56,6 +58,7 @@ pub fn entries_from_zip(bytes: &[u8]) -> Result<Vec<Entry>, String> {
     let mut zip = zip::ZipArchive::new(std::io::Cursor::new(bytes))
         .map_err(|e| format!("not a zip archive: {e}"))?;
     let mut out = Vec::new();
+    let mut total = 0u64;
     for i in 0..zip.len() {
         let mut f = zip.by_index(i).map_err(|e| format!("zip entry {i}: {e}"))?;
         let name = f.name().to_string();
@@ -70,6 +73,13 @@ pub fn entries_from_zip(bytes: &[u8]) -> Result<Vec<Entry>, String> {
         if data.len() as u64 > MAX_FILE {
             return Err(format!("{name}: larger than {} MiB", MAX_FILE >> 20));
         }
+        total += data.len() as u64;
+        if total > MAX_TOTAL {
+            return Err(format!(
+                "the label files hold more than {} MiB together",
+                MAX_TOTAL >> 20
+            ));
+        }
         out.push(Entry { name, bytes: data });
     }
     Ok(out)
@@ -78,6 +88,7 @@ pub fn entries_from_zip(bytes: &[u8]) -> Result<Vec<Entry>, String> {
 /// Files below `dir` (a few levels deep) that may belong to a label set, named relative to it.
 pub fn entries_from_dir(dir: &Path) -> Result<Vec<Entry>, String> {
     let mut out = Vec::new();
+    let mut total = 0u64;
     let mut todo = vec![(dir.to_path_buf(), 0usize)];
     while let Some((d, depth)) = todo.pop() {
         let listing = std::fs::read_dir(&d).map_err(|e| format!("{}: {e}", d.display()))?;
@@ -98,6 +109,13 @@ pub fn entries_from_dir(dir: &Path) -> Result<Vec<Entry>, String> {
                 let len = item.metadata().map(|m| m.len()).unwrap_or(0);
                 if len > MAX_FILE {
                     return Err(format!("{rel}: larger than {} MiB", MAX_FILE >> 20));
+                }
+                total += len;
+                if total > MAX_TOTAL {
+                    return Err(format!(
+                        "the label files hold more than {} MiB together",
+                        MAX_TOTAL >> 20
+                    ));
                 }
                 let bytes = std::fs::read(&path).map_err(|e| format!("{rel}: {e}"))?;
                 out.push(Entry { name: rel, bytes });
