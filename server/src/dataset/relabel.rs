@@ -155,6 +155,9 @@ pub enum RelabelError {
 /// `.npz`). Values must be finite, as the importer requires. `out` may be
 /// `src`, which is then replaced atomically.
 pub fn write_relabeled(src: &Path, out: &Path, rewards: &[f32]) -> Result<(), RelabelError> {
+    if src.is_dir() {
+        return relabel_vd4rl(src, out, rewards);
+    }
     let format = sniff_format(src)?;
     if Format::from_extension(out) != Some(format) {
         return Err(RelabelError::ExtensionMismatch {
@@ -685,15 +688,41 @@ struct FloatCodec {
 const BATCH: usize = 8192;
 
 fn relabel_npz(src: &Path, out: &Path, rewards: &[f32]) -> Result<(), RelabelError> {
+    rewrite_npz(src, out, REWARDS, rewards, false)
+}
+
+/// Rewrites member `key` of `src` with `values` into `out`; with `keep_first`, its first
+/// element stays as it was (byte for byte) and `values` are the rest.
+fn rewrite_npz(
+    src: &Path,
+    out: &Path,
+    key: &str,
+    values: &[f32],
+    keep_first: bool,
+) -> Result<(), RelabelError> {
+    let rewards = values;
     let file = File::open(src).map_err(io_err(src, "cannot read"))?;
     let mut zip = ZipArchive::new(BufReader::new(file)).map_err(|e| RelabelError::Corrupt {
         path: src.to_path_buf(),
         format: "NPZ (zip)",
         reason: e.to_string(),
     })?;
-    let member = inspect_npz(src, &mut zip)?;
-    check_len(src, member.steps, rewards.len())?;
-    check_values(out, REWARDS, rewards, member.codec.bytes)?;
+    let member = inspect_npz(src, &mut zip, key)?;
+    let kept = usize::from(keep_first);
+    check_len(src, member.steps.saturating_sub(kept), rewards.len())?;
+    check_values(out, key, rewards, member.codec.bytes)?;
+    let first = if keep_first {
+        let mut entry = zip
+            .by_index(member.index)
+            .map_err(|e| bad_key(src, key, format_args!("cannot open archive member: {e}")))?;
+        let mut head = vec![0u8; member.header.len() + member.codec.bytes];
+        entry
+            .read_exact(&mut head)
+            .map_err(|e| bad_key(src, key, format_args!("cannot read: {e}")))?;
+        head.split_off(member.header.len())
+    } else {
+        Vec::new()
+    };
     atomic_write(out, |_, tmp| {
         let mut w = ZipWriter::new(BufWriter::new(tmp));
         for index in 0..zip.len() {
@@ -715,10 +744,11 @@ fn relabel_npz(src: &Path, out: &Path, rewards: &[f32]) -> Result<(), RelabelErr
             let total = member.header.len() as u64 + (member.steps * member.codec.bytes) as u64;
             let options = entry.options().large_file(needs_zip64(total));
             drop(entry);
-            let err = |e: &dyn std::fmt::Display| write_key_err(out, REWARDS, e);
+            let err = |e: &dyn std::fmt::Display| write_key_err(out, key, e);
             w.start_file(member.name.as_str(), options)
                 .map_err(|e| err(&e))?;
             w.write_all(&member.header).map_err(|e| err(&e))?;
+            w.write_all(&first).map_err(|e| err(&e))?;
             write_floats(&mut w, member.codec, rewards).map_err(|e| err(&e))?;
         }
         w.set_raw_comment(zip.comment().into());
@@ -728,6 +758,38 @@ fn relabel_npz(src: &Path, out: &Path, rewards: &[f32]) -> Result<(), RelabelErr
         buf.flush()
             .map_err(io_err(out, "cannot write the temporary file"))
     })
+}
+
+/// A V-D4RL episode folder (`super::source` reads it as one dataset): each episode file is
+/// written to the folder `out` with its `reward` entries 1..=T replaced, in the reader's order
+/// (file names sorted), entry 0 (the reset's placeholder) and every other member kept as they
+/// were. Each file is replaced atomically; the lengths are checked before any is written.
+fn relabel_vd4rl(src: &Path, out: &Path, rewards: &[f32]) -> Result<(), RelabelError> {
+    let mut files: Vec<PathBuf> = fs::read_dir(src)
+        .map_err(io_err(src, "cannot list the folder"))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "npz") && p.is_file())
+        .collect();
+    files.sort();
+    let mut steps = Vec::with_capacity(files.len());
+    for f in &files {
+        let file = File::open(f).map_err(io_err(f, "cannot read"))?;
+        let mut zip = ZipArchive::new(BufReader::new(file)).map_err(|e| RelabelError::Corrupt {
+            path: f.clone(),
+            format: "NPZ (zip)",
+            reason: e.to_string(),
+        })?;
+        steps.push(inspect_npz(f, &mut zip, "reward")?.steps.saturating_sub(1));
+    }
+    check_len(src, steps.iter().sum(), rewards.len())?;
+    fs::create_dir_all(out).map_err(io_err(out, "cannot create the folder"))?;
+    let mut at = 0;
+    for (f, n) in files.iter().zip(steps) {
+        let name = f.file_name().unwrap_or_default();
+        rewrite_npz(f, &out.join(name), "reward", &rewards[at..at + n], true)?;
+        at += n;
+    }
+    Ok(())
 }
 
 /// Whether a member of about `size` bytes needs zip64 records. Deflate can
@@ -741,20 +803,20 @@ fn npz_key(name: &str) -> &str {
     name.strip_suffix(".npy").unwrap_or(name)
 }
 
-fn inspect_npz(src: &Path, zip: &mut Archive) -> Result<NpyRewards, RelabelError> {
+fn inspect_npz(src: &Path, zip: &mut Archive, key: &str) -> Result<NpyRewards, RelabelError> {
     // np.savez names members "<key>.npy"; np.load also accepts a bare name.
     let Some(index) = zip
-        .index_for_name("rewards.npy")
-        .or_else(|| zip.index_for_name(REWARDS))
+        .index_for_name(&format!("{key}.npy"))
+        .or_else(|| zip.index_for_name(key))
     else {
         let names = zip.file_names().map(|n| npz_key(n).to_owned()).collect();
         return Err(RelabelError::MissingKey {
             path: src.to_path_buf(),
-            key: REWARDS.to_owned(),
+            key: key.to_owned(),
             present: present_keys(names),
         });
     };
-    let err = |reason: &dyn std::fmt::Display| bad_key(src, REWARDS, reason);
+    let err = |reason: &dyn std::fmt::Display| bad_key(src, key, reason);
     let mut entry = zip
         .by_index(index)
         .map_err(|e| err(&format_args!("cannot open archive member: {e}")))?;
@@ -778,7 +840,7 @@ fn inspect_npz(src: &Path, zip: &mut Archive) -> Result<NpyRewards, RelabelError
         None => {
             return Err(RelabelError::UnsupportedDtype {
                 path: src.to_path_buf(),
-                key: REWARDS.to_owned(),
+                key: key.to_owned(),
                 dtype: "a structured dtype".to_owned(),
                 expected: FLOAT_DTYPES,
             });
@@ -786,7 +848,7 @@ fn inspect_npz(src: &Path, zip: &mut Archive) -> Result<NpyRewards, RelabelError
     };
     let codec = float_codec(descr).ok_or_else(|| RelabelError::UnsupportedDtype {
         path: src.to_path_buf(),
-        key: REWARDS.to_owned(),
+        key: key.to_owned(),
         dtype: format!("'{descr}'"),
         expected: FLOAT_DTYPES,
     })?;
@@ -799,7 +861,7 @@ fn inspect_npz(src: &Path, zip: &mut Archive) -> Result<NpyRewards, RelabelError
         _ => {
             return Err(RelabelError::BadShape {
                 path: src.to_path_buf(),
-                key: REWARDS.to_owned(),
+                key: key.to_owned(),
                 shape,
                 expected: COLUMN_SHAPES,
             });

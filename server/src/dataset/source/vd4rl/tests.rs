@@ -101,3 +101,47 @@ fn episode_folders_and_their_zips_read_as_drq_bc_pairs_them() {
     let e = read_dataset(&empty).unwrap_err().to_string();
     assert!(e.contains("no .npz episode files"), "{e}");
 }
+
+#[test]
+fn relabeled_folders_stay_episode_folders_with_nothing_else_changed() {
+    let dir = tempfile::tempdir().unwrap();
+    crate::testing::python(SCRIPT, dir.path(), "numpy");
+    let src = dir.path().join("eps");
+    let before = read_dataset(&src).unwrap();
+    let rewards: Vec<f32> = (0..before.num_steps)
+        .map(|i| i as f32 * 0.5 - 3.0)
+        .collect();
+    let out = dir.path().join("relabeled");
+    crate::dataset::relabel::write_relabeled(&src, &out, &rewards).unwrap();
+    let after = read_dataset(&out).unwrap();
+    assert_eq!(after.rewards, rewards);
+    assert_eq!(
+        crate::dataset::source::RawDataset {
+            rewards: before.rewards.clone(),
+            warnings: before.warnings.clone(),
+            ..after
+        },
+        before
+    );
+    // numpy sees every other array, and each reset's placeholder reward, unchanged.
+    let check = r#"
+import os, sys
+import numpy as np
+d = sys.argv[1]
+for name in sorted(os.listdir(os.path.join(d, "eps"))):
+    a = np.load(os.path.join(d, "eps", name))
+    b = np.load(os.path.join(d, "relabeled", name))
+    assert sorted(a.files) == sorted(b.files), name
+    for k in a.files:
+        if k != "reward":
+            assert np.array_equal(a[k], b[k]) and a[k].dtype == b[k].dtype, (name, k)
+    assert b["reward"][0] == a["reward"][0] and b["reward"].dtype == a["reward"].dtype
+"#;
+    crate::testing::python(check, dir.path(), "numpy");
+    // Too few rewards: nothing is written.
+    let e = crate::dataset::relabel::write_relabeled(&src, &dir.path().join("no"), &rewards[1..])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("19") && e.contains("18"), "{e}");
+    assert!(!dir.path().join("no").exists());
+}
