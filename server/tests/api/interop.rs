@@ -2,6 +2,7 @@
 //! go in through the CLI and the API, land on the raw steps their `qlearning_dataset` positions
 //! name (worked out independently in NumPy), and come out of our export with the same values.
 
+use crate::both_backends;
 use crate::helpers::*;
 use reqwest::StatusCode;
 use serde_json::{Value, json};
@@ -181,9 +182,13 @@ async fn export_zip(app: &TestApp, pid: i64) -> Vec<u8> {
     r.bytes().await.unwrap().to_vec()
 }
 
-#[tokio::test]
-async fn released_label_sets_go_in_and_come_out_the_same() {
-    let app = spawn(Backend::Sqlite).await;
+both_backends!(
+    released_label_sets_go_in_and_come_out_the_same,
+    released_sets_round_trip
+);
+
+async fn released_sets_round_trip(backend: Backend) {
+    let app = spawn(backend).await;
     let (d, human_p) = setup(&app, "human").await;
     let env = d["env"].as_str().unwrap().to_string();
     let h5 = app.dir.path().join("timeouts.hdf5");
