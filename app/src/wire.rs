@@ -190,6 +190,11 @@ pub struct DatasetInfo {
     /// them (Minari dict observations, flattened by key path); empty otherwise.
     #[serde(default)]
     pub obs_keys: Vec<(String, usize)>,
+    /// Frames per stack when the file's observations were frame stacks (`[N, K, H, W]`):
+    /// each step's newest frame is stored and shown, the reward model reads the stacks; 0
+    /// otherwise.
+    #[serde(default)]
+    pub frame_stack: usize,
 }
 
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]

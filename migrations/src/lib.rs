@@ -20,6 +20,7 @@ mod m20261218_000011_counted_labels;
 mod m20261218_000012_server_secrets;
 mod m20261218_000013_episode_timeouts;
 mod m20261218_000014_obs_keys;
+mod m20261218_000015_frame_stacks;
 
 /// A foreign key `from_table.from_col -> to_table.id` that cascades deletes.
 pub(crate) fn fk(
@@ -55,6 +56,7 @@ impl MigratorTrait for Migrator {
             Box::new(m20261218_000012_server_secrets::Migration),
             Box::new(m20261218_000013_episode_timeouts::Migration),
             Box::new(m20261218_000014_obs_keys::Migration),
+            Box::new(m20261218_000015_frame_stacks::Migration),
         ]
     }
 }

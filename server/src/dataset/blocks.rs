@@ -199,6 +199,7 @@ mod tests {
             qpos_dim: 1,
             qvel: None,
             qvel_dim: 0,
+            frame_stack: None,
             frames: None,
             obs_keys: Vec::new(),
             warnings: vec![],

@@ -154,6 +154,7 @@ pub fn generate(episodes: usize, episode_len: usize, seed: u64) -> RawDataset {
         qpos_dim: 2,
         qvel: Some(qvel),
         qvel_dim: 2,
+        frame_stack: None,
         frames: None,
         obs_keys: Vec::new(),
         warnings: vec![],

@@ -13,7 +13,8 @@
 //!
 //! The pipe carries one JSON header line ([`Header`]) and then the arrays, little-endian, in
 //! the header's order: observations (`f32` or `u8`), actions, rewards, terminals and timeouts
-//! (`u8`), qpos, qvel, frames beside vector observations (`u8`).
+//! (`u8`), qpos, qvel, frames beside vector observations (`u8`), the older frames of each frame
+//! stack break (`u8`).
 
 use super::source::{self, ImportError, cap};
 use super::{Observations, RawDataset};
@@ -58,6 +59,10 @@ struct Header {
     /// `[height, width, channels]` of frames beside vector observations (`RawDataset::frames`).
     #[serde(default)]
     frame_shape: Option<[usize; 3]>,
+    /// Frames per stack and the steps where a stack breaks (`RawDataset::frame_stack`); the
+    /// breaks' older frames follow the other arrays.
+    #[serde(default)]
+    frame_stack: Option<(usize, Vec<usize>)>,
     warnings: Vec<String>,
 }
 
@@ -80,6 +85,10 @@ pub fn encode(raw: &RawDataset, w: &mut impl Write) -> io::Result<()> {
         qvel_dim: raw.qvel.as_ref().map(|_| raw.qvel_dim),
         obs_keys: raw.obs_keys.clone(),
         frame_shape: raw.frames.as_ref().map(|f| [f.height, f.width, f.channels]),
+        frame_stack: raw
+            .frame_stack
+            .as_ref()
+            .map(|s| (s.depth, s.breaks.iter().map(|b| b.0).collect())),
         warnings: raw.warnings.clone(),
     };
     serde_json::to_writer(&mut *w, &header)?;
@@ -107,6 +116,9 @@ pub fn encode(raw: &RawDataset, w: &mut impl Write) -> io::Result<()> {
     }
     if let Some(f) = &raw.frames {
         w.write_all(&f.data)?;
+    }
+    for (_, older) in raw.frame_stack.iter().flat_map(|s| &s.breaks) {
+        w.write_all(older)?;
     }
     w.flush()
 }
@@ -171,6 +183,21 @@ pub fn decode(r: &mut impl Read) -> Result<RawDataset, String> {
                 })
         })
         .transpose()?;
+    let frame_stack = match (&h.frame_stack, &observations) {
+        (Some((depth, steps)), Observations::Image { height, width, .. }) => {
+            let older = depth.saturating_sub(1) * height * width;
+            let mut breaks = Vec::with_capacity(steps.len());
+            for &t in steps {
+                breaks.push((t, a.bytes(older)?));
+            }
+            Some(super::source::FrameStack {
+                depth: *depth,
+                breaks,
+            })
+        }
+        (Some(_), _) => return Err("frame stacks without image observations".into()),
+        (None, _) => None,
+    };
     let mut rest = [0u8; 1];
     if a.0.read(&mut rest).map_err(|e| e.to_string())? != 0 {
         return Err("more data than the header announced".into());
@@ -187,6 +214,7 @@ pub fn decode(r: &mut impl Read) -> Result<RawDataset, String> {
         qpos_dim: h.qpos_dim.unwrap_or(0),
         qvel,
         qvel_dim: h.qvel_dim.unwrap_or(0),
+        frame_stack,
         frames,
         obs_keys: h.obs_keys,
         warnings: h.warnings,
@@ -394,6 +422,7 @@ mod tests {
                 qpos_dim: 2,
                 qvel: None,
                 qvel_dim: 0,
+                frame_stack: None,
                 frames: None,
                 obs_keys: Vec::new(),
                 warnings: vec!["no timeouts".into()],

@@ -26,8 +26,8 @@ use std::path::Path;
 
 pub use self::error::ImportError;
 pub use self::hdf5::{read_hdf5, read_hdf5_capped};
-pub use self::images::{ImageLayout, attach_frames};
-use self::images::{channels_first, chw_to_hwc, read_frames};
+pub use self::images::{FrameStack, ImageLayout, attach_frames, restack};
+use self::images::{channels_first, chw_to_hwc, read_frames, unstack};
 pub(super) use self::npz::{NPY_MAGIC, read_npy_header_bytes};
 pub use self::npz::{read_npz, read_npz_capped};
 
@@ -51,6 +51,9 @@ pub struct RawDataset {
     /// From `infos/qvel` `[N, d]`, row-major.
     pub qvel: Option<Vec<f32>>,
     pub qvel_dim: usize,
+    /// Image observations that were frame stacks: the observations hold each step's newest
+    /// frame, and this rebuilds the stacks ([`restack`]).
+    pub frame_stack: Option<FrameStack>,
     /// Rendered frames beside vector observations (`infos/frames`, uint8 `[N, H, W, C]`), for
     /// annotators to watch while the reward model reads the states.
     pub frames: Option<Frames>,
@@ -327,6 +330,7 @@ fn assemble<B: Backend>(b: &mut B, opts: &ReadOptions) -> Result<RawDataset, Imp
         .transpose()?
         .unwrap_or(0);
 
+    let mut frame_stack = None;
     let observations = match obs_layout {
         ObsLayout::Vector { dim } => {
             let data = b.read_f32(OBSERVATIONS, &obs)?;
@@ -340,7 +344,23 @@ fn assemble<B: Backend>(b: &mut B, opts: &ReadOptions) -> Result<RawDataset, Imp
             channels_first,
         } => {
             let mut data = b.read_u8(OBSERVATIONS, &obs)?;
-            if channels_first {
+            let mut channels = channels;
+            if channels_first && channels > 1 && opts.image_layout != ImageLayout::Nchw {
+                let (newest, stack) = unstack(&data, channels, height * width);
+                // A frame stack breaks rarely (episode starts); colour channels nearly always.
+                let chosen = opts.image_layout == ImageLayout::Stack;
+                if chosen || stack.breaks.len() * 4 <= n {
+                    warnings.push(format!(
+                        "`{OBSERVATIONS}` holds stacks of {channels} frames: each step's newest \
+                         frame is stored, and the stacks are rebuilt from it ({} breaks)",
+                        stack.breaks.len()
+                    ));
+                    data = newest;
+                    channels = 1;
+                    frame_stack = Some(stack);
+                }
+            }
+            if channels_first && channels > 1 {
                 data = chw_to_hwc(&data, height, width, channels);
             }
             Observations::Image {
@@ -377,6 +397,7 @@ fn assemble<B: Backend>(b: &mut B, opts: &ReadOptions) -> Result<RawDataset, Imp
         qpos_dim,
         qvel,
         qvel_dim,
+        frame_stack,
         frames,
         obs_keys: b.obs_keys(),
         warnings,

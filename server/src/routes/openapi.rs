@@ -62,9 +62,10 @@ pub struct DatasetUpload {
     domain: Option<String>,
     /// E.g. `hopper-medium-v2`.
     env: Option<String>,
-    /// `auto` (default), `nhwc` or `nchw`: how uint8 image observations with a channel axis are
-    /// laid out; `auto` refuses to guess when both the second and the last axis could be
-    /// channels (1, 3 or 4 entries).
+    /// `auto` (default), `nhwc`, `nchw` or `stack`: how uint8 image observations with a channel
+    /// axis are laid out; `auto` refuses to guess when both the second and the last axis could
+    /// be channels (1, 3 or 4 entries), and stores channels-first frame stacks (D4RL-Atari's
+    /// `[N, 4, 84, 84]`) once.
     image_layout: Option<String>,
     /// Rendered frames for annotators beside vector observations: an NPZ or HDF5 file whose
     /// `frames` array is uint8 `[N, H, W, C]`, one per step.

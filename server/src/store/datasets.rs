@@ -79,6 +79,8 @@ pub async fn insert_in(
         ),
         created_at: Set(now_ms()),
         obs_keys: Set(serde_json::json!(raw.obs_keys).to_string()),
+        frame_stack: Set(raw.frame_stack.as_ref().map_or(0, |s| s.depth as i32)),
+        stack_breaks: Set(raw.frame_stack.as_ref().map(encode_breaks)),
         ..Default::default()
     }
     .insert(txn)
@@ -240,6 +242,37 @@ pub fn render_hint(d: &dataset::Model) -> RenderHint {
 
 /// Whether the observations are the images themselves (an image dataset, for the CNN), as
 /// opposed to vector observations with frames to show beside them (an online run's renders).
+/// `datasets.stack_breaks`: per break, its step (`u64` LE) and its older frames.
+fn encode_breaks(s: &crate::dataset::source::FrameStack) -> Vec<u8> {
+    let mut out = Vec::new();
+    for (t, frames) in &s.breaks {
+        out.extend_from_slice(&(*t as u64).to_le_bytes());
+        out.extend_from_slice(frames);
+    }
+    out
+}
+
+/// The frame stacks of a dataset whose observations were stacks of frames.
+pub fn frame_stack(d: &dataset::Model) -> Option<crate::dataset::source::FrameStack> {
+    let depth = usize::try_from(d.frame_stack).ok().filter(|&k| k > 1)?;
+    let [h, w, _]: [usize; 3] = d
+        .frame_shape
+        .as_deref()
+        .and_then(|s| serde_json::from_str(s).ok())?;
+    let older = (depth - 1) * h * w;
+    let blob = d.stack_breaks.as_deref().unwrap_or_default();
+    let breaks = blob
+        .chunks(8 + older)
+        .filter(|c| c.len() == 8 + older)
+        .map(|c| {
+            let mut t = [0u8; 8];
+            t.copy_from_slice(&c[..8]);
+            (u64::from_le_bytes(t) as usize, c[8..].to_vec())
+        })
+        .collect();
+    Some(crate::dataset::source::FrameStack { depth, breaks })
+}
+
 pub fn image_observations(d: &dataset::Model) -> bool {
     d.frame_shape.is_some()
         && serde_json::from_str::<Vec<usize>>(&d.obs_shape).is_ok_and(|s| s.len() == 3)
@@ -285,6 +318,7 @@ pub fn info(d: &dataset::Model) -> DatasetInfo {
             .and_then(|s| serde_json::from_str(s).ok()),
         render: render_hint(d),
         obs_keys: serde_json::from_str(&d.obs_keys).unwrap_or_default(),
+        frame_stack: usize::try_from(d.frame_stack).unwrap_or(0),
         created_at: rfc3339(d.created_at),
     }
 }

@@ -114,6 +114,7 @@ pub async fn create(
         qpos_dim: 0,
         qvel: None,
         qvel_dim: 0,
+        frame_stack: None,
         frames: None,
         obs_keys: Vec::new(),
         warnings: Vec::new(),

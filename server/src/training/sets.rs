@@ -67,10 +67,46 @@ fn build(
         .map_err(|e| e.to_string())
 }
 
+/// Frame stacks rebuilt from the newest frames (one channel) as `[N, H, W, K]`, so the CNN
+/// reads the K frames as its channels, as it read them before they were stored once.
+fn stacked(obs: Observations, stack: &crate::dataset::source::FrameStack) -> Observations {
+    match obs {
+        Observations::Image {
+            data,
+            height,
+            width,
+            channels: 1,
+        } => {
+            let (k, hw) = (stack.depth, height * width);
+            let chw = crate::dataset::source::restack(&data, hw, stack);
+            // `build` wants HWC and turns it back to CHW; a stack is K planes of H*W.
+            let mut hwc = vec![0u8; chw.len()];
+            for (src, dst) in chw.chunks_exact(k * hw).zip(hwc.chunks_exact_mut(k * hw)) {
+                for ch in 0..k {
+                    for p in 0..hw {
+                        dst[p * k + ch] = src[ch * hw + p];
+                    }
+                }
+            }
+            Observations::Image {
+                data: hwc,
+                height,
+                width,
+                channels: k,
+            }
+        }
+        other => other,
+    }
+}
+
 /// Steps and ground-truth rewards of a dataset read from a file.
 pub fn steps_from_raw(raw: RawDataset) -> Result<(Steps, Vec<f32>), String> {
+    let observations = match (&raw.frame_stack, raw.observations) {
+        (Some(stack), obs) => stacked(obs, stack),
+        (None, obs) => obs,
+    };
     let steps = build(
-        raw.observations,
+        observations,
         raw.actions,
         raw.act_dim,
         &raw.terminals,
@@ -87,7 +123,7 @@ pub fn steps_from_store(d: &dataset::Model, s: blocks::Steps) -> Result<(Steps, 
         .as_deref()
         .and_then(|f| serde_json::from_str(f).ok());
     let image = crate::store::datasets::image_observations(d);
-    let obs = match frame_shape.as_deref() {
+    let mut obs = match frame_shape.as_deref() {
         Some([h, w, c]) if image => Observations::Image {
             data: s.frames,
             height: *h,
@@ -99,6 +135,9 @@ pub fn steps_from_store(d: &dataset::Model, s: blocks::Steps) -> Result<(Steps, 
             dim: layout.obs_dim,
         },
     };
+    if let Some(stack) = crate::store::datasets::frame_stack(d) {
+        obs = stacked(obs, &stack);
+    }
     let steps = build(obs, s.actions, layout.act_dim, &s.terminals, &s.timeouts)?;
     Ok((steps, s.rewards))
 }
@@ -457,13 +496,23 @@ pub fn write_store_dataset(
         .and_then(|f| serde_json::from_str(f).ok());
     // Frames shown beside vector observations (online runs) are not part of the dataset file.
     let frame_shape = frame_shape.filter(|_| datasets::image_observations(d));
-    let obs_shape = frame_shape.clone().unwrap_or_else(|| vec![layout.obs_dim]);
+    let mut obs_shape = frame_shape.clone().unwrap_or_else(|| vec![layout.obs_dim]);
+    // Frame stacks go out as they came in: `[N, K, H, W]`.
+    let stacks = datasets::frame_stack(d).and_then(|stack| match obs_shape[..] {
+        [h, w, 1] => {
+            obs_shape = vec![stack.depth, h, w];
+            Some(crate::dataset::source::restack(&raw.frames, h * w, &stack))
+        }
+        _ => None,
+    });
     write_new(
         out,
         &Arrays {
             observations: &raw.observations,
             obs_shape: &obs_shape,
-            frames_u8: frame_shape.as_ref().map(|_| raw.frames.as_slice()),
+            frames_u8: frame_shape
+                .as_ref()
+                .map(|_| stacks.as_deref().unwrap_or(raw.frames.as_slice())),
             actions: &raw.actions,
             act_dim: layout.act_dim,
             rewards,

@@ -264,3 +264,85 @@ np.savez(r"{d}/other.npz", pictures=frames)
         .unwrap();
     assert_eq!(cli["frame_shape"], json!([6, 5, 3]));
 }
+
+#[tokio::test]
+async fn frame_stacks_upload_once_and_train_and_relabel_as_stacks() {
+    let app = spawn(Backend::Sqlite).await;
+    let dir = app.dir.path();
+    python(&format!(
+        r#"
+import h5py, numpy as np
+rng = np.random.default_rng(8)
+out = []
+for T in (20, 25, 15):
+    frames = rng.integers(0, 256, (T, 10, 12), dtype=np.uint8)
+    for t in range(T):
+        out.append(frames[[max(0, t - 3 + j) for j in range(4)]])
+obs = np.array(out)
+n = len(obs)
+with h5py.File(r"{d}/atari.hdf5", "w") as f:
+    f["observations"] = obs
+    f["actions"] = rng.integers(0, 4, (n, 1)).astype(np.float32)
+    f["rewards"] = rng.normal(size=n).astype(np.float32)
+    f["terminals"] = np.isin(np.arange(n), [19, 44, 59])
+np.save(r"{d}/atari_obs.npy", obs)
+"#,
+        d = dir.display()
+    ));
+    let (s, d) = upload(&app, &dir.join("atari.hdf5"), "atari").await;
+    assert_eq!(s, StatusCode::CREATED, "{d}");
+    assert_eq!(
+        d["frame_shape"],
+        json!([10, 12, 1]),
+        "the newest frame, once"
+    );
+    assert_eq!(d["frame_stack"], 4);
+    let original = {
+        let bytes = std::fs::read(dir.join("atari_obs.npy")).unwrap();
+        let header = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+        bytes[10 + header..].to_vec()
+    };
+    // Annotators see each step's newest frame.
+    let (_, seg) = get(
+        &app.admin,
+        app.at(&format!(
+            "/api/v1/datasets/{}/segments?start=30&length=2",
+            d["id"]
+        )),
+    )
+    .await;
+    let want: Vec<u8> = (30..32)
+        .flat_map(|t| original[t * 480 + 360..(t + 1) * 480].to_vec())
+        .collect();
+    assert_eq!(frame_bytes(&seg), want);
+    // The reward model reads the stacks, rebuilt exactly.
+    let db = server::store::connect(&app.db_url).await.unwrap();
+    let model = server::store::datasets::by_id(&db, d["id"].as_i64().unwrap() as i32)
+        .await
+        .unwrap();
+    let raw = server::store::datasets::read_steps(&db, &model, 0, model.num_steps)
+        .await
+        .unwrap();
+    let (steps, _) = server::training::sets::steps_from_store(&model, raw.clone()).unwrap();
+    match &steps.obs {
+        server::reward::data::Observations::Image { data, channels, .. } => {
+            assert_eq!(*channels, 4);
+            assert_eq!(*data, original, "[N, K, H, W] as the file had it");
+        }
+        other => panic!("{other:?}"),
+    }
+    // A relabeled copy of the stored dataset has the stacks again.
+    let out = dir.join("relabeled.hdf5");
+    let rewards = vec![0.5f32; 60];
+    server::training::sets::write_store_dataset(&model, &raw, &rewards, &out).unwrap();
+    let same = python(&format!(
+        r#"
+import h5py, numpy as np
+with h5py.File(r"{out}", "r") as f:
+    print(np.array_equal(f["observations"][()], np.load(r"{d}/atari_obs.npy")))
+"#,
+        out = out.display(),
+        d = dir.display()
+    ));
+    assert_eq!(same.trim(), "True");
+}

@@ -275,6 +275,7 @@ impl Spec {
             qpos_dim: get(QPOS).map_or(0, dim),
             qvel: get(QVEL).map(Col::f32s),
             qvel_dim: get(QVEL).map_or(0, dim),
+            frame_stack: None,
             frames: None,
             obs_keys: Vec::new(),
             warnings: if timeouts.is_some() {

@@ -9,8 +9,10 @@ use super::{
 };
 
 /// How uint8 observations with a channel axis are laid out: `[N, H, W, C]` (NHWC, as D4RL and
-/// gymnasium render) or `[N, C, H, W]` (NCHW, as PyTorch pipelines store them); `auto` tells
-/// them apart by which axis has 1, 3 or 4 entries and refuses to guess when both could.
+/// gymnasium render), `[N, C, H, W]` (NCHW, as PyTorch pipelines store them) or `[N, K, H, W]`
+/// frame stacks (D4RL-Atari: the last K frames, oldest first). `auto` tells NHWC from NCHW by
+/// which axis has 1, 3 or 4 entries, refuses to guess when both could, and reads channels-
+/// first data whose step `t` repeats step `t-1`'s newer frames as a frame stack.
 #[derive(
     Clone,
     Copy,
@@ -28,6 +30,7 @@ pub enum ImageLayout {
     Auto,
     Nhwc,
     Nchw,
+    Stack,
 }
 
 impl ImageLayout {
@@ -36,6 +39,7 @@ impl ImageLayout {
             ImageLayout::Auto => "auto",
             ImageLayout::Nhwc => "nhwc",
             ImageLayout::Nchw => "nchw",
+            ImageLayout::Stack => "stack",
         }
     }
 
@@ -44,6 +48,7 @@ impl ImageLayout {
             "auto" | "" => Some(ImageLayout::Auto),
             "nhwc" => Some(ImageLayout::Nhwc),
             "nchw" => Some(ImageLayout::Nchw),
+            "stack" => Some(ImageLayout::Stack),
             _ => None,
         }
     }
@@ -60,7 +65,7 @@ pub(super) fn channels_first(
     let (a, c) = (obs.shape[1], obs.shape[3]);
     match layout {
         ImageLayout::Nhwc => Ok(false),
-        ImageLayout::Nchw => Ok(true),
+        ImageLayout::Nchw | ImageLayout::Stack => Ok(true),
         ImageLayout::Auto => match (like(a), like(c)) {
             (true, false) => Ok(true),
             (false, _) => Ok(false),
@@ -196,4 +201,90 @@ pub(super) fn chw_to_hwc(data: &[u8], h: usize, w: usize, c: usize) -> Vec<u8> {
         }
     }
     out
+}
+
+/// Frame stacks stored once: each step's newest frame is kept as the observation, and the
+/// stack is rebuilt from the frames before it. Where a step's older frames are not the
+/// previous step's newer ones (episode starts, or any other break), they are kept here.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrameStack {
+    /// Frames per stack (K).
+    pub depth: usize,
+    /// `(step, its K-1 older frames, oldest first)`, steps ascending.
+    pub breaks: Vec<(usize, Vec<u8>)>,
+}
+
+/// Splits `[N, K, H*W]` stacks into the newest frames (`[N, H*W]`) and the breaks.
+pub(super) fn unstack(data: &[u8], k: usize, frame: usize) -> (Vec<u8>, FrameStack) {
+    let stack = k * frame;
+    let older = (k - 1) * frame;
+    let n = data.len().checked_div(stack).unwrap_or(0);
+    let mut newest = Vec::with_capacity(n * frame);
+    let mut breaks = Vec::new();
+    for t in 0..n {
+        let cur = &data[t * stack..(t + 1) * stack];
+        newest.extend_from_slice(&cur[older..]);
+        let continues = t > 0 && cur[..older] == data[(t - 1) * stack + frame..t * stack];
+        if !continues {
+            breaks.push((t, cur[..older].to_vec()));
+        }
+    }
+    (newest, FrameStack { depth: k, breaks })
+}
+
+/// The `[N, K, H*W]` stacks of `newest` (`[N, H*W]`) frames: [`unstack`] undone exactly.
+pub fn restack(newest: &[u8], frame: usize, stack: &FrameStack) -> Vec<u8> {
+    let k = stack.depth.max(1);
+    let n = newest.len().checked_div(frame).unwrap_or(0);
+    let (size, older) = (k * frame, (k - 1) * frame);
+    let mut out = vec![0u8; n * size];
+    let mut breaks = stack.breaks.iter().peekable();
+    for t in 0..n {
+        let (done, rest) = out.split_at_mut(t * size);
+        let cur = &mut rest[..size];
+        match breaks.peek() {
+            Some((step, frames)) if *step == t && frames.len() == older => {
+                cur[..older].copy_from_slice(frames);
+                breaks.next();
+            }
+            _ if t > 0 => cur[..older].copy_from_slice(&done[(t - 1) * size + frame..]),
+            _ => {}
+        }
+        cur[older..].copy_from_slice(&newest[t * frame..(t + 1) * frame]);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Stacks of 3 frames of 2 pixels over 7 steps: a break at 0, a continuous run, a break
+    /// at 4 (an episode start that repeats its first frame), and a run again.
+    #[test]
+    fn stacks_come_back_exactly_from_their_newest_frames() {
+        let frame = |v: u8| vec![v, v.wrapping_add(100)];
+        let mut data = Vec::new();
+        let seq = [1u8, 2, 3, 4];
+        for t in 0..4 {
+            for j in 0..3 {
+                // Oldest first; before the episode, zeros.
+                let i = t + j - 2;
+                data.extend(frame(if i < 0 { 0 } else { seq[i as usize] }));
+            }
+        }
+        for t in 0..3 {
+            for j in 0..3 {
+                let i = (t + j - 2).max(0);
+                data.extend(frame(50 + i as u8));
+            }
+        }
+        let (newest, stack) = unstack(&data, 3, 2);
+        assert_eq!(newest.len(), 7 * 2);
+        assert_eq!(
+            stack.breaks.iter().map(|b| b.0).collect::<Vec<_>>(),
+            vec![0, 4]
+        );
+        assert_eq!(restack(&newest, 2, &stack), data);
+    }
 }

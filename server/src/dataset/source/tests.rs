@@ -283,6 +283,70 @@ for name, shape, axes in [("chw_rgb", (5, 3, 6, 7), (0, 2, 3, 1)),
 }
 
 #[test]
+fn frame_stacks_are_stored_once_and_rebuilt_exactly() {
+    let fx = Fixture::new(
+        r#"
+rng = np.random.default_rng(3)
+def stacks(episodes, k=4, h=6, w=5):
+    out = []
+    for T in episodes:
+        frames = rng.integers(0, 256, (T, h, w), dtype=np.uint8)
+        for t in range(T):
+            # D4RL-Atari style: the last k frames, the first repeated before the episode.
+            idx = [max(0, t - k + 1 + j) for j in range(k)]
+            out.append(frames[idx])
+    return np.array(out)
+d = base(n=30)
+d["observations"] = stacks([12, 10, 8])
+d["terminals"] = np.zeros(30, bool)
+d["timeouts"] = np.isin(np.arange(30), [11, 21, 29])
+both("stacked", d)
+np.save("stacked_chw.npy", d["observations"])
+"#,
+    );
+    let bytes = std::fs::read(fx.path("stacked_chw.npy")).unwrap();
+    let header = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+    let original = &bytes[10 + header..];
+    for ext in ["h5", "npz"] {
+        let ds = read_dataset(&fx.path(&format!("stacked.{ext}"))).unwrap();
+        let Observations::Image {
+            data,
+            height,
+            width,
+            channels,
+        } = &ds.observations
+        else {
+            panic!("images expected");
+        };
+        assert_eq!(
+            (*height, *width, *channels),
+            (6, 5, 1),
+            "{ext}: the newest frame only"
+        );
+        assert_eq!(data.len(), 30 * 30, "{ext}: stored once");
+        let stack = ds.frame_stack.as_ref().expect("detected as a stack");
+        assert_eq!(stack.depth, 4);
+        assert_eq!(
+            stack.breaks.iter().map(|b| b.0).collect::<Vec<_>>(),
+            vec![0, 12, 22],
+            "{ext}: the episode starts"
+        );
+        assert_eq!(restack(data, 30, stack), original, "{ext}");
+        // Asked for NCHW, it stays four channels.
+        let opts = ReadOptions {
+            max_array_bytes: cap::DEFAULT_MAX_ARRAY_BYTES,
+            image_layout: ImageLayout::Nchw,
+        };
+        let ds = read_dataset_with(&fx.path(&format!("stacked.{ext}")), &opts).unwrap();
+        assert!(ds.frame_stack.is_none());
+        assert!(matches!(
+            ds.observations,
+            Observations::Image { channels: 4, .. }
+        ));
+    }
+}
+
+#[test]
 fn uint8_rank2_is_a_vector() {
     let fx = Fixture::new(
         r#"

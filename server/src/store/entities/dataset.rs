@@ -31,6 +31,11 @@ pub struct Model {
     /// JSON `[[name, width], ...]`: the observation's named parts in column order.
     #[sea_orm(column_type = "Text")]
     pub obs_keys: String,
+    /// Frames per stack when the observations were frame stacks (0: none).
+    pub frame_stack: i32,
+    /// The stacks' breaks (`dataset::source::FrameStack`), encoded by `store::datasets`.
+    #[sea_orm(column_type = "Blob", nullable)]
+    pub stack_breaks: Option<Vec<u8>>,
 }
 
 #[derive(Copy, Clone, Debug, EnumIter, DeriveRelation)]
