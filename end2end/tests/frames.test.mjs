@@ -5,7 +5,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
 import path from 'node:path';
-import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD, logIn, uploadDataset, painted, textIs } from './server.mjs';
+import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD, logIn, uploadDataset, painted, textIs, colourStats } from './server.mjs';
 
 const artifacts = path.join(repo, 'end2end', 'artifacts');
 mkdirSync(artifacts, { recursive: true });
@@ -44,29 +44,8 @@ with h5py.File(FILE, "w") as f:
 
 after(() => server?.stop());
 
-/// Pixels of a PNG (decoded by the page) within `tol` of `rgb`.
-async function count(page, png, rgb, tol = 50) {
-  return page.evaluate(async ({ b64, rgb, tol }) => {
-    const img = new Image();
-    img.src = `data:image/png;base64,${b64}`;
-    await img.decode();
-    const c = document.createElement('canvas');
-    c.width = img.width;
-    c.height = img.height;
-    const ctx = c.getContext('2d');
-    ctx.drawImage(img, 0, 0);
-    const d = ctx.getImageData(0, 0, c.width, c.height).data;
-    let n = 0;
-    let sumX = 0;
-    for (let i = 0; i < d.length; i += 4) {
-      if (Math.abs(d[i] - rgb[0]) < tol && Math.abs(d[i + 1] - rgb[1]) < tol && Math.abs(d[i + 2] - rgb[2]) < tol) {
-        n++;
-        sumX += (i / 4) % c.width;
-      }
-    }
-    return { n, x: n ? sumX / n : -1 };
-  }, { b64: png.toString('base64'), rgb, tol });
-}
+const SQUARE = [250, 220, 30];
+const square = async (page, png) => (await colourStats(page, png, [SQUARE], 50))[0];
 
 test('the player shows the rendered frames of a vector dataset', async () => {
   const context = await launchBrowser();
@@ -87,11 +66,11 @@ test('the player shows the rendered frames of a vector dataset', async () => {
     await textIs(page, '#frame-label', '1 / 20');
     await painted(page);
     const shot = () => page.locator('.player[data-side="left"] .player-stage').screenshot();
-    const first = await count(page, await shot(), [250, 220, 30]);
+    const first = await square(page, await shot());
     for (let i = 0; i < 5; i++) await page.click('#step-forward');
     await textIs(page, '#frame-label', '6 / 20');
     await painted(page);
-    const later = await count(page, await shot(), [250, 220, 30]);
+    const later = await square(page, await shot());
     await page.screenshot({ path: path.join(artifacts, '96-frames-beside-states.png') });
     assert.ok(first.n > 100, `the rendered square is drawn (${first.n} px)`);
     // Five steps move it five frame pixels right (or it wrapped to the left edge).

@@ -10,7 +10,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
 import path from 'node:path';
-import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD, logIn, uploadDataset, painted, textIs } from './server.mjs';
+import { startServer, apiSession, launchBrowser, repo, ADMIN_PASSWORD, logIn, uploadDataset, painted, textIs, countColours } from './server.mjs';
 
 const artifacts = path.join(repo, 'end2end', 'artifacts');
 mkdirSync(artifacts, { recursive: true });
@@ -55,28 +55,6 @@ with h5py.File(FILE, "w") as f:
 });
 
 after(() => server?.stop());
-
-/// Counts pixels of a PNG (decoded by the page itself) within `tol` of each RGB colour.
-async function countColours(page, png, colours, tol = 40) {
-  return page.evaluate(async ({ b64, colours, tol }) => {
-    const img = new Image();
-    img.src = `data:image/png;base64,${b64}`;
-    await img.decode();
-    const c = document.createElement('canvas');
-    c.width = img.width;
-    c.height = img.height;
-    const ctx = c.getContext('2d');
-    ctx.drawImage(img, 0, 0);
-    const d = ctx.getImageData(0, 0, c.width, c.height).data;
-    return colours.map(([r, g, b]) => {
-      let n = 0;
-      for (let i = 0; i < d.length; i += 4) {
-        if (Math.abs(d[i] - r) < tol && Math.abs(d[i + 1] - g) < tol && Math.abs(d[i + 2] - b) < tol) n++;
-      }
-      return n;
-    });
-  }, { b64: png.toString('base64'), colours, tol });
-}
 
 const LIMB_BLUE = [0x00, 0x72, 0xb2];
 const TRUNK = [0x1e, 0x29, 0x3b];

@@ -142,3 +142,35 @@ export async function until(condition, what, timeout = 20_000) {
     await new Promise((resolve) => setTimeout(resolve, 20));
   }
 }
+
+/// For each RGB colour, the pixels of a PNG (decoded by the page itself) within `tol` of it:
+/// their count `n` and mean column `x` (-1 when none).
+export async function colourStats(page, png, colours, tol = 40) {
+  return page.evaluate(async ({ b64, colours, tol }) => {
+    const img = new Image();
+    img.src = `data:image/png;base64,${b64}`;
+    await img.decode();
+    const c = document.createElement('canvas');
+    c.width = img.width;
+    c.height = img.height;
+    const ctx = c.getContext('2d');
+    ctx.drawImage(img, 0, 0);
+    const d = ctx.getImageData(0, 0, c.width, c.height).data;
+    return colours.map(([r, g, b]) => {
+      let n = 0;
+      let sumX = 0;
+      for (let i = 0; i < d.length; i += 4) {
+        if (Math.abs(d[i] - r) < tol && Math.abs(d[i + 1] - g) < tol && Math.abs(d[i + 2] - b) < tol) {
+          n++;
+          sumX += (i / 4) % c.width;
+        }
+      }
+      return { n, x: n ? sumX / n : -1 };
+    });
+  }, { b64: png.toString('base64'), colours, tol });
+}
+
+/// Pixels of a PNG within `tol` of each RGB colour.
+export async function countColours(page, png, colours, tol = 40) {
+  return (await colourStats(page, png, colours, tol)).map((s) => s.n);
+}

@@ -8,7 +8,7 @@ use crate::export::clean_offline::read::{self as sets, Entry};
 use crate::export::jsonl;
 use crate::feedback;
 use crate::sampler::segment_fits;
-use crate::store::entities::project;
+use crate::store::entities::{dataset, episode, project};
 use crate::store::labels::ImportItem;
 use crate::store::{StoreError, StoreResult, datasets, projects};
 use app::wire::FeedbackType;
@@ -35,7 +35,9 @@ pub async fn validate_jsonl(
     text: &str,
 ) -> StoreResult<Vec<ImportItem>> {
     let lines = jsonl::parse(text).map_err(StoreError::Invalid)?;
-    with_target(db, p, |target| check_import_lines(target, lines)).await
+    let d = datasets::by_id(db, p.dataset_id).await?;
+    let episodes = datasets::episodes(db, d.id).await?;
+    with_target(p, &d, &episodes, |target| check_import_lines(target, lines))
 }
 
 /// Reads the Clean-Offline-RLHF label set for project `p` among `entries` (a zip's or a
@@ -55,7 +57,8 @@ pub async fn validate_clean_offline(
     }
     let d = datasets::by_id(db, p.dataset_id).await?;
     let set = sets::read_set(entries, &d.env, p.segment_length).map_err(StoreError::Invalid)?;
-    let index = datasets::qindex(db, &d).await?;
+    let episodes = datasets::episodes(db, d.id).await?;
+    let index = datasets::qindex_of(d.num_steps, &episodes);
     let len = i64::from(p.segment_length);
     let mut lines = Vec::with_capacity(set.labels.len());
     for l in &set.labels {
@@ -82,27 +85,26 @@ pub async fn validate_clean_offline(
         ));
     }
     let files = set.files.join(", ");
-    with_target(db, p, |target| {
+    with_target(p, &d, &episodes, |target| {
         check_lines(target, lines, |i| format!("{files}: index {i}"))
     })
-    .await
 }
 
-/// Runs `check` against project `p`'s [`ImportTarget`], loaded once.
-async fn with_target(
-    db: &impl ConnectionTrait,
+/// Runs `check` against project `p`'s [`ImportTarget`], from its dataset and episodes.
+fn with_target(
     p: &project::Model,
+    d: &dataset::Model,
+    episodes: &[episode::Model],
     check: impl FnOnce(&ImportTarget) -> Result<Vec<ImportItem>, String>,
 ) -> StoreResult<Vec<ImportItem>> {
-    let d = datasets::by_id(db, p.dataset_id).await?;
-    let spans = projects::episode_spans(db, d.id).await?;
+    let spans = projects::spans_of(episodes);
     let config = projects::feedback_config(p);
     let target = ImportTarget {
         kind: projects::feedback_type(p),
         ctx: feedback::LabelContext {
             config: &config,
             segment_length: i64::from(p.segment_length),
-            frame_size: datasets::frame_size(&d),
+            frame_size: datasets::frame_size(d),
         },
         segment_length: p.segment_length,
         spans: &spans,

@@ -1,7 +1,7 @@
 //! Projects: creation (which samples its queries in the same transaction), look-ups, members,
 //! and progress figures.
 
-use super::entities::{dataset, label, project, project_member, query};
+use super::entities::{dataset, episode, label, project, project_member, query};
 use super::{StoreError, StoreResult, datasets, ph};
 use crate::now_ms;
 use crate::sampler::{self, EpisodeSpan};
@@ -367,14 +367,18 @@ pub async fn episode_spans(
     db: &impl ConnectionTrait,
     dataset_id: i32,
 ) -> StoreResult<Vec<EpisodeSpan>> {
-    Ok(datasets::episodes(db, dataset_id)
-        .await?
-        .into_iter()
+    Ok(spans_of(&datasets::episodes(db, dataset_id).await?))
+}
+
+/// The spans of episode rows already read.
+pub fn spans_of(episodes: &[episode::Model]) -> Vec<EpisodeSpan> {
+    episodes
+        .iter()
         .map(|e| EpisodeSpan {
             start: e.start,
             length: i64::from(e.length),
         })
-        .collect())
+        .collect()
 }
 
 /// The episodes as the samplers draw from them: each without a last step that D4RL's
@@ -387,13 +391,7 @@ pub async fn sampling_spans(
 ) -> StoreResult<Vec<EpisodeSpan>> {
     let episodes = datasets::episodes(db, d.id).await?;
     let index = datasets::qindex_of(d.num_steps, &episodes);
-    Ok(crate::sampler::kept_spans(
-        episodes.iter().map(|e| EpisodeSpan {
-            start: e.start,
-            length: i64::from(e.length),
-        }),
-        &index,
-    ))
+    Ok(crate::sampler::kept_spans(spans_of(&episodes), &index))
 }
 
 /// Creates the project and samples its queries; `gold_key` as in

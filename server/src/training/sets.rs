@@ -3,6 +3,7 @@
 
 use crate::dataset::blocks;
 use crate::dataset::relabel::{Arrays, RelabelError, write_new};
+use crate::dataset::source::{FrameStack, restack};
 use crate::dataset::{Observations, RawDataset};
 use crate::feedback::{self, VisualBox};
 use crate::reward::data::{
@@ -41,21 +42,40 @@ fn hwc_to_chw(frames: &[u8], n: usize, h: usize, w: usize, c: usize) -> Vec<u8> 
     out
 }
 
+/// The reward model's steps. With `stack`, the observations are each step's newest frame (one
+/// channel) and the CNN reads the K frames of each stack as its channels, rebuilt exactly.
 fn build(
     obs: Observations,
+    stack: Option<&FrameStack>,
     actions: Vec<f32>,
     act_dim: usize,
     terminals: &[bool],
     timeouts: &[bool],
 ) -> Result<Steps, String> {
-    let steps = match obs {
-        Observations::Vector { data, dim } => Steps::vector(data, dim, actions, act_dim),
-        Observations::Image {
-            data,
-            height,
-            width,
-            channels,
-        } => {
+    let steps = match (obs, stack) {
+        (
+            Observations::Image {
+                data,
+                height,
+                width,
+                channels: 1,
+            },
+            Some(stack),
+        ) => {
+            // Already channels first: K planes of H*W per step.
+            let chw = restack(&data, height * width, stack);
+            Steps::images(chw, stack.depth, height, width, actions, act_dim)
+        }
+        (Observations::Vector { data, dim }, _) => Steps::vector(data, dim, actions, act_dim),
+        (
+            Observations::Image {
+                data,
+                height,
+                width,
+                channels,
+            },
+            _,
+        ) => {
             let n = data.len() / (height * width * channels).max(1);
             let chw = hwc_to_chw(&data, n, height, width, channels);
             Steps::images(chw, channels, height, width, actions, act_dim)
@@ -67,46 +87,11 @@ fn build(
         .map_err(|e| e.to_string())
 }
 
-/// Frame stacks rebuilt from the newest frames (one channel) as `[N, H, W, K]`, so the CNN
-/// reads the K frames as its channels, as it read them before they were stored once.
-fn stacked(obs: Observations, stack: &crate::dataset::source::FrameStack) -> Observations {
-    match obs {
-        Observations::Image {
-            data,
-            height,
-            width,
-            channels: 1,
-        } => {
-            let (k, hw) = (stack.depth, height * width);
-            let chw = crate::dataset::source::restack(&data, hw, stack);
-            // `build` wants HWC and turns it back to CHW; a stack is K planes of H*W.
-            let mut hwc = vec![0u8; chw.len()];
-            for (src, dst) in chw.chunks_exact(k * hw).zip(hwc.chunks_exact_mut(k * hw)) {
-                for ch in 0..k {
-                    for p in 0..hw {
-                        dst[p * k + ch] = src[ch * hw + p];
-                    }
-                }
-            }
-            Observations::Image {
-                data: hwc,
-                height,
-                width,
-                channels: k,
-            }
-        }
-        other => other,
-    }
-}
-
 /// Steps and ground-truth rewards of a dataset read from a file.
 pub fn steps_from_raw(raw: RawDataset) -> Result<(Steps, Vec<f32>), String> {
-    let observations = match (&raw.frame_stack, raw.observations) {
-        (Some(stack), obs) => stacked(obs, stack),
-        (None, obs) => obs,
-    };
     let steps = build(
-        observations,
+        raw.observations,
+        raw.frame_stack.as_ref(),
         raw.actions,
         raw.act_dim,
         &raw.terminals,
@@ -123,7 +108,7 @@ pub fn steps_from_store(d: &dataset::Model, s: blocks::Steps) -> Result<(Steps, 
         .as_deref()
         .and_then(|f| serde_json::from_str(f).ok());
     let image = crate::store::datasets::image_observations(d);
-    let mut obs = match frame_shape.as_deref() {
+    let obs = match frame_shape.as_deref() {
         Some([h, w, c]) if image => Observations::Image {
             data: s.frames,
             height: *h,
@@ -135,10 +120,15 @@ pub fn steps_from_store(d: &dataset::Model, s: blocks::Steps) -> Result<(Steps, 
             dim: layout.obs_dim,
         },
     };
-    if let Some(stack) = crate::store::datasets::frame_stack(d) {
-        obs = stacked(obs, &stack);
-    }
-    let steps = build(obs, s.actions, layout.act_dim, &s.terminals, &s.timeouts)?;
+    let stack = crate::store::datasets::frame_stack(d);
+    let steps = build(
+        obs,
+        stack.as_ref(),
+        s.actions,
+        layout.act_dim,
+        &s.terminals,
+        &s.timeouts,
+    )?;
     Ok((steps, s.rewards))
 }
 
@@ -501,7 +491,7 @@ pub fn write_store_dataset(
     let stacks = datasets::frame_stack(d).and_then(|stack| match obs_shape[..] {
         [h, w, 1] => {
             obs_shape = vec![stack.depth, h, w];
-            Some(crate::dataset::source::restack(&raw.frames, h * w, &stack))
+            Some(restack(&raw.frames, h * w, &stack))
         }
         _ => None,
     });

@@ -47,6 +47,8 @@ pub(super) struct MinariBackend<'a> {
     widths: Vec<usize>,
     /// Per episode and part, the info of the array read (`episode_3/rewards` → info).
     parts: HashMap<String, ArrayInfo>,
+    /// The terminals once read (the reader reads them before the timeouts, which need them).
+    terminals: Option<Vec<bool>>,
     notes: Vec<String>,
 }
 
@@ -66,6 +68,7 @@ impl<'a> MinariBackend<'a> {
             leaves: Vec::new(),
             widths: Vec::new(),
             parts: HashMap::new(),
+            terminals: None,
             notes: Vec::new(),
         };
         for (_, name) in ids {
@@ -387,15 +390,16 @@ impl Backend for MinariBackend<'_> {
                 debug_assert_eq!(d.len(), steps);
             },
         )?;
+        if key == TERMINALS {
+            self.terminals = Some(out.clone());
+        }
         if key == TIMEOUTS {
             // An episode the recorder cut off ends in neither flag; without one it would run
             // into the next episode here. It ends in a timeout, as a truncation would.
-            let mut terminal = Vec::new();
-            self.each(
-                TERMINALS,
-                |b, k, i| b.read_flags(k, i),
-                |d, _| terminal.extend_from_slice(d),
-            )?;
+            let terminal = match self.terminals.take() {
+                Some(t) => t,
+                None => self.read_flags(TERMINALS, _info)?,
+            };
             let mut cut = 0;
             for &end in &ends {
                 if !out[end] && !terminal.get(end).copied().unwrap_or(false) {

@@ -105,6 +105,7 @@ fn read_files(at: &Path, files: &[PathBuf], opts: &ReadOptions) -> Result<RawDat
             backend: b,
             obs_key,
             steps: len.saturating_sub(1),
+            terminal: None,
         });
     }
     episodes.retain(|e| e.steps > 0);
@@ -117,6 +118,34 @@ struct Episode<'a> {
     obs_key: &'static str,
     /// Steps in the D4RL view: one fewer than the file's entries.
     steps: usize,
+    /// Its `n` entries' terminal flags, once read.
+    terminal: Option<Vec<bool>>,
+}
+
+/// An episode file's terminal flags: `is_terminal` in newer files, a zero `discount` in older.
+fn terminal_flags(b: &mut NpzBackend, n: usize) -> Result<Vec<bool>, ImportError> {
+    let path = b.path().to_path_buf();
+    let flags: Vec<bool> = match b.info("is_terminal")? {
+        Some(info) => b.read_flags("is_terminal", &info)?,
+        None => match b.info("discount")? {
+            Some(info) => b
+                .read_f32("discount", &info)?
+                .iter()
+                .map(|&d| d == 0.0)
+                .collect(),
+            None => {
+                return Err(bad_key(
+                    &path,
+                    "is_terminal",
+                    "is missing, and so is `discount`",
+                ));
+            }
+        },
+    };
+    if flags.len() != n {
+        return Err(bad_key(&path, "is_terminal", "has the wrong length"));
+    }
+    Ok(flags)
 }
 
 struct EpisodesBackend<'a> {
@@ -252,30 +281,12 @@ impl Backend for EpisodesBackend<'_> {
     fn read_flags(&mut self, key: &str, _info: &ArrayInfo) -> Result<Vec<bool>, ImportError> {
         let mut out = Vec::with_capacity(self.total());
         for e in &mut self.episodes {
-            let path = e.backend.path().to_path_buf();
             let n = e.steps + 1;
-            // Newer files say it; older ones only through a zero discount.
-            let terminal: Vec<bool> = match e.backend.info("is_terminal")? {
-                Some(info) => e.backend.read_flags("is_terminal", &info)?,
-                None => match e.backend.info("discount")? {
-                    Some(info) => e
-                        .backend
-                        .read_f32("discount", &info)?
-                        .iter()
-                        .map(|&d| d == 0.0)
-                        .collect(),
-                    None => {
-                        return Err(bad_key(
-                            &path,
-                            "is_terminal",
-                            "is missing, and so is `discount`",
-                        ));
-                    }
-                },
-            };
-            if terminal.len() != n {
-                return Err(bad_key(&path, "is_terminal", "has the wrong length"));
+            // Read once: the timeouts follow from the terminals.
+            if e.terminal.is_none() {
+                e.terminal = Some(terminal_flags(&mut e.backend, n)?);
             }
+            let terminal = e.terminal.as_deref().unwrap_or_default();
             for (t, &term) in terminal.iter().enumerate().skip(1) {
                 out.push(match key {
                     TERMINALS => term,
