@@ -186,15 +186,33 @@ pub struct DatasetInfo {
     pub frame_shape: Option<Vec<usize>>,
     pub render: RenderHint,
     pub created_at: String,
-    /// The observation's named parts (`[name, width]`) in column order, where the file names
-    /// them (Minari dict observations, flattened by key path); empty otherwise.
+    /// The observation's named parts in column order, where the file names them (Minari dict
+    /// observations, flattened by key path); empty otherwise.
     #[serde(default)]
-    pub obs_keys: Vec<(String, usize)>,
+    pub obs_keys: Vec<ObsPart>,
     /// Frames per stack when the file's observations were frame stacks (`[N, K, H, W]`):
     /// each step's newest frame is stored and shown, the reward model reads the stacks; 0
     /// otherwise.
     #[serde(default)]
     pub frame_stack: usize,
+}
+
+/// One named part of a flattened observation: a leaf of a dict observation, e.g.
+/// `arm/joints` of shape `[3]`. Its values are `shape`'s product consecutive columns.
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq, Eq)]
+#[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
+pub struct ObsPart {
+    /// The key path, `/`-separated.
+    pub name: String,
+    /// The leaf's per-step shape, e.g. `[3]` or `[2, 2]`.
+    pub shape: Vec<usize>,
+}
+
+impl ObsPart {
+    /// The part's number of columns.
+    pub fn width(&self) -> usize {
+        self.shape.iter().product()
+    }
 }
 
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]

@@ -50,12 +50,24 @@ pub struct RelabelArgs {
     /// An HDF5/NPZ file, or the name of a dataset in the store.
     #[arg(long)]
     dataset: String,
-    /// Output file, `.hdf5`/`.h5` or `.npz`.
+    /// Output file, `.hdf5`/`.h5` or `.npz`; with `--format minari` a new folder.
     #[arg(long)]
     out: PathBuf,
+    /// `hdf5` or `npz` (default: from `--out`'s extension; a file dataset keeps its own
+    /// layout, Minari and V-D4RL included), or `minari`: a Minari dataset folder
+    /// (`data/main_data.hdf5` + `data/metadata.json`) whatever the source.
+    #[arg(long, value_enum)]
+    format: Option<RelabelFormat>,
     /// Predict on `cpu`, `cuda` (= `cuda:0`) or `cuda:N` (needs a build with `--features cuda`).
     #[arg(long, default_value = "cpu")]
     device: TrainingDevice,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum RelabelFormat {
+    Hdf5,
+    Npz,
+    Minari,
 }
 
 #[derive(Args)]
@@ -88,6 +100,7 @@ enum Source {
     Store(
         Box<crate::store::entities::dataset::Model>,
         Box<crate::dataset::blocks::Steps>,
+        sea_orm::DatabaseConnection,
     ),
 }
 
@@ -121,7 +134,11 @@ async fn load(database_url: &str, key: &str) -> anyhow::Result<(Steps, Vec<f32>,
     let (db, d) = store_dataset(database_url, key).await?;
     let raw = datasets::read_steps(&db, &d, 0, d.num_steps).await?;
     let (steps, rewards) = sets::steps_from_store(&d, raw.clone()).map_err(anyhow::Error::msg)?;
-    Ok((steps, rewards, Source::Store(Box::new(d), Box::new(raw))))
+    Ok((
+        steps,
+        rewards,
+        Source::Store(Box::new(d), Box::new(raw), db),
+    ))
 }
 
 pub async fn train(database_url: &str, args: TrainArgs) -> anyhow::Result<()> {
@@ -239,24 +256,77 @@ pub async fn train(database_url: &str, args: TrainArgs) -> anyhow::Result<()> {
 }
 
 pub async fn relabel(database_url: &str, args: RelabelArgs) -> anyhow::Result<()> {
+    let minari = args.format == Some(RelabelFormat::Minari);
+    let ext_format = match args.out.extension().and_then(|e| e.to_str()) {
+        Some(e) if e.eq_ignore_ascii_case("hdf5") || e.eq_ignore_ascii_case("h5") => {
+            Some(RelabelFormat::Hdf5)
+        }
+        Some(e) if e.eq_ignore_ascii_case("npz") => Some(RelabelFormat::Npz),
+        _ => None,
+    };
+    match (args.format, ext_format) {
+        (Some(RelabelFormat::Minari), _) => {}
+        (Some(f), Some(e)) if f == e => {}
+        (Some(f), _) => bail!(
+            "{}: --format {} needs the extension {}",
+            args.out.display(),
+            if f == RelabelFormat::Npz {
+                "npz"
+            } else {
+                "hdf5"
+            },
+            if f == RelabelFormat::Npz {
+                ".npz"
+            } else {
+                ".hdf5 or .h5"
+            }
+        ),
+        (None, Some(_)) => {}
+        (None, None) => bail!(
+            "{}: cannot tell the output format from the extension (.hdf5, .h5 or .npz); \
+             give --format minari for a Minari dataset folder",
+            args.out.display()
+        ),
+    }
     let model_dir = args.model.clone();
     let device = args.device.open()?;
     let art = tokio::task::spawn_blocking(move || artifact::load_on(&model_dir, &device)).await??;
     let (steps, _, source) = load(database_url, &args.dataset).await?;
+    let extras = match &source {
+        Source::Store(d, _, db) if minari => {
+            let name = args
+                .out
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned());
+            Some(sets::minari_extras(db, d, name.as_deref().unwrap_or(&d.name)).await?)
+        }
+        _ => None,
+    };
     let out = args.out.clone();
     let started = std::time::Instant::now();
-    let n = tokio::task::spawn_blocking(move || -> anyhow::Result<usize> {
+    let (n, written) = tokio::task::spawn_blocking(move || -> anyhow::Result<_> {
         let model = art
             .model
             .as_reward()
             .ok_or_else(|| anyhow!("{}: not a reward model", args.model.display()))?;
         let rewards = predict_rewards(model, &steps, PREDICT_BATCH)?;
         drop(steps);
-        match source {
-            Source::File(src) => write_relabeled(&src, &out, &rewards)?,
-            Source::Store(d, raw) => sets::write_store_dataset(&d, &raw, &rewards, &out)?,
-        }
-        Ok(rewards.len())
+        let written = match source {
+            Source::File(src) if minari => {
+                let raw = read_dataset(&src)?;
+                let name = out.file_name().map(|n| n.to_string_lossy().into_owned());
+                let id = crate::dataset::relabel::minari_id(name.as_deref().unwrap_or("dataset"));
+                Some(sets::write_raw_minari(&raw, &rewards, &out, &id)?)
+            }
+            Source::File(src) => {
+                write_relabeled(&src, &out, &rewards)?;
+                None
+            }
+            Source::Store(d, raw, _) => {
+                sets::write_store_dataset(&d, &raw, &rewards, &out, extras.as_ref())?
+            }
+        };
+        Ok((rewards.len(), written))
     })
     .await??;
     println!(
@@ -264,6 +334,13 @@ pub async fn relabel(database_url: &str, args: RelabelArgs) -> anyhow::Result<()
         args.out.display(),
         started.elapsed().as_secs_f64()
     );
+    if let Some(w) = written.filter(|w| w.repeated_finals > 0) {
+        println!(
+            "note: {} of {} episodes had no final observation in the source (D4RL files do \
+             not keep it): their last observation is written again",
+            w.repeated_finals, w.episodes
+        );
+    }
     Ok(())
 }
 

@@ -10,7 +10,7 @@ pub mod relabel;
 pub mod segment;
 pub mod source;
 
-pub use source::{ImportError, Observations, RawDataset};
+pub use source::{ImportError, ObsPart, Observations, RawDataset};
 
 /// One episode of a raw dataset, as [`split_episodes`] finds it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -41,6 +41,26 @@ pub fn split_episodes(raw: &RawDataset) -> Vec<EpisodeBounds> {
         }
     }
     out
+}
+
+/// `raw.final_obs` as one row per episode, each encoded as a step's observation is in the
+/// blocks (little-endian `f32`s, or the frame's bytes).
+pub fn final_rows(raw: &RawDataset) -> Option<Vec<Vec<u8>>> {
+    Some(match raw.final_obs.as_ref()? {
+        Observations::Vector { data, dim } => data
+            .chunks_exact((*dim).max(1))
+            .map(|row| row.iter().flat_map(|x| x.to_le_bytes()).collect())
+            .collect(),
+        Observations::Image {
+            data,
+            height,
+            width,
+            channels,
+        } => data
+            .chunks_exact((height * width * channels).max(1))
+            .map(<[u8]>::to_vec)
+            .collect(),
+    })
 }
 
 /// `[H, W, C]` when the observations are images.

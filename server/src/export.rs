@@ -11,6 +11,39 @@ pub mod jsonl;
 pub mod pickle;
 pub mod voc;
 
+/// Zips the folder `dir` into `out`, its files under `root/` (one level of subfolders, as a
+/// Minari dataset has), streamed from disk. Already compressed HDF5 chunks gain little from
+/// deflate, so files are stored at a fast level.
+pub fn zip_folder(dir: &std::path::Path, root: &str, out: &std::path::Path) -> std::io::Result<()> {
+    use zip::write::SimpleFileOptions;
+    let mut zip = zip::ZipWriter::new(std::io::BufWriter::new(std::fs::File::create(out)?));
+    let opts = SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .compression_level(Some(1))
+        .large_file(true);
+    let mut todo = vec![(dir.to_path_buf(), root.to_owned())];
+    while let Some((at, prefix)) = todo.pop() {
+        let mut entries: Vec<_> = std::fs::read_dir(&at)?.collect::<Result<_, _>>()?;
+        entries.sort_by_key(|e| e.file_name());
+        for e in entries {
+            let name = format!("{prefix}/{}", e.file_name().to_string_lossy());
+            if e.file_type()?.is_dir() {
+                zip.add_directory(name.clone(), opts)
+                    .map_err(std::io::Error::other)?;
+                todo.push((e.path(), name));
+            } else {
+                zip.start_file(name, opts).map_err(std::io::Error::other)?;
+                std::io::copy(&mut std::fs::File::open(e.path())?, &mut zip)?;
+            }
+        }
+    }
+    zip.finish()
+        .map_err(std::io::Error::other)?
+        .into_inner()
+        .map_err(|e| e.into_error())?
+        .sync_all()
+}
+
 /// Longest name kept, in characters (ASCII, so bytes): far below any file system's limit, with
 /// room for the prefixes and suffixes the exports add.
 const MAX_NAME: usize = 64;

@@ -202,6 +202,7 @@ mod tests {
             frame_stack: None,
             frames: None,
             obs_keys: Vec::new(),
+            final_obs: None,
             warnings: vec![],
         }
     }

@@ -124,6 +124,7 @@ pub fn generate(episodes: usize, episode_len: usize, seed: u64) -> RawDataset {
     let mut qpos = Vec::with_capacity(n * 2);
     let mut qvel = Vec::with_capacity(n * 2);
     let mut timeouts = Vec::with_capacity(n);
+    let mut finals = Vec::with_capacity(episodes * OBS_DIM);
     for e in 0..episodes {
         let policy = POLICIES[e % POLICIES.len()];
         let mut s = PointMass::reset(&mut rng);
@@ -138,6 +139,8 @@ pub fn generate(episodes: usize, episode_len: usize, seed: u64) -> RawDataset {
             rewards.push(s.step(a));
             timeouts.push(t + 1 == episode_len);
         }
+        // The observation after the last step, which a Minari export writes as the T+1-th.
+        finals.extend_from_slice(&s.observation());
     }
     RawDataset {
         num_steps: n,
@@ -157,6 +160,10 @@ pub fn generate(episodes: usize, episode_len: usize, seed: u64) -> RawDataset {
         frame_stack: None,
         frames: None,
         obs_keys: Vec::new(),
+        final_obs: (episode_len > 0).then_some(Observations::Vector {
+            data: finals,
+            dim: OBS_DIM,
+        }),
         warnings: vec![],
     }
 }
@@ -199,6 +206,17 @@ mod tests {
         assert_eq!(a.actions.len(), 800);
         assert_eq!(a.timeouts.iter().filter(|&&t| t).count(), 8);
         assert!(a.rewards.iter().all(|r| r.is_finite() && *r <= 0.0));
+        // One observation after each episode's last step, where the step moved the mass to.
+        let Some(Observations::Vector { data, dim }) = &a.final_obs else {
+            panic!("final observations")
+        };
+        let Observations::Vector { data: obs, .. } = &a.observations else {
+            panic!("vectors")
+        };
+        assert_eq!(data.len(), 8 * dim);
+        let last = &obs[49 * dim..50 * dim];
+        assert_ne!(&data[..*dim], last, "a step later");
+        assert_eq!(data[4..6], last[4..6], "the same goal");
     }
 
     #[test]

@@ -55,7 +55,10 @@ struct Header {
     qvel_dim: Option<usize>,
     /// Named parts of the observation (`RawDataset::obs_keys`).
     #[serde(default)]
-    obs_keys: Vec<(String, usize)>,
+    obs_keys: Vec<source::ObsPart>,
+    /// Rows of `RawDataset::final_obs` (one per episode), after the other arrays.
+    #[serde(default)]
+    final_obs_rows: Option<usize>,
     /// `[height, width, channels]` of frames beside vector observations (`RawDataset::frames`).
     #[serde(default)]
     frame_shape: Option<[usize; 3]>,
@@ -84,6 +87,15 @@ pub fn encode(raw: &RawDataset, w: &mut impl Write) -> io::Result<()> {
         qpos_dim: raw.qpos.as_ref().map(|_| raw.qpos_dim),
         qvel_dim: raw.qvel.as_ref().map(|_| raw.qvel_dim),
         obs_keys: raw.obs_keys.clone(),
+        final_obs_rows: raw.final_obs.as_ref().map(|f| match f {
+            Observations::Vector { data, dim } => data.len() / (*dim).max(1),
+            Observations::Image {
+                data,
+                height,
+                width,
+                channels,
+            } => data.len() / (height * width * channels).max(1),
+        }),
         frame_shape: raw.frames.as_ref().map(|f| [f.height, f.width, f.channels]),
         frame_stack: raw
             .frame_stack
@@ -119,6 +131,11 @@ pub fn encode(raw: &RawDataset, w: &mut impl Write) -> io::Result<()> {
     }
     for (_, older) in raw.frame_stack.iter().flat_map(|s| &s.breaks) {
         w.write_all(older)?;
+    }
+    match &raw.final_obs {
+        Some(Observations::Vector { data, .. }) => floats(w, data)?,
+        Some(Observations::Image { data, .. }) => w.write_all(data)?,
+        None => {}
     }
     w.flush()
 }
@@ -198,6 +215,27 @@ pub fn decode(r: &mut impl Read) -> Result<RawDataset, String> {
         (Some(_), _) => return Err("frame stacks without image observations".into()),
         (None, _) => None,
     };
+    let final_obs = match (h.final_obs_rows, &observations) {
+        (None, _) => None,
+        (Some(rows), &Observations::Vector { dim, .. }) => Some(Observations::Vector {
+            data: a.floats(rows * dim)?,
+            dim,
+        }),
+        (
+            Some(rows),
+            &Observations::Image {
+                height,
+                width,
+                channels,
+                ..
+            },
+        ) => Some(Observations::Image {
+            data: a.bytes(rows * height * width * channels)?,
+            height,
+            width,
+            channels,
+        }),
+    };
     let mut rest = [0u8; 1];
     if a.0.read(&mut rest).map_err(|e| e.to_string())? != 0 {
         return Err("more data than the header announced".into());
@@ -217,6 +255,7 @@ pub fn decode(r: &mut impl Read) -> Result<RawDataset, String> {
         frame_stack,
         frames,
         obs_keys: h.obs_keys,
+        final_obs,
         warnings: h.warnings,
     })
 }
@@ -410,6 +449,19 @@ mod tests {
                     dim: 3,
                 }
             };
+            // Three episodes: ends at the timeout (2), the terminal (4) and the last step.
+            let final_obs = Some(match &observations {
+                Observations::Vector { dim, .. } => Observations::Vector {
+                    data: (0..3 * dim).map(|i| i as f32 - 0.5).collect(),
+                    dim: *dim,
+                },
+                Observations::Image { .. } => Observations::Image {
+                    data: (0..3 * 12).map(|i| 200 - i as u8).collect(),
+                    height: 2,
+                    width: 2,
+                    channels: 3,
+                },
+            });
             let raw = RawDataset {
                 num_steps: n,
                 observations,
@@ -424,7 +476,21 @@ mod tests {
                 qvel_dim: 0,
                 frame_stack: None,
                 frames: None,
-                obs_keys: Vec::new(),
+                obs_keys: if image {
+                    Vec::new()
+                } else {
+                    vec![
+                        source::ObsPart {
+                            name: "arm/joints".into(),
+                            shape: vec![2],
+                        },
+                        source::ObsPart {
+                            name: "goal".into(),
+                            shape: vec![1],
+                        },
+                    ]
+                },
+                final_obs,
                 warnings: vec!["no timeouts".into()],
             };
             let mut buf = Vec::new();

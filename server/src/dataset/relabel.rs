@@ -16,7 +16,8 @@
 //!   is written at the original position, with the original `.npy` header
 //!   bytes (same dtype, byte order, shape) and compression method.
 //!
-//! [`write_new`] writes a fresh file for datasets that exist only in the store.
+//! [`write_new`] writes a fresh file for datasets that exist only in the store, and
+//! [`write_minari`] a Minari dataset folder from the same arrays ([`minari`]).
 //!
 //! Every write goes to a temporary file in the output's directory, which is
 //! fsynced and then renamed over `out`: after a crash or an error, `out` is
@@ -26,8 +27,11 @@
 //! Errors start with the file's path and name the key, like the reader's
 //! (`super::source`) messages.
 
+pub mod minari;
 #[cfg(test)]
 mod tests;
+
+pub use minari::{MinariLayout, MinariWritten, minari_id, write_minari};
 
 use super::source::{NPY_MAGIC, read_npy_header_bytes};
 use std::fs::{self, File};
@@ -473,7 +477,9 @@ fn relabel_hdf5(src: &Path, out: &Path, rewards: &[f32]) -> Result<(), RelabelEr
         // reflink where the filesystem can.
         io::copy(&mut source, tmp)
             .map_err(io_err(out, "cannot copy the source into a temporary file"))?;
-        let file = ::hdf5::File::open_rw(tmp_path)
+        let file = ::hdf5::File::with_options()
+            .with_fapl(|p| p.file_locking(false))
+            .open_rw(tmp_path)
             .map_err(|e| write_file_err(out, format_args!("cannot reopen the copy: {e}")))?;
         // The dataset handles must be gone before the file is closed, or
         // libhdf5 (weak close degree) would keep the file open past close.
@@ -494,11 +500,14 @@ fn relabel_hdf5(src: &Path, out: &Path, rewards: &[f32]) -> Result<(), RelabelEr
 }
 
 fn inspect_hdf5(src: &Path) -> Result<Hdf5Rewards, RelabelError> {
-    let file = ::hdf5::File::open(src).map_err(|e| RelabelError::Corrupt {
-        path: src.to_path_buf(),
-        format: "HDF5",
-        reason: e.to_string(),
-    })?;
+    let file = ::hdf5::File::with_options()
+        .with_fapl(|p| p.file_locking(false))
+        .open(src)
+        .map_err(|e| RelabelError::Corrupt {
+            path: src.to_path_buf(),
+            format: "HDF5",
+            reason: e.to_string(),
+        })?;
     let names = file.member_names().unwrap_or_default();
     let episode = |n: &str| {
         n.strip_prefix("episode_")
@@ -1158,7 +1167,11 @@ fn new_hdf5(out: &Path, columns: &[Column]) -> Result<(), RelabelError> {
     atomic_write(out, |tmp_path, _| {
         // Creation order is tracked so that h5py lists keys in D4RL order
         // rather than alphabetically.
+        // No `flock`: the temporary file is nobody else's, and a child process forked
+        // meanwhile (the dataset reader, a test's Python) would inherit the descriptor and
+        // keep the lock after close, failing the next opener with EAGAIN.
         let file = ::hdf5::File::with_options()
+            .with_fapl(|p| p.file_locking(false))
             .with_fcpl(|p| p.link_creation_order(LinkCreationOrder::Indexed))
             .create(tmp_path)
             .map_err(|e| write_file_err(out, format_args!("cannot create: {e}")))?;

@@ -30,6 +30,7 @@ pub use self::images::{FrameStack, ImageLayout, attach_frames, restack};
 use self::images::{channels_first, chw_to_hwc, read_frames, unstack};
 pub(super) use self::npz::{NPY_MAGIC, read_npy_header_bytes};
 pub use self::npz::{read_npz, read_npz_capped};
+pub use app::wire::ObsPart;
 
 /// A dataset as read from a file, validated, in memory once (no extra copies).
 #[derive(Debug, Clone, PartialEq)]
@@ -57,10 +58,14 @@ pub struct RawDataset {
     /// Rendered frames beside vector observations (`infos/frames`, uint8 `[N, H, W, C]`), for
     /// annotators to watch while the reward model reads the states.
     pub frames: Option<Frames>,
-    /// Names and widths of the observation's parts in column order (Minari's dict
+    /// Names and shapes of the observation's parts in column order (Minari's dict
     /// observations, flattened by key path, e.g. `achieved_goal` or `arm/joints`); empty when
     /// the file does not name them.
-    pub obs_keys: Vec<(String, usize)>,
+    pub obs_keys: Vec<ObsPart>,
+    /// The observation after each episode's last step (Minari's T+1-th), one row per episode
+    /// of [`crate::dataset::split_episodes`], in the observations' own kind; `None` when the
+    /// file does not hold them (D4RL) or its episodes do not line up with the flags.
+    pub final_obs: Option<Observations>,
     pub warnings: Vec<String>,
 }
 
@@ -205,15 +210,26 @@ trait Backend {
     fn read_u8(&mut self, key: &str, info: &ArrayInfo) -> Result<Vec<u8>, ImportError>;
     /// Bool, integer or float arrays whose every value must be 0 or 1.
     fn read_flags(&mut self, key: &str, info: &ArrayInfo) -> Result<Vec<bool>, ImportError>;
-    /// Names and widths of the observation's parts, in column order, where the file names
+    /// Names and shapes of the observation's parts, in column order, where the file names
     /// them (Minari's dict observations); empty otherwise.
-    fn obs_keys(&self) -> Vec<(String, usize)> {
+    fn obs_keys(&self) -> Vec<ObsPart> {
         Vec::new()
+    }
+    /// The observation after each episode's last step, as the file's episodes give them,
+    /// once `observations` has been read; `None` when the format has no such row.
+    fn final_rows(&mut self) -> Option<FinalRows> {
+        None
     }
     /// Messages about how the file was read, for the import's warnings.
     fn notes(&self) -> Vec<String> {
         Vec::new()
     }
+}
+
+/// One observation row per episode of the file, in the dtype the observations were read as.
+pub(super) enum FinalRows {
+    F32(Vec<f32>),
+    U8(Vec<u8>),
 }
 
 const NUMERIC: &str = "a float or integer type";
@@ -383,6 +399,22 @@ fn assemble<B: Backend>(b: &mut B, opts: &ReadOptions) -> Result<RawDataset, Imp
     let frames = frames
         .map(|info| read_frames(b, FRAMES, &info, n, &obs_layout, opts.image_layout))
         .transpose()?;
+    let rows = b.final_rows();
+    let had_rows = rows.is_some();
+    let final_obs = final_obs(
+        rows,
+        &observations,
+        frame_stack.is_some(),
+        &terminals,
+        &timeouts,
+    );
+    if had_rows && final_obs.is_none() {
+        warnings.push(
+            "the episodes' final observations do not line up with the episode flags: not kept \
+             (an export writes each episode's last observation again)"
+                .into(),
+        );
+    }
     warnings.extend(b.notes());
 
     Ok(RawDataset {
@@ -400,8 +432,49 @@ fn assemble<B: Backend>(b: &mut B, opts: &ReadOptions) -> Result<RawDataset, Imp
         frame_stack,
         frames,
         obs_keys: b.obs_keys(),
+        final_obs,
         warnings,
     })
+}
+
+/// The file's final rows as [`RawDataset::final_obs`]: kept when there is one per episode of
+/// the flags and the observations were stored as read (an unstacked or reordered image's row
+/// would need the same treatment, which no format that has final rows needs).
+fn final_obs(
+    rows: Option<FinalRows>,
+    obs: &Observations,
+    stacked: bool,
+    terminals: &[bool],
+    timeouts: &[bool],
+) -> Option<Observations> {
+    let n = terminals.len();
+    let episodes = (0..n)
+        .filter(|&i| terminals[i] || timeouts[i] || i + 1 == n)
+        .count();
+    match (rows?, obs) {
+        (FinalRows::F32(data), Observations::Vector { dim, .. })
+            if data.len() == episodes * dim =>
+        {
+            Some(Observations::Vector { data, dim: *dim })
+        }
+        (
+            FinalRows::U8(data),
+            &Observations::Image {
+                height,
+                width,
+                channels,
+                ..
+            },
+        ) if !stacked && data.len() == episodes * height * width * channels => {
+            Some(Observations::Image {
+                data,
+                height,
+                width,
+                channels,
+            })
+        }
+        _ => None,
+    }
 }
 
 fn require<B: Backend>(b: &mut B, key: &str) -> Result<ArrayInfo, ImportError> {

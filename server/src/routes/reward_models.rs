@@ -3,6 +3,7 @@
 
 use super::{ApiJson, ApiPath, ApiQuery};
 use crate::auth::Admin;
+use crate::dataset::relabel::MinariWritten;
 use crate::error::{ApiError, ApiResult};
 use crate::reward::artifact::{self, Artifact};
 use crate::reward::config::{ModelKind, TrainConfig};
@@ -299,7 +300,7 @@ pub async fn predict(
 #[derive(Deserialize, utoipa::IntoParams)]
 #[into_params(parameter_in = Query)]
 pub struct RelabelParams {
-    /// `hdf5` (default) or `npz`.
+    /// `hdf5` (default), `npz`, or `minari` (a zip of the Minari dataset folder).
     #[serde(default = "hdf5")]
     format: String,
 }
@@ -308,19 +309,22 @@ fn hdf5() -> String {
     "hdf5".into()
 }
 
-/// `GET /api/v1/reward-models/{id}/relabel?format=hdf5|npz` (admin): the run's dataset with
-/// `rewards` replaced by the learned per-step reward (ensemble mean).
+/// `GET /api/v1/reward-models/{id}/relabel?format=hdf5|npz|minari` (admin): the run's dataset
+/// with `rewards` replaced by the learned per-step reward (ensemble mean).
 #[utoipa::path(
     get,
     path = "/reward-models/{id}/relabel",
     tag = "reward-models",
     summary = "Download the dataset relabeled with the learned reward",
     description = "Admin only. The run's dataset with `rewards` replaced by the learned \
-        per-step reward (ensemble mean), as HDF5 (default) or NPZ.",
+        per-step reward (ensemble mean), as a D4RL-layout HDF5 (default) or NPZ file, or as a \
+        zip of a Minari dataset folder (`NAME/data/main_data.hdf5` + `NAME/data/metadata.json`, \
+        which `minari.MinariDataset(\"NAME/data\")` loads); the `x-unirlhf-note` header says \
+        how many episodes had no final observation in the source.",
     params(("id" = i32, Path, description = "Reward model id"), RelabelParams),
     responses(
         (status = 200, description = "The dataset, as an attachment",
-            headers(("content-disposition" = String, description = "`attachment; filename=NAME_relabeled_ID.hdf5` (or `.npz`)")),
+            headers(("content-disposition" = String, description = "`attachment; filename=NAME_relabeled_ID.hdf5` (or `.npz`, or `_minari.zip`)")),
             content(("application/octet-stream"))),
         (status = 403, description = "Not an admin, or a deactivated account", body = app::wire::ErrorBody),
         (status = 404, description = "No such run, or it has no trained weights (yet)", body = app::wire::ErrorBody),
@@ -337,9 +341,10 @@ pub async fn get_relabeled(
     let ext = match params.format.as_str() {
         "hdf5" => "hdf5",
         "npz" => "npz",
+        "minari" => "minari",
         other => {
             return Err(ApiError::Unprocessable(format!(
-                "unknown format `{other}` (hdf5 or npz)"
+                "unknown format `{other}` (hdf5, npz or minari)"
             )));
         }
     };
@@ -347,26 +352,48 @@ pub async fn get_relabeled(
     let art = loaded(&state, id).await?;
     let d = datasets::by_id(&state.db, run.dataset_id).await?;
     let raw = datasets::read_steps(&state.db, &d, 0, d.num_steps).await?;
-    let name = format!(
-        "{}_relabeled_{id}.{ext}",
+    let stem = format!(
+        "{}_relabeled_{id}",
         crate::export::safe_name(&d.name, "dataset")
     );
+    let extras = match ext {
+        "minari" => Some(sets::minari_extras(&state.db, &d, &stem).await?),
+        _ => None,
+    };
+    let name = match ext {
+        "minari" => format!("{stem}_minari.zip"),
+        _ => format!("{stem}.{ext}"),
+    };
     let d2 = d.clone();
-    let file = tokio::task::spawn_blocking(move || -> anyhow::Result<tempfile::TempPath> {
-        let model = art
-            .model
-            .as_reward()
-            .ok_or_else(|| anyhow::anyhow!("this model does not predict rewards"))?;
-        let (steps, _) = sets::steps_from_store(&d2, raw.clone()).map_err(anyhow::Error::msg)?;
-        let rewards = predict_rewards(model, &steps, PREDICT_BATCH)?;
-        drop(steps);
-        let tmp = tempfile::Builder::new()
-            .suffix(&format!(".{ext}"))
-            .tempfile()?
-            .into_temp_path();
-        sets::write_store_dataset(&d2, &raw, &rewards, &tmp)?;
-        Ok(tmp)
-    })
+    let (file, written) = tokio::task::spawn_blocking(
+        move || -> anyhow::Result<(tempfile::TempPath, Option<MinariWritten>)> {
+            let model = art
+                .model
+                .as_reward()
+                .ok_or_else(|| anyhow::anyhow!("this model does not predict rewards"))?;
+            let (steps, _) =
+                sets::steps_from_store(&d2, raw.clone()).map_err(anyhow::Error::msg)?;
+            let rewards = predict_rewards(model, &steps, PREDICT_BATCH)?;
+            drop(steps);
+            let Some(extras) = extras else {
+                let tmp = tempfile::Builder::new()
+                    .suffix(&format!(".{ext}"))
+                    .tempfile()?
+                    .into_temp_path();
+                sets::write_store_dataset(&d2, &raw, &rewards, &tmp, None)?;
+                return Ok((tmp, None));
+            };
+            let dir = tempfile::tempdir()?;
+            let folder = dir.path().join(&stem);
+            let written = sets::write_store_dataset(&d2, &raw, &rewards, &folder, Some(&extras))?;
+            let zip = tempfile::Builder::new()
+                .suffix(".zip")
+                .tempfile()?
+                .into_temp_path();
+            crate::export::zip_folder(&folder, &stem, &zip)?;
+            Ok((zip, written))
+        },
+    )
     .await?
     .map_err(ApiError::Internal)?;
     let f = tokio::fs::File::open(&file)
@@ -376,12 +403,23 @@ pub async fn get_relabeled(
     let body = Body::from_stream(tokio_util::io::ReaderStream::new(f));
     drop(file);
     let disposition = format!("attachment; filename=\"{name}\"");
-    Ok((
+    let note = written.map(|w| {
+        format!(
+            "{} of {} episodes had no final observation in the source: their last \
+             observation is written again",
+            w.repeated_finals, w.episodes
+        )
+    });
+    let mut response = (
         [
             (CONTENT_TYPE, "application/octet-stream".to_owned()),
             (CONTENT_DISPOSITION, disposition),
         ],
         body,
     )
-        .into_response())
+        .into_response();
+    if let Some(v) = note.and_then(|n| axum::http::HeaderValue::from_str(&n).ok()) {
+        response.headers_mut().insert("x-unirlhf-note", v);
+    }
+    Ok(response)
 }

@@ -1,7 +1,7 @@
 //! Datasets in the store: import (one transaction: metadata, episodes, step blocks), metadata
 //! look-ups, and reading the steps of a segment back.
 
-use super::entities::{dataset, dataset_block, episode, label, project};
+use super::entities::{dataset, dataset_block, episode, episode_final, label, project};
 use super::{StoreError, StoreResult};
 use crate::dataset::blocks::{Layout, Steps};
 use crate::dataset::qlearning::QIndex;
@@ -117,6 +117,22 @@ pub async fn insert_in(
         });
         episode::Entity::insert_many(rows).exec(txn).await?;
     }
+    let finals = files::final_rows(raw).filter(|rows| rows.len() == episodes.len());
+    if let Some(finals) = finals {
+        for chunk in finals.chunks(500).enumerate() {
+            let (c, rows) = chunk;
+            let rows = rows
+                .iter()
+                .enumerate()
+                .map(|(i, obs)| episode_final::ActiveModel {
+                    dataset_id: Set(model.id),
+                    ordinal: Set((c * 500 + i) as i32),
+                    obs: Set(obs.clone()),
+                    ..Default::default()
+                });
+            episode_final::Entity::insert_many(rows).exec(txn).await?;
+        }
+    }
 
     let mut start = 0;
     let mut index = 0;
@@ -134,6 +150,47 @@ pub async fn insert_in(
         index += 1;
     }
     Ok(model)
+}
+
+/// Each episode's final observation (see [`episode_final`]), in episode order; `None` for an
+/// episode the source had none for.
+pub async fn final_observations(
+    db: &impl ConnectionTrait,
+    d: &dataset::Model,
+) -> StoreResult<Vec<Option<Vec<u8>>>> {
+    let mut out = vec![None; usize::try_from(d.num_episodes).unwrap_or(0)];
+    let rows = episode_final::Entity::find()
+        .filter(episode_final::Column::DatasetId.eq(d.id))
+        .all(db)
+        .await?;
+    for r in rows {
+        if let Some(slot) = usize::try_from(r.ordinal).ok().and_then(|i| out.get_mut(i)) {
+            *slot = Some(r.obs);
+        }
+    }
+    Ok(out)
+}
+
+/// The observation's named parts ([`RawDataset::obs_keys`]); rows stored before the parts
+/// had shapes hold `[name, width]` pairs, read as one-dimensional parts.
+pub fn obs_parts(d: &dataset::Model) -> Vec<files::ObsPart> {
+    #[derive(serde::Deserialize)]
+    #[serde(untagged)]
+    enum Stored {
+        Part(files::ObsPart),
+        Pair(String, usize),
+    }
+    let stored: Vec<Stored> = serde_json::from_str(&d.obs_keys).unwrap_or_default();
+    stored
+        .into_iter()
+        .map(|p| match p {
+            Stored::Part(p) => p,
+            Stored::Pair(name, width) => files::ObsPart {
+                name,
+                shape: vec![width],
+            },
+        })
+        .collect()
 }
 
 /// `(width, height)` of the dataset's frames, when it has image frames.
@@ -317,7 +374,7 @@ pub fn info(d: &dataset::Model) -> DatasetInfo {
             .as_deref()
             .and_then(|s| serde_json::from_str(s).ok()),
         render: render_hint(d),
-        obs_keys: serde_json::from_str(&d.obs_keys).unwrap_or_default(),
+        obs_keys: obs_parts(d),
         frame_stack: usize::try_from(d.frame_stack).unwrap_or(0),
         created_at: rfc3339(d.created_at),
     }

@@ -6,6 +6,7 @@ pub mod dataset;
 pub mod dataset_block;
 pub mod dataset_proposal;
 pub mod episode;
+pub mod episode_final;
 pub mod expert_example;
 pub mod gold_answer;
 pub mod label;

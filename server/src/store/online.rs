@@ -117,6 +117,7 @@ pub async fn create(
         frame_stack: None,
         frames: None,
         obs_keys: Vec::new(),
+        final_obs: None,
         warnings: Vec::new(),
     };
     let txn = super::begin_write(db).await?;

@@ -2,7 +2,9 @@
 //! trained model (held-out accuracy, correlation with the ground-truth reward, scatter sample).
 
 use crate::dataset::blocks;
-use crate::dataset::relabel::{Arrays, RelabelError, write_new};
+use crate::dataset::relabel::{
+    Arrays, MinariLayout, MinariWritten, RelabelError, write_minari, write_new,
+};
 use crate::dataset::source::{FrameStack, restack};
 use crate::dataset::{Observations, RawDataset};
 use crate::feedback::{self, VisualBox};
@@ -472,13 +474,44 @@ pub fn report(
     Ok(report)
 }
 
-/// Writes a store dataset to a new HDF5/NPZ file with `rewards` in place of its own.
+/// What a Minari export of a store dataset needs beside its steps ([`minari_extras`]).
+pub struct MinariExtras {
+    /// `(start, length)` per episode.
+    pub episodes: Vec<(usize, usize)>,
+    /// Per episode, the final observation kept at import.
+    pub finals: Vec<Option<Vec<u8>>>,
+    pub parts: Vec<crate::dataset::ObsPart>,
+    pub dataset_id: String,
+}
+
+/// Reads what [`write_store_dataset`] needs to write `d` as Minari, naming it `name`.
+pub async fn minari_extras(
+    db: &impl sea_orm::ConnectionTrait,
+    d: &dataset::Model,
+    name: &str,
+) -> crate::store::StoreResult<MinariExtras> {
+    let episodes = datasets::episodes(db, d.id)
+        .await?
+        .iter()
+        .map(|e| (e.start as usize, e.length as usize))
+        .collect();
+    Ok(MinariExtras {
+        episodes,
+        finals: datasets::final_observations(db, d).await?,
+        parts: datasets::obs_parts(d),
+        dataset_id: crate::dataset::relabel::minari_id(name),
+    })
+}
+
+/// Writes a store dataset with `rewards` in place of its own: a new HDF5/NPZ file (by
+/// `out`'s extension), or with `minari` the Minari folder `out`.
 pub fn write_store_dataset(
     d: &crate::store::entities::dataset::Model,
     raw: &crate::dataset::blocks::Steps,
     rewards: &[f32],
     out: &Path,
-) -> Result<(), RelabelError> {
+    minari: Option<&MinariExtras>,
+) -> Result<Option<MinariWritten>, RelabelError> {
     let layout = datasets::layout(d);
     let frame_shape: Option<Vec<usize>> = d
         .frame_shape
@@ -495,21 +528,98 @@ pub fn write_store_dataset(
         }
         _ => None,
     });
-    write_new(
+    let arrays = Arrays {
+        observations: &raw.observations,
+        obs_shape: &obs_shape,
+        frames_u8: frame_shape
+            .as_ref()
+            .map(|_| stacks.as_deref().unwrap_or(raw.frames.as_slice())),
+        actions: &raw.actions,
+        act_dim: layout.act_dim,
+        rewards,
+        terminals: &raw.terminals,
+        timeouts: &raw.timeouts,
+        qpos: (layout.qpos_dim > 0).then_some((raw.qpos.as_slice(), layout.qpos_dim)),
+        qvel: (layout.qvel_dim > 0).then_some((raw.qvel.as_slice(), layout.qvel_dim)),
+    };
+    let Some(m) = minari else {
+        return write_new(out, &arrays).map(|()| None);
+    };
+    // A stack's final observation would be a whole stack; only the newest frame was kept.
+    let no_finals = vec![None; m.episodes.len()];
+    let layout = MinariLayout {
+        episodes: &m.episodes,
+        finals: if stacks.is_some() {
+            &no_finals
+        } else {
+            &m.finals
+        },
+        parts: &m.parts,
+        dataset_id: &m.dataset_id,
+    };
+    write_minari(out, &arrays, &layout).map(Some)
+}
+
+/// Writes a dataset read from a file as the Minari folder `out`, with `rewards`.
+pub fn write_raw_minari(
+    raw: &RawDataset,
+    rewards: &[f32],
+    out: &Path,
+    dataset_id: &str,
+) -> Result<MinariWritten, RelabelError> {
+    let episodes: Vec<(usize, usize)> = crate::dataset::split_episodes(raw)
+        .iter()
+        .map(|e| (e.start, e.length))
+        .collect();
+    let finals = crate::dataset::final_rows(raw)
+        .filter(|rows| rows.len() == episodes.len() && raw.frame_stack.is_none())
+        .map_or_else(
+            || vec![None; episodes.len()],
+            |rows| rows.into_iter().map(Some).collect(),
+        );
+    let (obs_shape, floats, frames) = match &raw.observations {
+        Observations::Vector { data, dim } => (vec![*dim], data.as_slice(), None),
+        Observations::Image {
+            data,
+            height,
+            width,
+            channels,
+        } => (vec![*height, *width, *channels], &[][..], Some(data)),
+    };
+    let stacks = match (&raw.frame_stack, &raw.observations) {
+        (Some(stack), Observations::Image { height, width, .. }) => Some((
+            restack(
+                frames.map_or(&[][..], |f| f.as_slice()),
+                height * width,
+                stack,
+            ),
+            vec![stack.depth, *height, *width],
+        )),
+        _ => None,
+    };
+    let arrays = Arrays {
+        observations: floats,
+        obs_shape: stacks.as_ref().map_or(&obs_shape, |(_, s)| s),
+        frames_u8: stacks
+            .as_ref()
+            .map(|(d, _)| d.as_slice())
+            .or(frames.map(|f| f.as_slice())),
+        actions: &raw.actions,
+        act_dim: raw.act_dim,
+        rewards,
+        terminals: &raw.terminals,
+        timeouts: &raw.timeouts,
+        qpos: None,
+        qvel: None,
+    };
+    write_minari(
         out,
-        &Arrays {
-            observations: &raw.observations,
-            obs_shape: &obs_shape,
-            frames_u8: frame_shape
-                .as_ref()
-                .map(|_| stacks.as_deref().unwrap_or(raw.frames.as_slice())),
-            actions: &raw.actions,
-            act_dim: layout.act_dim,
-            rewards,
-            terminals: &raw.terminals,
-            timeouts: &raw.timeouts,
-            qpos: (layout.qpos_dim > 0).then_some((raw.qpos.as_slice(), layout.qpos_dim)),
-            qvel: (layout.qvel_dim > 0).then_some((raw.qvel.as_slice(), layout.qvel_dim)),
+        &arrays,
+        &MinariLayout {
+            episodes: &episodes,
+            finals: &finals,
+            parts: &raw.obs_keys,
+            dataset_id,
         },
     )
 }

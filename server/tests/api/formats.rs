@@ -47,7 +47,10 @@ minari.create_dataset_from_buffers("arm/reach-v0", buffers, observation_space=sp
     assert_eq!(d["num_steps"], 95);
     assert_eq!(d["num_episodes"], 3);
     assert_eq!(d["obs_shape"], json!([5]));
-    assert_eq!(d["obs_keys"], json!([["arm/joints", 3], ["target", 2]]));
+    assert_eq!(
+        d["obs_keys"],
+        json!([{"name": "arm/joints", "shape": [3]}, {"name": "target", "shape": [2]}])
+    );
     // Each episode ends in a truncation: sampled segments leave its last step out.
     let (s, p) = post(
         &app.admin,
@@ -334,7 +337,7 @@ np.save(r"{d}/atari_obs.npy", obs)
     // A relabeled copy of the stored dataset has the stacks again.
     let out = dir.join("relabeled.hdf5");
     let rewards = vec![0.5f32; 60];
-    server::training::sets::write_store_dataset(&model, &raw, &rewards, &out).unwrap();
+    server::training::sets::write_store_dataset(&model, &raw, &rewards, &out, None).unwrap();
     let same = python(&format!(
         r#"
 import h5py, numpy as np
@@ -345,4 +348,212 @@ with h5py.File(r"{out}", "r") as f:
         d = dir.display()
     ));
     assert_eq!(same.trim(), "True");
+}
+
+/// Loads two Minari datasets with Minari's own loader and checks the second is the first with
+/// other rewards: every episode's observations (dict leaves with their shapes, the final one
+/// included), actions, terminations and truncations.
+fn same_minari(src: &std::path::Path, out: &std::path::Path) -> String {
+    python(&format!(
+        r#"
+import warnings
+warnings.simplefilter("ignore")
+import numpy as np, minari
+src, out = minari.MinariDataset(r"{src}"), minari.MinariDataset(r"{out}")
+assert (src.total_episodes, src.total_steps) == (out.total_episodes, out.total_steps)
+def same(a, b):
+    if isinstance(a, dict):
+        assert sorted(a) == sorted(b), (sorted(a), sorted(b))
+        return all(same(a[k], b[k]) for k in a)
+    return a.shape == b.shape and np.array_equal(np.float32(a), b)
+for e, f in zip(src.iterate_episodes(), out.iterate_episodes()):
+    assert same(e.observations, f.observations), e.id
+    assert np.array_equal(np.float32(e.actions), f.actions), e.id
+    assert np.array_equal(e.terminations, f.terminations), e.id
+    assert np.array_equal(e.truncations, f.truncations), e.id
+    assert len(f.rewards) == len(e.rewards) and not np.array_equal(np.float32(e.rewards), f.rewards)
+print("same", out.total_episodes, out.observation_space["arm"]["grip"].shape)
+"#,
+        src = src.display(),
+        out = out.display()
+    ))
+}
+
+#[tokio::test]
+async fn minari_datasets_come_back_as_minari_after_training_from_the_api_and_the_cli() {
+    let app = spawn(Backend::Sqlite).await;
+    let root = app.dir.path().join("minari");
+    python(&format!(
+        r#"
+import os, warnings
+warnings.simplefilter("ignore")
+os.environ["MINARI_DATASETS_PATH"] = r"{root}"
+import numpy as np, minari
+from gymnasium import spaces
+from minari.data_collector.episode_buffer import EpisodeBuffer
+rng = np.random.default_rng(2)
+space = spaces.Dict({{"arm": spaces.Dict({{"grip": spaces.Box(-1, 1, (2, 2), np.float32)}}),
+                      "target": spaces.Box(-1, 1, (2,), np.float64)}})
+buffers = []
+for ep, T in enumerate((40, 35, 45)):
+    target = rng.normal(size=(T + 1, 2))
+    buffers.append(EpisodeBuffer(
+        observations={{"arm": {{"grip": rng.normal(size=(T + 1, 2, 2)).astype(np.float32)}},
+                      "target": target}},
+        actions=rng.normal(size=(T, 2)).astype(np.float32), rewards=list(target[:-1, 0]),
+        terminations=[False] * (T - 1) + [ep == 0], truncations=[False] * (T - 1) + [ep != 0],
+        infos={{}}))
+minari.create_dataset_from_buffers("arm/grip-v0", buffers, observation_space=space,
+    action_space=spaces.Box(-1, 1, (2,), np.float32), algorithm_name="random", author="t",
+    author_email="t@t.org", code_permalink="https://example.org")
+"#,
+        root = root.display()
+    ));
+    let src = root.join("arm/grip-v0/data");
+    let (s, d) = upload(&app, &src.join("main_data.hdf5"), "arm-grip").await;
+    assert_eq!(s, StatusCode::CREATED, "{d}");
+    let (s, p) = post(
+        &app.admin,
+        app.at("/api/v1/projects"),
+        json!({"name": "grip", "dataset_id": d["id"], "segment_length": 10, "num_queries": 5}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED, "{p}");
+    let pid = p["id"].as_i64().unwrap();
+    // Scripted-teacher labels, imported, train a small model.
+    let labels = app.dir.path().join("st.jsonl");
+    let o = app.cli(&[
+        "labels",
+        "generate",
+        "--dataset",
+        "arm-grip",
+        "--num",
+        "60",
+        "--length",
+        "10",
+        "--threshold",
+        "0",
+        "--seed",
+        "1",
+        "--out",
+        labels.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = app.cli(&[
+        "labels",
+        "import",
+        labels.to_str().unwrap(),
+        "--project",
+        "grip",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (s, run) = post(
+        &app.admin,
+        app.at("/api/v1/reward-models"),
+        json!({"project_id": pid, "kind": "mlp",
+               "settings": {"epochs": 3, "ensemble_size": 1, "mlp": {"hidden": [16, 16]}}}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::ACCEPTED, "{run}");
+    let id = run["id"].as_i64().unwrap();
+    let m = crate::training::wait_for(
+        &app,
+        id,
+        &["succeeded", "failed", "cancelled"],
+        std::time::Duration::from_secs(120),
+    )
+    .await;
+    assert_eq!(m["status"], "succeeded", "{m}");
+
+    // The API: a zip of the Minari folder, which Minari loads as the source with new rewards.
+    let r = app
+        .admin
+        .get(app.at(&format!("/api/v1/reward-models/{id}/relabel?format=minari")))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::OK);
+    let disposition = r.headers()["content-disposition"]
+        .to_str()
+        .unwrap()
+        .to_owned();
+    assert!(
+        disposition.contains(&format!("arm-grip_relabeled_{id}_minari.zip")),
+        "{disposition}"
+    );
+    let note = r.headers()["x-unirlhf-note"].to_str().unwrap().to_owned();
+    assert!(note.starts_with("0 of 3 episodes"), "{note}");
+    let zip = app.dir.path().join("relabeled.zip");
+    std::fs::write(&zip, r.bytes().await.unwrap()).unwrap();
+    let unzipped = app.dir.path().join("unzipped");
+    python(&format!(
+        "import zipfile; zipfile.ZipFile(r'{}').extractall(r'{}')",
+        zip.display(),
+        unzipped.display()
+    ));
+    let folder = unzipped.join(format!("arm-grip_relabeled_{id}/data"));
+    assert_eq!(same_minari(&src, &folder).trim(), "same 3 (2, 2)");
+
+    // The CLI, with the downloaded model, from the store by name.
+    let r = app
+        .admin
+        .get(app.at(&format!("/api/v1/reward-models/{id}/artifact")))
+        .send()
+        .await
+        .unwrap();
+    let model_zip = app.dir.path().join("model.zip");
+    std::fs::write(&model_zip, r.bytes().await.unwrap()).unwrap();
+    let model = app.dir.path().join("model");
+    python(&format!(
+        "import zipfile; zipfile.ZipFile(r'{}').extractall(r'{}')",
+        model_zip.display(),
+        model.display()
+    ));
+    let out = app.dir.path().join("grip-relabeled-v0");
+    let o = app.cli(&[
+        "relabel",
+        "--model",
+        model.to_str().unwrap(),
+        "--dataset",
+        "arm-grip",
+        "--format",
+        "minari",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(same_minari(&src, &out.join("data")).trim(), "same 3 (2, 2)");
+    // The folder now exists: a second run refuses to write over it.
+    let o = app.cli(&[
+        "relabel",
+        "--model",
+        model.to_str().unwrap(),
+        "--dataset",
+        "arm-grip",
+        "--format",
+        "minari",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("not empty"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    // Without --format, a folder name is not a format.
+    let o = app.cli(&[
+        "relabel",
+        "--model",
+        model.to_str().unwrap(),
+        "--dataset",
+        "arm-grip",
+        "--out",
+        app.dir.path().join("plain").to_str().unwrap(),
+    ]);
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("give --format minari"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
 }

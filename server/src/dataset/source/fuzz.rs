@@ -278,6 +278,7 @@ impl Spec {
             frame_stack: None,
             frames: None,
             obs_keys: Vec::new(),
+            final_obs: None,
             warnings: if timeouts.is_some() {
                 Vec::new()
             } else {

@@ -154,6 +154,43 @@ impl Hdf5Backend<'_> {
     }
 }
 
+impl Hdf5Backend<'_> {
+    /// Whether `key` (already checked by `info`) holds one variable-length byte string per
+    /// row, as h5py writes `vlen_dtype(np.uint8)` (Minari's JPEG-encoded frames).
+    pub(super) fn is_byte_strings(&self, key: &str) -> bool {
+        let Ok(ds) = self.dataset(key) else {
+            return false;
+        };
+        matches!(
+            ds.dtype().and_then(|t| t.to_descriptor()),
+            Ok(TypeDescriptor::VarLenArray(inner))
+                if matches!(*inner, TypeDescriptor::Unsigned(::hdf5::types::IntSize::U1))
+        )
+    }
+
+    /// The rows of `key` as byte strings: a `[T]` array of variable-length byte strings, or
+    /// the rows of a uint8 `[T, B]` array.
+    pub(super) fn read_byte_rows(
+        &self,
+        key: &str,
+        info: &ArrayInfo,
+    ) -> Result<Vec<Vec<u8>>, ImportError> {
+        if self.is_byte_strings(key) {
+            let rows: Vec<::hdf5::types::VarLenArray<u8>> = self
+                .dataset(key)?
+                .read_raw()
+                .map_err(|e| bad_key(self.path, key, format_args!("cannot read data: {e}")))?;
+            return Ok(rows.iter().map(|r| r.as_slice().to_vec()).collect());
+        }
+        let width = match info.shape[..] {
+            [_, b] if b > 0 => b,
+            _ => return Err(bad_key(self.path, key, "is not one byte string per row")),
+        };
+        let flat = self.read_as::<u8>(key, info)?;
+        Ok(flat.chunks(width).map(<[u8]>::to_vec).collect())
+    }
+}
+
 impl Backend for Hdf5Backend<'_> {
     fn path(&self) -> &Path {
         self.path

@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 
 use super::npz::{self, Archive, NpzBackend};
 use super::{
-    ACTIONS, ArrayInfo, Backend, Dtype, ImportError, OBSERVATIONS, REWARDS, RawDataset,
+    ACTIONS, ArrayInfo, Backend, Dtype, FinalRows, ImportError, OBSERVATIONS, REWARDS, RawDataset,
     ReadOptions, TERMINALS, TIMEOUTS, bad_key,
 };
 
@@ -109,7 +109,11 @@ fn read_files(at: &Path, files: &[PathBuf], opts: &ReadOptions) -> Result<RawDat
         });
     }
     episodes.retain(|e| e.steps > 0);
-    let mut b = EpisodesBackend { at, episodes };
+    let mut b = EpisodesBackend {
+        at,
+        episodes,
+        finals: None,
+    };
     super::assemble(&mut b, opts)
 }
 
@@ -151,6 +155,8 @@ fn terminal_flags(b: &mut NpzBackend, n: usize) -> Result<Vec<bool>, ImportError
 struct EpisodesBackend<'a> {
     at: &'a Path,
     episodes: Vec<Episode<'a>>,
+    /// Each episode's last entry's observation, once the observations were read.
+    finals: Option<FinalRows>,
 }
 
 impl EpisodesBackend<'_> {
@@ -205,14 +211,16 @@ impl EpisodesBackend<'_> {
         self.episodes.iter().map(|e| e.steps).sum()
     }
 
-    /// Reads `key` from every episode: entries 0..T for observations, 1..=T otherwise.
+    /// Reads `key` from every episode: entries 0..T for observations (and entry T, the
+    /// observation after the last step, apart), 1..=T otherwise.
     fn gather<T: Copy>(
         &mut self,
         key: &str,
         read: impl Fn(&mut NpzBackend, &str, &ArrayInfo) -> Result<Vec<T>, ImportError>,
-    ) -> Result<Vec<T>, ImportError> {
+    ) -> Result<(Vec<T>, Vec<T>), ImportError> {
         let infos = self.infos(|e| Self::source(key, e.obs_key))?;
         let mut out = Vec::new();
+        let mut finals = Vec::new();
         for (e, info) in self.episodes.iter_mut().zip(&infos) {
             let name = Self::source(key, e.obs_key);
             let data = read(&mut e.backend, name, info)?;
@@ -223,8 +231,11 @@ impl EpisodesBackend<'_> {
                 1..e.steps + 1
             };
             out.extend_from_slice(&data[rows.start * row..rows.end * row]);
+            if key == OBSERVATIONS {
+                finals.extend_from_slice(&data[e.steps * row..(e.steps + 1) * row]);
+            }
         }
-        Ok(out)
+        Ok((out, finals))
     }
 }
 
@@ -271,11 +282,23 @@ impl Backend for EpisodesBackend<'_> {
     }
 
     fn read_f32(&mut self, key: &str, _info: &ArrayInfo) -> Result<Vec<f32>, ImportError> {
-        self.gather(key, |b, k, i| b.read_f32(k, i))
+        let (out, finals) = self.gather(key, |b, k, i| b.read_f32(k, i))?;
+        if key == OBSERVATIONS {
+            self.finals = Some(FinalRows::F32(finals));
+        }
+        Ok(out)
     }
 
     fn read_u8(&mut self, key: &str, _info: &ArrayInfo) -> Result<Vec<u8>, ImportError> {
-        self.gather(key, |b, k, i| b.read_u8(k, i))
+        let (out, finals) = self.gather(key, |b, k, i| b.read_u8(k, i))?;
+        if key == OBSERVATIONS {
+            self.finals = Some(FinalRows::U8(finals));
+        }
+        Ok(out)
+    }
+
+    fn final_rows(&mut self) -> Option<FinalRows> {
+        self.finals.take()
     }
 
     fn read_flags(&mut self, key: &str, _info: &ArrayInfo) -> Result<Vec<bool>, ImportError> {

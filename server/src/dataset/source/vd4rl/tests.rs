@@ -11,7 +11,7 @@ import numpy as np
 out = sys.argv[1]
 os.makedirs(os.path.join(out, "eps"))
 rng = np.random.default_rng(5)
-want = {"obs": [], "actions": [], "rewards": [], "terminals": [], "timeouts": []}
+want = {"obs": [], "finals": [], "actions": [], "rewards": [], "terminals": [], "timeouts": []}
 # Episode 0 ends by termination, the others by the time limit; episode 2 is an older file
 # without `is_terminal` (its discount says it).
 for i, (n, terminal) in enumerate([(6, True), (9, False), (4, False)]):
@@ -33,6 +33,7 @@ for i, (n, terminal) in enumerate([(6, True), (9, False), (4, False)]):
         del e["is_terminal"]
     np.savez(os.path.join(out, "eps", f"20220101T00000{i}-abcdef{i}-{n + 1}.npz"), **e)
     want["obs"] += e["image"][:-1].reshape(n, -1).tolist()
+    want["finals"] += e["image"][-1].reshape(-1).tolist()
     want["actions"] += e["action"][1:].tolist()
     want["rewards"] += e["reward"][1:].tolist()
     term = [bool(x) for x in (e["discount"][1:] == 0)]
@@ -94,6 +95,14 @@ fn episode_folders_and_their_zips_read_as_drq_bc_pairs_them() {
         );
         assert_eq!(raw.timeouts, flags(&want["timeouts"]), "{}", path.display());
         assert_eq!(crate::dataset::split_episodes(&raw).len(), 3);
+        // Each file's last image is the observation after its last step.
+        match &raw.final_obs {
+            Some(Observations::Image { data, .. }) => {
+                let got: Vec<f64> = data.iter().map(|&b| f64::from(b)).collect();
+                assert_eq!(got, flat(&want["finals"]));
+            }
+            other => panic!("final observations: {other:?}"),
+        }
     }
     // A folder without episode files says what it expected.
     let empty = dir.path().join("empty");
