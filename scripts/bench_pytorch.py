@@ -9,7 +9,12 @@ preference attention; AdamW 1e-4, batch 64), and relabelling 1M transitions with
 ensemble. Written to be fast in PyTorch (one fused SDPA call, large relabel batches), so the
 comparison is fair to it. Not run by CI (needs `pip install torch`); see NOTES.md.
 
-    python3 scripts/bench_pytorch.py [--threads 2] [--skip-transformer]
+    python3 scripts/bench_pytorch.py [--threads 2] [--skip-transformer] [--cnn-pairs 1600]
+
+`--cnn-pairs N` adds #19's image workload (`unirlhf bench --cnn-pairs N`): 20k steps of
+84x84x1 uint8 frames, pairs of 40-step segments, the Nature-DQN CNN reward model (32 k8 s4,
+64 k4 s2, 64 k3 s1, then 3 x 256 LeakyReLU, linear output), ensemble of 3, Adam 1e-4,
+batch 64 pairs; frames stay uint8 until a batch needs them.
 """
 
 import argparse
@@ -79,6 +84,46 @@ class PreferenceTransformer(nn.Module):
         return (w * r.squeeze(-1)).sum(dim=1)
 
 
+class Cnn(nn.Module):
+    def __init__(self, side=84):
+        super().__init__()
+        self.convs = nn.Sequential(
+            nn.Conv2d(1, 32, 8, 4), nn.LeakyReLU(0.01),
+            nn.Conv2d(32, 64, 4, 2), nn.LeakyReLU(0.01),
+            nn.Conv2d(64, 64, 3, 1), nn.LeakyReLU(0.01))
+        with torch.no_grad():
+            flat = self.convs(torch.zeros(1, 1, side, side)).numel()
+        self.head = nn.Sequential(
+            nn.Linear(flat, 256), nn.LeakyReLU(0.01),
+            nn.Linear(256, 256), nn.LeakyReLU(0.01),
+            nn.Linear(256, 256), nn.LeakyReLU(0.01),
+            nn.Linear(256, 1))
+
+    def forward(self, x):
+        return self.head(self.convs(x).flatten(1)).squeeze(-1)
+
+
+def cnn_epoch(pairs, seg=40, steps=20_000, side=84):
+    frames = torch.randint(0, 256, (steps, 1, side, side), dtype=torch.uint8)
+    starts = torch.randint(0, steps - seg, (pairs, 2))
+    labels = torch.tensor([[1.0, 0.0], [0.0, 1.0]])[torch.arange(pairs) % 2]
+    offs = torch.arange(seg)
+    members = [Cnn(side) for _ in range(3)]
+    opts = [torch.optim.Adam(m.parameters(), lr=1e-4) for m in members]
+    t0 = time.perf_counter()
+    for m, opt in zip(members, opts):
+        for idx in torch.randperm(pairs).split(BATCH):
+            n = len(idx)
+            i = torch.cat([starts[idx, 0, None] + offs, starts[idx, 1, None] + offs])
+            x = frames[i.reshape(-1)].float() / 255.0
+            r = m(x).reshape(2, n, seg).sum(2)
+            loss = bt_loss(r[0], r[1], labels[idx])
+            opt.zero_grad(set_to_none=True)
+            loss.backward()
+            opt.step()
+    return time.perf_counter() - t0
+
+
 def bt_loss(s0, s1, y):
     logp = torch.log_softmax(torch.stack([s0, s1], dim=1), dim=1)
     return -(y * logp).sum(1).mean()
@@ -88,6 +133,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--skip-transformer", action="store_true")
+    ap.add_argument("--cnn-pairs", type=int, default=0)
     args = ap.parse_args()
     torch.set_num_threads(args.threads)
     torch.manual_seed(0)
@@ -142,6 +188,10 @@ def main():
             loss.backward()
             opt.step()
         report["transformer_epoch_s"] = time.perf_counter() - t0
+
+    if args.cnn_pairs > 0:
+        report["cnn_pairs"] = args.cnn_pairs
+        report["cnn_epoch_s"] = cnn_epoch(args.cnn_pairs)
 
     print(json.dumps(report))
 

@@ -84,10 +84,14 @@ pub struct BenchArgs {
     /// Transitions to relabel.
     #[arg(long, default_value_t = 1_000_000)]
     relabel_steps: usize,
-    /// Also time the MLP on candle's autograd graph (`mlp.fused_cpu = false`), the baseline
-    /// of the fused kernels.
+    /// Also time the MLP on candle's autograd graph (`mlp.fused_cpu = false`) and the CNN on
+    /// candle's `conv2d` (`cnn.fused_cpu = false`), the baselines of the fused kernels.
     #[arg(long)]
     candle_baseline: bool,
+    /// Also time one CNN epoch on this many pairs of 40-step segments of 84x84x1 frames
+    /// (ensemble of 3; the #19 workload is 1600); 0 skips it.
+    #[arg(long, default_value_t = 0)]
+    cnn_pairs: usize,
     /// Run on `cpu`, `cuda` (= `cuda:0`) or `cuda:N` (needs a build with `--features cuda`).
     #[arg(long, default_value = "cpu")]
     device: TrainingDevice,
@@ -352,6 +356,7 @@ pub async fn bench(args: BenchArgs) -> anyhow::Result<()> {
         relabel_steps: args.relabel_steps,
         relabel_steps_transformer: args.relabel_steps.min(100_000),
         candle_baseline: args.candle_baseline,
+        cnn_pairs: args.cnn_pairs,
         ..BenchConfig::default()
     };
     let device = args.device.open()?;

@@ -22,6 +22,7 @@ pub mod attention;
 pub mod bench;
 pub mod cnn;
 pub mod config;
+pub mod conv;
 pub mod data;
 pub mod device;
 pub mod error;

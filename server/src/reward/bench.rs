@@ -40,8 +40,11 @@ pub struct BenchConfig {
     pub transformer_epochs: usize,
     pub skip_transformer: bool,
     pub skip_mlp: bool,
-    /// Also time the MLP on candle's autograd graph instead of the fused kernels.
+    /// Also time the MLP (and the CNN) on candle's own ops instead of the fused kernels.
     pub candle_baseline: bool,
+    /// Pairs of the CNN workload (#19: 40-step segments of 84x84x1 uint8 frames drawn from
+    /// 20k steps, ensemble of 3); 0 skips it.
+    pub cnn_pairs: usize,
 }
 
 impl Default for BenchConfig {
@@ -62,9 +65,15 @@ impl Default for BenchConfig {
             skip_transformer: false,
             skip_mlp: false,
             candle_baseline: false,
+            cnn_pairs: 0,
         }
     }
 }
+
+/// The CNN workload's shapes (PyTorch reference: `scripts/bench_pytorch.py --cnn`).
+const CNN_STEPS: usize = 20_000;
+const CNN_SEG: usize = 40;
+const CNN_SIDE: usize = 84;
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct BenchReport {
@@ -79,6 +88,44 @@ pub struct BenchReport {
     pub mlp_candle_relabel_tps: Option<f64>,
     pub transformer_epoch_s: Option<f64>,
     pub transformer_relabel_tps: Option<f64>,
+    /// One CNN epoch on `cnn_pairs` pairs (fused convolutions), and on candle's `conv2d`.
+    pub cnn_epoch_s: Option<f64>,
+    pub cnn_candle_epoch_s: Option<f64>,
+    pub cnn_relabel_tps: Option<f64>,
+}
+
+/// Random frames with a moving blob (so the CNN sees structure), `[N, 1, 84, 84]`.
+fn cnn_synthetic(pairs: usize) -> Result<PairSet> {
+    let mut rng = FastRng::new(11);
+    let side = CNN_SIDE;
+    let mut data = vec![0u8; CNN_STEPS * side * side];
+    for (t, frame) in data.chunks_exact_mut(side * side).enumerate() {
+        let (cx, cy) = ((t * 3) % side, (t * 7 / 5) % side);
+        for (i, px) in frame.iter_mut().enumerate() {
+            let (x, y) = (i % side, i / side);
+            let near = x.abs_diff(cx) < 6 && y.abs_diff(cy) < 6;
+            *px = if near {
+                255
+            } else {
+                (rng.next_u64() % 32) as u8
+            };
+        }
+    }
+    let act = vec![0.0f32; CNN_STEPS];
+    let steps = Steps::images(data, 1, side, side, act, 1)?;
+    let span = (CNN_STEPS - CNN_SEG) as u64;
+    let pairs = (0..pairs)
+        .map(|i| Pair {
+            start0: (rng.next_u64() % span) as usize,
+            start1: (rng.next_u64() % span) as usize,
+            label: if i % 2 == 0 { [1.0, 0.0] } else { [0.0, 1.0] },
+        })
+        .collect();
+    Ok(PairSet {
+        steps,
+        seg_len: CNN_SEG,
+        pairs,
+    })
 }
 
 fn synthetic(cfg: &BenchConfig) -> Result<PairSet> {
@@ -155,13 +202,15 @@ pub fn run(cfg: &BenchConfig, device: &Device, log: &mut dyn FnMut(&str)) -> Res
         cfg.seg_len, cfg.obs_dim, cfg.act_dim
     ));
     let never = AtomicBool::new(false);
-    let epoch_time = |kind: ModelKind,
+    let epoch_time = |set: &PairSet,
+                      kind: ModelKind,
                       fused: bool,
                       epochs: usize,
                       log: &mut dyn FnMut(&str)|
      -> Result<(f64, Model)> {
         let mut tc = TrainConfig::for_kind(kind);
         tc.mlp.fused_cpu = fused;
+        tc.cnn.fused_cpu = fused;
         tc.epochs = epochs.max(1);
         tc.val_fraction = cfg.val_fraction;
         let mut times = Vec::new();
@@ -172,7 +221,7 @@ pub fn run(cfg: &BenchConfig, device: &Device, log: &mut dyn FnMut(&str)) -> Res
             ControlFlow::Continue(())
         };
         let trained = train_cancellable(
-            TrainingSet::Comparative(&set),
+            TrainingSet::Comparative(set),
             &tc,
             device,
             &mut progress,
@@ -183,6 +232,8 @@ pub fn run(cfg: &BenchConfig, device: &Device, log: &mut dyn FnMut(&str)) -> Res
             _ if !device.is_cpu() => " (candle graph on the GPU)",
             ModelKind::Mlp if fused => " (fused CPU kernels)",
             ModelKind::Mlp => " (candle autograd graph)",
+            ModelKind::Cnn if fused => " (fused convolutions)",
+            ModelKind::Cnn => " (candle conv2d)",
             _ => "",
         };
         log(&format!(
@@ -195,12 +246,12 @@ pub fn run(cfg: &BenchConfig, device: &Device, log: &mut dyn FnMut(&str)) -> Res
     let (mut mlp_epoch_s, mut mlp_relabel_tps) = (None, None);
     let (mut mlp_candle_epoch_s, mut mlp_candle_relabel_tps) = (None, None);
     if !cfg.skip_mlp {
-        let (s, mlp) = epoch_time(ModelKind::Mlp, true, cfg.mlp_epochs, log)?;
+        let (s, mlp) = epoch_time(&set, ModelKind::Mlp, true, cfg.mlp_epochs, log)?;
         let tps = relabel_tps(&mlp, &set.steps, cfg.relabel_steps, cfg.relabel_batch)?;
         log(&format!("mlp relabel (fused): {tps:.0} transitions/s"));
         (mlp_epoch_s, mlp_relabel_tps) = (Some(s), Some(tps));
         if cfg.candle_baseline {
-            let (s, m) = epoch_time(ModelKind::Mlp, false, cfg.mlp_epochs, log)?;
+            let (s, m) = epoch_time(&set, ModelKind::Mlp, false, cfg.mlp_epochs, log)?;
             let tps = relabel_tps(&m, &set.steps, cfg.relabel_steps, cfg.relabel_batch)?;
             log(&format!(
                 "mlp relabel (candle graph): {tps:.0} transitions/s"
@@ -210,7 +261,13 @@ pub fn run(cfg: &BenchConfig, device: &Device, log: &mut dyn FnMut(&str)) -> Res
     }
     let (mut transformer_epoch_s, mut transformer_relabel_tps) = (None, None);
     if !cfg.skip_transformer {
-        let (s, pt) = epoch_time(ModelKind::Transformer, true, cfg.transformer_epochs, log)?;
+        let (s, pt) = epoch_time(
+            &set,
+            ModelKind::Transformer,
+            true,
+            cfg.transformer_epochs,
+            log,
+        )?;
         transformer_epoch_s = Some(s);
         let tps = relabel_tps(
             &pt,
@@ -220,6 +277,23 @@ pub fn run(cfg: &BenchConfig, device: &Device, log: &mut dyn FnMut(&str)) -> Res
         )?;
         log(&format!("transformer relabel: {tps:.0} transitions/s"));
         transformer_relabel_tps = Some(tps);
+    }
+    let (mut cnn_epoch_s, mut cnn_candle_epoch_s, mut cnn_relabel_tps) = (None, None, None);
+    if cfg.cnn_pairs > 0 {
+        let images = cnn_synthetic(cfg.cnn_pairs)?;
+        log(&format!(
+            "cnn workload: {} pairs x 2 segments x {CNN_SEG} frames of {CNN_SIDE}x{CNN_SIDE}x1 from {CNN_STEPS} steps",
+            cfg.cnn_pairs
+        ));
+        let (s, cnn) = epoch_time(&images, ModelKind::Cnn, true, 1, log)?;
+        cnn_epoch_s = Some(s);
+        let tps = relabel_tps(&cnn, &images.steps, CNN_STEPS, 256)?;
+        log(&format!("cnn relabel: {tps:.0} frames/s"));
+        cnn_relabel_tps = Some(tps);
+        if cfg.candle_baseline {
+            let (s, _) = epoch_time(&images, ModelKind::Cnn, false, 1, log)?;
+            cnn_candle_epoch_s = Some(s);
+        }
     }
     Ok(BenchReport {
         threads,
@@ -231,5 +305,8 @@ pub fn run(cfg: &BenchConfig, device: &Device, log: &mut dyn FnMut(&str)) -> Res
         mlp_candle_relabel_tps,
         transformer_epoch_s,
         transformer_relabel_tps,
+        cnn_epoch_s,
+        cnn_candle_epoch_s,
+        cnn_relabel_tps,
     })
 }

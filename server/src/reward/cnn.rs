@@ -3,19 +3,36 @@
 //! linear output with no activation (the paper found tanh unstable on images). Actions are
 //! ignored, as in the reference code.
 //!
+//! Convolutions run as the fused CPU op of [`super::conv`] (`cnn.fused_cpu`, on by default).
 //! Inputs are `[N, C, H, W]` bytes scaled to [0, 1]; the flattened size after the convolutions
 //! is computed from the image shape at construction, so any size the kernels fit works.
 
 use candle_core::{Device, Tensor};
-use candle_nn::{Conv2d, Conv2dConfig, Linear, Module, VarBuilder};
+use candle_nn::{Linear, VarBuilder};
 
 use super::config::CnnConfig;
+use super::conv::{ConvOp, conv2d};
 use super::error::{Result, config_err};
 use super::nn;
 
+/// One convolution with bias; parameters `weight` `[OC, C, K, K]` and `bias` `[OC]`, as
+/// candle-nn's `Conv2d` names them.
+#[derive(Clone, Debug)]
+struct Conv {
+    w: Tensor,
+    b: Tensor,
+    op: ConvOp,
+}
+
+impl Conv {
+    fn forward(&self, x: &Tensor, fused: bool) -> Result<Tensor> {
+        Ok(conv2d(x, &self.w, Some(&self.b), self.op, fused)?)
+    }
+}
+
 #[derive(Clone, Debug)]
 pub struct RewardCnn {
-    convs: Vec<Conv2d>,
+    convs: Vec<Conv>,
     layers: Vec<Linear>,
     head: Linear,
     cfg: CnnConfig,
@@ -59,9 +76,10 @@ impl RewardCnn {
         let mut convs = Vec::with_capacity(cfg.convs.len());
         let mut c = image.0;
         for (i, l) in cfg.convs.iter().enumerate() {
-            let conv_cfg = Conv2dConfig {
+            let conv_cfg = ConvOp {
                 stride: l.stride,
-                ..Default::default()
+                padding: 0,
+                dilation: 1,
             };
             convs.push(conv_layer(
                 vb.pp(format!("conv{i}")),
@@ -93,7 +111,8 @@ impl RewardCnn {
         let n = x.dim(0)?;
         let mut h = x.clone();
         for c in &self.convs {
-            h = nn::activate(&c.forward(&h)?, self.cfg.activation, self.cfg.leaky_slope)?;
+            let y = c.forward(&h, self.cfg.fused_cpu)?;
+            h = nn::activate(&y, self.cfg.activation, self.cfg.leaky_slope)?;
         }
         let mut h = h.reshape((n, self.flat))?;
         for l in &self.layers {
@@ -113,8 +132,8 @@ impl RewardCnn {
 /// padding, so any frame size works) and a 1x1 head giving one logit per pixel.
 #[derive(Clone, Debug)]
 pub struct SaliencyNet {
-    convs: Vec<Conv2d>,
-    head: Conv2d,
+    convs: Vec<Conv>,
+    head: Conv,
 }
 
 impl SaliencyNet {
@@ -126,10 +145,10 @@ impl SaliencyNet {
         let mut convs = Vec::with_capacity(cfg.dilations.len());
         let mut c = in_channels;
         for (i, &dil) in cfg.dilations.iter().enumerate() {
-            let conv_cfg = Conv2dConfig {
+            let conv_cfg = ConvOp {
+                stride: 1,
                 padding: dil,
                 dilation: dil,
-                ..Default::default()
             };
             convs.push(conv_layer(
                 vb.pp(format!("conv{i}")),
@@ -140,22 +159,27 @@ impl SaliencyNet {
             )?);
             c = cfg.channels;
         }
-        let head = conv_layer(vb.pp("head"), c, 1, 1, Conv2dConfig::default())?;
+        let one = ConvOp {
+            stride: 1,
+            padding: 0,
+            dilation: 1,
+        };
+        let head = conv_layer(vb.pp("head"), c, 1, 1, one)?;
         Ok(Self { convs, head })
     }
 
     /// Where the weights live (inputs must be there too).
     pub fn device(&self) -> &Device {
-        self.head.weight().device()
+        self.head.w.device()
     }
 
     /// Per-pixel logits `[N, H, W]` for images `[N, C, H, W]` in [0, 1].
     pub fn logits(&self, x: &Tensor) -> Result<Tensor> {
         let mut h = x.clone();
         for c in &self.convs {
-            h = c.forward(&h)?.relu()?;
+            h = c.forward(&h, true)?.relu()?;
         }
-        Ok(self.head.forward(&h)?.squeeze(1)?)
+        Ok(self.head.forward(&h, true)?.squeeze(1)?)
     }
 
     /// Saliency maps in [0, 1], `[N, H, W]`.
@@ -164,13 +188,7 @@ impl SaliencyNet {
     }
 }
 
-fn conv_layer(
-    vb: VarBuilder,
-    c_in: usize,
-    c_out: usize,
-    k: usize,
-    cfg: Conv2dConfig,
-) -> Result<Conv2d> {
+fn conv_layer(vb: VarBuilder, c_in: usize, c_out: usize, k: usize, op: ConvOp) -> Result<Conv> {
     let bound = 1.0 / ((c_in * k * k).max(1) as f64).sqrt();
     let init = candle_nn::Init::Uniform {
         lo: -bound,
@@ -178,7 +196,7 @@ fn conv_layer(
     };
     let w = vb.get_with_hints((c_out, c_in, k, k), "weight", init)?;
     let b = vb.get_with_hints(c_out, "bias", init)?;
-    Ok(Conv2d::new(w, Some(b), cfg))
+    Ok(Conv { w, b, op })
 }
 
 #[cfg(test)]
@@ -195,6 +213,49 @@ mod tests {
         let m = RewardCnn::new(vb, &cfg, (4, 84, 84))?;
         let x = Tensor::zeros((2, 4, 84, 84), DType::F32, &Device::Cpu)?;
         assert_eq!(m.forward(&x)?.dims(), &[2]);
+        Ok(())
+    }
+
+    #[test]
+    fn fused_and_candle_convolutions_give_the_model_the_same_gradients() -> Result<()> {
+        // The Nature trunk on 36x36 frames with 2 channels, one batch, every parameter.
+        let mut cfg = CnnConfig {
+            hidden: vec![32],
+            ..CnnConfig::default()
+        };
+        cfg.convs[2].kernel = 1;
+        let x = Tensor::rand(0f32, 1.0, (6, 2, 36, 36), &Device::Cpu)?;
+        let mix = Tensor::randn(0f32, 1.0, 6, &Device::Cpu)?;
+        let mut grads = |fused: bool| -> Result<Vec<(String, Vec<f32>)>> {
+            cfg.fused_cpu = fused;
+            let (map, vb) = nn::SeededVarMap::builder(5, &Device::Cpu);
+            let m = RewardCnn::new(vb, &cfg, (2, 36, 36))?;
+            let g = (m.forward(&x)? * &mix)?.sum_all()?.backward()?;
+            let mut out = Vec::new();
+            for (name, v) in map.data().lock().map_err(|_| config_err("lock"))?.iter() {
+                let gv = g
+                    .get(v.as_tensor())
+                    .ok_or_else(|| config_err(format!("no grad {name}")))?;
+                out.push((name.clone(), gv.flatten_all()?.to_vec1::<f32>()?));
+            }
+            out.sort_by(|a, b| a.0.cmp(&b.0));
+            Ok(out)
+        };
+        let (f, c) = (grads(true)?, grads(false)?);
+        assert_eq!(
+            f.len(),
+            10,
+            "3 convs + 1 hidden + head, weight and bias each"
+        );
+        for ((name, a), (_, b)) in f.iter().zip(&c) {
+            let scale = b.iter().fold(1e-6f32, |m, v| m.max(v.abs()));
+            let worst = a
+                .iter()
+                .zip(b)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0f32, f32::max);
+            assert!(worst <= 1e-4 * scale, "{name}: off by {worst} of {scale}");
+        }
         Ok(())
     }
 }

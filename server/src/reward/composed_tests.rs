@@ -1,7 +1,8 @@
 //! The composed path against the fused CPU path, end to end.
 //!
 //! A CUDA build (and any non-CPU device) trains every model as candle graphs: the MLP without
-//! `reward::fused`, the transformer with the composed attention, layer norm and GELU. No GPU
+//! `reward::fused`, the transformer with the composed attention, layer norm and GELU, the CNN
+//! with candle's `conv2d` instead of `reward::conv`. No GPU
 //! runs in CI, so these tests force that path on the CPU (`fused_cpu = false`) and check that
 //! a short training run gives the same losses, gradients and weights as the fused path. The
 //! fused ops are unit-tested against their composed versions in their own modules; here the
@@ -87,9 +88,11 @@ fn fused_and_composed_agree(
 ) -> Result<(Trained, Trained)> {
     cfg.mlp.fused_cpu = true;
     cfg.transformer.fused_cpu = true;
+    cfg.cnn.fused_cpu = true;
     let fused = train(TrainingSet::Comparative(set), &cfg, &mut quiet())?;
     cfg.mlp.fused_cpu = false;
     cfg.transformer.fused_cpu = false;
+    cfg.cnn.fused_cpu = false;
     let composed = train(TrainingSet::Comparative(set), &cfg, &mut quiet())?;
     assert_eq!(fused.report.epochs.len(), cfg.epochs);
     let (lf, lc) = (losses_of(&fused), losses_of(&composed));
@@ -231,11 +234,10 @@ fn transformer_gradients_match_between_the_paths() -> Result<()> {
 
 #[test]
 fn cnn_trains_on_the_device_path_and_its_artifact_reloads_on_the_device() -> Result<()> {
-    // The CNN has no fused op: its CPU path is the candle graph a GPU runs, with every batch
-    // built on the model's device. Check a short run through `train_cancellable` with an
-    // explicit device learns and reports that device, that the `fused_cpu` switches leave it
-    // bit for bit the same, and that the artifact (written from the host) reloads onto the
-    // device with identical rewards.
+    // A short run through `train_cancellable` with an explicit device learns and reports that
+    // device, candle's `conv2d` (what a GPU runs, `cnn.fused_cpu = false`) trains the same
+    // up to summation order, and the artifact (written from the host) reloads onto the device
+    // with identical rewards.
     let set = brightness_pairs(image_steps(600, 12, 37), 3, 160, 38);
     let mut cfg = TrainConfig::for_kind(ModelKind::Cnn);
     cfg.cnn = CnnConfig {
@@ -270,11 +272,13 @@ fn cnn_trains_on_the_device_path_and_its_artifact_reloads_on_the_device() -> Res
     assert!(seen[3] < seen[0], "loss did not fall: {seen:?}");
     let acc = a.report.last().and_then(|e| e.val_accuracy).unwrap_or(0.0);
     assert!(acc > 0.7, "validation accuracy {acc}");
-    cfg.mlp.fused_cpu = false;
-    cfg.transformer.fused_cpu = false;
-    let b = train(TrainingSet::Comparative(&set), &cfg, &mut quiet())?;
-    assert_eq!(losses_of(&a), losses_of(&b));
-    same_weights(&a.model, &b.model, 0.0)?;
+    // candle's `conv2d` trains the same: the epoch losses agree. (Not the weights: Adam turns
+    // the gemms' other summation order in near-zero gradients into whole steps, so a dead
+    // unit's bias drifts; `cnn::tests` holds the model's gradients equal batch by batch.)
+    let mut composed = cfg.clone();
+    composed.cnn.fused_cpu = false;
+    let b = train(TrainingSet::Comparative(&set), &composed, &mut quiet())?;
+    close(&losses_of(&a), &losses_of(&b), 1e-3, "epoch loss")?;
     let dir = tempfile::tempdir().map_err(|e| fail(e.to_string()))?;
     let path = dir.path().join("cnn");
     a.save(&path)?;

@@ -105,6 +105,9 @@ pub struct CnnConfig {
     pub leaky_slope: f64,
     /// Off: the paper found tanh unstable for images.
     pub output_tanh: bool,
+    /// Convolutions as the fused CPU op (`reward::conv`: im2col + gemm both ways); false uses
+    /// candle's `conv2d`, which is also what any other device runs.
+    pub fused_cpu: bool,
 }
 
 impl Default for CnnConfig {
@@ -131,6 +134,7 @@ impl Default for CnnConfig {
             activation: Activation::LeakyRelu,
             leaky_slope: 0.01,
             output_tanh: false,
+            fused_cpu: true,
         }
     }
 }

@@ -17,11 +17,11 @@ use rayon::prelude::*;
 
 use super::simd::simd_kernel;
 
-fn err(msg: &str) -> candle_core::Error {
+pub(super) fn err(msg: &str) -> candle_core::Error {
     candle_core::Error::Msg(msg.into())
 }
 
-fn slice<'a>(s: &'a CpuStorage, l: &Layout) -> candle_core::Result<&'a [f32]> {
+pub(super) fn slice<'a>(s: &'a CpuStorage, l: &Layout) -> candle_core::Result<&'a [f32]> {
     let CpuStorage::F32(v) = s else {
         return Err(err("fused ops expect f32"));
     };
@@ -31,7 +31,7 @@ fn slice<'a>(s: &'a CpuStorage, l: &Layout) -> candle_core::Result<&'a [f32]> {
     Ok(&v[a..b])
 }
 
-fn data(t: &Tensor) -> candle_core::Result<Vec<f32>> {
+pub(super) fn data(t: &Tensor) -> candle_core::Result<Vec<f32>> {
     let t = t.contiguous()?;
     let (st, l) = t.storage_and_layout();
     match &*st {
