@@ -333,10 +333,12 @@ pub async fn relabel(database_url: &str, args: RelabelArgs) -> anyhow::Result<()
         Ok((rewards.len(), written))
     })
     .await??;
+    let secs = started.elapsed().as_secs_f64();
     println!(
-        "wrote {} with {n} learned rewards in {:.2}s",
+        "wrote {} with {n} learned rewards in {secs:.2}s ({:.0} steps/s, peak memory {} MiB)",
         args.out.display(),
-        started.elapsed().as_secs_f64()
+        n as f64 / secs.max(1e-9),
+        crate::metrics::peak_rss_mib().map_or_else(|| "?".into(), |m| m.to_string())
     );
     if let Some(w) = written.filter(|w| w.repeated_finals > 0) {
         println!(

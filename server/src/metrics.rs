@@ -102,3 +102,14 @@ pub async fn track(
         .inc();
     res
 }
+
+/// Peak resident memory of this process in MiB (Linux `VmHWM`), `None` where unknown: what the
+/// CLI's relabel and import print, and what the memory tests read.
+pub fn peak_rss_mib() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    status
+        .lines()
+        .find_map(|l| l.strip_prefix("VmHWM:"))
+        .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<u64>().ok())
+        .map(|kb| kb / 1024)
+}

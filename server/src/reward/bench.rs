@@ -179,7 +179,10 @@ fn relabel_tps(model: &Model, steps: &Steps, n: usize, batch: usize) -> Result<f
         },
         act: steps.act[..n * steps.act_dim].to_vec(),
         act_dim: steps.act_dim,
-        episode_ends: steps.episode_ends[..n].to_vec(),
+        episode_ends: steps
+            .episode_ends
+            .get(..n)
+            .map_or_else(Vec::new, <[bool]>::to_vec),
     };
     let t = Instant::now();
     let r = predict_rewards(reward, &sub, batch)?;

@@ -100,13 +100,20 @@ impl ConvOp {
                             continue;
                         };
                         let src = &plane[y * d.w..(y + 1) * d.w];
-                        if self.stride == 1 && self.padding == 0 {
-                            let x0 = kj * self.dilation;
-                            line.copy_from_slice(&src[x0..x0 + d.ow]);
-                            continue;
-                        }
-                        for (ox, v) in line.iter_mut().enumerate() {
-                            *v = self.source(ox, kj, d.w).map_or(0.0, |x| src[x]);
+                        let x0 = kj * self.dilation;
+                        match (self.padding, self.stride) {
+                            // Without padding every tap is inside the image: plain copies.
+                            (0, 1) => line.copy_from_slice(&src[x0..x0 + d.ow]),
+                            (0, s) => {
+                                for (v, &p) in line.iter_mut().zip(src[x0..].iter().step_by(s)) {
+                                    *v = p;
+                                }
+                            }
+                            _ => {
+                                for (ox, v) in line.iter_mut().enumerate() {
+                                    *v = self.source(ox, kj, d.w).map_or(0.0, |x| src[x]);
+                                }
+                            }
                         }
                     }
                 }
@@ -129,6 +136,14 @@ impl ConvOp {
                         };
                         let line = &src[oy * d.ow..(oy + 1) * d.ow];
                         let dst = &mut plane[y * d.w..(y + 1) * d.w];
+                        if self.padding == 0 {
+                            let x0 = kj * self.dilation;
+                            let taps = dst[x0..].iter_mut().step_by(self.stride);
+                            for (p, &g) in taps.zip(line) {
+                                *p += g;
+                            }
+                            continue;
+                        }
                         for (ox, &g) in line.iter().enumerate() {
                             if let Some(x) = self.source(ox, kj, d.w) {
                                 dst[x] += g;

@@ -25,6 +25,12 @@ pub enum ObsChunk<'a> {
     Image(&'a [u8]),
 }
 
+/// Frames per CNN batch (about 0.4 GB of activations on 84x84 frames).
+const CNN_BATCH: usize = 256;
+/// New steps per transformer batch. Measured on the hopper shape (H 200, 200k steps, 2
+/// cores): 128 → 5.8k steps/s, 256 → 7.0k, 512 → 5.7k, 8192 → 0.86k at 15 GB.
+const TRANSFORMER_QUERIES: usize = 256;
+
 /// Streaming per-step reward prediction.
 pub struct Relabeler<'m> {
     model: &'m RewardEnsemble,
@@ -74,10 +80,19 @@ impl<'m> Relabeler<'m> {
         let fused = (0..model.len())
             .map(|i| model.fused_member(i))
             .collect::<Result<Option<Vec<_>>>>()?;
+        // One batch's memory and work: a CNN batch holds its images' activations; a
+        // transformer batch of n steps attends from each of them over the H−1 steps of
+        // context plus the batch (2(H−1+n) tokens), so past a few windows a larger batch only
+        // adds attention nobody uses (8192 steps: ~40x the work of H-step queries, 15 GB).
+        let cap = match model.kind() {
+            ModelKind::Cnn => CNN_BATCH,
+            ModelKind::Transformer => TRANSFORMER_QUERIES,
+            ModelKind::Mlp => usize::MAX,
+        };
         Ok(Self {
             model,
             cond,
-            batch: batch.max(1),
+            batch: batch.clamp(1, cap),
             window,
             ctx_obs: Vec::new(),
             ctx_act: Vec::new(),

@@ -359,3 +359,77 @@ fn cli_trains_from_files_without_a_server() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("teacher.jsonl"), "{err}");
 }
+
+/// Relabeling with a transformer holds the output array and one bounded batch: a dataset many
+/// batches long relabels within a small, fixed peak (an 8192-step batch attended over the
+/// whole batch: 15 GB on 200k steps, #19).
+#[tokio::test]
+async fn transformer_relabel_memory_stays_at_one_bounded_batch() {
+    let app = spawn(Backend::Sqlite).await;
+    let dir = app.dir.path();
+    let h5 = dir.join("long.hdf5");
+    write_h5(&h5, &[1000; 40], "");
+    let labels = dir.join("st.jsonl");
+    let model = dir.join("pt");
+    let run = |args: &[&str]| {
+        let o = app.cli(args);
+        assert!(
+            o.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        String::from_utf8_lossy(&o.stdout).to_string()
+    };
+    let h5s = h5.to_str().unwrap();
+    run(&[
+        "labels",
+        "generate",
+        "--dataset",
+        h5s,
+        "--num",
+        "16",
+        "--length",
+        "50",
+        "--threshold",
+        "0",
+        "--out",
+        labels.to_str().unwrap(),
+    ]);
+    let settings = r#"{"ensemble_size": 1, "batch_size": 16,
+        "transformer": {"embd_dim": 32, "n_head": 1, "ff_dim": 64, "pref_attn_dim": 32}}"#;
+    run(&[
+        "train",
+        "--model",
+        "transformer",
+        "--dataset",
+        h5s,
+        "--labels",
+        labels.to_str().unwrap(),
+        "--epochs",
+        "1",
+        "--settings",
+        settings,
+        "--out",
+        model.to_str().unwrap(),
+    ]);
+    let out = dir.join("relabeled.hdf5");
+    let said = run(&[
+        "relabel",
+        "--model",
+        model.to_str().unwrap(),
+        "--dataset",
+        h5s,
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(said.contains("with 40000 learned rewards"), "{said}");
+    let peak: u64 = said
+        .split("peak memory ")
+        .nth(1)
+        .and_then(|s| s.split(' ').next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no peak in {said}"));
+    // The process itself (binary, dataset, model) is well under this; one 8192-step batch
+    // alone was over a gigabyte here.
+    assert!(peak < 300, "peak {peak} MiB: {said}");
+}

@@ -956,10 +956,5 @@ with h5py.File("big.h5") as f:
 
 /// Peak resident memory of this process (Linux), 0 where unknown.
 fn peak_rss_mib() -> u64 {
-    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
-    status
-        .lines()
-        .find_map(|l| l.strip_prefix("VmHWM:"))
-        .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<u64>().ok())
-        .map_or(0, |kb| kb / 1024)
+    crate::metrics::peak_rss_mib().unwrap_or(0)
 }
