@@ -352,6 +352,21 @@ fn check_values(
     Ok(())
 }
 
+/// The folder `out` goes into, and the name prefix of a temporary file or folder beside it: a
+/// dot keeps the half-written one out of plain `ls` and of globs like `*.h5`; the name part
+/// is bounded to stay under NAME_MAX.
+fn temp_beside(out: &Path) -> (&Path, String) {
+    let dir = match out.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let name: String = out
+        .file_name()
+        .map(|n| n.to_string_lossy().chars().take(64).collect())
+        .unwrap_or_default();
+    (dir, format!(".{name}."))
+}
+
 /// Runs `write` on a fresh temporary file next to `out` (given by path, for
 /// libhdf5, and as an open file), then fsyncs and renames it to `out`. On
 /// any error the temporary file is removed and `out` is left as it was.
@@ -359,17 +374,7 @@ fn atomic_write(
     out: &Path,
     write: impl FnOnce(&Path, &mut File) -> Result<(), RelabelError>,
 ) -> Result<(), RelabelError> {
-    let dir = match out.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    // A dot prefix keeps the half-written file out of plain `ls` and of
-    // globs like `*.h5`; the name part is bounded to stay under NAME_MAX.
-    let name: String = out
-        .file_name()
-        .map(|n| n.to_string_lossy().chars().take(64).collect())
-        .unwrap_or_default();
-    let prefix = format!(".{name}.");
+    let (dir, prefix) = temp_beside(out);
     let mut builder = tempfile::Builder::new();
     builder.prefix(&prefix).suffix(".tmp");
     // tempfile's default 0600 would make the result private; 0666 (less

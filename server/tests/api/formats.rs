@@ -486,11 +486,7 @@ minari.create_dataset_from_buffers("arm/grip-v0", buffers, observation_space=spa
     let zip = app.dir.path().join("relabeled.zip");
     std::fs::write(&zip, r.bytes().await.unwrap()).unwrap();
     let unzipped = app.dir.path().join("unzipped");
-    python(&format!(
-        "import zipfile; zipfile.ZipFile(r'{}').extractall(r'{}')",
-        zip.display(),
-        unzipped.display()
-    ));
+    unzip(&zip, &unzipped);
     let folder = unzipped.join(format!("arm-grip_relabeled_{id}/data"));
     assert_eq!(same_minari(&src, &folder).trim(), "same 3 (2, 2)");
 
@@ -504,11 +500,7 @@ minari.create_dataset_from_buffers("arm/grip-v0", buffers, observation_space=spa
     let model_zip = app.dir.path().join("model.zip");
     std::fs::write(&model_zip, r.bytes().await.unwrap()).unwrap();
     let model = app.dir.path().join("model");
-    python(&format!(
-        "import zipfile; zipfile.ZipFile(r'{}').extractall(r'{}')",
-        model_zip.display(),
-        model.display()
-    ));
+    unzip(&model_zip, &model);
     let out = app.dir.path().join("grip-relabeled-v0");
     let o = app.cli(&[
         "relabel",

@@ -291,6 +291,15 @@ with h5py.File(r"{path}", "w") as f:
     ));
 }
 
+/// Extracts the zip `zip` into the folder `into` (Python's `zipfile`, as a user would).
+pub fn unzip(zip: &Path, into: &Path) {
+    python(&format!(
+        "import zipfile; zipfile.ZipFile(r\"{}\").extractall(r\"{}\")",
+        zip.display(),
+        into.display()
+    ));
+}
+
 /// Uploads a dataset file through the REST API.
 pub async fn upload(app: &TestApp, path: &Path, name: &str) -> (StatusCode, Value) {
     let bytes = std::fs::read(path).unwrap();

@@ -160,11 +160,7 @@ with h5py.File(r"{h5}") as f:
 
     // The CLI loads the same model and relabels a file.
     let model_dir = app.dir.path().join("model");
-    python(&format!(
-        "import zipfile; zipfile.ZipFile(r\"{}\").extractall(r\"{}\")",
-        zip_path.display(),
-        model_dir.display()
-    ));
+    unzip(&zip_path, &model_dir);
     let out_npz = app.dir.path().join("again.npz");
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_unirlhf"))
         .args(["relabel", "--model"])

@@ -21,7 +21,9 @@ use std::path::Path;
 use ::hdf5::Group;
 use ::hdf5::plist::group_create::LinkCreationOrder;
 
-use super::{Arrays, RelabelError, chunk_shape, h5_dataset, plan_columns, write_file_err};
+use super::{
+    Arrays, RelabelError, chunk_shape, h5_dataset, plan_columns, temp_beside, write_file_err,
+};
 use crate::dataset::ObsPart;
 
 /// What a Minari export needs beside the step arrays.
@@ -159,16 +161,9 @@ pub fn write_minari(
             });
         }
     }
-    let parent = match out.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    let name: String = out
-        .file_name()
-        .map(|n| n.to_string_lossy().chars().take(64).collect())
-        .unwrap_or_default();
+    let (parent, prefix) = temp_beside(out);
     let tmp = tempfile::Builder::new()
-        .prefix(&format!(".{name}."))
+        .prefix(&prefix)
         .suffix(".tmp")
         .tempdir_in(parent)
         .map_err(|source| RelabelError::Io {
