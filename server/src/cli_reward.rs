@@ -40,6 +40,25 @@ pub struct TrainArgs {
     /// Train on `cpu`, `cuda` (= `cuda:0`) or `cuda:N` (needs a build with `--features cuda`).
     #[arg(long, default_value = "cpu")]
     device: TrainingDevice,
+    /// The share of labels held out for the validation figure (default: the settings'
+    /// `val_fraction`, 0.2).
+    #[arg(long)]
+    val_fraction: Option<f64>,
+    /// What the held-out labels are for. `refit` (default): train with them held out and
+    /// report the validation accuracy, then train again on all labels and write that model,
+    /// so no label of a fixed budget is lost to the figure (twice the time). `keep`: write the
+    /// model trained without them (its validation accuracy is its own). `none`: no split, one
+    /// fit on all labels, no validation figure (the same as `--val-fraction 0`).
+    #[arg(long, value_enum, default_value = "refit")]
+    holdout: Holdout,
+}
+
+/// See [`TrainArgs::holdout`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Holdout {
+    Refit,
+    Keep,
+    None,
 }
 
 #[derive(Args)]
@@ -154,7 +173,15 @@ pub async fn train(database_url: &str, args: TrainArgs) -> anyhow::Result<()> {
     if let (Some(e), Some(obj)) = (args.epochs, overrides.as_object_mut()) {
         obj.insert("epochs".into(), e.into());
     }
+    let val_fraction = match args.holdout {
+        Holdout::None => Some(0.0),
+        _ => args.val_fraction,
+    };
+    if let (Some(v), Some(obj)) = (val_fraction, overrides.as_object_mut()) {
+        obj.insert("val_fraction".into(), v.into());
+    }
     let cfg = TrainConfig::with_overrides(kind, &overrides)?;
+    let refit = args.holdout == Holdout::Refit && cfg.val_fraction > 0.0;
     // Open the device first: a missing GPU should fail before the dataset is read.
     let device = args.device.open()?;
     let text = std::fs::read_to_string(&args.labels)
@@ -209,15 +236,17 @@ pub async fn train(database_url: &str, args: TrainArgs) -> anyhow::Result<()> {
             indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} epochs {elapsed} {msg}")
                 .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
+        let pass = std::cell::Cell::new("");
         let mut progress = |e: EpochReport| {
             let line = format!(
-                "epoch {:>4}  loss {:.4}  val acc {}  ({:.1}s)",
+                "{pass}epoch {:>4}  loss {:.4}  val acc {}  ({:.1}s)",
                 e.epoch,
                 e.train_loss,
                 e.val_accuracy
                     .map(|a| format!("{:.3}", a))
                     .unwrap_or_else(|| "-".into()),
-                e.elapsed_s
+                e.elapsed_s,
+                pass = pass.get(),
             );
             // Without a terminal there is no bar, and a hidden bar would swallow its lines.
             if tty {
@@ -230,28 +259,50 @@ pub async fn train(database_url: &str, args: TrainArgs) -> anyhow::Result<()> {
         };
         let never = AtomicBool::new(false);
         let trained = train_cancellable(set.as_training(), &cfg, &device, &mut progress, &never)?;
-        bar.finish_and_clear();
-        trained.save(&out)?;
-        {
-            let model = trained.model.as_reward();
-            let r = sets::report(
-                model,
+        let pearson = |trained: &crate::reward::train::Trained| {
+            sets::report(
+                trained.model.as_reward(),
                 set.steps(),
                 &true_rewards,
                 &trained.report,
                 &sets::Truth::NONE,
             )
-            .map_err(anyhow::Error::msg)?;
+            .map_err(anyhow::Error::msg)
+        };
+        let r = pearson(&trained)?;
+        println!(
+            "validation accuracy {:.3} ({} train / {} validation labels){}",
+            r.val_accuracy,
+            r.train_labels,
+            r.val_labels,
+            r.pearson
+                .map(|p| format!(", Pearson r with true rewards {p:.3}"))
+                .unwrap_or_default()
+        );
+        let trained = if refit {
+            // The same run again, seed included, with every label in training.
+            let all = TrainConfig {
+                val_fraction: 0.0,
+                ..cfg.clone()
+            };
+            bar.reset();
+            pass.set("refit ");
+            let again = train_cancellable(set.as_training(), &all, &device, &mut progress, &never)?;
+            let r = pearson(&again)?;
             println!(
-                "validation accuracy {:.3} ({} train / {} validation labels){}",
-                r.val_accuracy,
-                r.train_labels,
-                r.val_labels,
+                "refit on all {} labels (the validation figure above is of the same run with a \
+                 share held out){}",
+                again.report.train_count,
                 r.pearson
                     .map(|p| format!(", Pearson r with true rewards {p:.3}"))
                     .unwrap_or_default()
             );
-        }
+            again
+        } else {
+            trained
+        };
+        bar.finish_and_clear();
+        trained.save(&out)?;
         println!("model written to {}", out.display());
         Ok(())
     })

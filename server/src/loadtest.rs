@@ -21,6 +21,11 @@ pub struct LoadArgs {
     /// The server, e.g. http://127.0.0.1:3000.
     #[arg(long)]
     pub url: String,
+    /// More servers on the same store (replicas, repeatable): the annotators are spread over
+    /// `--url` and these in turn, as a load balancer with sticky sessions would; setup and the
+    /// read-back go to `--url`.
+    #[arg(long = "replica")]
+    pub replicas: Vec<String>,
     #[arg(long, default_value_t = 100)]
     pub annotators: usize,
     #[arg(long, default_value_t = 10.0)]
@@ -118,11 +123,18 @@ pub async fn run(args: LoadArgs) -> anyhow::Result<LoadReport> {
 
     let started = Instant::now();
     let deadline = started + Duration::from_secs_f64(args.seconds);
+    let servers: Vec<String> = std::iter::once(base.clone())
+        .chain(
+            args.replicas
+                .iter()
+                .map(|u| u.trim_end_matches('/').to_string()),
+        )
+        .collect();
     let tasks: Vec<_> = clients
         .into_iter()
         .enumerate()
         .map(|(i, me)| {
-            let (base, think) = (base.clone(), args.think_ms);
+            let (base, think) = (servers[i % servers.len()].clone(), args.think_ms);
             tokio::spawn(
                 async move { annotate(me, base, project, i as u64, think, deadline).await },
             )

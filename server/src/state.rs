@@ -16,8 +16,7 @@ pub struct AppState {
     pub leptos: LeptosOptions,
     /// Serializes query assignment within this process: on SQLite a transaction cannot hold a
     /// row lock, and two annotators asking at once must never push a query past its overlap.
-    /// The hot path takes it through [`AppState::lock_hot_writes`]; appends and withdrawals
-    /// always do.
+    /// The hot path takes it through [`AppState::lock_hot_writes`]; appends always do.
     pub assign_lock: Arc<tokio::sync::Mutex<()>>,
     /// Wakes the training worker when a run is queued.
     pub training: Arc<tokio::sync::Notify>,
@@ -106,14 +105,15 @@ impl AppState {
         }
     }
 
-    /// Serializes query assignment and label submission where the store does not already:
-    /// on a SQLite file the writer connection runs the hot path's writes one at a time, and
-    /// holding a lock across their group commit would keep them from sharing it.
+    /// Serializes query assignment, label submission, skips and withdrawals where the store
+    /// does not already: on a SQLite file the writer connection runs the hot path's writes one
+    /// at a time, and holding a lock across their group commit would keep them from sharing
+    /// it; PostgreSQL runs them side by side under row locks (`store::ProjectLock`).
     pub async fn lock_hot_writes(&self) -> Option<tokio::sync::MutexGuard<'_, ()>> {
-        if self.hot.serializes_writes() {
-            None
-        } else {
+        if self.hot.needs_process_lock() {
             Some(self.assign_lock.lock().await)
+        } else {
+            None
         }
     }
 }

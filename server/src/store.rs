@@ -109,6 +109,13 @@ impl Hot {
         self.lite.is_some()
     }
 
+    /// True when the hot path's writes need `AppState::assign_lock` to run one at a time: a
+    /// SQLite database through the pool only (in memory). The lite writer serializes them
+    /// itself, and PostgreSQL runs them side by side under row locks ([`ProjectLock`]).
+    pub fn needs_process_lock(&self) -> bool {
+        !self.serializes_writes() && !locks_rows(&self.pool)
+    }
+
     /// A connection for reads outside a transaction.
     pub fn reads(&self) -> Reads<'_> {
         match &self.lite {
@@ -232,21 +239,63 @@ impl StartupLock {
     }
 }
 
-/// Serializes query hand-out, label submission and query appends of one project across
-/// server replicas for the rest of `txn`: on PostgreSQL a transaction-scoped advisory lock on
-/// the project, so replicas never lease one query past its overlap or number two new queries
-/// alike. SQLite has one server process, whose `AppState::assign_lock` and `BEGIN IMMEDIATE`
-/// already do it.
-pub async fn lock_project(txn: &impl ConnectionTrait, project_id: i32) -> Result<(), DbErr> {
+/// How a transaction holds its project ([`lock_project`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ProjectLock {
+    /// Hand-outs, labels, skips and withdrawals: any number at once, across replicas. Each
+    /// locks the query rows it changes ([`lock_query`]), and a hand-out passes over rows
+    /// another transaction holds (`FOR UPDATE SKIP LOCKED`), so two annotators never take
+    /// the last free place of one query and a busy project is not one queue.
+    Shared,
+    /// What changes which labels count or how queries are numbered (the gold set, the
+    /// settings, examples, imports, appended rounds and pushes): alone in the project.
+    Exclusive,
+}
+
+/// Holds project `project_id` for the rest of `txn`: on PostgreSQL a transaction-scoped
+/// advisory lock on it, shared or exclusive ([`ProjectLock`]); PostgreSQL queues a new shared
+/// request behind a waiting exclusive one, so an admin's change is not starved by annotators.
+/// SQLite has one server process, whose write transactions (`BEGIN IMMEDIATE`, or the lite
+/// writer) already run one at a time.
+pub async fn lock_project(
+    txn: &impl ConnectionTrait,
+    project_id: i32,
+    how: ProjectLock,
+) -> Result<(), DbErr> {
     if txn.get_database_backend() == DbBackend::Postgres {
+        let f = match how {
+            ProjectLock::Shared => "pg_advisory_xact_lock_shared",
+            ProjectLock::Exclusive => "pg_advisory_xact_lock",
+        };
         txn.execute_raw(Statement::from_sql_and_values(
             DbBackend::Postgres,
-            "SELECT pg_advisory_xact_lock($1, $2)",
+            format!("SELECT {f}($1, $2)"),
             [LOCK_NS.into(), project_id.into()],
         ))
         .await?;
     }
     Ok(())
+}
+
+/// Locks query `query_id`'s row for the rest of `txn` (PostgreSQL; SQLite writes one at a
+/// time): whatever changes how many labels or leases a query has takes it first, so the counts
+/// a transaction reads after it stay true until it commits.
+pub async fn lock_query(txn: &impl ConnectionTrait, query_id: i32) -> Result<(), DbErr> {
+    if txn.get_database_backend() == DbBackend::Postgres {
+        txn.execute_raw(Statement::from_sql_and_values(
+            DbBackend::Postgres,
+            "SELECT id FROM queries WHERE id = $1 FOR UPDATE",
+            [query_id.into()],
+        ))
+        .await?;
+    }
+    Ok(())
+}
+
+/// Whether hot-path transactions on `db` run side by side and lock rows ([`ProjectLock`]):
+/// PostgreSQL. Else they run one at a time.
+pub fn locks_rows(db: &impl ConnectionTrait) -> bool {
+    db.get_database_backend() == DbBackend::Postgres
 }
 
 /// The `n`-th (1-based) bind placeholder in raw SQL for this backend.

@@ -145,7 +145,7 @@ pub async fn delete_label(
     // Someone taken off the project since keeps no hold on its labels.
     let project_id = labels::project_of_own(&state.db, id, user.id).await?;
     super::projects::accessible(&state, &user, project_id).await?;
-    let _guard = state.assign_lock.lock().await;
+    let _guard = state.lock_hot_writes().await;
     labels::withdraw(&state.db, id, user.id, lease_ms).await?;
     // The query is open again, wherever it lies.
     state.reset_open_from(None);

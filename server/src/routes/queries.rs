@@ -340,7 +340,7 @@ pub async fn skip_query(
     ApiPath(id): ApiPath<i32>,
 ) -> ApiResult<StatusCode> {
     let (q, p) = accessible_query(&state, &user, id).await?;
-    let _guard = state.assign_lock.lock().await;
+    let _guard = state.lock_hot_writes().await;
     queries::skip(&state.db, &p, &q, user.id).await?;
     // Others may have it now, wherever it lies.
     state.reset_open_from(Some(q.project_id));

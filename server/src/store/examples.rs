@@ -38,7 +38,7 @@ pub async fn put(
     let config = projects::feedback_config(p);
     let d = datasets::by_id(db, p.dataset_id).await?;
     let txn = super::begin_write(db).await?;
-    super::lock_project(&txn, p.id).await?;
+    super::lock_project(&txn, p.id, super::ProjectLock::Exclusive).await?;
     expert_example::Entity::delete_many()
         .filter(expert_example::Column::ProjectId.eq(p.id))
         .exec(&txn)

@@ -30,7 +30,7 @@ pub async fn put(
     let config = projects::feedback_config(p);
     let d = datasets::by_id(db, p.dataset_id).await?;
     let txn = super::begin_write(db).await?;
-    super::lock_project(&txn, p.id).await?;
+    super::lock_project(&txn, p.id, super::ProjectLock::Exclusive).await?;
     let mut stored = 0;
     for (i, item) in items.into_iter().enumerate() {
         let q = queries::in_project(&txn, p, item.query_id, &format!("gold[{i}]")).await?;
@@ -263,6 +263,74 @@ pub async fn standing(
     let (settings, gold_queries, mut records) = judging(db, p, Some(user_id)).await?;
     let record = records.remove(&user_id).unwrap_or_default();
     Ok(Standing::of(record, &settings, gold_queries))
+}
+
+/// Whether a hot-path transaction holding project `p` as `how` must start over holding it
+/// alone ([`super::ProjectLock::Exclusive`]) before it may call [`refresh_counted`] for
+/// `user_id`: side by side (PostgreSQL), when their standing no longer matches their labels.
+/// Which labels count changes the overlap of every query they labelled, which other
+/// transactions are reading; a standing changes rarely (once on qualifying, on a flag).
+pub async fn must_escalate(
+    txn: &impl ConnectionTrait,
+    p: &project::Model,
+    user_id: i32,
+    how: super::ProjectLock,
+) -> StoreResult<bool> {
+    if how == super::ProjectLock::Exclusive || !super::locks_rows(txn) {
+        return Ok(false);
+    }
+    refresh_needed(txn, p, user_id).await
+}
+
+/// Whether [`refresh_counted`] for `user_id` would change anything now.
+async fn refresh_needed(
+    txn: &impl ConnectionTrait,
+    p: &project::Model,
+    user_id: i32,
+) -> StoreResult<bool> {
+    let standing = standing(txn, p, user_id).await?;
+    let backend = txn.get_database_backend();
+    let mismatched = format!(
+        "SELECT 1 AS x FROM labels WHERE project_id = {p1} AND user_id = {p2} \
+         AND counted <> {p3} LIMIT 1",
+        p1 = ph(backend, 1),
+        p2 = ph(backend, 2),
+        p3 = ph(backend, 3),
+    );
+    let counts = i32::from(standing.counts());
+    if txn
+        .query_one_raw(Statement::from_sql_and_values(
+            backend,
+            mismatched,
+            [p.id.into(), user_id.into(), counts.into()],
+        ))
+        .await?
+        .is_some()
+    {
+        return Ok(true);
+    }
+    if !standing.flagged {
+        return Ok(false);
+    }
+    let leased = format!(
+        "SELECT 1 AS x FROM assignments a WHERE a.user_id = {p1} \
+         AND a.status = '{LEASED}' AND a.expires_at > {p2} \
+         AND a.query_id IN (SELECT q.id FROM queries q WHERE q.project_id = {p3} AND {ORDINARY}) \
+         LIMIT 1",
+        p1 = ph(backend, 1),
+        p2 = ph(backend, 2),
+        p3 = ph(backend, 3),
+        LEASED = queries::LEASED,
+        ORDINARY = queries::ORDINARY,
+    );
+    Ok(txn
+        .query_one_raw(Statement::from_sql_and_values(
+            backend,
+            leased,
+            [user_id.into(), now_ms().into(), p.id.into()],
+        ))
+        .await?
+        .is_some())
 }
 
 /// Brings `labels.counted` of the annotators' labels in `p` (one annotator, if given) in line

@@ -60,43 +60,57 @@ pub async fn submit(
     value: &serde_json::Value,
     key: Option<&IdempotencyKey>,
 ) -> StoreResult<Submitted> {
-    let txn = db.begin_write().await?;
-    super::lock_project(&txn, p.id).await?;
-    match insert_in(&txn, p, q, user_id, value, key, now_ms(), Mode::Crowd).await {
-        Ok(Inserted {
-            label,
-            created,
-            gold,
-        }) => {
-            let reopened =
-                created && gold && super::gold::refresh_counted(&txn, p, Some(user_id)).await?;
-            txn.commit().await?;
-            Ok(Submitted {
+    let mut how = super::ProjectLock::Shared;
+    loop {
+        let txn = db.begin_write().await?;
+        super::lock_project(&txn, p.id, how).await?;
+        super::lock_query(&txn, q.id).await?;
+        return match insert_in(&txn, p, q, user_id, value, key, now_ms(), Mode::Crowd).await {
+            Ok(Inserted {
                 label,
                 created,
-                reopened,
-            })
-        }
-        Err(StoreError::Db(e)) if super::is_unique_violation(&e) => {
-            // A concurrent retry won the race: answer with what it stored.
-            txn.rollback().await?;
-            let existing = label::Entity::find()
-                .filter(label::Column::QueryId.eq(q.id))
-                .filter(label::Column::UserId.eq(user_id))
-                .one(&db.reads())
-                .await?;
-            match existing {
-                Some(label) => Ok(Submitted {
+                gold,
+            }) => {
+                let reopened = if created && gold {
+                    // A gold answer that changes the annotator's standing changes which of
+                    // their labels count everywhere in the project: that runs alone.
+                    if super::gold::must_escalate(&txn, p, user_id, how).await? {
+                        txn.rollback().await?;
+                        how = super::ProjectLock::Exclusive;
+                        continue;
+                    }
+                    super::gold::refresh_counted(&txn, p, Some(user_id)).await?
+                } else {
+                    false
+                };
+                txn.commit().await?;
+                Ok(Submitted {
                     label,
-                    created: false,
-                    reopened: false,
-                }),
-                None => Err(StoreError::Conflict(
-                    "this idempotency key was used for another query".into(),
-                )),
+                    created,
+                    reopened,
+                })
             }
-        }
-        Err(e) => Err(e),
+            Err(StoreError::Db(e)) if super::is_unique_violation(&e) => {
+                // A concurrent retry won the race: answer with what it stored.
+                txn.rollback().await?;
+                let existing = label::Entity::find()
+                    .filter(label::Column::QueryId.eq(q.id))
+                    .filter(label::Column::UserId.eq(user_id))
+                    .one(&db.reads())
+                    .await?;
+                match existing {
+                    Some(label) => Ok(Submitted {
+                        label,
+                        created: false,
+                        reopened: false,
+                    }),
+                    None => Err(StoreError::Conflict(
+                        "this idempotency key was used for another query".into(),
+                    )),
+                }
+            }
+            Err(e) => Err(e),
+        };
     }
 }
 
@@ -229,7 +243,7 @@ async fn insert_in(
     }
     .insert(txn)
     .await?;
-    count_label(txn, p.id, q.id, 1, counted).await?;
+    count_label(txn, p, q.id, user_id, 1, counted).await?;
     queries::set_assignment(
         txn,
         q.id,
@@ -275,24 +289,49 @@ async fn check_handed_out(
     }
 }
 
-/// Keeps the project's counters (`label_count`, `complete_count`) for a label of query `q`
-/// that is stored now: called right after inserting it (`delta` 1) or right before deleting it
-/// (`delta` -1), so the query's count of counted labels includes it. The query is complete
-/// while that count is at least `overlap`, so a counted label changes completeness exactly
-/// when the count equals `overlap`; a label that does not count never does.
+/// How many rows of `project_tallies` one project's counters are spread over.
+const TALLY_SHARDS: i32 = 16;
+
+/// Keeps the project's counters (`project_tallies`: labels given, queries with at least
+/// `overlap` counted labels) for a label of query `q` that is stored now: called right after
+/// inserting it (`delta` 1) or right before deleting it (`delta` -1), with the query's row
+/// locked ([`super::lock_query`]), so the query's count of counted labels includes it and
+/// stays put. The query is complete while that count is at least `overlap`, so a counted label
+/// changes completeness exactly when the count equals `overlap`; a label that does not count
+/// never does. The annotator's shard keeps concurrent labels off one row.
 async fn count_label(
     txn: &impl ConnectionTrait,
-    project_id: i32,
+    p: &project::Model,
     query_id: i32,
+    user_id: i32,
     delta: i64,
     counted: bool,
 ) -> StoreResult<()> {
     let backend = txn.get_database_backend();
+    let complete = if counted {
+        let sql = format!(
+            "SELECT COUNT(*) AS n FROM labels l WHERE l.query_id = {} AND l.counted = 1",
+            ph(backend, 1)
+        );
+        let n = txn
+            .query_one_raw(Statement::from_sql_and_values(
+                backend,
+                sql,
+                [query_id.into()],
+            ))
+            .await?
+            .map(|r| r.try_get::<i64>("", "n"))
+            .transpose()?
+            .unwrap_or(0);
+        if n == i64::from(p.overlap) { delta } else { 0 }
+    } else {
+        0
+    };
     let sql = format!(
-        "UPDATE projects SET label_count = label_count + {p1}, complete_count = complete_count + \
-         CASE WHEN {p4} = 1 AND (SELECT COUNT(*) FROM labels l WHERE l.query_id = {p2} \
-             AND l.counted = 1) = overlap \
-         THEN {p1} ELSE 0 END WHERE id = {p3}",
+        "INSERT INTO project_tallies (project_id, shard, labels, complete) \
+         VALUES ({p1}, {p2}, {p3}, {p4}) ON CONFLICT (project_id, shard) DO UPDATE SET \
+         labels = project_tallies.labels + excluded.labels, \
+         complete = project_tallies.complete + excluded.complete",
         p1 = ph(backend, 1),
         p2 = ph(backend, 2),
         p3 = ph(backend, 3),
@@ -302,25 +341,38 @@ async fn count_label(
         backend,
         sql,
         [
+            p.id.into(),
+            user_id.rem_euclid(TALLY_SHARDS).into(),
             delta.into(),
-            query_id.into(),
-            project_id.into(),
-            i32::from(counted).into(),
+            complete.into(),
         ],
     ))
     .await?;
     Ok(())
 }
 
-/// Recounts a project's complete queries (after its `overlap` changed).
+/// Counts a project's labels and complete queries afresh into its tallies (after its
+/// `overlap` or who counts changed). Runs alone in the project
+/// ([`super::ProjectLock::Exclusive`], or SQLite's one writer): it replaces every shard.
 pub async fn recount_complete(db: &impl ConnectionTrait, project_id: i32) -> StoreResult<()> {
     let backend = db.get_database_backend();
+    db.execute_raw(Statement::from_sql_and_values(
+        backend,
+        format!(
+            "DELETE FROM project_tallies WHERE project_id = {}",
+            ph(backend, 1)
+        ),
+        [project_id.into()],
+    ))
+    .await?;
     let sql = format!(
-        "UPDATE projects SET complete_count = (SELECT COUNT(*) FROM queries q \
-         WHERE q.project_id = projects.id \
-         AND (SELECT COUNT(*) FROM labels l WHERE l.query_id = q.id AND l.counted = 1) \
-             >= projects.overlap) \
-         WHERE id = {}",
+        "INSERT INTO project_tallies (project_id, shard, labels, complete) \
+         SELECT p.id, 0, \
+         (SELECT COUNT(*) FROM labels l WHERE l.project_id = p.id), \
+         (SELECT COUNT(*) FROM queries q WHERE q.project_id = p.id \
+             AND (SELECT COUNT(*) FROM labels l WHERE l.query_id = q.id AND l.counted = 1) \
+             >= p.overlap) \
+         FROM projects p WHERE p.id = {}",
         ph(backend, 1)
     );
     db.execute_raw(Statement::from_sql_and_values(
@@ -330,6 +382,32 @@ pub async fn recount_complete(db: &impl ConnectionTrait, project_id: i32) -> Sto
     ))
     .await?;
     Ok(())
+}
+
+/// A project's counters: labels given and queries with all the labels they need.
+pub async fn tallies(db: &impl ConnectionTrait, project_id: i32) -> StoreResult<(i64, i64)> {
+    let backend = db.get_database_backend();
+    let sql = format!(
+        // PostgreSQL's SUM of a BIGINT is a NUMERIC.
+        "SELECT CAST(COALESCE(SUM(labels), 0) AS BIGINT) AS labels, \
+         CAST(COALESCE(SUM(complete), 0) AS BIGINT) AS complete \
+         FROM project_tallies WHERE project_id = {}",
+        ph(backend, 1)
+    );
+    let row = db
+        .query_one_raw(Statement::from_sql_and_values(
+            backend,
+            sql,
+            [project_id.into()],
+        ))
+        .await?;
+    Ok(match row {
+        Some(r) => (
+            r.try_get::<i64>("", "labels")?,
+            r.try_get::<i64>("", "complete")?,
+        ),
+        None => (0, 0),
+    })
 }
 
 /// How long after giving a label its annotator may withdraw it ("undo" of an instant answer).
@@ -357,37 +435,48 @@ pub async fn withdraw(
     user_id: i32,
     lease_ms: i64,
 ) -> StoreResult<()> {
-    let txn = super::begin_write(db).await?;
-    let l = label::Entity::find_by_id(label_id)
-        .one(&txn)
-        .await?
-        .filter(|l| l.user_id == user_id)
-        .ok_or_else(|| StoreError::NotFound(format!("you have no label {label_id}")))?;
-    super::lock_project(&txn, l.project_id).await?;
-    let now = now_ms();
-    if now - l.created_at > WITHDRAW_WINDOW_MS {
-        return Err(StoreError::Conflict(
-            "a label can be withdrawn only in the 10 minutes after it was given".into(),
-        ));
-    }
-    count_label(&txn, l.project_id, l.query_id, -1, l.counted == 1).await?;
-    label::Entity::delete_by_id(l.id).exec(&txn).await?;
-    // A withdrawn gold answer leaves the annotator's record.
-    if super::gold::is_gold(&txn, l.query_id).await? {
+    let own = |l: Option<label::Model>| {
+        l.filter(|l| l.user_id == user_id)
+            .ok_or_else(|| StoreError::NotFound(format!("you have no label {label_id}")))
+    };
+    let mut how = super::ProjectLock::Shared;
+    loop {
+        let txn = super::begin_write(db).await?;
+        let l = own(label::Entity::find_by_id(label_id).one(&txn).await?)?;
+        super::lock_project(&txn, l.project_id, how).await?;
+        super::lock_query(&txn, l.query_id).await?;
+        // Read again under the locks: a second withdrawal of the same label may have won.
+        let l = own(label::Entity::find_by_id(label_id).one(&txn).await?)?;
+        let now = now_ms();
+        if now - l.created_at > WITHDRAW_WINDOW_MS {
+            return Err(StoreError::Conflict(
+                "a label can be withdrawn only in the 10 minutes after it was given".into(),
+            ));
+        }
         let p = super::projects::by_id(&txn, l.project_id).await?;
-        super::gold::refresh_counted(&txn, &p, Some(user_id)).await?;
+        count_label(&txn, &p, l.query_id, user_id, -1, l.counted == 1).await?;
+        label::Entity::delete_by_id(l.id).exec(&txn).await?;
+        // A withdrawn gold answer leaves the annotator's record.
+        if super::gold::is_gold(&txn, l.query_id).await? {
+            if super::gold::must_escalate(&txn, &p, user_id, how).await? {
+                txn.rollback().await?;
+                how = super::ProjectLock::Exclusive;
+                continue;
+            }
+            super::gold::refresh_counted(&txn, &p, Some(user_id)).await?;
+        }
+        queries::set_assignment(
+            &txn,
+            l.query_id,
+            user_id,
+            queries::LEASED,
+            now,
+            now.saturating_add(lease_ms),
+        )
+        .await?;
+        txn.commit().await?;
+        return Ok(());
     }
-    queries::set_assignment(
-        &txn,
-        l.query_id,
-        user_id,
-        queries::LEASED,
-        now,
-        now.saturating_add(lease_ms),
-    )
-    .await?;
-    txn.commit().await?;
-    Ok(())
 }
 
 /// A label with what exports need to describe it.
@@ -458,6 +547,8 @@ pub async fn import(
     default_annotator: &str,
 ) -> StoreResult<ImportSummary> {
     let txn = super::begin_write(db).await?;
+    // It numbers new queries and judges everyone at its end.
+    super::lock_project(&txn, p.id, super::ProjectLock::Exclusive).await?;
     let mut summary = ImportSummary::default();
     let mut users: std::collections::HashMap<String, i32> = std::collections::HashMap::new();
     let mut next_ordinal = query::Entity::find()

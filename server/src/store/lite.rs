@@ -659,8 +659,10 @@ mod tests {
         );
         assert_eq!(label::Entity::find().all(&db).await.unwrap(), vec![l]);
         // The counters the label moved, and an expression column (`MAX`, narrowed to i32).
-        let p = super::super::projects::by_id(&reader, 1).await.unwrap();
-        assert_eq!((p.label_count, p.complete_count), (1, 1));
+        assert_eq!(
+            super::super::labels::tallies(&reader, 1).await.unwrap(),
+            (1, 1)
+        );
         assert_eq!(queries::count(&reader, 1).await.unwrap(), 100);
         assert_eq!(
             super::super::users::user_for_api_token(&reader, &"t".repeat(64))

@@ -265,7 +265,7 @@ pub async fn push(
     segs: &[PushedSegment],
 ) -> StoreResult<PushedInfo> {
     let txn = super::begin_write(db).await?;
-    super::lock_project(&txn, p.id).await?;
+    super::lock_project(&txn, p.id, super::ProjectLock::Exclusive).await?;
     // The project as it is now: `num_queries` numbers the new queries.
     let p = &projects::by_id(&txn, p.id).await?;
     let d = datasets::by_id(&txn, p.dataset_id).await?;
@@ -464,20 +464,18 @@ async fn retrainings(
         .await?)
 }
 
-/// Queues a retraining when the run has `retrain_every` labels more than its live retrainings
-/// cover (failed or cancelled ones are tried again) and none is queued or running.
-pub async fn maybe_retrain(
-    db: &DatabaseConnection,
+/// The run, its settings, its label count and the number of its next retraining, when one
+/// is due: `retrain_every` labels more than its live retrainings cover (failed or cancelled
+/// ones are tried again) and none queued or running.
+async fn due_retraining(
+    db: &impl ConnectionTrait,
     project_id: i32,
-    user_id: i32,
-) -> StoreResult<Option<reward_model::Model>> {
-    let txn = super::begin_write(db).await?;
-    super::lock_project(&txn, project_id).await?;
-    let p = projects::by_id(&txn, project_id).await?;
+) -> StoreResult<Option<(project::Model, OnlineSettings, i64, i32)>> {
+    let p = projects::by_id(db, project_id).await?;
     let Some(online) = settings(&p) else {
         return Ok(None);
     };
-    let runs = retrainings(&txn, p.id).await?;
+    let runs = retrainings(db, p.id).await?;
     if runs
         .iter()
         .any(|r| r.status == reward_models::QUEUED || r.status == reward_models::RUNNING)
@@ -490,12 +488,30 @@ pub async fn maybe_retrain(
         .count() as i64;
     let labels = label::Entity::find()
         .filter(label::Column::ProjectId.eq(p.id))
-        .count(&txn)
+        .count(db)
         .await? as i64;
     if labels < (done + 1) * i64::from(online.retrain_every) {
         return Ok(None);
     }
     let round = runs.first().and_then(|r| r.round).unwrap_or(0) + 1;
+    Ok(Some((p, online, labels, round)))
+}
+
+/// Queues a retraining when one is due ([`due_retraining`]); asked after every label, so it
+/// is read without a lock first and only a due run takes the exclusive lock and asks again.
+pub async fn maybe_retrain(
+    db: &DatabaseConnection,
+    project_id: i32,
+    user_id: i32,
+) -> StoreResult<Option<reward_model::Model>> {
+    if due_retraining(db, project_id).await?.is_none() {
+        return Ok(None);
+    }
+    let txn = super::begin_write(db).await?;
+    super::lock_project(&txn, project_id, super::ProjectLock::Exclusive).await?;
+    let Some((p, online, labels, round)) = due_retraining(&txn, project_id).await? else {
+        return Ok(None);
+    };
     let cfg = TrainConfig::with_overrides(ModelKind::Mlp, &online.training)
         .map_err(|e| StoreError::Invalid(format!("online.training: {e}")))?;
     let cfg = serde_json::to_value(&cfg).map_err(|e| StoreError::Invalid(e.to_string()))?;

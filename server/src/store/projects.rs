@@ -11,7 +11,7 @@ use app::wire::{
 };
 use sea_orm::{
     ActiveModelTrait, ColumnTrait, ConnectionTrait, DatabaseConnection, EntityTrait,
-    PaginatorTrait, QueryFilter, QueryOrder, QuerySelect, Set, Statement,
+    PaginatorTrait, QueryFilter, QueryOrder, Set, Statement,
 };
 
 /// A project request whose fields were checked.
@@ -114,8 +114,22 @@ pub fn feedback_config(p: &project::Model) -> FeedbackConfig {
     serde_json::from_str(&p.feedback_config).unwrap_or_default()
 }
 
-/// Applies `patch` to project `id`, validated like creation; returns the updated project.
+/// Applies `patch` to project `id`, validated like creation; returns the updated project. New
+/// settings may change which labels count, so this runs alone in the project
+/// ([`super::ProjectLock::Exclusive`]).
 pub async fn update(
+    db: &DatabaseConnection,
+    id: i32,
+    patch: app::wire::PatchProject,
+) -> StoreResult<project::Model> {
+    let txn = super::begin_write(db).await?;
+    super::lock_project(&txn, id, super::ProjectLock::Exclusive).await?;
+    let p = update_in(&txn, id, patch).await?;
+    txn.commit().await?;
+    Ok(p)
+}
+
+async fn update_in(
     db: &impl ConnectionTrait,
     id: i32,
     patch: app::wire::PatchProject,
@@ -580,16 +594,8 @@ pub async fn progress(
         .filter(label::Column::ProjectId.eq(p.id))
         .count(db)
         .await? as i64;
-    // The counters as they are now (`p` may be older than the caller's label), not a count
-    // over every label of the project on every `next`.
-    let (total_labels, complete_queries): (i64, i64) = project::Entity::find_by_id(p.id)
-        .select_only()
-        .column(project::Column::LabelCount)
-        .column(project::Column::CompleteCount)
-        .into_tuple()
-        .one(db)
-        .await?
-        .unwrap_or((p.label_count, p.complete_count));
+    // The counters, not a count over every label of the project on every `next`.
+    let (total_labels, complete_queries) = super::labels::tallies(db, p.id).await?;
     Ok(ProjectProgress {
         total_queries,
         labelled_by_me,

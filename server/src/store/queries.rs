@@ -128,8 +128,8 @@ impl Frontier {
     }
 }
 
-/// The caller's next query, leased to them, in one write transaction that holds the project's
-/// lock ([`super::lock_project`]); `from` is a cached [`Frontier`]. Returns the query and the
+/// The caller's next query, leased to them, in one write transaction that holds the project
+/// ([`super::ProjectLock::Shared`]) and the query's row; `from` is a cached [`Frontier`]. Returns the query and the
 /// frontier to cache. It yields to label submissions ([`super::Hot::begin_yielding_write`]):
 /// under load an answer waits behind one lease, not behind every annotator asking for more
 /// work, and the browser prefetches the next query while its annotator works.
@@ -144,7 +144,7 @@ pub async fn lease_next(
     from: Frontier,
 ) -> StoreResult<(Option<query::Model>, Frontier)> {
     let txn = db.begin_yielding_write().await?;
-    super::lock_project(&txn, p.id).await?;
+    super::lock_project(&txn, p.id, super::ProjectLock::Shared).await?;
     let from = Frontier {
         open: first_open(&txn, p, from.open).await?,
         ..from
@@ -192,7 +192,7 @@ pub async fn next_for(
         p3 = ph(backend, 3),
         p4 = ph(backend, 4)
     );
-    let held = first_id(
+    let mut held = first_id(
         db,
         held,
         [
@@ -203,6 +203,16 @@ pub async fn next_for(
         ],
     )
     .await?;
+    // Side by side (PostgreSQL), the lease may run out while this waits for the row; another
+    // annotator who saw it lapse may then hold the query, and renewing it would overlap them.
+    if let Some(id) = held
+        && super::locks_rows(db)
+    {
+        super::lock_query(db, id).await?;
+        if !still_held(db, id, user_id, now_ms()).await? {
+            held = None;
+        }
+    }
     let mut frontier = from;
     let mut take_fresh = async || -> StoreResult<Option<i32>> {
         let Some(found) = fresh(db, p, user_id, now, from).await? else {
@@ -335,15 +345,88 @@ async fn fresh(
         starts.insert(0, start);
     }
     for start in starts {
-        if let Some((id, ordinal)) = fresh_after(db, p, user_id, now, start, newest_first).await? {
-            return Ok(Some(Found {
-                id,
-                ordinal,
-                from: start,
-            }));
+        // Side by side (PostgreSQL) the search locks the row it returns and passes over rows
+        // others hold, but judged it in a snapshot from before the lock: a lease committed in
+        // between is seen only by a new statement. Read again under the lock; when that fails,
+        // the next search (a newer snapshot still) no longer returns the row.
+        for _ in 0..MAX_SEARCHES {
+            let Some((id, ordinal)) = fresh_after(db, p, user_id, now, start, newest_first).await?
+            else {
+                break;
+            };
+            if !super::locks_rows(db) || still_fresh(db, p, user_id, now, id).await? {
+                return Ok(Some(Found {
+                    id,
+                    ordinal,
+                    from: start,
+                }));
+            }
         }
     }
     Ok(None)
+}
+
+/// How many times [`fresh`] searches from one start before it gives up (each failed try is a
+/// lease that committed between a search's snapshot and its lock: rare, never a loop).
+const MAX_SEARCHES: usize = 32;
+
+/// Whether the caller's lease on query `id` is still live at `now` (see [`next_for`]).
+async fn still_held(
+    db: &impl ConnectionTrait,
+    id: i32,
+    user_id: i32,
+    now: i64,
+) -> StoreResult<bool> {
+    Ok(assignment_of(db, id, user_id)
+        .await?
+        .is_some_and(|a| a.status == LEASED && a.expires_at > now))
+}
+
+/// Whether query `id` still passes [`fresh_after`]'s test, read in a new statement.
+async fn still_fresh(
+    db: &impl ConnectionTrait,
+    p: &project::Model,
+    user_id: i32,
+    now: i64,
+    id: i32,
+) -> StoreResult<bool> {
+    let backend = db.get_database_backend();
+    let sql = format!(
+        "SELECT q.id AS id FROM queries q WHERE q.id = {p5} AND {cond}",
+        p5 = ph(backend, 5),
+        cond = fresh_condition(backend),
+    );
+    let row = db
+        .query_one_raw(Statement::from_sql_and_values(
+            backend,
+            sql,
+            [
+                p.id.into(),
+                user_id.into(),
+                now.into(),
+                p.overlap.into(),
+                id.into(),
+            ],
+        ))
+        .await?;
+    Ok(row.is_some())
+}
+
+/// What makes a query of project `?1` fresh for user `?2` at `?3` with overlap `?4`: ordinary,
+/// not seen by them, and short of the overlap counting labels and others' live leases.
+fn fresh_condition(backend: sea_orm::DbBackend) -> String {
+    format!(
+        "q.project_id = {p1} AND {ORDINARY} \
+         AND NOT EXISTS (SELECT 1 FROM assignments a WHERE a.query_id = q.id AND a.user_id = {p2} \
+             AND (a.status <> '{LEASED}' OR a.expires_at > {p3})) \
+         AND (SELECT COUNT(*) FROM labels l WHERE l.query_id = q.id AND l.counted = 1) \
+           + (SELECT COUNT(*) FROM assignments a WHERE a.query_id = q.id AND a.status = '{LEASED}' \
+              AND a.expires_at > {p3} AND a.user_id <> {p2}) < {p4}",
+        p1 = ph(backend, 1),
+        p2 = ph(backend, 2),
+        p3 = ph(backend, 3),
+        p4 = ph(backend, 4),
+    )
 }
 
 /// When the first live lease on the project's queries with ordinals in `from..to` runs out.
@@ -388,21 +471,18 @@ async fn fresh_after(
 ) -> StoreResult<Option<(i32, i32)>> {
     let backend = db.get_database_backend();
     let sql = format!(
-        "SELECT q.id AS id, q.ordinal AS ordinal FROM queries q WHERE q.project_id = {p1} AND q.ordinal >= {p5} \
-         AND {ORDINARY} \
-         AND NOT EXISTS (SELECT 1 FROM assignments a WHERE a.query_id = q.id AND a.user_id = {p2} \
-             AND (a.status <> '{LEASED}' OR a.expires_at > {p3})) \
-         AND (SELECT COUNT(*) FROM labels l WHERE l.query_id = q.id AND l.counted = 1) \
-           + (SELECT COUNT(*) FROM assignments a WHERE a.query_id = q.id AND a.status = '{LEASED}' \
-              AND a.expires_at > {p3} AND a.user_id <> {p2}) < {p4} \
-         ORDER BY q.ordinal {order} LIMIT 1",
-        p1 = ph(backend, 1),
-        p2 = ph(backend, 2),
-        p3 = ph(backend, 3),
-        p4 = ph(backend, 4),
+        "SELECT q.id AS id, q.ordinal AS ordinal FROM queries q WHERE q.ordinal >= {p5} AND {cond} \
+         ORDER BY q.ordinal {order} LIMIT 1{lock}",
         p5 = ph(backend, 5),
+        cond = fresh_condition(backend),
         // Online runs (schedule sampler): the newest, most on-policy segments first.
         order = if newest_first { "DESC" } else { "ASC" },
+        // Side by side, a query another hand-out is taking is passed over, not waited for.
+        lock = if super::locks_rows(db) {
+            " FOR UPDATE OF q SKIP LOCKED"
+        } else {
+            ""
+        },
     );
     let row = db
         .query_one_raw(Statement::from_sql_and_values(
@@ -547,28 +627,40 @@ pub async fn skip(
     user_id: i32,
 ) -> StoreResult<bool> {
     let now = now_ms();
-    let txn = super::begin_write(db).await?;
-    super::lock_project(&txn, q.project_id).await?;
-    if !handed_to(&txn, q.id, user_id).await? {
-        return Err(StoreError::Forbidden(
-            "this query was not handed to you: skip the queries `next` gives you".into(),
-        ));
+    let mut how = super::ProjectLock::Shared;
+    loop {
+        let txn = super::begin_write(db).await?;
+        super::lock_project(&txn, q.project_id, how).await?;
+        super::lock_query(&txn, q.id).await?;
+        if !handed_to(&txn, q.id, user_id).await? {
+            return Err(StoreError::Forbidden(
+                "this query was not handed to you: skip the queries `next` gives you".into(),
+            ));
+        }
+        // A skip must not turn an answered query into a skipped one (the label would stay, but
+        // the assignment would no longer say so).
+        let answered = super::entities::label::Entity::find()
+            .filter(super::entities::label::Column::QueryId.eq(q.id))
+            .filter(super::entities::label::Column::UserId.eq(user_id))
+            .one(&txn)
+            .await?;
+        if answered.is_some() {
+            return Err(StoreError::Conflict(
+                "you have already labelled this query; withdraw the label instead".into(),
+            ));
+        }
+        set_assignment(&txn, q.id, user_id, SKIPPED, now, now).await?;
+        let changed = if super::gold::is_gold(&txn, q.id).await? {
+            if super::gold::must_escalate(&txn, p, user_id, how).await? {
+                txn.rollback().await?;
+                how = super::ProjectLock::Exclusive;
+                continue;
+            }
+            super::gold::refresh_counted(&txn, p, Some(user_id)).await?
+        } else {
+            false
+        };
+        txn.commit().await?;
+        return Ok(changed);
     }
-    // A skip must not turn an answered query into a skipped one (the label would stay, but
-    // the assignment would no longer say so).
-    let answered = super::entities::label::Entity::find()
-        .filter(super::entities::label::Column::QueryId.eq(q.id))
-        .filter(super::entities::label::Column::UserId.eq(user_id))
-        .one(&txn)
-        .await?;
-    if answered.is_some() {
-        return Err(StoreError::Conflict(
-            "you have already labelled this query; withdraw the label instead".into(),
-        ));
-    }
-    set_assignment(&txn, q.id, user_id, SKIPPED, now, now).await?;
-    let changed = super::gold::is_gold(&txn, q.id).await?
-        && super::gold::refresh_counted(&txn, p, Some(user_id)).await?;
-    txn.commit().await?;
-    Ok(changed)
 }

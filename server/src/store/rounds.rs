@@ -66,23 +66,21 @@ async fn ordinary_queries(
     })
 }
 
-/// Queues the next round's training run when the project is due one; returns it. `user_id`
-/// is recorded as the run's creator (the annotator whose label completed the round).
-pub async fn maybe_start(
-    db: &DatabaseConnection,
+/// The project, its round settings and the number of its next round, when one is due: every
+/// ordinary query has its labels, the project is short of `num_queries`, and no round run is
+/// queued or running.
+async fn due_round(
+    db: &impl ConnectionTrait,
     project_id: i32,
-    user_id: i32,
-) -> StoreResult<Option<reward_model::Model>> {
-    let txn = super::begin_write(db).await?;
-    super::lock_project(&txn, project_id).await?;
-    let p = projects::by_id(&txn, project_id).await?;
+) -> StoreResult<Option<(project::Model, ActiveSettings, i32)>> {
+    let p = projects::by_id(db, project_id).await?;
     let Some((_, settings)) = of(&p) else {
         return Ok(None);
     };
     if p.archived {
         return Ok(None);
     }
-    let (have, open) = ordinary_queries(&txn, &p).await?;
+    let (have, open) = ordinary_queries(db, &p).await?;
     if open > 0 || have >= i64::from(p.num_queries) {
         return Ok(None);
     }
@@ -90,7 +88,7 @@ pub async fn maybe_start(
         .filter(reward_model::Column::ProjectId.eq(p.id))
         .filter(reward_model::Column::Round.is_not_null())
         .order_by_desc(reward_model::Column::Round)
-        .all(&txn)
+        .all(db)
         .await?;
     if runs
         .iter()
@@ -99,6 +97,26 @@ pub async fn maybe_start(
         return Ok(None);
     }
     let round = runs.first().and_then(|r| r.round).unwrap_or(0) + 1;
+    Ok(Some((p, settings, round)))
+}
+
+/// Queues the next round's training run when the project is due one; returns it. `user_id`
+/// is recorded as the run's creator (the annotator whose label completed the round). Asked
+/// after every label: the answer is read without a lock first, and only a project that is due
+/// takes its exclusive lock ([`super::ProjectLock`]) and asks again.
+pub async fn maybe_start(
+    db: &DatabaseConnection,
+    project_id: i32,
+    user_id: i32,
+) -> StoreResult<Option<reward_model::Model>> {
+    if due_round(db, project_id).await?.is_none() {
+        return Ok(None);
+    }
+    let txn = super::begin_write(db).await?;
+    super::lock_project(&txn, project_id, super::ProjectLock::Exclusive).await?;
+    let Some((p, settings, round)) = due_round(&txn, project_id).await? else {
+        return Ok(None);
+    };
     let d = datasets::by_id(&txn, p.dataset_id).await?;
     let kind = if datasets::image_observations(&d) {
         ModelKind::Cnn
@@ -208,7 +226,7 @@ pub async fn append_in(
     project_id: i32,
     pairs: &[(i64, i64)],
 ) -> StoreResult<usize> {
-    super::lock_project(txn, project_id).await?;
+    super::lock_project(txn, project_id, super::ProjectLock::Exclusive).await?;
     let p = projects::by_id(txn, project_id).await?;
     let (have, _) = ordinary_queries(txn, &p).await?;
     let room = (i64::from(p.num_queries) - have).max(0) as usize;

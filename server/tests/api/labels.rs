@@ -447,11 +447,15 @@ async fn agreement_report_measures_annotators() {
     assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
 }
 
-/// Twelve annotators work a project of 20 queries with overlap 2 at the same time against the
-/// real server: every query ends with exactly 2 labels, from 2 different annotators.
-#[tokio::test]
-async fn concurrent_annotators_never_push_a_query_past_its_overlap() {
-    let app = spawn(Backend::Sqlite).await;
+// Twelve annotators work a project of 20 queries with overlap 2 at the same time against the
+// real server: every query ends with exactly 2 labels, from 2 different annotators (on
+// PostgreSQL the hand-outs and labels run side by side under row locks).
+both_backends!(
+    concurrent_annotators_never_push_a_query_past_its_overlap,
+    concurrent_annotators
+);
+async fn concurrent_annotators(backend: Backend) {
+    let app = spawn(backend).await;
     let (s, p) = post(
         &app.admin,
         app.at("/api/v1/projects"),
@@ -560,11 +564,14 @@ async fn expired_leases_return_abandoned_queries() {
     assert_eq!(s, StatusCode::CONFLICT, "{e}");
 }
 
-/// The project's counters (`progress.total_labels`, `complete_queries`) are kept by each label,
-/// withdrawal, import and overlap change; they must equal a count of the stored labels.
-#[tokio::test]
-async fn progress_counters_follow_labels_withdrawals_imports_and_overlap() {
-    let app = spawn(Backend::Sqlite).await;
+// The project's counters (`progress.total_labels`, `complete_queries`) are kept by each label,
+// withdrawal, import and overlap change; they must equal a count of the stored labels.
+both_backends!(
+    progress_counters_follow_labels_withdrawals_imports_and_overlap,
+    progress_counters
+);
+async fn progress_counters(backend: Backend) {
+    let app = spawn(backend).await;
     let (s, p) = post(
         &app.admin,
         app.at("/api/v1/projects"),

@@ -19,6 +19,7 @@ async fn loadtest_acknowledged_labels_are_stored_once() {
     assert_eq!(s, StatusCode::CREATED, "{t}");
     let report = run(LoadArgs {
         url: app.url.clone(),
+        replicas: Vec::new(),
         annotators: 8,
         seconds: 2.0,
         think_ms: 0,
@@ -122,6 +123,7 @@ async fn kill_9_during_load_loses_no_acknowledged_label() {
     assert_eq!(s, StatusCode::CREATED, "{t}");
     let load = tokio::spawn(run(LoadArgs {
         url: url.clone(),
+        replicas: Vec::new(),
         annotators: 8,
         seconds: 7.0,
         think_ms: 5,

@@ -57,29 +57,26 @@ async fn two_replicas_share_one_postgresql_database() {
     .await;
     assert_eq!(s, StatusCode::CREATED, "{p}");
     let pid = p["id"].as_i64().unwrap() as i32;
-    let load = |url: &str| {
-        run(LoadArgs {
-            url: url.to_owned(),
-            annotators: 6,
-            seconds: 4.0,
-            think_ms: 0,
-            project: Some(pid),
-            queries: 0,
-            token: token.clone(),
-        })
-    };
-    let (ra, rb) = tokio::join!(load(&urls[0]), load(&urls[1]));
-    let (ra, rb) = (ra.unwrap(), rb.unwrap());
-    println!("replica A: {}", serde_json::to_string(&ra).unwrap());
-    println!("replica B: {}", serde_json::to_string(&rb).unwrap());
+    // One client spreads its annotators over both replicas.
+    let r = run(LoadArgs {
+        url: urls[0].clone(),
+        replicas: vec![urls[1].clone()],
+        annotators: 12,
+        seconds: 4.0,
+        think_ms: 0,
+        project: Some(pid),
+        queries: 0,
+        token: token.clone(),
+    })
+    .await
+    .unwrap();
+    println!("both replicas: {}", serde_json::to_string(&r).unwrap());
     // A query leased past its overlap would surface as a refused label (409): an error.
-    for r in [&ra, &rb] {
-        assert!(r.labels_acked > 20, "{r:?}");
-        assert_eq!((r.errors, r.missing, r.duplicates), (0, 0, 0), "{r:?}");
-    }
+    assert!(r.labels_acked > 40, "{r:?}");
+    assert_eq!((r.errors, r.missing, r.duplicates), (0, 0, 0), "{r:?}");
     let (_, labels) = get(&admin, format!("{}/api/v1/projects/{pid}/labels", urls[0])).await;
     let labels = labels.as_array().unwrap();
-    assert_eq!(labels.len(), ra.labels_acked + rb.labels_acked);
+    assert_eq!(labels.len(), r.labels_acked);
     let mut per_query: HashMap<i64, usize> = HashMap::new();
     let mut pairs = HashSet::new();
     for l in labels {
@@ -91,6 +88,19 @@ async fn two_replicas_share_one_postgresql_database() {
     assert!(
         per_query.values().all(|&n| n <= 2),
         "a query got more labels than its overlap"
+    );
+    // The counters that labels committing side by side keep are the stored labels' count.
+    let (_, project) = get(&admin, format!("{}/api/v1/projects/{pid}", urls[1])).await;
+    assert_eq!(
+        (
+            project["progress"]["total_labels"].as_u64(),
+            project["progress"]["complete_queries"].as_u64()
+        ),
+        (
+            Some(labels.len() as u64),
+            Some(per_query.values().filter(|&&n| n == 2).count() as u64)
+        ),
+        "{project}"
     );
     // Queries are filled in order, two annotators each, across both replicas.
     let full = per_query.values().filter(|&&n| n == 2).count();
@@ -150,6 +160,7 @@ async fn a_training_run_killed_with_its_server_ends_failed() {
     let token = admin_token(&admin, &url).await;
     let report = run(LoadArgs {
         url: url.clone(),
+        replicas: Vec::new(),
         annotators: 2,
         seconds: 1.0,
         think_ms: 0,

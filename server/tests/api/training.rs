@@ -338,6 +338,47 @@ fn cli_trains_from_files_without_a_server() {
         "{stdout}"
     );
     assert!(out_dir.join("model.safetensors").is_file() && out_dir.join("config.json").is_file());
+    // By default the validation figure comes from a split, and the model written is a refit
+    // on every label; `--holdout keep` writes the split's model, `none` splits nothing.
+    let trained_on = |dir: &std::path::Path| {
+        let cfg: Value =
+            serde_json::from_slice(&std::fs::read(dir.join("config.json")).unwrap()).unwrap();
+        (
+            cfg["report"]["train_count"].as_u64(),
+            cfg["report"]["val_count"].as_u64(),
+        )
+    };
+    assert!(
+        stdout.contains("96 train / 24 validation labels")
+            && stdout.contains("refit epoch    4")
+            && stdout.contains("refit on all 120 labels"),
+        "{stdout}"
+    );
+    assert_eq!(trained_on(&out_dir), (Some(120), Some(0)));
+    for (holdout, want, says) in [
+        ("keep", (Some(96), Some(24)), "96 train / 24 validation"),
+        ("none", (Some(120), Some(0)), "120 train / 0 validation"),
+    ] {
+        let m = dir.path().join(holdout);
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_unirlhf"))
+            .args(["train", "--dataset"])
+            .arg(&h5)
+            .arg("--labels")
+            .arg(&labels)
+            .args(["--epochs", "2", "--settings", r#"{"ensemble_size": 1}"#])
+            .args(["--holdout", holdout, "--out"])
+            .arg(&m)
+            .env("DATABASE_URL", &db)
+            .output()
+            .unwrap();
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{holdout}: {stdout}");
+        assert!(
+            stdout.contains(says) && !stdout.contains("refit"),
+            "{holdout}: {stdout}"
+        );
+        assert_eq!(trained_on(&m), want, "{holdout}");
+    }
 
     // Bad labels name the file and the line.
     std::fs::write(&labels, "{\"feedback\":\"comparative\",\"start_0\":95,\"start_1\":0,\"length\":20,\"label\":[1,0]}\n").unwrap();

@@ -31,11 +31,6 @@ pub struct Model {
     /// JSON [`app::wire::ActiveSettings`]; set for the active samplers only.
     #[sea_orm(column_type = "Text", nullable)]
     pub active: Option<String>,
-    /// Labels given (kept by `store::labels`).
-    pub label_count: i64,
-    /// Queries with at least `overlap` labels (kept by `store::labels`, recounted when
-    /// `overlap` changes).
-    pub complete_count: i64,
     /// Hex secret from which each annotator's gold positions are drawn (`store::standing`);
     /// never sent to clients.
     #[sea_orm(column_type = "Text", nullable)]
