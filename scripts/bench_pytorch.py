@@ -10,6 +10,10 @@ ensemble. Written to be fast in PyTorch (one fused SDPA call, large relabel batc
 comparison is fair to it. Not run by CI (needs `pip install torch`); see NOTES.md.
 
     python3 scripts/bench_pytorch.py [--threads 2] [--skip-transformer] [--cnn-pairs 1600]
+        [--seg-len 200 --obs-dim 17 --act-dim 6]
+
+`--seg-len/--obs-dim/--act-dim` change the MLP and transformer workload's shape as
+`unirlhf bench` does (#19: MiniGrid 50 / 151 / 7, hopper 200 / 11 / 3).
 
 `--cnn-pairs N` adds #19's image workload (`unirlhf bench --cnn-pairs N`): 20k steps of
 84x84x1 uint8 frames, pairs of 40-step segments, the Nature-DQN CNN reward model (32 k8 s4,
@@ -130,11 +134,16 @@ def bt_loss(s0, s1, y):
 
 
 def main():
+    global OBS, ACT, SEG
     ap = argparse.ArgumentParser()
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--skip-transformer", action="store_true")
     ap.add_argument("--cnn-pairs", type=int, default=0)
+    ap.add_argument("--seg-len", type=int, default=SEG)
+    ap.add_argument("--obs-dim", type=int, default=OBS)
+    ap.add_argument("--act-dim", type=int, default=ACT)
     args = ap.parse_args()
+    OBS, ACT, SEG = args.obs_dim, args.act_dim, args.seg_len
     torch.set_num_threads(args.threads)
     torch.manual_seed(0)
     obs = torch.rand(DATASET, OBS) * 2 - 1
@@ -147,7 +156,8 @@ def main():
     def segs(idx):  # [n] starts -> index [n, SEG]
         return idx[:, None] + offs[None, :]
 
-    report = {"threads": args.threads, "train_pairs": PAIRS, "torch": torch.__version__}
+    report = {"threads": args.threads, "train_pairs": PAIRS, "torch": torch.__version__,
+              "seg_len": SEG, "obs_dim": OBS, "act_dim": ACT}
 
     members = [Mlp() for _ in range(3)]
     opts = [torch.optim.Adam(m.parameters(), lr=3e-4) for m in members]

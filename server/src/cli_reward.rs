@@ -107,6 +107,15 @@ pub struct BenchArgs {
     /// candle's `conv2d` (`cnn.fused_cpu = false`), the baselines of the fused kernels.
     #[arg(long)]
     candle_baseline: bool,
+    /// Segment length, observation and action widths of the MLP and transformer workload
+    /// (default: the paper's MuJoCo size, 200 / 17 / 6; #19's MiniGrid shape is 50 / 151 / 7,
+    /// its hopper shape 200 / 11 / 3).
+    #[arg(long, default_value_t = 200)]
+    seg_len: usize,
+    #[arg(long, default_value_t = 17)]
+    obs_dim: usize,
+    #[arg(long, default_value_t = 6)]
+    act_dim: usize,
     /// Also time one CNN epoch on this many pairs of 40-step segments of 84x84x1 frames
     /// (ensemble of 3; the #19 workload is 1600); 0 skips it.
     #[arg(long, default_value_t = 0)]
@@ -410,6 +419,9 @@ pub async fn bench(args: BenchArgs) -> anyhow::Result<()> {
         relabel_steps_transformer: args.relabel_steps.min(100_000),
         candle_baseline: args.candle_baseline,
         cnn_pairs: args.cnn_pairs,
+        seg_len: args.seg_len,
+        obs_dim: args.obs_dim,
+        act_dim: args.act_dim,
         ..BenchConfig::default()
     };
     let device = args.device.open()?;

@@ -29,6 +29,9 @@ pub struct Settings {
     pub session_ttl: Duration,
     /// How long a query handed out by `next` stays reserved for its annotator.
     pub lease_ttl: Duration,
+    /// Bytes of step blocks each process keeps in memory for the annotators' segments
+    /// (`store::datasets::BlockCache`).
+    pub block_cache_bytes: u64,
     /// Mark cookies `Secure` (set when served behind HTTPS).
     pub secure_cookies: bool,
     /// Create the demo dataset and project when the store has no dataset.
@@ -76,6 +79,7 @@ impl Settings {
             admin_password: None,
             session_ttl: Duration::from_secs(7 * 24 * 3600),
             lease_ttl: Duration::from_secs(15 * 60),
+            block_cache_bytes: 256 << 20,
             secure_cookies: false,
             demo: true,
             max_upload_bytes: 2 << 30,
@@ -125,6 +129,12 @@ impl Settings {
             .and_then(|v| v.parse().ok())
         {
             s.lease_ttl = Duration::from_secs(secs);
+        }
+        if let Some(mb) = std::env::var("UNIRLHF_BLOCK_CACHE_MB")
+            .ok()
+            .and_then(|v| v.parse::<u64>().ok())
+        {
+            s.block_cache_bytes = mb.saturating_mul(1 << 20);
         }
         if let Some(secs) = std::env::var("UNIRLHF_TRAINING_STALE_SECS")
             .ok()

@@ -75,6 +75,7 @@ impl Application {
         let state = AppState {
             db,
             hot,
+            blocks: crate::store::datasets::BlockCache::new(settings.block_cache_bytes),
             settings: Arc::new(settings),
             leptos,
             assign_lock: Arc::new(tokio::sync::Mutex::new(())),

@@ -12,6 +12,8 @@ pub struct AppState {
     pub db: DatabaseConnection,
     /// What the annotators' requests run on (on a SQLite file, synchronous connections).
     pub hot: crate::store::Hot,
+    /// Step blocks read for the annotators' segments.
+    pub blocks: crate::store::datasets::BlockCache,
     pub settings: Arc<Settings>,
     pub leptos: LeptosOptions,
     /// Serializes query assignment within this process: on SQLite a transaction cannot hold a

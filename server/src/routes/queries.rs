@@ -300,7 +300,9 @@ pub async fn get_query_segments(
     let d = datasets::by_id(&reads, p.dataset_id).await?;
     let mut segments = Vec::with_capacity(2);
     for start in queries::starts(&q) {
-        let steps = datasets::read_steps(&reads, &d, start, i64::from(q.length)).await?;
+        let steps =
+            datasets::read_steps_cached(&reads, &state.blocks, &d, start, i64::from(q.length))
+                .await?;
         let proposals = proposals::for_segment(&reads, &d, start, i64::from(q.length)).await?;
         segments.push(segment_data(
             &d,

@@ -12,6 +12,7 @@ use sea_orm::{
     ActiveModelTrait, ColumnTrait, ConnectionTrait, DatabaseConnection, EntityTrait,
     PaginatorTrait, QueryFilter, QueryOrder, QuerySelect, Set,
 };
+use std::sync::Arc;
 
 /// A validated dataset name: 1-128 printable characters.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -380,13 +381,37 @@ pub fn info(d: &dataset::Model) -> DatasetInfo {
     }
 }
 
-/// Reads steps `[start, start + length)` of a dataset.
-pub async fn read_steps(
-    db: &impl ConnectionTrait,
-    d: &dataset::Model,
-    start: i64,
-    length: i64,
-) -> StoreResult<Steps> {
+/// Step blocks by their row id, as the annotators' segment reads use them: a block row is
+/// never changed in place (an online push replaces the last block with a new row), and row
+/// ids are never reused, so a cached block is never stale, whichever replica wrote it. On
+/// PostgreSQL each segment would otherwise move a megabyte block over the socket twice.
+#[derive(Clone)]
+pub struct BlockCache(Arc<quick_cache::sync::Cache<i32, Arc<Vec<u8>>, BlockWeight>>);
+
+#[derive(Clone)]
+struct BlockWeight;
+
+impl quick_cache::Weighter<i32, Arc<Vec<u8>>> for BlockWeight {
+    fn weight(&self, _id: &i32, data: &Arc<Vec<u8>>) -> u64 {
+        data.len().max(1) as u64
+    }
+}
+
+impl BlockCache {
+    /// A cache of at most `bytes` of block data.
+    pub fn new(bytes: u64) -> Self {
+        // About a megabyte a block (`blocks::BLOCK_BYTES`).
+        let items = (bytes / (1 << 20)).max(4) as usize;
+        BlockCache(Arc::new(quick_cache::sync::Cache::with_weighter(
+            items,
+            bytes.max(1),
+            BlockWeight,
+        )))
+    }
+}
+
+/// The block indices a range of steps lies in, after checking that it lies in the dataset.
+fn block_span(d: &dataset::Model, start: i64, length: i64) -> StoreResult<(i32, i32)> {
     if start < 0 || length <= 0 || start.saturating_add(length) > d.num_steps {
         return Err(StoreError::Invalid(format!(
             "steps {start}..{} are outside the dataset's {} steps",
@@ -394,37 +419,118 @@ pub async fn read_steps(
             d.num_steps
         )));
     }
-    let layout = layout(d);
     let bs = i64::from(d.block_steps.max(1));
-    let first = start / bs;
-    let last = (start + length - 1) / bs;
-    let blocks = dataset_block::Entity::find()
-        .filter(dataset_block::Column::DatasetId.eq(d.id))
-        .filter(dataset_block::Column::BlockIndex.between(first as i32, last as i32))
-        .order_by_asc(dataset_block::Column::BlockIndex)
-        .all(db)
-        .await?;
-    if blocks.len() as i64 != last - first + 1 {
+    Ok(((start / bs) as i32, ((start + length - 1) / bs) as i32))
+}
+
+/// Decodes steps `start..start + length` from `blocks` (index, data), all of the span in order.
+fn decode_span<'a>(
+    d: &dataset::Model,
+    (first, last): (i32, i32),
+    blocks: impl ExactSizeIterator<Item = (i32, &'a [u8])>,
+    start: i64,
+    length: i64,
+) -> StoreResult<Steps> {
+    if blocks.len() as i64 != i64::from(last - first) + 1 {
         return Err(StoreError::Db(sea_orm::DbErr::Custom(format!(
             "dataset {} is missing step blocks {first}..={last}",
             d.id
         ))));
     }
+    let layout = layout(d);
+    let bs = i64::from(d.block_steps.max(1));
     let mut steps = Steps::default();
-    for block in blocks {
-        let b = i64::from(block.block_index);
-        let block_start = b * bs;
+    for (index, data) in blocks {
+        let block_start = i64::from(index) * bs;
         let n = (d.num_steps - block_start).min(bs);
         let lo = (start - block_start).max(0);
         let hi = (start + length - block_start).min(n);
         layout
-            .decode_into(
-                &block.data,
-                n as usize,
-                lo as usize..hi as usize,
-                &mut steps,
-            )
+            .decode_into(data, n as usize, lo as usize..hi as usize, &mut steps)
             .map_err(|e| StoreError::Db(sea_orm::DbErr::Custom(e)))?;
     }
     Ok(steps)
+}
+
+/// Steps `start..start + length` of dataset `d`.
+pub async fn read_steps(
+    db: &impl ConnectionTrait,
+    d: &dataset::Model,
+    start: i64,
+    length: i64,
+) -> StoreResult<Steps> {
+    let span = block_span(d, start, length)?;
+    let blocks = dataset_block::Entity::find()
+        .filter(dataset_block::Column::DatasetId.eq(d.id))
+        .filter(dataset_block::Column::BlockIndex.between(span.0, span.1))
+        .order_by_asc(dataset_block::Column::BlockIndex)
+        .all(db)
+        .await?;
+    decode_span(
+        d,
+        span,
+        blocks.iter().map(|b| (b.block_index, b.data.as_slice())),
+        start,
+        length,
+    )
+}
+
+/// [`read_steps`] through `cache`: only the block ids are read from the store, and the data of
+/// the blocks the cache lacks.
+pub async fn read_steps_cached(
+    db: &impl ConnectionTrait,
+    cache: &BlockCache,
+    d: &dataset::Model,
+    start: i64,
+    length: i64,
+) -> StoreResult<Steps> {
+    let span = block_span(d, start, length)?;
+    let backend = db.get_database_backend();
+    // Read by name: the lite rows of a tuple select do not keep the column order.
+    let sql = format!(
+        "SELECT id AS id, block_index AS block_index FROM dataset_blocks \
+         WHERE dataset_id = {} AND block_index BETWEEN {} AND {} ORDER BY block_index",
+        super::ph(backend, 1),
+        super::ph(backend, 2),
+        super::ph(backend, 3)
+    );
+    let rows = db
+        .query_all_raw(sea_orm::Statement::from_sql_and_values(
+            backend,
+            sql,
+            [d.id.into(), span.0.into(), span.1.into()],
+        ))
+        .await?;
+    let mut blocks = Vec::with_capacity(rows.len());
+    for row in rows {
+        let (id, index) = (
+            row.try_get::<i32>("", "id")?,
+            row.try_get::<i32>("", "block_index")?,
+        );
+        let data = match cache.0.get(&id) {
+            Some(data) => data,
+            None => {
+                let row = dataset_block::Entity::find_by_id(id)
+                    .one(db)
+                    .await?
+                    .ok_or_else(|| {
+                        StoreError::Db(sea_orm::DbErr::Custom(format!(
+                            "step block {id} of dataset {} went away",
+                            d.id
+                        )))
+                    })?;
+                let data = Arc::new(row.data);
+                cache.0.insert(id, data.clone());
+                data
+            }
+        };
+        blocks.push((index, data));
+    }
+    decode_span(
+        d,
+        span,
+        blocks.iter().map(|(i, b)| (*i, b.as_slice())),
+        start,
+        length,
+    )
 }

@@ -265,21 +265,23 @@ pub async fn standing(
     Ok(Standing::of(record, &settings, gold_queries))
 }
 
-/// Whether a hot-path transaction holding project `p` as `how` must start over holding it
-/// alone ([`super::ProjectLock::Exclusive`]) before it may call [`refresh_counted`] for
-/// `user_id`: side by side (PostgreSQL), when their standing no longer matches their labels.
-/// Which labels count changes the overlap of every query they labelled, which other
-/// transactions are reading; a standing changes rarely (once on qualifying, on a flag).
-pub async fn must_escalate(
+/// [`refresh_counted`] for `user_id` from a hot-path transaction that holds project `p` as
+/// `how`: `Some(changed)`, or `None` when the transaction must start over holding the project
+/// alone ([`super::ProjectLock::Exclusive`]) first. That is when, side by side (PostgreSQL),
+/// the annotator's standing no longer matches their labels: which labels count changes the
+/// overlap of every query they labelled, which other transactions are reading. A standing
+/// changes rarely (once on qualifying, on a flag).
+pub async fn refresh_as(
     txn: &impl ConnectionTrait,
     p: &project::Model,
     user_id: i32,
     how: super::ProjectLock,
-) -> StoreResult<bool> {
-    if how == super::ProjectLock::Exclusive || !super::locks_rows(txn) {
-        return Ok(false);
+) -> StoreResult<Option<bool>> {
+    if how == super::ProjectLock::Shared && super::locks_rows(txn) {
+        // Nothing to bring in line is the common case: no second pass over their labels.
+        return Ok((!refresh_needed(txn, p, user_id).await?).then_some(false));
     }
-    refresh_needed(txn, p, user_id).await
+    Ok(Some(refresh_counted(txn, p, Some(user_id)).await?))
 }
 
 /// Whether [`refresh_counted`] for `user_id` would change anything now.

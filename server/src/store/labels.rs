@@ -72,14 +72,13 @@ pub async fn submit(
                 gold,
             }) => {
                 let reopened = if created && gold {
-                    // A gold answer that changes the annotator's standing changes which of
-                    // their labels count everywhere in the project: that runs alone.
-                    if super::gold::must_escalate(&txn, p, user_id, how).await? {
+                    let Some(changed) = super::gold::refresh_as(&txn, p, user_id, how).await?
+                    else {
                         txn.rollback().await?;
                         how = super::ProjectLock::Exclusive;
                         continue;
-                    }
-                    super::gold::refresh_counted(&txn, p, Some(user_id)).await?
+                    };
+                    changed
                 } else {
                     false
                 };
@@ -457,13 +456,14 @@ pub async fn withdraw(
         count_label(&txn, &p, l.query_id, user_id, -1, l.counted == 1).await?;
         label::Entity::delete_by_id(l.id).exec(&txn).await?;
         // A withdrawn gold answer leaves the annotator's record.
-        if super::gold::is_gold(&txn, l.query_id).await? {
-            if super::gold::must_escalate(&txn, &p, user_id, how).await? {
-                txn.rollback().await?;
-                how = super::ProjectLock::Exclusive;
-                continue;
-            }
-            super::gold::refresh_counted(&txn, &p, Some(user_id)).await?;
+        if super::gold::is_gold(&txn, l.query_id).await?
+            && super::gold::refresh_as(&txn, &p, user_id, how)
+                .await?
+                .is_none()
+        {
+            txn.rollback().await?;
+            how = super::ProjectLock::Exclusive;
+            continue;
         }
         queries::set_assignment(
             &txn,

@@ -396,20 +396,32 @@ async fn still_fresh(
         p5 = ph(backend, 5),
         cond = fresh_condition(backend),
     );
-    let row = db
+    Ok(fresh_row(db, sql, p, user_id, now, id).await?.is_some())
+}
+
+/// Runs `sql`, a test of [`fresh_condition`] whose 5th parameter is `last`.
+async fn fresh_row(
+    db: &impl ConnectionTrait,
+    sql: String,
+    p: &project::Model,
+    user_id: i32,
+    now: i64,
+    last: i32,
+) -> StoreResult<Option<sea_orm::QueryResult>> {
+    let values = [
+        p.id.into(),
+        user_id.into(),
+        now.into(),
+        p.overlap.into(),
+        last.into(),
+    ];
+    Ok(db
         .query_one_raw(Statement::from_sql_and_values(
-            backend,
+            db.get_database_backend(),
             sql,
-            [
-                p.id.into(),
-                user_id.into(),
-                now.into(),
-                p.overlap.into(),
-                id.into(),
-            ],
+            values,
         ))
-        .await?;
-    Ok(row.is_some())
+        .await?)
 }
 
 /// What makes a query of project `?1` fresh for user `?2` at `?3` with overlap `?4`: ordinary,
@@ -484,19 +496,7 @@ async fn fresh_after(
             ""
         },
     );
-    let row = db
-        .query_one_raw(Statement::from_sql_and_values(
-            backend,
-            sql,
-            [
-                p.id.into(),
-                user_id.into(),
-                now.into(),
-                p.overlap.into(),
-                from.into(),
-            ],
-        ))
-        .await?;
+    let row = fresh_row(db, sql, p, user_id, now, from).await?;
     Ok(row
         .map(|r| -> Result<_, sea_orm::DbErr> {
             Ok((
@@ -651,12 +651,12 @@ pub async fn skip(
         }
         set_assignment(&txn, q.id, user_id, SKIPPED, now, now).await?;
         let changed = if super::gold::is_gold(&txn, q.id).await? {
-            if super::gold::must_escalate(&txn, p, user_id, how).await? {
+            let Some(changed) = super::gold::refresh_as(&txn, p, user_id, how).await? else {
                 txn.rollback().await?;
                 how = super::ProjectLock::Exclusive;
                 continue;
-            }
-            super::gold::refresh_counted(&txn, p, Some(user_id)).await?
+            };
+            changed
         } else {
             false
         };

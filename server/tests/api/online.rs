@@ -151,6 +151,23 @@ async fn pushes_append_across_blocks_and_pair_newest_first_on(backend: Backend) 
         vec![4 * h as i64, 5 * h as i64],
         "newest pair first"
     );
+    // The annotator's segments come through the server's block cache; a push below replaces
+    // the cached last block.
+    let shows = |ann: reqwest::Client, q: i64, segs: [usize; 2]| {
+        let app = &app;
+        async move {
+            let (s, data) = get(&ann, app.at(&format!("/api/v1/queries/{q}/segments"))).await;
+            assert_eq!(s, StatusCode::OK, "{data}");
+            for (seg, shown) in segs.iter().zip(data["segments"].as_array().unwrap()) {
+                let obs = f32s(&shown["observations"]);
+                for t in 0..h {
+                    assert_eq!(obs[t * obs_dim], *seg as f32, "segment {seg} step {t}");
+                    assert_eq!(obs[t * obs_dim + 1], t as f32);
+                }
+            }
+        }
+    };
+    shows(ann.clone(), q, [4, 5]).await;
     let (s, l) = post(
         &ann,
         app.at(&format!("/api/v1/queries/{q}/labels")),
@@ -185,6 +202,15 @@ async fn pushes_append_across_blocks_and_pair_newest_first_on(backend: Backend) 
         (idle["query"].clone(), idle["more_coming"].clone()),
         (Value::Null, json!(true))
     );
+    // Segment 7 pairs with 6 and rewrites the last block, which the annotator's reads cached.
+    let (s, r) = push(vec![segment(7, h, obs_dim)]).await;
+    assert_eq!(
+        (s, r["queries_added"].clone()),
+        (StatusCode::CREATED, json!(1))
+    );
+    let (_, next) = get(&ann, app.at(&format!("/api/v1/projects/{pid}/next"))).await;
+    let q = next["query"]["id"].as_i64().unwrap();
+    shows(ann.clone(), q, [6, 7]).await;
 
     // Only admins, and only online runs.
     let (s, _) = get(&ann, app.at(&format!("/api/v1/online-runs/{pid}"))).await;
