@@ -307,34 +307,20 @@ async fn count_label(
     counted: bool,
 ) -> StoreResult<()> {
     let backend = txn.get_database_backend();
-    let complete = if counted {
-        let sql = format!(
-            "SELECT COUNT(*) AS n FROM labels l WHERE l.query_id = {} AND l.counted = 1",
-            ph(backend, 1)
-        );
-        let n = txn
-            .query_one_raw(Statement::from_sql_and_values(
-                backend,
-                sql,
-                [query_id.into()],
-            ))
-            .await?
-            .map(|r| r.try_get::<i64>("", "n"))
-            .transpose()?
-            .unwrap_or(0);
-        if n == i64::from(p.overlap) { delta } else { 0 }
-    } else {
-        0
-    };
+    // One statement: the completeness test reads the query's counted labels in place.
     let sql = format!(
         "INSERT INTO project_tallies (project_id, shard, labels, complete) \
-         VALUES ({p1}, {p2}, {p3}, {p4}) ON CONFLICT (project_id, shard) DO UPDATE SET \
+         VALUES ({p1}, {p2}, {p3}, CASE WHEN {p4} = 1 AND (SELECT COUNT(*) FROM labels l \
+             WHERE l.query_id = {p5} AND l.counted = 1) = {p6} THEN {p3} ELSE 0 END) \
+         ON CONFLICT (project_id, shard) DO UPDATE SET \
          labels = project_tallies.labels + excluded.labels, \
          complete = project_tallies.complete + excluded.complete",
         p1 = ph(backend, 1),
         p2 = ph(backend, 2),
         p3 = ph(backend, 3),
         p4 = ph(backend, 4),
+        p5 = ph(backend, 5),
+        p6 = ph(backend, 6),
     );
     txn.execute_raw(Statement::from_sql_and_values(
         backend,
@@ -343,7 +329,9 @@ async fn count_label(
             p.id.into(),
             user_id.rem_euclid(TALLY_SHARDS).into(),
             delta.into(),
-            complete.into(),
+            i32::from(counted).into(),
+            query_id.into(),
+            p.overlap.into(),
         ],
     ))
     .await?;
