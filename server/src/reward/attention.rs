@@ -179,6 +179,54 @@ unsafe fn mm(
     }
 }
 
+/// `row += bias + mask`, then softmax in place.
+fn softmax_row(row: &mut [f32], brow: &[f32], mrow: &[f32]) {
+    let mut mx = f32::NEG_INFINITY;
+    for ((v, &bv), &mv) in row.iter_mut().zip(brow).zip(mrow) {
+        *v += bv + mv;
+        mx = mx.max(*v);
+    }
+    let mut sum = 0f32;
+    for v in row.iter_mut() {
+        // Masked entries (−1e9) are exactly zero after the exponential: skip exp.
+        *v = if *v - mx < -80.0 {
+            0.0
+        } else {
+            (*v - mx).exp()
+        };
+        sum += *v;
+    }
+    let inv = 1.0 / sum;
+    row.iter_mut().for_each(|v| *v *= inv);
+}
+
+/// A mask entry at or below this is a masked key (the model uses −1e9): its probability is
+/// exactly zero whenever its row has any key that is not masked.
+const MASKED_BELOW: f32 = -1e8;
+
+/// Query rows per task of the blocked forward pass.
+const ROW_BLOCK: usize = 32;
+
+/// The keys `lo..hi` outside of which every row of `rows` (`[n, T]` mask rows) is masked, or
+/// all keys when some row is masked everywhere (its softmax is uniform over all T keys, as in
+/// the tiled pass).
+fn key_span(rows: &[f32], t: usize) -> (usize, usize) {
+    let (mut lo, mut hi) = (t, 0);
+    for row in rows.chunks_exact(t) {
+        match (
+            row.iter().position(|&m| m > MASKED_BELOW),
+            row.iter().rposition(|&m| m > MASKED_BELOW),
+        ) {
+            (Some(a), Some(z)) => {
+                lo = lo.min(a);
+                hi = hi.max(z + 1);
+            }
+            _ => return (0, t),
+        }
+    }
+    if lo >= hi { (0, t) } else { (lo, hi) }
+}
+
 impl FusedAttention {
     fn tq(&self) -> usize {
         self.queries.count
@@ -237,23 +285,7 @@ impl FusedAttention {
             .zip(bias.chunks_exact(t))
             .zip(mask.chunks_exact(t))
         {
-            let mut mx = f32::NEG_INFINITY;
-            for ((v, &bv), &mv) in row.iter_mut().zip(brow).zip(mrow) {
-                *v += bv + mv;
-                mx = mx.max(*v);
-            }
-            let mut sum = 0f32;
-            for v in row.iter_mut() {
-                // Masked entries (−1e9) are exactly zero after the exponential: skip exp.
-                *v = if *v - mx < -80.0 {
-                    0.0
-                } else {
-                    (*v - mx).exp()
-                };
-                sum += *v;
-            }
-            let inv = 1.0 / sum;
-            row.iter_mut().for_each(|v| *v *= inv);
+            softmax_row(row, brow, mrow);
         }
         match self.tile_seed(b, h) {
             Some(seed) => {
@@ -281,6 +313,9 @@ impl FusedAttention {
     /// `y = softmax(q kᵀ/√d + bias + mask) v` per head, `[B, Tq, D]`.
     pub fn forward_data(&self, qkv: &[f32], bias: &[f32]) -> candle_core::Result<Vec<f32>> {
         self.check(qkv, bias)?;
+        if self.tile_seed(0, 0).is_none() {
+            return Ok(self.forward_blocked(qkv, bias));
+        }
         let (t, tq, d, hd) = (self.tokens, self.tq(), self.width, self.head_dim());
         let mut y = vec![0f32; self.batch * tq * d];
         y.par_chunks_mut(tq * d).enumerate().for_each_init(
@@ -312,6 +347,85 @@ impl FusedAttention {
             },
         );
         Ok(y)
+    }
+
+    /// The forward pass without dropout, in tasks of [`ROW_BLOCK`] query rows of one sequence:
+    /// each task multiplies only the keys its rows can see ([`key_span`]), so a causal or banded
+    /// mask (relabelling attends H steps back over a chunk of thousands of tokens) skips the
+    /// masked part of the score and value products, and a single long sequence still spreads
+    /// over every core. Same numbers as the tiled pass up to summation order.
+    fn forward_blocked(&self, qkv: &[f32], bias: &[f32]) -> Vec<f32> {
+        let (t, tq, d, hd) = (self.tokens, self.tq(), self.width, self.head_dim());
+        let row3 = 3 * d;
+        let scale = 1.0 / (hd as f32).sqrt();
+        let mut y = vec![0f32; self.batch * tq * d];
+        if tq == 0 {
+            return y;
+        }
+        y.par_chunks_mut(tq * d)
+            .enumerate()
+            .flat_map(|(b, yb)| {
+                yb.par_chunks_mut(ROW_BLOCK * d)
+                    .enumerate()
+                    .map(move |(k, yk)| (b, k * ROW_BLOCK, yk))
+            })
+            .for_each_init(
+                || vec![0f32; ROW_BLOCK * t],
+                |p, (b, r0, yk)| {
+                    let nr = yk.len() / d;
+                    let mb = if self.mask_batches == 1 { 0 } else { b };
+                    let mask = &self.mask[(mb * tq + r0) * t..(mb * tq + r0 + nr) * t];
+                    let (lo, hi) = key_span(mask, t);
+                    let kn = hi - lo;
+                    let p = &mut p[..nr * kn];
+                    let base = b * t * row3;
+                    let q0 = base + (self.queries.first + r0 * self.queries.step) * row3;
+                    for h in 0..self.heads {
+                        // SAFETY: query rows r0.. of the block and key/value rows lo..hi of
+                        // sequence b (all < T), head h's columns; p is nr×kn, yk nr×D.
+                        unsafe {
+                            mm(
+                                nr,
+                                kn,
+                                hd,
+                                p.as_mut_ptr(),
+                                kn,
+                                false,
+                                qkv.as_ptr().add(q0 + h * hd),
+                                self.queries.step * row3,
+                                1,
+                                qkv.as_ptr().add(base + lo * row3 + d + h * hd),
+                                1,
+                                row3,
+                                scale,
+                            );
+                        }
+                        let hb = &bias[(h * tq + r0) * t..(h * tq + r0 + nr) * t];
+                        for (i, row) in p.chunks_exact_mut(kn).enumerate() {
+                            let span = i * t + lo..i * t + hi;
+                            softmax_row(row, &hb[span.clone()], &mask[span]);
+                        }
+                        unsafe {
+                            mm(
+                                nr,
+                                hd,
+                                kn,
+                                yk.as_mut_ptr().add(h * hd),
+                                d,
+                                false,
+                                p.as_ptr(),
+                                kn,
+                                1,
+                                qkv.as_ptr().add(base + lo * row3 + 2 * d + h * hd),
+                                row3,
+                                1,
+                                1.0,
+                            );
+                        }
+                    }
+                },
+            );
+        y
     }
 
     /// Gradients `(d qkv, d bias)` from `dy` (`[B, Tq, D]`).
@@ -553,7 +667,25 @@ mod tests {
     }
 
     fn check(queries: QueryRows, per_batch_mask: bool, dropout: f32) -> candle_core::Result<()> {
-        let (b, t, d, h) = (3, 10, 8, 2);
+        let nb = if per_batch_mask { 3 } else { 1 };
+        check_masked(3, 10, queries, nb, dropout, |e, qt, kt| {
+            // causal, and per sequence a different cut (an episode start)
+            let cut = if per_batch_mask { e } else { 0 };
+            kt > qt || (kt < cut && qt >= cut)
+        })
+    }
+
+    /// Fused vs composed on `b` sequences of `t` tokens, with `masked(sequence, query token,
+    /// key token)` giving the mask (`nb` = 1: shared by all sequences).
+    fn check_masked(
+        b: usize,
+        t: usize,
+        queries: QueryRows,
+        nb: usize,
+        dropout: f32,
+        masked: impl Fn(usize, usize, usize) -> bool,
+    ) -> candle_core::Result<()> {
+        let (d, h) = (8, 2);
         let tq = queries.count;
         let mut rng = FastRng::new(5);
         let qkv = Var::from_vec(
@@ -562,15 +694,12 @@ mod tests {
             &Device::Cpu,
         )?;
         let bias = Var::from_vec(uniform(&mut rng, h * tq * t, 0.5), (h, tq, t), &Device::Cpu)?;
-        let nb = if per_batch_mask { b } else { 1 };
         let mut mask = vec![0f32; nb * tq * t];
         for e in 0..nb {
             for i in 0..tq {
                 let qt = queries.first + i * queries.step;
                 for kt in 0..t {
-                    // causal, and per sequence a different cut (an episode start)
-                    let cut = if per_batch_mask { e } else { 0 };
-                    if kt > qt || (kt < cut && qt >= cut) {
+                    if masked(e, qt, kt) {
                         mask[(e * tq + i) * t + kt] = -1e9;
                     }
                 }
@@ -632,5 +761,29 @@ mod tests {
         check(actions, true, 0.0)?;
         check(all, true, 0.3)?;
         check(actions, false, 0.3)
+    }
+
+    /// The blocked forward pass over several row blocks: a band (relabelling's window), an
+    /// episode start inside the sequence, and a padding row with every key masked.
+    #[test]
+    fn blocked_forward_matches_composed_with_bands_and_masked_rows() -> candle_core::Result<()> {
+        let t = 3 * ROW_BLOCK + 7;
+        let all = QueryRows {
+            first: 0,
+            step: 1,
+            count: t,
+        };
+        check_masked(2, t, all, 2, 0.0, |e, qt, kt| {
+            let start = if e == 1 && qt >= 40 { 40 } else { 0 };
+            kt > qt || qt - kt >= 9 || kt < start || qt == 50
+        })?;
+        let actions = QueryRows {
+            first: 11,
+            step: 2,
+            count: (t - 12) / 2,
+        };
+        check_masked(1, t, actions, 1, 0.0, |_, qt, kt| {
+            kt > qt || qt - kt >= 2 * 5
+        })
     }
 }

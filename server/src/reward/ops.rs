@@ -194,18 +194,56 @@ pub struct GeluOp;
 const SQRT_2_OVER_PI: f32 = 0.797_884_6;
 const GELU_C: f32 = 0.044_715;
 
-fn gelu_chunk(x: &[f32], y: &mut [f32]) {
-    for (yv, &v) in y.iter_mut().zip(x) {
-        let t = (SQRT_2_OVER_PI * (v + GELU_C * v * v * v)).tanh();
-        *yv = 0.5 * v * (1.0 + t);
+/// tanh as an odd rational function, a minimax fit on [-7.99, 7.99] (the one Eigen's
+/// `ptanh_float` and XNNPACK use): `f32::tanh` is a libm call per element that the compiler
+/// cannot vectorize, and it was an eighth of a transformer epoch. Branch-free (clamp, no early
+/// return), so each lane of a vector runs the same code; plain `*` and `+`, since `mul_add`
+/// is a libm call on CPUs without FMA. Max error against `f32::tanh` is a few
+/// ulp (test `rational_tanh_is_within_a_few_ulp_of_libm`).
+#[inline(always)]
+fn tanh_rational(x: f32) -> f32 {
+    const CLAMP: f32 = 7.998_811_7;
+    const A1: f32 = 4.893_524_6e-3;
+    const A3: f32 = 6.372_619_3e-4;
+    const A5: f32 = 1.485_722_4e-5;
+    const A7: f32 = 5.122_297e-8;
+    const A9: f32 = -8.604_672e-11;
+    const A11: f32 = 2.000_188e-13;
+    const A13: f32 = -2.760_768_5e-16;
+    const B0: f32 = 4.893_525e-3;
+    const B2: f32 = 2.268_434_6e-3;
+    const B4: f32 = 1.185_347_1e-4;
+    const B6: f32 = 1.198_258_4e-6;
+    let x = x.clamp(-CLAMP, CLAMP);
+    let x2 = x * x;
+    let p = x2 * A13 + A11;
+    let p = x2 * p + A9;
+    let p = x2 * p + A7;
+    let p = x2 * p + A5;
+    let p = x2 * p + A3;
+    let p = x2 * p + A1;
+    let q = x2 * B6 + B4;
+    let q = x2 * q + B2;
+    let q = x2 * q + B0;
+    x * p / q
+}
+
+simd_kernel! {
+    fn gelu_chunk(x: &[f32], y: &mut [f32]) {
+        for (yv, &v) in y.iter_mut().zip(x) {
+            let t = tanh_rational(SQRT_2_OVER_PI * (v + GELU_C * v * v * v));
+            *yv = 0.5 * v * (1.0 + t);
+        }
     }
 }
 
-fn gelu_grad_chunk(x: &[f32], dy: &[f32], dx: &mut [f32]) {
-    for ((g, &v), &d) in dx.iter_mut().zip(x).zip(dy) {
-        let t = (SQRT_2_OVER_PI * (v + GELU_C * v * v * v)).tanh();
-        let du = SQRT_2_OVER_PI * (1.0 + 3.0 * GELU_C * v * v);
-        *g = d * (0.5 * (1.0 + t) + 0.5 * v * (1.0 - t * t) * du);
+simd_kernel! {
+    fn gelu_grad_chunk(x: &[f32], dy: &[f32], dx: &mut [f32]) {
+        for ((g, &v), &d) in dx.iter_mut().zip(x).zip(dy) {
+            let t = tanh_rational(SQRT_2_OVER_PI * (v + GELU_C * v * v * v));
+            let du = SQRT_2_OVER_PI * (1.0 + 3.0 * GELU_C * v * v);
+            *g = d * (0.5 * (1.0 + t) + 0.5 * v * (1.0 - t * t) * du);
+        }
     }
 }
 
@@ -301,6 +339,21 @@ mod tests {
             )?;
         }
         Ok(())
+    }
+
+    #[test]
+    fn rational_tanh_is_within_a_few_ulp_of_libm() {
+        let mut worst = 0f32;
+        let mut x = -12.0f32;
+        while x < 12.0 {
+            let (got, want) = (tanh_rational(x), x.tanh());
+            worst = worst.max((got - want).abs() / want.abs().max(f32::MIN_POSITIVE));
+            assert!(got.abs() <= 1.0, "tanh({x}) = {got} leaves [-1, 1]");
+            x += 1e-3;
+        }
+        assert!(worst < 5.0 * f32::EPSILON, "relative error {worst}");
+        assert_eq!(tanh_rational(0.0), 0.0);
+        assert_eq!(tanh_rational(-0.0).to_bits(), (-0.0f32).to_bits());
     }
 
     #[test]

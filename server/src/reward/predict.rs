@@ -16,7 +16,7 @@ use super::data::{ObsSpec, Observations, Steps};
 use super::error::{Result, config_err, data_err};
 use super::fused::FusedMlp;
 use super::model::{AttributeModel, KeypointModel, RewardEnsemble, RewardNet, SaliencyModel};
-use super::transformer::PtBatch;
+use super::transformer::{BandMemo, PtBatch};
 
 /// Observations of a chunk of transitions.
 #[derive(Clone, Copy, Debug)]
@@ -27,8 +27,9 @@ pub enum ObsChunk<'a> {
 
 /// Frames per CNN batch (about 0.4 GB of activations on 84x84 frames).
 const CNN_BATCH: usize = 256;
-/// New steps per transformer batch. Measured on the hopper shape (H 200, 200k steps, 2
-/// cores): 128 → 5.8k steps/s, 256 → 7.0k, 512 → 5.7k, 8192 → 0.86k at 15 GB.
+/// New steps per transformer batch. Measured on the hopper shape (H 200, 2 cores), session
+/// 13: 128 → 5.8k steps/s, 256 → 7.0k, 512 → 5.7k, 8192 → 0.86k at 15 GB; session 15 (blocked
+/// attention, memoized bias): 256 → 10.6–12.6k, 512 → 10.1k, 1024 → 12.8k (noisy).
 const TRANSFORMER_QUERIES: usize = 256;
 
 /// Streaming per-step reward prediction.
@@ -41,10 +42,15 @@ pub struct Relabeler<'m> {
     ctx_obs: Vec<f32>,
     ctx_act: Vec<f32>,
     ctx_pos: Vec<u32>,
-    /// Episode timestep of the next step pushed.
+    /// Episode ids of the context steps (ids of adjacent episodes differ).
+    ctx_ep: Vec<u32>,
+    /// Episode timestep and id of the next step pushed.
     next_t: u32,
+    next_ep: u32,
     /// The members as fused CPU kernels (MLP models with `mlp.fused_cpu`).
     fused: Option<Vec<FusedMlp>>,
+    /// Per transformer member: attention bias and mask kept across chunks.
+    memos: Vec<BandMemo>,
 }
 
 impl<'m> Relabeler<'m> {
@@ -97,8 +103,11 @@ impl<'m> Relabeler<'m> {
             ctx_obs: Vec::new(),
             ctx_act: Vec::new(),
             ctx_pos: Vec::new(),
+            ctx_ep: Vec::new(),
             next_t: 0,
+            next_ep: 0,
             fused,
+            memos: (0..model.len()).map(|_| BandMemo::default()).collect(),
         })
     }
 
@@ -268,21 +277,21 @@ impl<'m> Relabeler<'m> {
         let mut seq_act = std::mem::take(&mut self.ctx_act);
         seq_act.extend_from_slice(act);
         let mut pos = std::mem::take(&mut self.ctx_pos);
-        let mut ep = vec![0u32; c];
-        let mut e = 0u32;
+        let mut ep = std::mem::take(&mut self.ctx_ep);
+        let mut e = self.next_ep;
         let mut t = self.next_t;
         for i in 0..n {
             pos.push(t);
             ep.push(e);
             if ends.get(i).copied().unwrap_or(false) {
-                e += 1;
+                e = e.wrapping_add(1);
                 t = 0;
             } else {
                 t = t.saturating_add(1);
             }
         }
-        self.next_t = t;
-        let crosses = e > 0;
+        (self.next_t, self.next_ep) = (t, e);
+        let crosses = ep.windows(2).any(|w| w[0] != w[1]);
         let k = self.model.len() as f32;
         let mut acc = vec![0f32; n];
         for i in 0..self.model.len() {
@@ -297,7 +306,7 @@ impl<'m> Relabeler<'m> {
                     episode: crosses.then(|| ep.clone()),
                     valid: None,
                 };
-                m.step_rewards_banded(&batch, c..l, self.window)?
+                m.step_rewards_banded(&batch, c..l, self.window, &self.memos[i])?
                     .to_vec1::<f32>()?
             } else {
                 windows_rewards(m, &seq_obs, &seq_act, &pos, &ep, c, dim, ad, self.window)?
@@ -306,20 +315,14 @@ impl<'m> Relabeler<'m> {
                 *a += v / k;
             }
         }
-        // Keep the tail of the last episode as context for the next chunk.
-        let keep_from = {
-            let last_ep = ep[l - 1];
-            let ep_start = ep.iter().position(|&x| x == last_ep).unwrap_or(0);
-            let ended = ends.last().copied().unwrap_or(false);
-            if ended {
-                l
-            } else {
-                ep_start.max(l.saturating_sub(self.window - 1))
-            }
-        };
+        // The last H−1 steps are the next chunk's context, even where they belong to an
+        // episode that has ended (the mask keeps them out of later windows): so every chunk but
+        // the first has one shape, and its attention bias and mask come from the memo.
+        let keep_from = l.saturating_sub(self.window - 1);
         self.ctx_obs = seq_obs[keep_from * dim..].to_vec();
         self.ctx_act = seq_act[keep_from * ad..].to_vec();
         self.ctx_pos = pos[keep_from..].to_vec();
+        self.ctx_ep = ep[keep_from..].to_vec();
         Ok(acc)
     }
 }

@@ -33,7 +33,8 @@ use std::ops::Range;
 use candle_core::{DType, Device, Tensor};
 use candle_nn::{Linear, VarBuilder};
 
-use std::sync::Arc;
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
 
 use super::attention::{FusedAttention, QueryRows, composed_attention};
 use super::config::TransformerConfig;
@@ -41,6 +42,47 @@ use super::error::{Result, data_err};
 use super::nn::{self, FastRng, LayerNorm};
 
 const MASKED: f32 = -1e9;
+
+/// The attention bias and mask of banded relabelling, kept from one chunk to the next: they
+/// depend on token positions only, never on the steps' values, and every chunk but the first
+/// and last has the same shape. Built anew per chunk they were two thirds of the serial time
+/// of a relabel. Only for a model whose weights do not change while the memo lives.
+#[derive(Debug, Default)]
+pub struct BandMemo(Mutex<HashMap<MemoKey, Tensor>>);
+
+#[derive(Clone, Copy, Debug, Hash, PartialEq, Eq)]
+struct MemoKey {
+    /// A block's bias (`Some(layer)`) or the shared mask (`None`).
+    layer: Option<usize>,
+    first: usize,
+    count: usize,
+    tokens: usize,
+    /// The mask's band (0 for a bias).
+    band: usize,
+}
+
+/// Memo entries before it starts over (a few shapes occur; each is a few MB).
+const MEMO_ENTRIES: usize = 16;
+
+impl BandMemo {
+    fn get_or(&self, key: MemoKey, make: impl FnOnce() -> Result<Tensor>) -> Result<Tensor> {
+        if let Some(t) = self.lock().get(&key) {
+            return Ok(t.clone());
+        }
+        let t = make()?;
+        let mut m = self.lock();
+        if m.len() >= MEMO_ENTRIES {
+            m.clear();
+        }
+        m.insert(key, t.clone());
+        Ok(t)
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<MemoKey, Tensor>> {
+        // A panic while holding it leaves only complete entries behind.
+        self.0.lock().unwrap_or_else(|e| e.into_inner())
+    }
+}
 
 #[derive(Clone, Debug)]
 struct Block {
@@ -104,6 +146,7 @@ impl Block {
         mask: &Tensor,
         queries: &Queries,
         mut rng: Option<&mut FastRng>,
+        memo: Option<(&BandMemo, usize)>,
     ) -> Result<Tensor> {
         let (b, t, d) = x.dims3()?;
         let h = self.ln1.forward(x)?;
@@ -117,9 +160,9 @@ impl Block {
                 .reshape((b, r.len(), d))?,
         };
         let y = if self.fused {
-            self.attention_fused(&qkv, mask, queries, t, rng.as_deref_mut())?
+            self.attention_fused(&qkv, mask, queries, t, rng.as_deref_mut(), memo)?
         } else {
-            self.attention_composed(&qkv, mask, queries, t, rng.as_deref_mut())?
+            self.attention_composed(&qkv, mask, queries, t, rng.as_deref_mut(), memo)?
         };
         let y = nn::dropout(
             &nn::apply(&self.c_proj, &y)?,
@@ -147,11 +190,12 @@ impl Block {
         queries: &Queries,
         t: usize,
         rng: Option<&mut FastRng>,
+        memo: Option<(&BandMemo, usize)>,
     ) -> Result<Tensor> {
         let (b, _, d3) = qkv.dims3()?;
         let rows = query_rows(queries, t);
         let bias = match &self.rel_bias {
-            Some(table) => self.bias(table, queries, t)?.squeeze(0)?,
+            Some(table) => self.bias_memo(table, queries, t, memo)?.squeeze(0)?,
             None => Tensor::zeros((self.n_head, rows.count, t), DType::F32, qkv.device())?,
         };
         let (nb, _, _, _) = mask.dims4()?;
@@ -179,10 +223,11 @@ impl Block {
         queries: &Queries,
         t: usize,
         rng: Option<&mut FastRng>,
+        memo: Option<(&BandMemo, usize)>,
     ) -> Result<Tensor> {
         let rows = query_rows(queries, t);
         let bias = match &self.rel_bias {
-            Some(table) => Some(self.bias(table, queries, t)?),
+            Some(table) => Some(self.bias_memo(table, queries, t, memo)?),
             None => None,
         };
         Ok(composed_attention(
@@ -194,6 +239,30 @@ impl Block {
             self.dropout,
             rng.filter(|_| self.dropout > 0.0).map(|r| r.next_u64()),
         )?)
+    }
+
+    /// [`Self::bias`], through `memo` (with this block's layer index) when there is one.
+    fn bias_memo(
+        &self,
+        table: &Tensor,
+        queries: &Queries,
+        t: usize,
+        memo: Option<(&BandMemo, usize)>,
+    ) -> Result<Tensor> {
+        match memo {
+            Some((m, layer)) => {
+                let rows = query_rows(queries, t);
+                let key = MemoKey {
+                    layer: Some(layer),
+                    first: rows.first,
+                    count: rows.count,
+                    tokens: t,
+                    band: 0,
+                };
+                m.get_or(key, || self.bias(table, queries, t))
+            }
+            None => self.bias(table, queries, t),
+        }
     }
 
     /// The relative-position bias `[1, heads, Tq, T]` for the query tokens.
@@ -397,13 +466,15 @@ impl PreferenceTransformer {
         )?)
     }
 
-    /// Action-token outputs `[B, |steps|, D]` after the final layer norm.
+    /// Action-token outputs `[B, |steps|, D]` after the final layer norm. `memo`: keep the
+    /// bias and mask for the next call of the same shape (banded relabelling).
     fn encode(
         &self,
         batch: &PtBatch,
         steps: Range<usize>,
         band: Option<usize>,
         mut rng: Option<&mut FastRng>,
+        memo: Option<&BandMemo>,
     ) -> Result<Tensor> {
         let (b, l, _) = batch.obs.dims3()?;
         let mut x = self.embed(batch, rng.as_deref_mut())?;
@@ -414,12 +485,27 @@ impl PreferenceTransformer {
             None
         };
         let last = Queries::ActionSteps(steps);
-        let last_mask = self.mask(batch, b, l, &last, band)?;
+        // A mask without episode ends or padding depends on the shape alone.
+        let last_mask = match memo {
+            Some(m) if batch.episode.is_none() && batch.valid.is_none() => {
+                let rows = query_rows(&last, 2 * l);
+                let key = MemoKey {
+                    layer: None,
+                    first: rows.first,
+                    count: rows.count,
+                    tokens: 2 * l,
+                    band: band.unwrap_or(usize::MAX),
+                };
+                m.get_or(key, || self.mask(batch, b, l, &last, band))?
+            }
+            _ => self.mask(batch, b, l, &last, band)?,
+        };
         for (i, block) in self.blocks.iter().enumerate() {
+            let memo = memo.map(|m| (m, i));
             if i + 1 == n {
-                x = block.forward(&x, &last_mask, &last, rng.as_deref_mut())?;
+                x = block.forward(&x, &last_mask, &last, rng.as_deref_mut(), memo)?;
             } else if let Some(fm) = &full_mask {
-                x = block.forward(&x, fm, &Queries::All, rng.as_deref_mut())?;
+                x = block.forward(&x, fm, &Queries::All, rng.as_deref_mut(), memo)?;
             }
         }
         self.ln_f.forward(&x)
@@ -446,7 +532,7 @@ impl PreferenceTransformer {
     /// Per-step rewards and importance weights of whole segments, `[B, L]` each.
     pub fn forward(&self, batch: &PtBatch, rng: Option<&mut FastRng>) -> Result<(Tensor, Tensor)> {
         let (_, l, _) = batch.obs.dims3()?;
-        let x = self.encode(batch, 0..l, None, rng)?;
+        let x = self.encode(batch, 0..l, None, rng, None)?;
         let valid = match &batch.valid {
             Some(v) => {
                 let (b, _, _) = batch.obs.dims3()?;
@@ -466,14 +552,16 @@ impl PreferenceTransformer {
 
     /// r_t for the steps `query` of one sequence (`B = 1`) whose earlier steps are context:
     /// each query step sees at most `window` steps ending at itself, within its episode.
-    /// Exact only for one layer (see the module header).
+    /// Exact only for one layer (see the module header). `memo` carries the bias and mask
+    /// over to the next call with the same window (one memo per model, while it is unchanged).
     pub fn step_rewards_banded(
         &self,
         batch: &PtBatch,
         query: Range<usize>,
         window: usize,
+        memo: &BandMemo,
     ) -> Result<Tensor> {
-        let x = self.encode(batch, query, Some(window), None)?;
+        let x = self.encode(batch, query, Some(window), None, Some(memo))?;
         let p = self.cfg.pref_attn_dim;
         let r = nn::apply(&self.pref, &x)?
             .narrow(2, 2 * p, 1)?
@@ -486,7 +574,7 @@ impl PreferenceTransformer {
     /// marked in `valid`, the step of interest last. Returns `[B]`.
     pub fn step_rewards_windows(&self, batch: &PtBatch) -> Result<Tensor> {
         let (_, l, _) = batch.obs.dims3()?;
-        let x = self.encode(batch, l - 1..l, None, None)?;
+        let x = self.encode(batch, l - 1..l, None, None, None)?;
         let p = self.cfg.pref_attn_dim;
         let r = nn::apply(&self.pref, &x)?
             .narrow(2, 2 * p, 1)?

@@ -19,12 +19,11 @@ pub(super) async fn accessible(
     user: &CurrentUser,
     id: i32,
 ) -> ApiResult<project::Model> {
-    let reads = state.hot.reads();
-    let p = projects::by_id(&reads, id).await?;
+    let (p, member) = projects::by_id_with_membership(&state.hot.reads(), id, user.id).await?;
     if user.is_admin() {
         return Ok(p);
     }
-    if p.archived || !projects::is_member(&reads, id, user.id).await? {
+    if p.archived || !member {
         return Err(ApiError::Forbidden(
             "you are not a member of this project".into(),
         ));

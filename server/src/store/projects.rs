@@ -1,7 +1,7 @@
 //! Projects: creation (which samples its queries in the same transaction), look-ups, members,
 //! and progress figures.
 
-use super::entities::{dataset, episode, label, project, project_member, query};
+use super::entities::{dataset, episode, project, project_member, query};
 use super::{StoreError, StoreResult, datasets, ph};
 use crate::now_ms;
 use crate::sampler::{self, EpisodeSpan};
@@ -11,7 +11,7 @@ use app::wire::{
 };
 use sea_orm::{
     ActiveModelTrait, ColumnTrait, ConnectionTrait, DatabaseConnection, EntityTrait,
-    PaginatorTrait, QueryFilter, QueryOrder, Set, Statement,
+    FromQueryResult, PaginatorTrait, QueryFilter, QueryOrder, Set, Statement,
 };
 
 /// A project request whose fields were checked.
@@ -533,6 +533,32 @@ pub async fn visible_to(
     Ok(q.all(db).await?)
 }
 
+/// The project and whether `user_id` is a member of it, in one statement (every annotator
+/// request asks both).
+pub async fn by_id_with_membership(
+    db: &impl ConnectionTrait,
+    id: i32,
+    user_id: i32,
+) -> StoreResult<(project::Model, bool)> {
+    let backend = db.get_database_backend();
+    let (p1, p2) = (ph(backend, 1), ph(backend, 2));
+    let sql = format!(
+        "SELECT p.*, EXISTS (SELECT 1 FROM project_members m \
+         WHERE m.project_id = p.id AND m.user_id = {p2}) AS is_member \
+         FROM projects p WHERE p.id = {p1}"
+    );
+    let row = db
+        .query_one_raw(Statement::from_sql_and_values(
+            backend,
+            sql,
+            [id.into(), user_id.into()],
+        ))
+        .await?
+        .ok_or_else(|| StoreError::NotFound(format!("no project {id}")))?;
+    let p = project::Model::from_query_result(&row, "")?;
+    Ok((p, row.try_get::<bool>("", "is_member")?))
+}
+
 pub async fn is_member(
     db: &impl ConnectionTrait,
     project_id: i32,
@@ -588,14 +614,34 @@ pub async fn progress(
     p: &project::Model,
     user_id: i32,
 ) -> StoreResult<ProjectProgress> {
-    let total_queries = i64::from(super::queries::count(db, p.id).await?);
-    let labelled_by_me = label::Entity::find()
-        .filter(label::Column::UserId.eq(user_id))
-        .filter(label::Column::ProjectId.eq(p.id))
-        .count(db)
-        .await? as i64;
-    // The counters, not a count over every label of the project on every `next`.
-    let (total_labels, complete_queries) = super::labels::tallies(db, p.id).await?;
+    // One statement: `next` answers with the progress on every hand-out.
+    let backend = db.get_database_backend();
+    let (p1, p2) = (ph(backend, 1), ph(backend, 2));
+    let sql = format!(
+        "SELECT (SELECT MAX(ordinal) FROM queries WHERE project_id = {p1}) AS last, \
+         (SELECT COUNT(*) FROM labels WHERE user_id = {p2} AND project_id = {p1}) AS mine, \
+         (SELECT CAST(COALESCE(SUM(labels), 0) AS BIGINT) FROM project_tallies \
+          WHERE project_id = {p1}) AS labels, \
+         (SELECT CAST(COALESCE(SUM(complete), 0) AS BIGINT) FROM project_tallies \
+          WHERE project_id = {p1}) AS complete"
+    );
+    let row = db
+        .query_one_raw(Statement::from_sql_and_values(
+            backend,
+            sql,
+            [p.id.into(), user_id.into()],
+        ))
+        .await?;
+    let (last, labelled_by_me, total_labels, complete_queries) = match row {
+        Some(r) => (
+            r.try_get::<Option<i32>>("", "last")?,
+            r.try_get::<i64>("", "mine")?,
+            r.try_get::<i64>("", "labels")?,
+            r.try_get::<i64>("", "complete")?,
+        ),
+        None => (None, 0, 0, 0),
+    };
+    let total_queries = last.map_or(0, |o| i64::from(o) + 1);
     Ok(ProjectProgress {
         total_queries,
         labelled_by_me,
