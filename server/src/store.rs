@@ -299,6 +299,18 @@ pub fn locks_rows(db: &impl ConnectionTrait) -> bool {
 }
 
 /// The `n`-th (1-based) bind placeholder in raw SQL for this backend.
+/// The first row of a raw statement (`sql` written with [`ph`] placeholders).
+pub(crate) async fn one_row<const N: usize>(
+    db: &impl ConnectionTrait,
+    sql: String,
+    values: [sea_orm::Value; N],
+) -> StoreResult<Option<sea_orm::QueryResult>> {
+    let backend = db.get_database_backend();
+    Ok(db
+        .query_one_raw(Statement::from_sql_and_values(backend, sql, values))
+        .await?)
+}
+
 pub(crate) fn ph(backend: DbBackend, n: usize) -> String {
     match backend {
         DbBackend::Postgres => format!("${n}"),

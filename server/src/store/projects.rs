@@ -547,12 +547,7 @@ pub async fn by_id_with_membership(
          WHERE m.project_id = p.id AND m.user_id = {p2}) AS is_member \
          FROM projects p WHERE p.id = {p1}"
     );
-    let row = db
-        .query_one_raw(Statement::from_sql_and_values(
-            backend,
-            sql,
-            [id.into(), user_id.into()],
-        ))
+    let row = super::one_row(db, sql, [id.into(), user_id.into()])
         .await?
         .ok_or_else(|| StoreError::NotFound(format!("no project {id}")))?;
     let p = project::Model::from_query_result(&row, "")?;
@@ -625,13 +620,7 @@ pub async fn progress(
          (SELECT CAST(COALESCE(SUM(complete), 0) AS BIGINT) FROM project_tallies \
           WHERE project_id = {p1}) AS complete"
     );
-    let row = db
-        .query_one_raw(Statement::from_sql_and_values(
-            backend,
-            sql,
-            [p.id.into(), user_id.into()],
-        ))
-        .await?;
+    let row = super::one_row(db, sql, [p.id.into(), user_id.into()]).await?;
     let (last, labelled_by_me, total_labels, complete_queries) = match row {
         Some(r) => (
             r.try_get::<Option<i32>>("", "last")?,

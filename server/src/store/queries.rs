@@ -276,13 +276,7 @@ async fn gold_turn(
         p1 = ph(backend, 1),
         p2 = ph(backend, 2)
     );
-    let row = db
-        .query_one_raw(Statement::from_sql_and_values(
-            backend,
-            sql,
-            [p.id.into(), user_id.into()],
-        ))
-        .await?;
+    let row = super::one_row(db, sql, [p.id.into(), user_id.into()]).await?;
     let done = row
         .map(|r| r.try_get::<i64>("", "n"))
         .transpose()?
@@ -539,13 +533,7 @@ async fn first_id<const N: usize>(
     sql: String,
     values: [sea_orm::Value; N],
 ) -> StoreResult<Option<i32>> {
-    let row = db
-        .query_one_raw(Statement::from_sql_and_values(
-            db.get_database_backend(),
-            sql,
-            values,
-        ))
-        .await?;
+    let row = super::one_row(db, sql, values).await?;
     Ok(row.map(|r| r.try_get::<i32>("", "id")).transpose()?)
 }
 
