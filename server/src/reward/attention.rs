@@ -24,7 +24,7 @@ use rayon::prelude::*;
 use super::nn::FastRng;
 
 /// Which tokens ask queries: `count` tokens `first, first + step, …`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct QueryRows {
     pub first: usize,
     pub step: usize,
@@ -236,9 +236,14 @@ impl FusedAttention {
         self.width / self.heads
     }
 
+    /// Whether this pass drops out attention (training with a seed and a rate above 0).
+    fn drops_out(&self) -> bool {
+        self.seed.is_some() && self.dropout > 0.0
+    }
+
     fn tile_seed(&self, b: usize, h: usize) -> Option<u64> {
         self.seed
-            .filter(|_| self.dropout > 0.0)
+            .filter(|_| self.drops_out())
             .map(|s| tile_seed(s, self.heads, b, h))
     }
 
@@ -313,7 +318,7 @@ impl FusedAttention {
     /// `y = softmax(q kᵀ/√d + bias + mask) v` per head, `[B, Tq, D]`.
     pub fn forward_data(&self, qkv: &[f32], bias: &[f32]) -> candle_core::Result<Vec<f32>> {
         self.check(qkv, bias)?;
-        if self.tile_seed(0, 0).is_none() {
+        if !self.drops_out() {
             return Ok(self.forward_blocked(qkv, bias));
         }
         let (t, tq, d, hd) = (self.tokens, self.tq(), self.width, self.head_dim());

@@ -54,8 +54,7 @@ pub struct BandMemo(Mutex<HashMap<MemoKey, Tensor>>);
 struct MemoKey {
     /// A block's bias (`Some(layer)`) or the shared mask (`None`).
     layer: Option<usize>,
-    first: usize,
-    count: usize,
+    rows: QueryRows,
     tokens: usize,
     /// The mask's band (0 for a bias).
     band: usize,
@@ -251,11 +250,9 @@ impl Block {
     ) -> Result<Tensor> {
         match memo {
             Some((m, layer)) => {
-                let rows = query_rows(queries, t);
                 let key = MemoKey {
                     layer: Some(layer),
-                    first: rows.first,
-                    count: rows.count,
+                    rows: query_rows(queries, t),
                     tokens: t,
                     band: 0,
                 };
@@ -488,11 +485,9 @@ impl PreferenceTransformer {
         // A mask without episode ends or padding depends on the shape alone.
         let last_mask = match memo {
             Some(m) if batch.episode.is_none() && batch.valid.is_none() => {
-                let rows = query_rows(&last, 2 * l);
                 let key = MemoKey {
                     layer: None,
-                    first: rows.first,
-                    count: rows.count,
+                    rows: query_rows(&last, 2 * l),
                     tokens: 2 * l,
                     band: band.unwrap_or(usize::MAX),
                 };

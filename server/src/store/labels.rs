@@ -374,20 +374,8 @@ pub async fn recount_complete(db: &impl ConnectionTrait, project_id: i32) -> Sto
 /// A project's counters: labels given and queries with all the labels they need.
 pub async fn tallies(db: &impl ConnectionTrait, project_id: i32) -> StoreResult<(i64, i64)> {
     let backend = db.get_database_backend();
-    let sql = format!(
-        // PostgreSQL's SUM of a BIGINT is a NUMERIC.
-        "SELECT CAST(COALESCE(SUM(labels), 0) AS BIGINT) AS labels, \
-         CAST(COALESCE(SUM(complete), 0) AS BIGINT) AS complete \
-         FROM project_tallies WHERE project_id = {}",
-        ph(backend, 1)
-    );
-    let row = db
-        .query_one_raw(Statement::from_sql_and_values(
-            backend,
-            sql,
-            [project_id.into()],
-        ))
-        .await?;
+    let sql = format!("SELECT {}", tally_columns(&ph(backend, 1)));
+    let row = super::one_row(db, sql, [project_id.into()]).await?;
     Ok(match row {
         Some(r) => (
             r.try_get::<i64>("", "labels")?,
@@ -395,6 +383,18 @@ pub async fn tallies(db: &impl ConnectionTrait, project_id: i32) -> StoreResult<
         ),
         None => (0, 0),
     })
+}
+
+/// Select-list columns `labels` and `complete`: the project's tallies summed over their
+/// shards, for the project id in placeholder `p` (also part of [`super::projects::progress`]).
+pub(super) fn tally_columns(p: &str) -> String {
+    // PostgreSQL's SUM of a BIGINT is a NUMERIC.
+    format!(
+        "(SELECT CAST(COALESCE(SUM(labels), 0) AS BIGINT) FROM project_tallies \
+          WHERE project_id = {p}) AS labels, \
+         (SELECT CAST(COALESCE(SUM(complete), 0) AS BIGINT) FROM project_tallies \
+          WHERE project_id = {p}) AS complete"
+    )
 }
 
 /// How long after giving a label its annotator may withdraw it ("undo" of an instant answer).

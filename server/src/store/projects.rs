@@ -614,11 +614,8 @@ pub async fn progress(
     let (p1, p2) = (ph(backend, 1), ph(backend, 2));
     let sql = format!(
         "SELECT (SELECT MAX(ordinal) FROM queries WHERE project_id = {p1}) AS last, \
-         (SELECT COUNT(*) FROM labels WHERE user_id = {p2} AND project_id = {p1}) AS mine, \
-         (SELECT CAST(COALESCE(SUM(labels), 0) AS BIGINT) FROM project_tallies \
-          WHERE project_id = {p1}) AS labels, \
-         (SELECT CAST(COALESCE(SUM(complete), 0) AS BIGINT) FROM project_tallies \
-          WHERE project_id = {p1}) AS complete"
+         (SELECT COUNT(*) FROM labels WHERE user_id = {p2} AND project_id = {p1}) AS mine, {}",
+        super::labels::tally_columns(&p1)
     );
     let row = super::one_row(db, sql, [p.id.into(), user_id.into()]).await?;
     let (last, labelled_by_me, total_labels, complete_queries) = match row {
