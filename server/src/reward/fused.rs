@@ -22,6 +22,8 @@ use super::config::{Activation, MlpConfig};
 use super::error::{Result, config_err, data_err};
 use super::simd::simd_kernel;
 
+pub mod cnn;
+
 /// One affine layer, weight row-major `[out, in]` as in candle's `Linear`.
 #[derive(Clone, Debug)]
 pub struct Dense {
@@ -391,7 +393,16 @@ impl Worker {
 
     /// Backward of the current micro-chunk from `d_score[s]` (d loss / d score of segment `s`,
     /// segments of `seg_len` rows), added to `self.grads`.
-    fn backward(&mut self, net: &FusedMlp, x: &[f32], d_score: &[f32], seg_len: usize) {
+    /// With `gx`, the input's gradient `[rows, in_dim]` is written there too (a trunk under a
+    /// convolution stack needs it).
+    fn backward(
+        &mut self,
+        net: &FusedMlp,
+        x: &[f32],
+        d_score: &[f32],
+        seg_len: usize,
+        gx: Option<&mut Vec<f32>>,
+    ) {
         let rows = self.r.len();
         let n_hidden = net.layers.len() - 1;
         self.g_out.clear();
@@ -416,6 +427,12 @@ impl Worker {
             db[0] += self.g_out.iter().map(|&v| v as f64).sum::<f64>() as f32;
         }
         if n_hidden == 0 {
+            if let Some(gx) = gx {
+                gx.clear();
+                for &go in &self.g_out {
+                    gx.extend(head.w.iter().map(|&w| go * w));
+                }
+            }
             return;
         }
         let mut g = std::mem::take(&mut self.g_a);
@@ -434,6 +451,10 @@ impl Worker {
             let input: &[f32] = if i == 0 { x } else { &self.acts[i - 1] };
             weight_grad_acc(&g, input, rows, l.out_dim, l.in_dim, &mut self.grads[i].0);
             if i == 0 {
+                if let Some(gx) = gx {
+                    gx.resize(rows * l.in_dim, 0.0);
+                    input_grad(&g, l, rows, gx);
+                }
                 break;
             }
             spare.resize(rows * l.in_dim, 0.0);
@@ -484,7 +505,7 @@ impl Worker {
                 self.loss += loss;
                 d_score.extend([d0, d1]);
             }
-            self.backward(net, xc, &d_score, seg_len);
+            self.backward(net, xc, &d_score, seg_len, None);
         }
     }
 }
@@ -504,11 +525,16 @@ pub struct AdamW {
 
 impl AdamW {
     pub fn new(net: &FusedMlp, lr: f64, weight_decay: f64) -> Self {
+        let sizes: Vec<_> = net.layers.iter().map(|l| (l.w.len(), l.b.len())).collect();
+        Self::for_sizes(&sizes, lr, weight_decay)
+    }
+
+    /// Moments for tensors of these (weight, bias) lengths, in the order `step_params` takes.
+    pub fn for_sizes(sizes: &[(usize, usize)], lr: f64, weight_decay: f64) -> Self {
         let p = candle_nn::ParamsAdamW::default();
-        let zeros: Vec<_> = net
-            .layers
+        let zeros: Vec<_> = sizes
             .iter()
-            .map(|l| (vec![0.0; l.w.len()], vec![0.0; l.b.len()]))
+            .map(|&(w, b)| (vec![0.0; w], vec![0.0; b]))
             .collect();
         Self {
             lr,
@@ -523,6 +549,16 @@ impl AdamW {
     }
 
     fn step(&mut self, net: &mut FusedMlp, grads: &[(Vec<f32>, Vec<f32>)]) {
+        let params = net.layers.iter_mut().map(|l| (&mut l.w[..], &mut l.b[..]));
+        self.step_params(params, grads.iter());
+    }
+
+    /// One update of every (weight, bias) pair from its gradients, both in `for_sizes` order.
+    fn step_params<'a>(
+        &mut self,
+        params: impl Iterator<Item = (&'a mut [f32], &'a mut [f32])>,
+        grads: impl Iterator<Item = &'a (Vec<f32>, Vec<f32>)>,
+    ) {
         self.t += 1;
         let hp = [
             self.beta1 as f32,
@@ -533,15 +569,13 @@ impl AdamW {
             self.lr as f32,
             self.eps as f32,
         ];
-        for (((l, g), m), v) in net
-            .layers
-            .iter_mut()
+        for ((((w, b), g), m), v) in params
             .zip(grads)
             .zip(self.m.iter_mut())
             .zip(self.v.iter_mut())
         {
-            adamw_update(&mut l.w, &g.0, &mut m.0, &mut v.0, hp);
-            adamw_update(&mut l.b, &g.1, &mut m.1, &mut v.1, hp);
+            adamw_update(w, &g.0, &mut m.0, &mut v.0, hp);
+            adamw_update(b, &g.1, &mut m.1, &mut v.1, hp);
         }
     }
 }

@@ -21,6 +21,7 @@ use super::config::{ModelKind, TrainConfig};
 use super::data::{ObsSpec, Observations, Steps};
 use super::error::{Result, config_err, data_err};
 use super::fused::FusedMlp;
+use super::fused::cnn::FusedCnn;
 use super::mlp::RewardMlp;
 use super::nn::{self, FastRng, SeededVarMap};
 use super::normalize::InputNorm;
@@ -422,6 +423,28 @@ impl RewardEnsemble {
             "",
             &self.cfg.mlp,
             d,
+        )?))
+    }
+
+    /// Member `i` as the fused CPU CNN's arrays, when it is a CNN with `cnn.fused_cpu` on and
+    /// lives on the CPU.
+    pub fn fused_cnn_member(&self, i: usize) -> Result<Option<FusedCnn>> {
+        let ObsSpec::Image {
+            channels,
+            height,
+            width,
+        } = self.spec.obs
+        else {
+            return Ok(None);
+        };
+        if self.cfg.kind != ModelKind::Cnn || !self.cfg.cnn.fused_cpu || !self.device.is_cpu() {
+            return Ok(None);
+        }
+        let tensors = self.params[i].tensors()?;
+        Ok(Some(FusedCnn::from_tensors(
+            &tensors,
+            &self.cfg.cnn,
+            (channels, height, width),
         )?))
     }
 

@@ -15,6 +15,7 @@ use super::config::ModelKind;
 use super::data::{ObsSpec, Observations, Steps};
 use super::error::{Result, config_err, data_err};
 use super::fused::FusedMlp;
+use super::fused::cnn::FusedCnn;
 use super::model::{AttributeModel, KeypointModel, RewardEnsemble, RewardNet, SaliencyModel};
 use super::transformer::{BandMemo, PtBatch};
 
@@ -49,6 +50,8 @@ pub struct Relabeler<'m> {
     next_ep: u32,
     /// The members as fused CPU kernels (MLP models with `mlp.fused_cpu`).
     fused: Option<Vec<FusedMlp>>,
+    /// The members as the fused CPU CNN (CNN models with `cnn.fused_cpu`).
+    fused_cnn: Option<Vec<FusedCnn>>,
     /// Per transformer member: attention bias and mask kept across chunks.
     memos: Vec<BandMemo>,
 }
@@ -86,6 +89,9 @@ impl<'m> Relabeler<'m> {
         let fused = (0..model.len())
             .map(|i| model.fused_member(i))
             .collect::<Result<Option<Vec<_>>>>()?;
+        let fused_cnn = (0..model.len())
+            .map(|i| model.fused_cnn_member(i))
+            .collect::<Result<Option<Vec<_>>>>()?;
         // One batch's memory and work: a CNN batch holds its images' activations; a
         // transformer batch of n steps attends from each of them over the H−1 steps of
         // context plus the batch (2(H−1+n) tokens), so past a few windows a larger batch only
@@ -107,6 +113,7 @@ impl<'m> Relabeler<'m> {
             next_t: 0,
             next_ep: 0,
             fused,
+            fused_cnn,
             memos: (0..model.len()).map(|_| BandMemo::default()).collect(),
         })
     }
@@ -185,6 +192,14 @@ impl<'m> Relabeler<'m> {
             let mut r = vec![0f32; n];
             for m in fused {
                 m.predict(&x, &mut r);
+                acc.iter_mut().zip(&r).for_each(|(a, v)| *a += v / k);
+            }
+            return Ok(acc);
+        }
+        if let (Some(fused), ObsChunk::Image(o)) = (&self.fused_cnn, obs) {
+            let mut r = vec![0f32; n];
+            for m in fused {
+                m.predict(o, &mut r)?;
                 acc.iter_mut().zip(&r).for_each(|(a, v)| *a += v / k);
             }
             return Ok(acc);

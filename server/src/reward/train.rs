@@ -32,6 +32,7 @@ use super::data::{
     AttributeSet, KeypointSet, Observations, PairSet, RatingSet, Steps, VisualSet, split_indices,
 };
 use super::error::{Result, RewardError, config_err, data_err};
+use super::fused::cnn::FusedCnnTrainer;
 use super::fused::{FusedMlp, FusedTrainer};
 use super::losses;
 use super::mlp::RewardMlp;
@@ -347,6 +348,72 @@ fn fused_comparative_epochs(
     Ok(())
 }
 
+/// Comparative training of a CNN ensemble on the fused CPU kernels of
+/// [`super::fused::cnn`]: the same batches (same shuffles), loss and update as the candle
+/// path, frames read from the dataset's bytes.
+fn fused_cnn_comparative_epochs(
+    run: &mut Run,
+    ens: &RewardEnsemble,
+    set: &PairSet,
+    train_idx: &[usize],
+    val_idx: &[usize],
+) -> Result<()> {
+    let cfg = run.cfg;
+    let Observations::Image { data, .. } = &set.steps.obs else {
+        return Err(data_err("image observations expected"));
+    };
+    let mut trainers = (0..ens.len())
+        .map(|i| {
+            let net = ens
+                .fused_cnn_member(i)?
+                .ok_or_else(|| config_err("member is not a fused CNN"))?;
+            Ok(FusedCnnTrainer::new(net, cfg.lr, cfg.weight_decay))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let mut shuffles = shuffle_rngs(cfg.seed, trainers.len());
+    let len = set.seg_len;
+    let val_starts0: Vec<usize> = val_idx.iter().map(|&i| set.pairs[i].start0).collect();
+    let val_starts1: Vec<usize> = val_idx.iter().map(|&i| set.pairs[i].start1).collect();
+    let val_labels: Vec<[f32; 2]> = val_idx.iter().map(|&i| set.pairs[i].label).collect();
+    for epoch in 1..=cfg.epochs {
+        let (mut loss_sum, mut batches) = (0f64, 0usize);
+        for (m, trainer) in trainers.iter_mut().enumerate() {
+            let mut order: Vec<usize> = (0..train_idx.len()).collect();
+            order.shuffle(&mut shuffles[m]);
+            for chunk in order.chunks(cfg.batch_size) {
+                if run.cancel.load(Ordering::Relaxed) {
+                    return Err(RewardError::Cancelled);
+                }
+                let pairs: Vec<_> = chunk.iter().map(|&j| set.pairs[train_idx[j]]).collect();
+                let starts: Vec<[usize; 2]> = pairs.iter().map(|p| [p.start0, p.start1]).collect();
+                let labels: Vec<[f32; 2]> = pairs.iter().map(|p| p.label).collect();
+                let value = trainer.step_bradley_terry(data, &starts, len, &labels)?;
+                check_finite(value, epoch)?;
+                loss_sum += value;
+                batches += 1;
+            }
+        }
+        let metrics = if val_idx.is_empty() {
+            Metrics::default()
+        } else {
+            let (mut s0, mut s1) = (vec![0f32; val_idx.len()], vec![0f32; val_idx.len()]);
+            let k = trainers.len() as f32;
+            for t in &trainers {
+                for (acc, starts) in [(&mut s0, &val_starts0), (&mut s1, &val_starts1)] {
+                    let s = t.net.segment_scores(data, starts, len)?;
+                    acc.iter_mut().zip(s).for_each(|(a, v)| *a += v / k);
+                }
+            }
+            comparative_metrics(&s0, &s1, &val_labels, cfg.tie_band)
+        };
+        run.end_epoch("reward", epoch, cfg.epochs, loss_sum, batches, metrics)?;
+    }
+    for (i, t) in trainers.iter().enumerate() {
+        t.net.store(&ens.member_named_vars(i)?, &cfg.cnn)?;
+    }
+    Ok(())
+}
+
 /// Ensemble-mean segment scores on the fused kernels.
 fn fused_scores(
     nets: &[&FusedMlp],
@@ -461,6 +528,15 @@ fn train_comparative(set: &PairSet, run: &mut Run) -> Result<(Model, Task, usize
     let ens = RewardEnsemble::new(cfg, spec, run.device)?;
     if ens.fused_member(0)?.is_some() {
         fused_comparative_epochs(run, &ens, set, &train_idx, &val_idx)?;
+        return Ok((
+            Model::Reward(ens.freeze_normalized(norm.as_ref())?),
+            Task::Comparative,
+            train_idx.len(),
+            val_idx.len(),
+        ));
+    }
+    if ens.fused_cnn_member(0)?.is_some() {
+        fused_cnn_comparative_epochs(run, &ens, set, &train_idx, &val_idx)?;
         return Ok((
             Model::Reward(ens.freeze_normalized(norm.as_ref())?),
             Task::Comparative,
