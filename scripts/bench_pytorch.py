@@ -10,10 +10,14 @@ ensemble. Written to be fast in PyTorch (one fused SDPA call, large relabel batc
 comparison is fair to it. Not run by CI (needs `pip install torch`); see NOTES.md.
 
     python3 scripts/bench_pytorch.py [--threads 2] [--skip-transformer] [--cnn-pairs 1600]
-        [--seg-len 200 --obs-dim 17 --act-dim 6]
+        [--seg-len 200 --obs-dim 17 --act-dim 6] [--transformer-relabel-steps 100000]
 
 `--seg-len/--obs-dim/--act-dim` change the MLP and transformer workload's shape as
 `unirlhf bench` does (#19: MiniGrid 50 / 151 / 7, hopper 200 / 11 / 3).
+
+`--transformer-relabel-steps N` times relabelling N steps with the trained transformer by
+Clean-Offline-RLHF's rule (consecutive H-step chunks; `unirlhf bench` keeps the per-window
+definition: each step scored with its own H-1 steps of context).
 
 `--cnn-pairs N` adds #19's image workload (`unirlhf bench --cnn-pairs N`): 20k steps of
 84x84x1 uint8 frames, pairs of 40-step segments, the Nature-DQN CNN reward model (32 k8 s4,
@@ -87,6 +91,16 @@ class PreferenceTransformer(nn.Module):
         w = a.mean(dim=1)  # importance weight of step t'
         return (w * r.squeeze(-1)).sum(dim=1)
 
+    def step_rewards(self, obs, act, ts):
+        """Per-step rewards w_t * r_t of whole chunks (the relabel output)."""
+        b, l, _ = obs.shape
+        p = self.pos(ts)
+        tok = torch.stack([self.obs(obs) + p, self.act(act) + p], dim=2).reshape(b, 2 * l, self.d)
+        x = self.ln_f(self.block(self.ln(tok)))[:, 1::2]
+        q, k, r = self.pref(x).split([self.d, self.d, 1], dim=2)
+        a = torch.softmax(q @ k.transpose(1, 2) / self.d ** 0.5, dim=2)
+        return a.mean(dim=1) * r.squeeze(-1)
+
 
 class Cnn(nn.Module):
     def __init__(self, side=84):
@@ -139,6 +153,7 @@ def main():
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--skip-transformer", action="store_true")
     ap.add_argument("--cnn-pairs", type=int, default=0)
+    ap.add_argument("--transformer-relabel-steps", type=int, default=0)
     ap.add_argument("--seg-len", type=int, default=SEG)
     ap.add_argument("--obs-dim", type=int, default=OBS)
     ap.add_argument("--act-dim", type=int, default=ACT)
@@ -198,6 +213,23 @@ def main():
             loss.backward()
             opt.step()
         report["transformer_epoch_s"] = time.perf_counter() - t0
+        if args.transformer_relabel_steps > 0:
+            # Clean-Offline-RLHF's rule (`reward_from_preference`): consecutive chunks of H
+            # steps, one forward each, here 64 chunks per call (the fastest batch measured).
+            n = args.transformer_relabel_steps // SEG * SEG
+            pt.eval()
+            with torch.inference_mode():
+                t0 = time.perf_counter()
+                out = torch.empty(n)
+                for lo in range(0, n, 64 * SEG):
+                    hi = min(n, lo + 64 * SEG)
+                    c = (hi - lo) // SEG
+                    o = obs[lo:hi].reshape(c, SEG, OBS)
+                    a = act[lo:hi].reshape(c, SEG, ACT)
+                    t = ts[lo:hi].reshape(c, SEG)
+                    out[lo:hi] = pt.step_rewards(o, a, t).reshape(-1)
+                report["transformer_relabel_steps"] = n
+                report["transformer_relabel_tps"] = n / (time.perf_counter() - t0)
 
     if args.cnn_pairs > 0:
         report["cnn_pairs"] = args.cnn_pairs

@@ -213,8 +213,13 @@ impl FusedCnn {
         if frames.len() != out.len() * self.frame {
             return Err(data_err("frame bytes do not match the outputs"));
         }
-        out.par_chunks_mut(MICRO_FRAMES)
-            .zip(frames.par_chunks(MICRO_FRAMES * self.frame))
+        // Equal chunks per thread (256 frames in 96-frame chunks would leave a thread idle
+        // for a third of the call).
+        let threads = rayon::current_num_threads().max(1);
+        let rounds = out.len().div_ceil(threads * MICRO_FRAMES).max(1);
+        let chunk = out.len().div_ceil(threads * rounds).max(1);
+        out.par_chunks_mut(chunk)
+            .zip(frames.par_chunks(chunk * self.frame))
             .for_each_init(
                 || CnnWorker::new(self),
                 |wk, (o, fr)| {
