@@ -297,3 +297,25 @@ pub fn activate(x: &Tensor, act: super::config::Activation, slope: f64) -> Resul
 pub fn apply(l: &Linear, x: &Tensor) -> Result<Tensor> {
     Ok(l.forward(x)?)
 }
+
+/// [`apply`] with the bias as the fused op of [`super::ops::bias_add`] when `fused` (the
+/// transformer's `fused_cpu`) and the tensor is on the CPU; candle's `Linear` otherwise.
+pub fn apply_fused(l: &Linear, x: &Tensor, fused: bool) -> Result<Tensor> {
+    let Some(b) = l.bias().filter(|_| fused && x.device().is_cpu()) else {
+        return apply(l, x);
+    };
+    let dims = x.dims();
+    let inner = dims.last().copied().unwrap_or(1);
+    // One 2-D product for any leading shape (a batched matmul would sum per-batch weight
+    // gradients in its backward).
+    let rows = x.elem_count() / inner.max(1);
+    let y = x
+        .contiguous()?
+        .reshape((rows, inner))?
+        .matmul(&l.weight().t()?)?;
+    let mut out = dims.to_vec();
+    if let Some(last) = out.last_mut() {
+        *last = y.dim(1)?;
+    }
+    Ok(super::ops::bias_add(&y, b)?.reshape(out)?)
+}

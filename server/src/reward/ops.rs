@@ -1,5 +1,5 @@
 //! Fused CPU custom ops (forward and backward) for the transformer's elementwise layers:
-//! layer normalisation and GELU.
+//! layer normalisation, GELU and the linear layers' bias.
 //!
 //! Why: composed from candle ops, a layer norm is five full-size passes forward and about
 //! fifteen backward, and candle's GELU backward is a chain of ten; on a paper-sized batch each
@@ -12,7 +12,7 @@
 //! composed versions ([`composed_layer_norm`], [`composed_gelu`]) on any other device, so a
 //! CUDA build trains the same model. The device check is the only per-call cost.
 
-use candle_core::{CpuStorage, CustomOp1, CustomOp3, D, Layout, Shape, Storage, Tensor};
+use candle_core::{CpuStorage, CustomOp1, CustomOp2, CustomOp3, D, Layout, Shape, Storage, Tensor};
 use rayon::prelude::*;
 
 use super::simd::simd_kernel;
@@ -187,6 +187,109 @@ pub fn composed_layer_norm(
         .broadcast_add(b)
 }
 
+/// A bias added to every row of `x` (`[..., N]` + `[N]`).
+///
+/// Why: candle's `broadcast_add` backward sums the gradient over the leading dimensions with a
+/// strided reduction (for each of the N outputs, a walk down the column), a tenth of a
+/// transformer epoch on the MiniGrid shape; here the bias gradient is row sums accumulated per
+/// thread in cache order, and the input's gradient is the incoming one, not a copy.
+#[derive(Clone, Copy, Debug)]
+pub struct BiasAddOp;
+
+/// Rows per parallel task of the bias gradient.
+const BIAS_ROWS: usize = 256;
+
+simd_kernel! {
+    fn add_rows(x: &[f32], b: &[f32], y: &mut [f32]) {
+        for (row, xr) in y.chunks_exact_mut(b.len()).zip(x.chunks_exact(b.len())) {
+            for ((v, &xi), &bi) in row.iter_mut().zip(xr).zip(b) {
+                *v = xi + bi;
+            }
+        }
+    }
+}
+
+simd_kernel! {
+    fn sum_rows(g: &[f32], acc: &mut [f32]) {
+        for row in g.chunks_exact(acc.len()) {
+            for (a, &v) in acc.iter_mut().zip(row) {
+                *a += v;
+            }
+        }
+    }
+}
+
+impl CustomOp2 for BiasAddOp {
+    fn name(&self) -> &'static str {
+        "fused-bias-add"
+    }
+
+    fn cpu_fwd(
+        &self,
+        s1: &CpuStorage,
+        l1: &Layout,
+        s2: &CpuStorage,
+        l2: &Layout,
+    ) -> candle_core::Result<(CpuStorage, Shape)> {
+        let (x, b) = (slice(s1, l1)?, slice(s2, l2)?);
+        let n = b.len();
+        if n == 0 || l1.shape().dims().last() != Some(&n) {
+            return Err(err("bias-add: the bias does not match the last dimension"));
+        }
+        let mut y = vec![0f32; x.len()];
+        y.par_chunks_mut(BIAS_ROWS * n)
+            .zip(x.par_chunks(BIAS_ROWS * n))
+            .for_each(|(yc, xc)| add_rows(xc, b, yc));
+        Ok((CpuStorage::F32(y), l1.shape().clone()))
+    }
+
+    fn bwd(
+        &self,
+        _x: &Tensor,
+        b: &Tensor,
+        _res: &Tensor,
+        grad: &Tensor,
+    ) -> candle_core::Result<(Option<Tensor>, Option<Tensor>)> {
+        let n = b.elem_count();
+        let g = grad.contiguous()?;
+        let db = {
+            let (st, l) = g.storage_and_layout();
+            let Storage::Cpu(cs) = &*st else {
+                return Err(err("fused ops run on the CPU"));
+            };
+            slice(cs, l)?
+                .par_chunks(BIAS_ROWS * n)
+                .fold(
+                    || vec![0f32; n],
+                    |mut acc, gc| {
+                        sum_rows(gc, &mut acc);
+                        acc
+                    },
+                )
+                .reduce(
+                    || vec![0f32; n],
+                    |mut a, c| {
+                        a.iter_mut().zip(&c).for_each(|(x, y)| *x += y);
+                        a
+                    },
+                )
+        };
+        Ok((
+            Some(grad.clone()),
+            Some(Tensor::from_vec(db, b.shape(), b.device())?),
+        ))
+    }
+}
+
+/// `x + b` over the last dimension: one fused op on the CPU when a gradient will flow,
+/// `broadcast_add` elsewhere (without a backward pass candle's forward is as fast).
+pub fn bias_add(x: &Tensor, b: &Tensor) -> candle_core::Result<Tensor> {
+    if !x.device().is_cpu() || !(x.track_op() || b.track_op()) {
+        return x.broadcast_add(b);
+    }
+    x.contiguous()?.apply_op2(&b.contiguous()?, BiasAddOp)
+}
+
 /// GELU, tanh approximation (as candle's `gelu`).
 #[derive(Clone, Copy, Debug)]
 pub struct GeluOp;
@@ -290,7 +393,7 @@ pub fn composed_gelu(x: &Tensor) -> candle_core::Result<Tensor> {
 mod tests {
     use super::*;
     use crate::reward::nn::FastRng;
-    use candle_core::{Device, Var};
+    use candle_core::{DType, Device, Var};
 
     fn rand(rng: &mut FastRng, n: usize, scale: f32, shift: f32) -> Vec<f32> {
         (0..n)
@@ -372,5 +475,32 @@ mod tests {
             1e-4,
             "dx",
         )
+    }
+
+    #[test]
+    fn fused_bias_add_matches_broadcast_add_forward_and_gradients() -> candle_core::Result<()> {
+        let mut rng = FastRng::new(5);
+        let dev = Device::Cpu;
+        // More rows than one task, not a multiple of it; a 3-D input as the transformer has.
+        let (b0, t, n) = (3, 301, 37);
+        let x = Var::from_vec(rand(&mut rng, b0 * t * n, 2.0, 0.5), (b0, t, n), &dev)?;
+        let b = Var::from_vec(rand(&mut rng, n, 1.0, 0.0), n, &dev)?;
+        let probe = Tensor::from_vec(rand(&mut rng, b0 * t * n, 1.0, 0.0), (b0, t, n), &dev)?;
+        let got = bias_add(x.as_tensor(), b.as_tensor())?;
+        let want = x.as_tensor().broadcast_add(b.as_tensor())?;
+        assert_close(&got, &want, 1e-6, "forward")?;
+        let g1 = (&got * &probe)?.sum_all()?.backward()?;
+        let g2 = (&want * &probe)?.sum_all()?.backward()?;
+        // The bias gradient sums 903 rows of magnitude ~1 (|db| ~ 30), in another order.
+        for (name, v, tol) in [("x", &x, 1e-6), ("b", &b, 1e-4)] {
+            assert_close(
+                g1.get(v).expect("grad"),
+                g2.get(v).expect("grad"),
+                tol,
+                name,
+            )?;
+        }
+        assert!(bias_add(x.as_tensor(), &Tensor::zeros(n + 1, DType::F32, &dev)?).is_err());
+        Ok(())
     }
 }

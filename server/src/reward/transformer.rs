@@ -149,7 +149,7 @@ impl Block {
     ) -> Result<Tensor> {
         let (b, t, d) = x.dims3()?;
         let h = self.ln1.forward(x)?;
-        let qkv = nn::apply(&self.c_attn, &h)?;
+        let qkv = nn::apply_fused(&self.c_attn, &h, self.fused)?;
         let resid = match queries {
             Queries::All => x.clone(),
             Queries::ActionSteps(r) => x
@@ -164,18 +164,22 @@ impl Block {
             self.attention_composed(&qkv, mask, queries, t, rng.as_deref_mut(), memo)?
         };
         let y = nn::dropout(
-            &nn::apply(&self.c_proj, &y)?,
+            &nn::apply_fused(&self.c_proj, &y, self.fused)?,
             self.dropout,
             rng.as_deref_mut(),
         )?;
         let x1 = (resid + y)?;
-        let h = nn::apply(&self.fc, &self.ln2.forward(&x1)?)?;
+        let h = nn::apply_fused(&self.fc, &self.ln2.forward(&x1)?, self.fused)?;
         let m = if self.fused {
             super::ops::gelu(&h)?
         } else {
             super::ops::composed_gelu(&h)?
         };
-        let m = nn::dropout(&nn::apply(&self.fc_proj, &m)?, self.dropout, rng)?;
+        let m = nn::dropout(
+            &nn::apply_fused(&self.fc_proj, &m, self.fused)?,
+            self.dropout,
+            rng,
+        )?;
         Ok((x1 + m)?)
     }
 }
@@ -388,6 +392,11 @@ impl PreferenceTransformer {
         &self.cfg
     }
 
+    /// Whether the fused CPU ops run (as each block decides with [`fused_ops`]).
+    fn fused(&self) -> bool {
+        self.cfg.fused_cpu && self.device().is_cpu()
+    }
+
     /// Where the weights live (batches must be built there).
     pub fn device(&self) -> &Device {
         self.pos_embed.device()
@@ -408,13 +417,13 @@ impl PreferenceTransformer {
         let dev = self.device();
         let pos = Tensor::from_vec(pos, b * l, dev)?;
         let pe = self.pos_embed.index_select(&pos, 0)?.reshape((b, l, d))?;
-        let es = nn::apply(&self.obs_embed, &batch.obs)?.broadcast_add(&pe)?;
+        let es = nn::apply_fused(&self.obs_embed, &batch.obs, self.fused())?.broadcast_add(&pe)?;
         let act = if self.act_dim == 0 {
             Tensor::zeros((b, l, 1), DType::F32, dev)?
         } else {
             batch.act.clone()
         };
-        let ea = nn::apply(&self.act_embed, &act)?.broadcast_add(&pe)?;
+        let ea = nn::apply_fused(&self.act_embed, &act, self.fused())?.broadcast_add(&pe)?;
         let x = Tensor::stack(&[es, ea], 2)?.reshape((b, 2 * l, d))?;
         let x = self.embed_ln.forward(&x)?;
         nn::dropout(&x, self.cfg.dropout, rng)
@@ -509,7 +518,7 @@ impl PreferenceTransformer {
     /// (r_t, w_t), each `[B, |steps|]`, from the preference attention layer.
     fn preference(&self, x: &Tensor, valid: Option<&Tensor>) -> Result<(Tensor, Tensor)> {
         let p = self.cfg.pref_attn_dim;
-        let z = nn::apply(&self.pref, x)?;
+        let z = nn::apply_fused(&self.pref, x, self.fused())?;
         let q = z.narrow(2, 0, p)?;
         let k = z.narrow(2, p, p)?;
         let r = z.narrow(2, 2 * p, 1)?.squeeze(2)?;
@@ -558,7 +567,7 @@ impl PreferenceTransformer {
     ) -> Result<Tensor> {
         let x = self.encode(batch, query, Some(window), None, Some(memo))?;
         let p = self.cfg.pref_attn_dim;
-        let r = nn::apply(&self.pref, &x)?
+        let r = nn::apply_fused(&self.pref, &x, self.fused())?
             .narrow(2, 2 * p, 1)?
             .squeeze(2)?
             .squeeze(0)?;
@@ -571,7 +580,7 @@ impl PreferenceTransformer {
         let (_, l, _) = batch.obs.dims3()?;
         let x = self.encode(batch, l - 1..l, None, None, None)?;
         let p = self.cfg.pref_attn_dim;
-        let r = nn::apply(&self.pref, &x)?
+        let r = nn::apply_fused(&self.pref, &x, self.fused())?
             .narrow(2, 2 * p, 1)?
             .squeeze(2)?
             .squeeze(1)?;
