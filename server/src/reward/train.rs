@@ -33,8 +33,8 @@ use super::data::{
     AttributeSet, KeypointSet, Observations, PairSet, RatingSet, Steps, VisualSet, split_indices,
 };
 use super::error::{Result, RewardError, config_err, data_err};
+use super::fused::FusedTrainer;
 use super::fused::cnn::FusedCnnTrainer;
-use super::fused::{FusedMlp, FusedTrainer};
 use super::losses;
 use super::mlp::RewardMlp;
 use super::model::{

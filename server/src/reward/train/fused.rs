@@ -1,10 +1,62 @@
 //! Comparative epochs on the fused CPU kernels (MLP and CNN ensembles): the same batches,
-//! shuffles, loss and update as the candle loop in the parent, without its graph.
+//! shuffles, loss and update as the candle loop of [`run_epochs`], without its graph.
 
 use super::*;
+use crate::reward::data::Pair;
 
-/// Comparative training of an MLP ensemble on the fused CPU kernels: the same batches (same
-/// shuffles), loss and update as the candle path of [`run_epochs`], several times faster.
+/// What the shared epoch loop needs of one fused ensemble member.
+trait FusedMember {
+    /// One Bradley–Terry step on `pairs`; the batch loss before the update.
+    fn step(&mut self, set: &PairSet, pairs: &[Pair]) -> Result<f64>;
+    /// This member's segment scores for segments starting at `starts`.
+    fn scores(&self, set: &PairSet, starts: &[usize]) -> Result<Vec<f32>>;
+}
+
+impl FusedMember for FusedTrainer {
+    fn step(&mut self, set: &PairSet, pairs: &[Pair]) -> Result<f64> {
+        // The fused trainer's layout: each pair's segment 0, then its segment 1.
+        let starts: Vec<usize> = pairs.iter().flat_map(|p| [p.start0, p.start1]).collect();
+        let x = vector_rows(&set.steps, &starts, set.seg_len, None)?;
+        let labels: Vec<[f32; 2]> = pairs.iter().map(|p| p.label).collect();
+        self.step_bradley_terry(&x, set.seg_len, &labels)
+    }
+
+    fn scores(&self, set: &PairSet, starts: &[usize]) -> Result<Vec<f32>> {
+        let len = set.seg_len;
+        let mut out = Vec::with_capacity(starts.len());
+        let mut r = Vec::new();
+        for chunk in starts.chunks(256) {
+            let x = vector_rows(&set.steps, chunk, len, None)?;
+            r.resize(chunk.len() * len, 0.0);
+            self.net.predict(&x, &mut r);
+            out.extend(r.chunks_exact(len).map(|seg| seg.iter().sum::<f32>()));
+        }
+        Ok(out)
+    }
+}
+
+/// The dataset's frames, for the CNN kernels (which read them in place).
+fn frames(set: &PairSet) -> Result<&[u8]> {
+    match &set.steps.obs {
+        Observations::Image { data, .. } => Ok(data),
+        Observations::Vector { .. } => Err(data_err("image observations expected")),
+    }
+}
+
+impl FusedMember for FusedCnnTrainer {
+    fn step(&mut self, set: &PairSet, pairs: &[Pair]) -> Result<f64> {
+        let starts: Vec<[usize; 2]> = pairs.iter().map(|p| [p.start0, p.start1]).collect();
+        let labels: Vec<[f32; 2]> = pairs.iter().map(|p| p.label).collect();
+        self.step_bradley_terry(frames(set)?, &starts, set.seg_len, &labels)
+    }
+
+    fn scores(&self, set: &PairSet, starts: &[usize]) -> Result<Vec<f32>> {
+        self.net.segment_scores(frames(set)?, starts, set.seg_len)
+    }
+}
+
+/// Comparative training of an MLP ensemble on the fused CPU kernels of
+/// [`crate::reward::fused`], several times faster than the candle graph.
 pub(super) fn fused_comparative_epochs(
     run: &mut Run,
     ens: &RewardEnsemble,
@@ -21,41 +73,7 @@ pub(super) fn fused_comparative_epochs(
             Ok(FusedTrainer::new(net, cfg.lr, cfg.weight_decay))
         })
         .collect::<Result<Vec<_>>>()?;
-    let mut shuffles = shuffle_rngs(cfg.seed, trainers.len());
-    let len = set.seg_len;
-    let val_starts0: Vec<usize> = val_idx.iter().map(|&i| set.pairs[i].start0).collect();
-    let val_starts1: Vec<usize> = val_idx.iter().map(|&i| set.pairs[i].start1).collect();
-    let val_labels: Vec<[f32; 2]> = val_idx.iter().map(|&i| set.pairs[i].label).collect();
-    for epoch in 1..=cfg.epochs {
-        let (mut loss_sum, mut batches) = (0f64, 0usize);
-        for (m, trainer) in trainers.iter_mut().enumerate() {
-            let mut order: Vec<usize> = (0..train_idx.len()).collect();
-            order.shuffle(&mut shuffles[m]);
-            for chunk in order.chunks(cfg.batch_size) {
-                if run.cancel.load(Ordering::Relaxed) {
-                    return Err(RewardError::Cancelled);
-                }
-                let pairs: Vec<_> = chunk.iter().map(|&j| set.pairs[train_idx[j]]).collect();
-                // The fused trainer's layout: each pair's segment 0, then its segment 1.
-                let starts: Vec<usize> = pairs.iter().flat_map(|p| [p.start0, p.start1]).collect();
-                let x = vector_rows(&set.steps, &starts, len, None)?;
-                let labels: Vec<[f32; 2]> = pairs.iter().map(|p| p.label).collect();
-                let value = trainer.step_bradley_terry(&x, len, &labels)?;
-                check_finite(value, epoch)?;
-                loss_sum += value;
-                batches += 1;
-            }
-        }
-        let metrics = if val_idx.is_empty() {
-            Metrics::default()
-        } else {
-            let nets: Vec<&FusedMlp> = trainers.iter().map(|t| &t.net).collect();
-            let s0 = fused_scores(&nets, &set.steps, &val_starts0, len)?;
-            let s1 = fused_scores(&nets, &set.steps, &val_starts1, len)?;
-            comparative_metrics(&s0, &s1, &val_labels, cfg.tie_band)
-        };
-        run.end_epoch("reward", epoch, cfg.epochs, loss_sum, batches, metrics)?;
-    }
+    fused_epochs(run, set, train_idx, val_idx, &mut trainers)?;
     for (i, t) in trainers.iter().enumerate() {
         t.net.store(&ens.member_named_vars(i)?, &cfg.mlp)?;
     }
@@ -63,8 +81,7 @@ pub(super) fn fused_comparative_epochs(
 }
 
 /// Comparative training of a CNN ensemble on the fused CPU kernels of
-/// [`crate::reward::fused::cnn`]: the same batches (same shuffles), loss and update as the candle
-/// path, frames read from the dataset's bytes.
+/// [`crate::reward::fused::cnn`], frames read from the dataset's bytes.
 pub(super) fn fused_cnn_comparative_epochs(
     run: &mut Run,
     ens: &RewardEnsemble,
@@ -73,9 +90,6 @@ pub(super) fn fused_cnn_comparative_epochs(
     val_idx: &[usize],
 ) -> Result<()> {
     let cfg = run.cfg;
-    let Observations::Image { data, .. } = &set.steps.obs else {
-        return Err(data_err("image observations expected"));
-    };
     let mut trainers = (0..ens.len())
         .map(|i| {
             let net = ens
@@ -84,8 +98,24 @@ pub(super) fn fused_cnn_comparative_epochs(
             Ok(FusedCnnTrainer::new(net, cfg.lr, cfg.weight_decay))
         })
         .collect::<Result<Vec<_>>>()?;
+    fused_epochs(run, set, train_idx, val_idx, &mut trainers)?;
+    for (i, t) in trainers.iter().enumerate() {
+        t.net.store(&ens.member_named_vars(i)?, &cfg.cnn)?;
+    }
+    Ok(())
+}
+
+/// The epoch loop: each member in turn over its own shuffle of the training pairs, then the
+/// validation metrics from the ensemble-mean scores.
+fn fused_epochs<T: FusedMember>(
+    run: &mut Run,
+    set: &PairSet,
+    train_idx: &[usize],
+    val_idx: &[usize],
+    trainers: &mut [T],
+) -> Result<()> {
+    let cfg = run.cfg;
     let mut shuffles = shuffle_rngs(cfg.seed, trainers.len());
-    let len = set.seg_len;
     let val_starts0: Vec<usize> = val_idx.iter().map(|&i| set.pairs[i].start0).collect();
     let val_starts1: Vec<usize> = val_idx.iter().map(|&i| set.pairs[i].start1).collect();
     let val_labels: Vec<[f32; 2]> = val_idx.iter().map(|&i| set.pairs[i].label).collect();
@@ -98,10 +128,8 @@ pub(super) fn fused_cnn_comparative_epochs(
                 if run.cancel.load(Ordering::Relaxed) {
                     return Err(RewardError::Cancelled);
                 }
-                let pairs: Vec<_> = chunk.iter().map(|&j| set.pairs[train_idx[j]]).collect();
-                let starts: Vec<[usize; 2]> = pairs.iter().map(|p| [p.start0, p.start1]).collect();
-                let labels: Vec<[f32; 2]> = pairs.iter().map(|p| p.label).collect();
-                let value = trainer.step_bradley_terry(data, &starts, len, &labels)?;
+                let pairs: Vec<Pair> = chunk.iter().map(|&j| set.pairs[train_idx[j]]).collect();
+                let value = trainer.step(set, &pairs)?;
                 check_finite(value, epoch)?;
                 loss_sum += value;
                 batches += 1;
@@ -112,9 +140,9 @@ pub(super) fn fused_cnn_comparative_epochs(
         } else {
             let (mut s0, mut s1) = (vec![0f32; val_idx.len()], vec![0f32; val_idx.len()]);
             let k = trainers.len() as f32;
-            for t in &trainers {
+            for t in trainers.iter() {
                 for (acc, starts) in [(&mut s0, &val_starts0), (&mut s1, &val_starts1)] {
-                    let s = t.net.segment_scores(data, starts, len)?;
+                    let s = t.scores(set, starts)?;
                     acc.iter_mut().zip(s).for_each(|(a, v)| *a += v / k);
                 }
             }
@@ -122,33 +150,5 @@ pub(super) fn fused_cnn_comparative_epochs(
         };
         run.end_epoch("reward", epoch, cfg.epochs, loss_sum, batches, metrics)?;
     }
-    for (i, t) in trainers.iter().enumerate() {
-        t.net.store(&ens.member_named_vars(i)?, &cfg.cnn)?;
-    }
     Ok(())
-}
-
-/// Ensemble-mean segment scores on the fused kernels.
-fn fused_scores(
-    nets: &[&FusedMlp],
-    steps: &Steps,
-    starts: &[usize],
-    len: usize,
-) -> Result<Vec<f32>> {
-    let mut out = Vec::with_capacity(starts.len());
-    let k = nets.len() as f32;
-    let mut r = Vec::new();
-    for chunk in starts.chunks(256) {
-        let x = vector_rows(steps, chunk, len, None)?;
-        let mut acc = vec![0f32; chunk.len()];
-        r.resize(chunk.len() * len, 0.0);
-        for net in nets {
-            net.predict(&x, &mut r);
-            for (a, seg) in acc.iter_mut().zip(r.chunks_exact(len)) {
-                *a += seg.iter().sum::<f32>() / k;
-            }
-        }
-        out.extend(acc);
-    }
-    Ok(out)
 }
