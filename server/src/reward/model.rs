@@ -437,7 +437,12 @@ impl RewardEnsemble {
         else {
             return Ok(None);
         };
-        if self.cfg.kind != ModelKind::Cnn || !self.cfg.cnn.fused_cpu || !self.device.is_cpu() {
+        // Without convolutions the model is an MLP on raw pixels: candle's path covers it.
+        if self.cfg.kind != ModelKind::Cnn
+            || !self.cfg.cnn.fused_cpu
+            || !self.device.is_cpu()
+            || self.cfg.cnn.convs.is_empty()
+        {
             return Ok(None);
         }
         let tensors = self.params[i].tensors()?;

@@ -14,7 +14,7 @@
 //! - bias, activation and their gradients are single vectorised passes;
 //! - only one micro-chunk's activations are live per thread, whatever the batch size.
 //!
-//! A pair longer than a micro-chunk (long segments) is run twice: once for its scores, then
+//! A pair longer than [`WHOLE_PAIR_FRAMES`] (long segments) is run twice: once for its scores, then
 //! chunk by chunk with the loss gradient known. The tests hold the gradients, the updates and
 //! the predictions equal to candle's autograd on [`crate::reward::cnn::RewardCnn`].
 
@@ -32,6 +32,9 @@ use crate::reward::simd::simd_kernel;
 /// Frames per micro-chunk: room for one pair of 40-step segments (the benchmark workload),
 /// whose first-layer patch matrix is 64 × 32000 floats (8 MB): the gemms are wide.
 const MICRO_FRAMES: usize = 96;
+/// The longest pair (both segments, in frames) run as one chunk; longer ones take the two-pass
+/// path. 256 frames of Nature-DQN activations and patches are about 100 MB per thread.
+const WHOLE_PAIR_FRAMES: usize = 256;
 
 /// Geometry of one valid (unpadded) convolution.
 #[derive(Clone, Copy, Debug)]
@@ -149,6 +152,9 @@ impl FusedCnn {
         cfg: &CnnConfig,
         image: (usize, usize, usize),
     ) -> Result<Self> {
+        if cfg.convs.is_empty() {
+            return Err(config_err("the fused CNN needs at least one convolution"));
+        }
         let (mut c, mut h, mut w) = image;
         let mut convs = Vec::with_capacity(cfg.convs.len());
         for (i, l) in cfg.convs.iter().enumerate() {
@@ -457,11 +463,11 @@ impl CnnWorker {
         labels: &[[f32; 2]],
         seg_len: usize,
         batch: usize,
-        micro: usize,
+        (micro, whole_pair): (usize, usize),
     ) {
         self.zero();
         let fr = net.frame;
-        if 2 * seg_len <= micro {
+        if 2 * seg_len <= whole_pair {
             let per_chunk = (micro / (2 * seg_len)).max(1);
             let mut d_score = Vec::with_capacity(2 * per_chunk);
             for (sc, yc) in starts.chunks(per_chunk).zip(labels.chunks(per_chunk)) {
@@ -514,8 +520,10 @@ pub struct FusedCnnTrainer {
     pub net: FusedCnn,
     opt: AdamW,
     workers: Vec<CnnWorker>,
-    /// Frames per micro-chunk (smaller in the tests, to reach the long-segment path).
+    /// Frames per micro-chunk and the longest pair kept in one chunk (smaller in the tests, to
+    /// reach the long-segment path).
     micro: usize,
+    whole_pair: usize,
 }
 
 impl FusedCnnTrainer {
@@ -532,6 +540,7 @@ impl FusedCnnTrainer {
             workers: (0..threads).map(|_| CnnWorker::new(&net)).collect(),
             net,
             micro: MICRO_FRAMES,
+            whole_pair: WHOLE_PAIR_FRAMES,
         }
     }
 
@@ -550,7 +559,7 @@ impl FusedCnnTrainer {
         let flat: Vec<usize> = starts.iter().flatten().copied().collect();
         check_bounds(data, self.net.frame, &flat, seg_len)?;
         let parts = split(b, self.workers.len());
-        let (net, micro) = (&self.net, self.micro);
+        let (net, sizes) = (&self.net, (self.micro, self.whole_pair));
         self.workers
             .par_iter_mut()
             .zip(parts.par_iter())
@@ -562,7 +571,7 @@ impl FusedCnnTrainer {
                     &labels[p0..p1],
                     seg_len,
                     b,
-                    micro,
+                    sizes,
                 )
             });
         let (first, rest) = self.workers.split_at_mut(1);

@@ -115,7 +115,15 @@ fn fused_cnn_gradients_match_candle_autograd_on_short_and_long_segments() {
             let fused =
                 FusedCnn::from_tensors(&params.tensors().expect("t"), &cfg, IMAGE).expect("fused");
             let mut tr = FusedCnnTrainer::new(fused, 1e-3, 0.0);
-            tr.micro = micro;
+            // The defaults, then one pair per chunk, then segments split over chunks.
+            (tr.micro, tr.whole_pair) = (
+                micro,
+                if micro == MICRO_FRAMES {
+                    WHOLE_PAIR_FRAMES
+                } else {
+                    micro
+                },
+            );
             let floss = tr
                 .loss_and_grads(&data, &starts, SEG, &LABELS)
                 .expect("grads");
