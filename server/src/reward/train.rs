@@ -377,17 +377,7 @@ fn train_comparative(set: &PairSet, run: &mut Run) -> Result<(Model, Task, usize
     }
     let spec = input_spec(&set.steps, set.seg_len, 0);
     let ens = RewardEnsemble::new(cfg, spec, run.device)?;
-    if ens.fused_member(0)?.is_some() {
-        fused_comparative_epochs(run, &ens, set, &train_idx, &val_idx)?;
-        return Ok((
-            Model::Reward(ens.freeze_normalized(norm.as_ref())?),
-            Task::Comparative,
-            train_idx.len(),
-            val_idx.len(),
-        ));
-    }
-    if ens.fused_cnn_member(0)?.is_some() {
-        fused_cnn_comparative_epochs(run, &ens, set, &train_idx, &val_idx)?;
+    if fused_comparative(run, &ens, set, &train_idx, &val_idx)? {
         return Ok((
             Model::Reward(ens.freeze_normalized(norm.as_ref())?),
             Task::Comparative,
@@ -611,6 +601,6 @@ mod fused;
 mod visual;
 
 use self::attribute::train_attribute;
-use self::fused::{fused_cnn_comparative_epochs, fused_comparative_epochs};
+use self::fused::fused_comparative;
 use self::visual::train_visual;
 pub use self::visual::{box_masks, mean_iou};

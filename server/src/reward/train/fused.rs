@@ -55,54 +55,53 @@ impl FusedMember for FusedCnnTrainer {
     }
 }
 
-/// Comparative training of an MLP ensemble on the fused CPU kernels of
-/// [`crate::reward::fused`], several times faster than the candle graph.
-pub(super) fn fused_comparative_epochs(
+/// Comparative training on the fused CPU kernels when the ensemble has them (an MLP or a CNN
+/// with `fused_cpu`, on the CPU): several times faster than the candle graph, the trained
+/// weights written back into the ensemble's variables. `Ok(false)`: the candle loop runs it.
+pub(super) fn fused_comparative(
     run: &mut Run,
     ens: &RewardEnsemble,
     set: &PairSet,
     train_idx: &[usize],
     val_idx: &[usize],
-) -> Result<()> {
-    let cfg = run.cfg;
-    let mut trainers = (0..ens.len())
-        .map(|i| {
-            let net = ens
-                .fused_member(i)?
-                .ok_or_else(|| config_err("member is not a fused MLP"))?;
-            Ok(FusedTrainer::new(net, cfg.lr, cfg.weight_decay))
-        })
-        .collect::<Result<Vec<_>>>()?;
-    fused_epochs(run, set, train_idx, val_idx, &mut trainers)?;
-    for (i, t) in trainers.iter().enumerate() {
-        t.net.store(&ens.member_named_vars(i)?, &cfg.mlp)?;
+) -> Result<bool> {
+    let (lr, wd) = (run.cfg.lr, run.cfg.weight_decay);
+    let mlps = members(
+        ens,
+        |i| ens.fused_member(i),
+        |n| FusedTrainer::new(n, lr, wd),
+    )?;
+    if let Some(mut trainers) = mlps {
+        fused_epochs(run, set, train_idx, val_idx, &mut trainers)?;
+        for (i, t) in trainers.iter().enumerate() {
+            t.net.store(&ens.member_named_vars(i)?, &run.cfg.mlp)?;
+        }
+        return Ok(true);
     }
-    Ok(())
+    let cnns = members(
+        ens,
+        |i| ens.fused_cnn_member(i),
+        |n| FusedCnnTrainer::new(n, lr, wd),
+    )?;
+    if let Some(mut trainers) = cnns {
+        fused_epochs(run, set, train_idx, val_idx, &mut trainers)?;
+        for (i, t) in trainers.iter().enumerate() {
+            t.net.store(&ens.member_named_vars(i)?, &run.cfg.cnn)?;
+        }
+        return Ok(true);
+    }
+    Ok(false)
 }
 
-/// Comparative training of a CNN ensemble on the fused CPU kernels of
-/// [`crate::reward::fused::cnn`], frames read from the dataset's bytes.
-pub(super) fn fused_cnn_comparative_epochs(
-    run: &mut Run,
+/// Every member's trainer, or `None` when the members are not of this fused kind.
+fn members<N, T>(
     ens: &RewardEnsemble,
-    set: &PairSet,
-    train_idx: &[usize],
-    val_idx: &[usize],
-) -> Result<()> {
-    let cfg = run.cfg;
-    let mut trainers = (0..ens.len())
-        .map(|i| {
-            let net = ens
-                .fused_cnn_member(i)?
-                .ok_or_else(|| config_err("member is not a fused CNN"))?;
-            Ok(FusedCnnTrainer::new(net, cfg.lr, cfg.weight_decay))
-        })
-        .collect::<Result<Vec<_>>>()?;
-    fused_epochs(run, set, train_idx, val_idx, &mut trainers)?;
-    for (i, t) in trainers.iter().enumerate() {
-        t.net.store(&ens.member_named_vars(i)?, &cfg.cnn)?;
-    }
-    Ok(())
+    get: impl Fn(usize) -> Result<Option<N>>,
+    new: impl Fn(N) -> T,
+) -> Result<Option<Vec<T>>> {
+    (0..ens.len())
+        .map(|i| Ok(get(i)?.map(&new)))
+        .collect::<Result<Option<Vec<_>>>>()
 }
 
 /// The epoch loop: each member in turn over its own shuffle of the training pairs, then the
