@@ -355,7 +355,14 @@ pub async fn relabel(database_url: &str, args: RelabelArgs) -> anyhow::Result<()
     let model_dir = args.model.clone();
     let device = args.device.open()?;
     let art = tokio::task::spawn_blocking(move || artifact::load_on(&model_dir, &device)).await??;
-    let (steps, _, source) = load(database_url, &args.dataset).await?;
+    let path = PathBuf::from(&args.dataset);
+    let source = if path.exists() {
+        Source::File(path)
+    } else {
+        let (db, d) = store_dataset(database_url, &args.dataset).await?;
+        let raw = datasets::read_steps(&db, &d, 0, d.num_steps).await?;
+        Source::Store(Box::new(d), Box::new(raw), db)
+    };
     let extras = match &source {
         Source::Store(d, _, db) if minari => {
             let name = args
@@ -373,8 +380,14 @@ pub async fn relabel(database_url: &str, args: RelabelArgs) -> anyhow::Result<()
             .model
             .as_reward()
             .ok_or_else(|| anyhow!("{}: not a reward model", args.model.display()))?;
-        let rewards = predict_rewards(model, &steps, PREDICT_BATCH)?;
-        drop(steps);
+        let rewards = match &source {
+            Source::File(src) => sets::predict_file(model, src)?,
+            Source::Store(d, raw, _) => {
+                let (steps, _) =
+                    sets::steps_from_store(d, (**raw).clone()).map_err(anyhow::Error::msg)?;
+                predict_rewards(model, &steps, PREDICT_BATCH)?
+            }
+        };
         let written = match source {
             Source::File(src) if minari => {
                 let raw = read_dataset(&src)?;

@@ -15,6 +15,7 @@ mod hdf5;
 mod images;
 mod minari;
 mod npz;
+mod stream;
 #[cfg(test)]
 mod tests;
 mod vd4rl;
@@ -26,10 +27,11 @@ use std::path::Path;
 
 pub use self::error::ImportError;
 pub use self::hdf5::{read_hdf5, read_hdf5_capped};
-pub use self::images::{FrameStack, ImageLayout, attach_frames, restack};
+pub use self::images::{FrameStack, ImageLayout, attach_frames, hwc_to_chw, restack};
 use self::images::{channels_first, chw_to_hwc, read_frames, unstack};
 pub(super) use self::npz::{NPY_MAGIC, read_npy_header_bytes};
 pub use self::npz::{read_npz, read_npz_capped};
+pub use self::stream::{ObsRows, StepRows, StepShape, StreamObs, Streamed, stream_steps};
 pub use app::wire::ObsPart;
 
 /// A dataset as read from a file, validated, in memory once (no extra copies).
@@ -208,6 +210,28 @@ trait Backend {
     fn read_f32(&mut self, key: &str, info: &ArrayInfo) -> Result<Vec<f32>, ImportError>;
     /// Only called for uint8 arrays.
     fn read_u8(&mut self, key: &str, info: &ArrayInfo) -> Result<Vec<u8>, ImportError>;
+    /// Reads `key` (already checked) `rows` first-axis rows at a time, row-major, handing each
+    /// piece with the index of its first row to `f`, which returns false to stop. `Ok(false)`
+    /// when this backend cannot read `key` in pieces; nothing was read then.
+    fn stream_f32(
+        &mut self,
+        _key: &str,
+        _info: &ArrayInfo,
+        _rows: usize,
+        _f: &mut dyn FnMut(usize, &[f32]) -> bool,
+    ) -> Result<bool, ImportError> {
+        Ok(false)
+    }
+    /// [`Backend::stream_f32`] for uint8 arrays.
+    fn stream_u8(
+        &mut self,
+        _key: &str,
+        _info: &ArrayInfo,
+        _rows: usize,
+        _f: &mut dyn FnMut(usize, &[u8]) -> bool,
+    ) -> Result<bool, ImportError> {
+        Ok(false)
+    }
     /// Bool, integer or float arrays whose every value must be 0 or 1.
     fn read_flags(&mut self, key: &str, info: &ArrayInfo) -> Result<Vec<bool>, ImportError>;
     /// Names and shapes of the observation's parts, in column order, where the file names
@@ -248,8 +272,35 @@ enum ObsLayout {
     },
 }
 
+/// What [`plan`] found out about a file from its headers alone: every key checked, nothing
+/// read yet.
+struct Plan {
+    path: std::path::PathBuf,
+    n: usize,
+    obs: ArrayInfo,
+    obs_layout: ObsLayout,
+    act: ArrayInfo,
+    act_dim: usize,
+    rew: ArrayInfo,
+    term: ArrayInfo,
+    tout: Option<ArrayInfo>,
+    qpos: Option<ArrayInfo>,
+    qpos_dim: usize,
+    qvel: Option<ArrayInfo>,
+    qvel_dim: usize,
+    frames: Option<ArrayInfo>,
+    warnings: Vec<String>,
+}
+
 /// Validates every key's shape and dtype, then reads the data.
 fn assemble<B: Backend>(b: &mut B, opts: &ReadOptions) -> Result<RawDataset, ImportError> {
+    let plan = plan(b, opts, true)?;
+    read_planned(b, opts, plan)
+}
+
+/// Checks every key's shape and dtype from the headers. `obs_whole`: the observations will be
+/// held whole, so the size cap applies to them too (a streamed read holds one piece).
+fn plan<B: Backend>(b: &mut B, opts: &ReadOptions, obs_whole: bool) -> Result<Plan, ImportError> {
     let max_array_bytes = opts.max_array_bytes;
     let path = b.path().to_path_buf();
     let mut warnings = Vec::new();
@@ -275,6 +326,9 @@ fn assemble<B: Backend>(b: &mut B, opts: &ReadOptions) -> Result<RawDataset, Imp
         (FRAMES, frames.as_ref(), 1),
     ];
     for (key, info, out_bytes) in sizes {
+        if key == OBSERVATIONS && !obs_whole {
+            continue;
+        }
         if let Some(info) = info {
             cap::check(&path, key, info, out_bytes, max_array_bytes)?;
         }
@@ -345,7 +399,48 @@ fn assemble<B: Backend>(b: &mut B, opts: &ReadOptions) -> Result<RawDataset, Imp
         .map(|i| feature_dim(&path, QVEL, i, n))
         .transpose()?
         .unwrap_or(0);
+    Ok(Plan {
+        path,
+        n,
+        obs,
+        obs_layout,
+        act,
+        act_dim,
+        rew,
+        term,
+        tout,
+        qpos,
+        qpos_dim,
+        qvel,
+        qvel_dim,
+        frames,
+        warnings,
+    })
+}
 
+/// Reads every array of a checked file.
+fn read_planned<B: Backend>(
+    b: &mut B,
+    opts: &ReadOptions,
+    plan: Plan,
+) -> Result<RawDataset, ImportError> {
+    let Plan {
+        path,
+        n,
+        obs,
+        obs_layout,
+        act,
+        act_dim,
+        rew,
+        term,
+        tout,
+        qpos,
+        qpos_dim,
+        qvel,
+        qvel_dim,
+        frames,
+        mut warnings,
+    } = plan;
     let mut frame_stack = None;
     let observations = match obs_layout {
         ObsLayout::Vector { dim } => {
@@ -557,10 +652,22 @@ fn read_checked_f32<B: Backend>(
 /// Rejects NaN and infinities. Float64 values beyond the f32 range were turned
 /// into infinities by the conversion, so they are caught here too.
 fn check_finite(path: &Path, key: &str, data: &[f32], info: &ArrayInfo) -> Result<(), ImportError> {
-    let Some(flat) = data.iter().position(|v| !v.is_finite()) else {
+    check_finite_from(path, key, data, info, 0)
+}
+
+/// [`check_finite`] of a piece of the array that starts at flat index `first`.
+fn check_finite_from(
+    path: &Path,
+    key: &str,
+    data: &[f32],
+    info: &ArrayInfo,
+    first: usize,
+) -> Result<(), ImportError> {
+    let Some(at) = data.iter().position(|v| !v.is_finite()) else {
         return Ok(());
     };
-    let value = match data.get(flat) {
+    let flat = first + at;
+    let value = match data.get(at) {
         Some(v) if v.is_nan() => "NaN",
         Some(v) if *v < 0.0 => "-inf",
         _ => "inf",

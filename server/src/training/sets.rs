@@ -5,7 +5,11 @@ use crate::dataset::blocks;
 use crate::dataset::relabel::{
     Arrays, MinariLayout, MinariWritten, RelabelError, write_minari, write_new,
 };
-use crate::dataset::source::{FrameStack, restack};
+use crate::dataset::source::cap::DEFAULT_MAX_ARRAY_BYTES;
+use crate::dataset::source::{
+    FrameStack, ObsRows, ReadOptions, StreamObs, Streamed, hwc_to_chw, read_dataset_with,
+    restack, stream_steps,
+};
 use crate::dataset::{Observations, RawDataset};
 use crate::feedback::{self, VisualBox};
 use crate::reward::data::{
@@ -13,7 +17,8 @@ use crate::reward::data::{
     RatingSet, Steps, VisualFrame, VisualSet,
 };
 use crate::reward::model::RewardEnsemble;
-use crate::reward::predict::{pearson, predict_rewards};
+use crate::reward::data::ObsSpec;
+use crate::reward::predict::{ObsChunk, Relabeler, pearson, predict_rewards};
 use crate::reward::train::{TrainReport, TrainingSet};
 use crate::store::datasets;
 use crate::store::entities::dataset;
@@ -25,24 +30,6 @@ use std::path::Path;
 const SCATTER_POINTS: usize = 1500;
 /// Transitions per forward pass when predicting.
 pub const PREDICT_BATCH: usize = 8192;
-
-/// Reorders `[N, H, W, C]` frames into the `[N, C, H, W]` the CNN reads.
-fn hwc_to_chw(frames: &[u8], n: usize, h: usize, w: usize, c: usize) -> Vec<u8> {
-    let mut out = vec![0u8; frames.len()];
-    let step = h * w * c;
-    for i in 0..n {
-        let src = &frames[i * step..(i + 1) * step];
-        let dst = &mut out[i * step..(i + 1) * step];
-        for y in 0..h {
-            for x in 0..w {
-                for ch in 0..c {
-                    dst[ch * h * w + y * w + x] = src[(y * w + x) * c + ch];
-                }
-            }
-        }
-    }
-    out
-}
 
 /// The reward model's steps. With `stack`, the observations are each step's newest frame (one
 /// channel) and the CNN reads the K frames of each stack as its channels, rebuilt exactly.
@@ -78,8 +65,7 @@ fn build(
             },
             _,
         ) => {
-            let n = data.len() / (height * width * channels).max(1);
-            let chw = hwc_to_chw(&data, n, height, width, channels);
+            let chw = hwc_to_chw(&data, height, width, channels);
             Steps::images(chw, channels, height, width, actions, act_dim)
         }
     }
@@ -100,6 +86,61 @@ pub fn steps_from_raw(raw: RawDataset) -> Result<(Steps, Vec<f32>), String> {
         &raw.timeouts,
     )?;
     Ok((steps, raw.rewards))
+}
+
+/// Per-step rewards (ensemble mean) of the dataset file at `path`, read in pieces
+/// ([`stream_steps`]) so memory holds the rewards and one piece; files that do not stream
+/// (Minari, V-D4RL) are read whole. Errors name the file.
+pub fn predict_file(model: &RewardEnsemble, path: &Path) -> anyhow::Result<Vec<f32>> {
+    let opts = ReadOptions::capped(DEFAULT_MAX_ARRAY_BYTES);
+    let mut relabeler = Relabeler::new(model, PREDICT_BATCH)?;
+    let mut out = Vec::new();
+    let spec = &model.spec;
+    let streamed = stream_steps(path, &opts, |rows| -> anyhow::Result<()> {
+        if rows.start == 0 {
+            let obs = match rows.shape.obs {
+                StreamObs::Vector { dim } => ObsSpec::Vector { dim },
+                StreamObs::Image {
+                    channels,
+                    height,
+                    width,
+                } => ObsSpec::Image {
+                    channels,
+                    height,
+                    width,
+                },
+            };
+            if obs != spec.obs {
+                anyhow::bail!(
+                    "{}: observations are {obs:?}, the model expects {:?}",
+                    path.display(),
+                    spec.obs
+                );
+            }
+            if rows.shape.act_dim != spec.act_dim {
+                anyhow::bail!(
+                    "{}: actions have {} values, the model expects {}",
+                    path.display(),
+                    rows.shape.act_dim,
+                    spec.act_dim
+                );
+            }
+            out.reserve_exact(rows.shape.num_steps);
+        }
+        let obs = match rows.obs {
+            ObsRows::Vector(v) => ObsChunk::Vector(v),
+            ObsRows::Image(v) => ObsChunk::Image(v),
+        };
+        relabeler.push(obs, rows.actions, rows.episode_ends, &mut out)?;
+        Ok(())
+    })?;
+    if let Streamed::Whole(_) = streamed {
+        let raw = read_dataset_with(path, &opts)?;
+        let (steps, _) =
+            steps_from_raw(raw).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+        return Ok(predict_rewards(model, &steps, PREDICT_BATCH)?);
+    }
+    Ok(out)
 }
 
 /// Steps and ground-truth rewards of a dataset read back from the store.
@@ -622,14 +663,4 @@ pub fn write_raw_minari(
             dataset_id,
         },
     )
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn frames_are_reordered_channel_first() {
-        // One 1x2 RGB frame: pixels (1,2,3) and (4,5,6).
-        let chw = super::hwc_to_chw(&[1, 2, 3, 4, 5, 6], 1, 1, 2, 3);
-        assert_eq!(chw, vec![1, 4, 2, 5, 3, 6]);
-    }
 }

@@ -10,7 +10,10 @@ use std::path::Path;
 
 use ::hdf5::dataset::Layout;
 use ::hdf5::types::TypeDescriptor;
-use ::hdf5::{Dataset, File, Group, H5Type, IndexType, IterationOrder, LinkType};
+use ::hdf5::{
+    Dataset, File, Group, H5Type, Hyperslab, IndexType, IterationOrder, LinkType, SliceOrIndex,
+};
+use ndarray::ArrayD;
 
 use super::{ArrayInfo, Backend, Dtype, ImportError, RawDataset, alloc_vec, bad_key, flags_from};
 
@@ -152,6 +155,49 @@ impl Hdf5Backend<'_> {
         }
         Ok(buf)
     }
+
+    /// `key` (already checked) `rows` first-axis rows at a time, each piece one hyperslab read
+    /// converted to `T` by libhdf5.
+    fn stream_as<T: H5Type + Copy>(
+        &self,
+        key: &str,
+        info: &ArrayInfo,
+        rows: usize,
+        f: &mut dyn FnMut(usize, &[T]) -> bool,
+    ) -> Result<bool, ImportError> {
+        let ds = self.dataset(key)?;
+        let (n, rest) = match info.shape.split_first() {
+            Some((&n, rest)) => (n, rest),
+            None => return Ok(false),
+        };
+        let row: usize = rest.iter().product();
+        let mut start = 0;
+        while start < n {
+            let end = start.saturating_add(rows.max(1)).min(n);
+            let mut dims = vec![SliceOrIndex::from(start..end)];
+            dims.extend(rest.iter().map(|_| SliceOrIndex::from(..)));
+            let piece: ArrayD<T> = ds.read_slice(Hyperslab::from(dims)).map_err(|e| {
+                bad_key(
+                    self.path,
+                    key,
+                    format_args!("cannot read rows {start}..{end}: {e}"),
+                )
+            })?;
+            let (values, _) = piece.into_raw_vec_and_offset();
+            if values.len() != (end - start) * row {
+                return Err(bad_key(
+                    self.path,
+                    key,
+                    format_args!("rows {start}..{end} came back with {} values", values.len()),
+                ));
+            }
+            if !f(start, &values) {
+                break;
+            }
+            start = end;
+        }
+        Ok(true)
+    }
 }
 
 impl Hdf5Backend<'_> {
@@ -261,6 +307,26 @@ impl Backend for Hdf5Backend<'_> {
 
     fn read_u8(&mut self, key: &str, info: &ArrayInfo) -> Result<Vec<u8>, ImportError> {
         self.read_as::<u8>(key, info)
+    }
+
+    fn stream_f32(
+        &mut self,
+        key: &str,
+        info: &ArrayInfo,
+        rows: usize,
+        f: &mut dyn FnMut(usize, &[f32]) -> bool,
+    ) -> Result<bool, ImportError> {
+        self.stream_as(key, info, rows, f)
+    }
+
+    fn stream_u8(
+        &mut self,
+        key: &str,
+        info: &ArrayInfo,
+        rows: usize,
+        f: &mut dyn FnMut(usize, &[u8]) -> bool,
+    ) -> Result<bool, ImportError> {
+        self.stream_as(key, info, rows, f)
     }
 
     fn read_flags(&mut self, key: &str, info: &ArrayInfo) -> Result<Vec<bool>, ImportError> {

@@ -203,6 +203,20 @@ pub(super) fn chw_to_hwc(data: &[u8], h: usize, w: usize, c: usize) -> Vec<u8> {
     out
 }
 
+/// Reorders `[N, H, W, C]` frames into `[N, C, H, W]` (the CNN's layout).
+pub fn hwc_to_chw(data: &[u8], h: usize, w: usize, c: usize) -> Vec<u8> {
+    let frame = h * w * c;
+    let mut out = vec![0u8; data.len()];
+    for (src, dst) in data.chunks_exact(frame).zip(out.chunks_exact_mut(frame)) {
+        for (p, pixel) in src.chunks_exact(c).enumerate() {
+            for (ch, &v) in pixel.iter().enumerate() {
+                dst[ch * h * w + p] = v;
+            }
+        }
+    }
+    out
+}
+
 /// Frame stacks stored once: each step's newest frame is kept as the observation, and the
 /// stack is rebuilt from the frames before it. Where a step's older frames are not the
 /// previous step's newer ones (episode starts, or any other break), they are kept here.
@@ -258,6 +272,17 @@ pub fn restack(newest: &[u8], frame: usize, stack: &FrameStack) -> Vec<u8> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn frames_are_reordered_channel_first() {
+        // Two 1x2 RGB frames: pixels (1,2,3) and (4,5,6), then the same plus 10.
+        let chw = hwc_to_chw(&[1, 2, 3, 4, 5, 6, 11, 12, 13, 14, 15, 16], 1, 2, 3);
+        assert_eq!(chw, vec![1, 4, 2, 5, 3, 6, 11, 14, 12, 15, 13, 16]);
+        assert_eq!(
+            chw_to_hwc(&chw, 1, 2, 3),
+            [1, 2, 3, 4, 5, 6, 11, 12, 13, 14, 15, 16]
+        );
+    }
 
     /// Stacks of 3 frames of 2 pixels over 7 steps: a break at 0, a continuous run, a break
     /// at 4 (an episode start that repeats its first frame), and a run again.

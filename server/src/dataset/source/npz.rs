@@ -101,15 +101,67 @@ struct Member {
 /// Decodes a member whose elements are the primitive `$src`, in the member's
 /// byte order, mapping each through `$conv` (which returns a `Result`).
 macro_rules! decode_prim {
-    ($r:expr, $m:expr, $out:expr, $src:ty, $conv:expr) => {{
+    ($r:expr, $m:expr, $out:expr, $src:ty, $conv:expr) => {
+        decode_prim!(decode, $r, $m, $out, $src, $conv)
+    };
+    ($dec:ident, $r:expr, $m:expr, $out:expr, $src:ty, $conv:expr) => {{
         const N: usize = std::mem::size_of::<$src>();
         let conv = $conv;
         if $m.little_endian {
-            decode::<N, _, _>($r, $m, $out, |b| conv(<$src>::from_le_bytes(b)))
+            $dec::<N, _, _>($r, $m, $out, |b| conv(<$src>::from_le_bytes(b)))
         } else {
-            decode::<N, _, _>($r, $m, $out, |b| conv(<$src>::from_be_bytes(b)))
+            $dec::<N, _, _>($r, $m, $out, |b| conv(<$src>::from_be_bytes(b)))
         }
     }};
+}
+
+/// Decodes a numeric member as f32 with `$dec` (`decode` or `decode_pieces`); `None` for a
+/// dtype this reader cannot decode.
+macro_rules! decode_f32 {
+    ($dec:ident, $r:expr, $m:expr, $out:expr) => {
+        match $m.dtype {
+            Dtype::Float { bytes: 2 } => {
+                Some(decode_prim!($dec, $r, $m, $out, u16, |v| ok(f16_to_f32(v))))
+            }
+            Dtype::Float { bytes: 4 } => Some(decode_prim!($dec, $r, $m, $out, f32, ok)),
+            Dtype::Float { bytes: 8 } => {
+                Some(decode_prim!($dec, $r, $m, $out, f64, |v| ok(v as f32)))
+            }
+            Dtype::Int {
+                signed: true,
+                bytes: 1,
+            } => Some(decode_prim!($dec, $r, $m, $out, i8, |v| ok(f32::from(v)))),
+            Dtype::Int {
+                signed: true,
+                bytes: 2,
+            } => Some(decode_prim!($dec, $r, $m, $out, i16, |v| ok(f32::from(v)))),
+            Dtype::Int {
+                signed: true,
+                bytes: 4,
+            } => Some(decode_prim!($dec, $r, $m, $out, i32, |v| ok(v as f32))),
+            Dtype::Int {
+                signed: true,
+                bytes: 8,
+            } => Some(decode_prim!($dec, $r, $m, $out, i64, |v| ok(v as f32))),
+            Dtype::Int {
+                signed: false,
+                bytes: 1,
+            } => Some(decode_prim!($dec, $r, $m, $out, u8, |v| ok(f32::from(v)))),
+            Dtype::Int {
+                signed: false,
+                bytes: 2,
+            } => Some(decode_prim!($dec, $r, $m, $out, u16, |v| ok(f32::from(v)))),
+            Dtype::Int {
+                signed: false,
+                bytes: 4,
+            } => Some(decode_prim!($dec, $r, $m, $out, u32, |v| ok(v as f32))),
+            Dtype::Int {
+                signed: false,
+                bytes: 8,
+            } => Some(decode_prim!($dec, $r, $m, $out, u64, |v| ok(v as f32))),
+            _ => None,
+        }
+    };
 }
 
 impl Backend for NpzBackend<'_> {
@@ -147,61 +199,47 @@ impl Backend for NpzBackend<'_> {
         let m = member(&self.members, path, key)?;
         let out = alloc_vec(path, key, elements(path, key, info)?)?;
         let mut r = open_data(&mut self.zip, path, key, m)?;
-        let result = match m.dtype {
-            Dtype::Float { bytes: 2 } => decode_prim!(&mut r, m, out, u16, |v| ok(f16_to_f32(v))),
-            Dtype::Float { bytes: 4 } => decode_prim!(&mut r, m, out, f32, ok),
-            Dtype::Float { bytes: 8 } => decode_prim!(&mut r, m, out, f64, |v| ok(v as f32)),
-            Dtype::Int {
-                signed: true,
-                bytes: 1,
-            } => {
-                decode_prim!(&mut r, m, out, i8, |v| ok(f32::from(v)))
-            }
-            Dtype::Int {
-                signed: true,
-                bytes: 2,
-            } => {
-                decode_prim!(&mut r, m, out, i16, |v| ok(f32::from(v)))
-            }
-            Dtype::Int {
-                signed: true,
-                bytes: 4,
-            } => {
-                decode_prim!(&mut r, m, out, i32, |v| ok(v as f32))
-            }
-            Dtype::Int {
-                signed: true,
-                bytes: 8,
-            } => {
-                decode_prim!(&mut r, m, out, i64, |v| ok(v as f32))
-            }
-            Dtype::Int {
-                signed: false,
-                bytes: 1,
-            } => {
-                decode_prim!(&mut r, m, out, u8, |v| ok(f32::from(v)))
-            }
-            Dtype::Int {
-                signed: false,
-                bytes: 2,
-            } => {
-                decode_prim!(&mut r, m, out, u16, |v| ok(f32::from(v)))
-            }
-            Dtype::Int {
-                signed: false,
-                bytes: 4,
-            } => {
-                decode_prim!(&mut r, m, out, u32, |v| ok(v as f32))
-            }
-            Dtype::Int {
-                signed: false,
-                bytes: 8,
-            } => {
-                decode_prim!(&mut r, m, out, u64, |v| ok(v as f32))
-            }
-            _ => return Err(unexpected_dtype(path, key, m)),
-        };
+        let result =
+            decode_f32!(decode, &mut r, m, out).ok_or_else(|| unexpected_dtype(path, key, m))?;
         result.map_err(|e| e.into_import_error(path, key, |never| match never {}))
+    }
+
+    fn stream_f32(
+        &mut self,
+        key: &str,
+        info: &ArrayInfo,
+        rows: usize,
+        f: &mut dyn FnMut(usize, &[f32]) -> bool,
+    ) -> Result<bool, ImportError> {
+        let path = self.path;
+        let m = member(&self.members, path, key)?;
+        let Some(out) = Pieces::for_rows(m, info, rows, f) else {
+            return Ok(false);
+        };
+        let mut r = open_data(&mut self.zip, path, key, m)?;
+        let result = decode_f32!(decode_pieces, &mut r, m, out)
+            .ok_or_else(|| unexpected_dtype(path, key, m))?;
+        result.map_err(|e| e.into_import_error(path, key, |never| match never {}))
+    }
+
+    fn stream_u8(
+        &mut self,
+        key: &str,
+        info: &ArrayInfo,
+        rows: usize,
+        f: &mut dyn FnMut(usize, &[u8]) -> bool,
+    ) -> Result<bool, ImportError> {
+        let path = self.path;
+        let m = member(&self.members, path, key)?;
+        if m.dtype != Dtype::UINT8 {
+            return Err(unexpected_dtype(path, key, m));
+        }
+        let Some(out) = Pieces::for_rows(m, info, rows, f) else {
+            return Ok(false);
+        };
+        let mut r = open_data(&mut self.zip, path, key, m)?;
+        decode_pieces::<1, _, Infallible>(&mut r, m, out, |[b]| Ok(b))
+            .map_err(|e| e.into_import_error(path, key, |never| match never {}))
     }
 
     fn read_u8(&mut self, key: &str, info: &ArrayInfo) -> Result<Vec<u8>, ImportError> {
@@ -579,6 +617,69 @@ fn decode<const N: usize, T: Copy + Default, E>(
     }
     expect_eof(r).map_err(DecodeError::Io)?;
     Ok(out)
+}
+
+/// Where [`decode_pieces`] hands its values: `piece` at a time (whole rows of `row` values),
+/// to `f` with the index of the piece's first row.
+struct Pieces<'f, T> {
+    len: usize,
+    piece: usize,
+    row: usize,
+    f: &'f mut dyn FnMut(usize, &[T]) -> bool,
+}
+
+impl<'f, T> Pieces<'f, T> {
+    /// `rows` rows of `m` per piece; `None` for a Fortran-order member, whose rows are not
+    /// stored one after another.
+    fn for_rows(
+        m: &Member,
+        info: &ArrayInfo,
+        rows: usize,
+        f: &'f mut dyn FnMut(usize, &[T]) -> bool,
+    ) -> Option<Self> {
+        if m.fortran && m.shape.len() > 1 {
+            return None;
+        }
+        let row: usize = info.shape.iter().skip(1).product();
+        Some(Pieces {
+            len: info.len()?,
+            piece: row.max(1).saturating_mul(rows.max(1)),
+            row: row.max(1),
+            f,
+        })
+    }
+}
+
+/// [`decode`] of a C-order member, handing the values to `out.f` a piece at a time. `Ok(true)`
+/// once every value went out or `f` stopped the read.
+fn decode_pieces<const N: usize, T: Copy, E>(
+    r: &mut impl Read,
+    _m: &Member,
+    out: Pieces<'_, T>,
+    mut conv: impl FnMut([u8; N]) -> Result<T, E>,
+) -> Result<bool, DecodeError<E>> {
+    let Pieces { len, piece, row, f } = out;
+    let mut values = Vec::with_capacity(piece.min(len));
+    let mut buf = vec![0u8; N * BATCH.min(len.max(1))];
+    let mut done = 0;
+    while done < len {
+        let count = (len - done).min(BATCH).min(piece - values.len());
+        let bytes = buf.get_mut(..count * N).unwrap_or_default();
+        r.read_exact(bytes).map_err(DecodeError::Io)?;
+        let (items, _) = bytes.as_chunks::<N>();
+        for (i, &item) in items.iter().enumerate() {
+            values.push(conv(item).map_err(|e| DecodeError::Value(done + i, e))?);
+        }
+        done += count;
+        if values.len() == piece || done == len {
+            if !f((done - values.len()) / row, &values) {
+                return Ok(true);
+            }
+            values.clear();
+        }
+    }
+    expect_eof(r).map_err(DecodeError::Io)?;
+    Ok(true)
 }
 
 /// Reading to the end makes the zip reader verify the member's CRC.

@@ -10,6 +10,8 @@ use std::time::Instant;
 
 use super::*;
 
+mod stream;
+
 /// Shared by every fixture script. `base(n)` is the canonical small dataset;
 /// `expect_base` below is its Rust mirror.
 const PRELUDE: &str = r#"
