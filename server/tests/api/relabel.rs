@@ -121,17 +121,18 @@ with h5py.File(r"{path}", "w") as f:
     ));
 }
 
-/// Relabeling an image file reads it in pieces: a file of 113 MB of frame stacks relabels
-/// within a few tens of MiB of a 300-step one (read whole, the stacks alone would add twice
-/// their size), and the rewards are those of the whole-dataset path (the store's copy).
+/// Relabeling an image file reads it in pieces: 6000 steps of frame stacks (169 MB) relabel
+/// within the peak of 1500 steps (42 MB, more than one 32 MB piece; read whole, the larger
+/// file's stacks would add twice their size), and the rewards are those of the
+/// whole-dataset path (the store's copy).
 #[tokio::test]
 async fn image_relabel_streams_from_the_file() {
     let app = spawn(Backend::Sqlite).await;
     let dir = app.dir.path();
     let small = dir.join("small.hdf5");
     let big = dir.join("big.hdf5");
-    write_atari(&small, &[150, 150]);
-    write_atari(&big, &[200; 20]);
+    write_atari(&small, &[750, 750]);
+    write_atari(&big, &[200; 30]);
     let (small_s, big_s) = (small.to_str().unwrap(), big.to_str().unwrap());
     let labels = dir.join("st.jsonl");
     let model = dir.join("cnn");
@@ -189,12 +190,12 @@ async fn image_relabel_streams_from_the_file() {
     let small_out = dir.join("small_relabeled.hdf5");
     let said_small = relabel(small_s, &small_out);
     let said_big = relabel(big_s, &dir.join("big_relabeled.hdf5"));
-    assert!(said_big.contains("with 4000 learned rewards"), "{said_big}");
+    assert!(said_big.contains("with 6000 learned rewards"), "{said_big}");
     let (p_small, p_big) = (peak_of(&said_small), peak_of(&said_big));
-    eprintln!("relabel peaks: {p_small} MiB (300 steps), {p_big} MiB (4000 steps)");
+    eprintln!("relabel peaks: {p_small} MiB (1500 steps), {p_big} MiB (6000 steps)");
     assert!(
-        p_big < p_small + 100,
-        "peak {p_big} MiB for 113 MB of frames vs {p_small} MiB for 300 steps"
+        p_big < p_small + 40,
+        "peak {p_big} MiB for 6000 steps of frames vs {p_small} MiB for 1500"
     );
 
     // The same rewards as the store's whole-dataset path.
@@ -207,5 +208,5 @@ async fn image_relabel_streams_from_the_file() {
         small_out.display(),
         store_out.display()
     ));
-    assert_eq!(same.trim(), "300 True");
+    assert_eq!(same.trim(), "1500 True");
 }
