@@ -9,10 +9,9 @@ use crate::reward::bench::{BenchConfig, run as run_bench};
 use crate::reward::config::{ModelKind, TrainConfig};
 use crate::reward::data::Steps;
 use crate::reward::device::TrainingDevice;
-use crate::reward::predict::predict_rewards;
 use crate::reward::train::{EpochReport, train_cancellable};
 use crate::store::{self, datasets};
-use crate::training::sets::{self, PREDICT_BATCH};
+use crate::training::sets;
 use anyhow::{Context, anyhow, bail};
 use clap::Args;
 use std::ops::ControlFlow;
@@ -382,11 +381,7 @@ pub async fn relabel(database_url: &str, args: RelabelArgs) -> anyhow::Result<()
             .ok_or_else(|| anyhow!("{}: not a reward model", args.model.display()))?;
         let rewards = match &source {
             Source::File(src) => sets::predict_file(model, src)?,
-            Source::Store(d, raw, _) => {
-                let (steps, _) =
-                    sets::steps_from_store(d, (**raw).clone()).map_err(anyhow::Error::msg)?;
-                predict_rewards(model, &steps, PREDICT_BATCH)?
-            }
+            Source::Store(d, raw, _) => sets::predict_store(model, d, raw)?,
         };
         let written = match source {
             Source::File(src) if minari => {

@@ -27,7 +27,9 @@ use std::path::Path;
 
 pub use self::error::ImportError;
 pub use self::hdf5::{read_hdf5, read_hdf5_capped};
-pub use self::images::{FrameStack, ImageLayout, attach_frames, hwc_to_chw, restack};
+pub use self::images::{
+    FrameStack, ImageLayout, attach_frames, hwc_to_chw, restack, restack_range,
+};
 use self::images::{channels_first, chw_to_hwc, read_frames, unstack};
 pub(super) use self::npz::{NPY_MAGIC, read_npy_header_bytes};
 pub use self::npz::{read_npz, read_npz_capped};

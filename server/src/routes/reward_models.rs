@@ -371,10 +371,7 @@ pub async fn get_relabeled(
                 .model
                 .as_reward()
                 .ok_or_else(|| anyhow::anyhow!("this model does not predict rewards"))?;
-            let (steps, _) =
-                sets::steps_from_store(&d2, raw.clone()).map_err(anyhow::Error::msg)?;
-            let rewards = predict_rewards(model, &steps, PREDICT_BATCH)?;
-            drop(steps);
+            let rewards = sets::predict_store(model, &d2, &raw)?;
             let Some(extras) = extras else {
                 let tmp = tempfile::Builder::new()
                     .suffix(&format!(".{ext}"))

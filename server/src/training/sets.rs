@@ -7,17 +7,17 @@ use crate::dataset::relabel::{
 };
 use crate::dataset::source::cap::DEFAULT_MAX_ARRAY_BYTES;
 use crate::dataset::source::{
-    FrameStack, ObsRows, ReadOptions, StreamObs, Streamed, hwc_to_chw, read_dataset_with,
-    restack, stream_steps,
+    FrameStack, ObsRows, ReadOptions, StreamObs, Streamed, hwc_to_chw, read_dataset_with, restack,
+    restack_range, stream_steps,
 };
 use crate::dataset::{Observations, RawDataset};
 use crate::feedback::{self, VisualBox};
+use crate::reward::data::ObsSpec;
 use crate::reward::data::{
     AttributePair, AttributeSet, BoxPx, KeypointSegment, KeypointSet, Pair, PairSet, Rating,
     RatingSet, Steps, VisualFrame, VisualSet,
 };
 use crate::reward::model::RewardEnsemble;
-use crate::reward::data::ObsSpec;
 use crate::reward::predict::{ObsChunk, Relabeler, pearson, predict_rewards};
 use crate::reward::train::{TrainReport, TrainingSet};
 use crate::store::datasets;
@@ -139,6 +139,88 @@ pub fn predict_file(model: &RewardEnsemble, path: &Path) -> anyhow::Result<Vec<f
         let (steps, _) =
             steps_from_raw(raw).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
         return Ok(predict_rewards(model, &steps, PREDICT_BATCH)?);
+    }
+    Ok(out)
+}
+
+/// Stacked image bytes per relabel piece of a store dataset.
+const STORE_PIECE_BYTES: usize = 32 << 20;
+
+/// Per-step rewards (ensemble mean) of a dataset read back from the store, without a second
+/// copy of it: vector steps go to the model as they are, image steps (frame stacks rebuilt,
+/// channels first) a bounded piece at a time, so a stacked Atari dataset never exists K times
+/// over in memory.
+pub fn predict_store(
+    model: &RewardEnsemble,
+    d: &dataset::Model,
+    s: &blocks::Steps,
+) -> anyhow::Result<Vec<f32>> {
+    let layout = datasets::layout(d);
+    let n = s.terminals.len();
+    let ends: Vec<bool> = s
+        .terminals
+        .iter()
+        .zip(&s.timeouts)
+        .map(|(t, o)| t | o)
+        .collect();
+    let frame_shape: Option<Vec<usize>> = d
+        .frame_shape
+        .as_deref()
+        .and_then(|f| serde_json::from_str(f).ok());
+    let image = match frame_shape.as_deref() {
+        Some(&[h, w, c]) if datasets::image_observations(d) => Some((h, w, c)),
+        _ => None,
+    };
+    let stack = datasets::frame_stack(d);
+    let spec = ObsSpec::Image {
+        channels: stack.as_ref().map_or(image.map_or(0, |i| i.2), |s| s.depth),
+        height: image.map_or(0, |i| i.0),
+        width: image.map_or(0, |i| i.1),
+    };
+    let want = if image.is_some() {
+        spec
+    } else {
+        ObsSpec::Vector {
+            dim: layout.obs_dim,
+        }
+    };
+    if want != model.spec.obs || layout.act_dim != model.spec.act_dim {
+        anyhow::bail!(
+            "dataset `{}` has observations {want:?} and {} action values, the model expects \
+             {:?} and {}",
+            d.name,
+            layout.act_dim,
+            model.spec.obs,
+            model.spec.act_dim
+        );
+    }
+    let mut relabeler = Relabeler::new(model, PREDICT_BATCH)?;
+    let mut out = Vec::with_capacity(n);
+    let Some((h, w, c)) = image else {
+        relabeler.push(
+            ObsChunk::Vector(&s.observations),
+            &s.actions,
+            &ends,
+            &mut out,
+        )?;
+        return Ok(out);
+    };
+    let frame = h * w * c;
+    let step_bytes = stack.as_ref().map_or(frame, |k| k.depth * frame).max(1);
+    let rows = (STORE_PIECE_BYTES / step_bytes).max(1);
+    let ad = layout.act_dim;
+    for lo in (0..n).step_by(rows) {
+        let hi = (lo + rows).min(n);
+        let chw = match &stack {
+            Some(stack) => restack_range(&s.frames, h * w, stack, lo, hi),
+            None => hwc_to_chw(&s.frames[lo * frame..hi * frame], h, w, c),
+        };
+        relabeler.push(
+            ObsChunk::Image(&chw),
+            &s.actions[lo * ad..hi * ad],
+            &ends[lo..hi],
+            &mut out,
+        )?;
     }
     Ok(out)
 }

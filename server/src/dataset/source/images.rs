@@ -248,21 +248,64 @@ pub(super) fn unstack(data: &[u8], k: usize, frame: usize) -> (Vec<u8>, FrameSta
 
 /// The `[N, K, H*W]` stacks of `newest` (`[N, H*W]`) frames: [`unstack`] undone exactly.
 pub fn restack(newest: &[u8], frame: usize, stack: &FrameStack) -> Vec<u8> {
-    let k = stack.depth.max(1);
     let n = newest.len().checked_div(frame).unwrap_or(0);
+    restack_range(newest, frame, stack, 0, n)
+}
+
+/// The stacks of steps `lo..hi` only (what [`restack`] gives there), for passes that go
+/// through a long dataset a range at a time.
+pub fn restack_range(
+    newest: &[u8],
+    frame: usize,
+    stack: &FrameStack,
+    lo: usize,
+    hi: usize,
+) -> Vec<u8> {
+    let k = stack.depth.max(1);
     let (size, older) = (k * frame, (k - 1) * frame);
-    let mut out = vec![0u8; n * size];
-    let mut breaks = stack.breaks.iter().peekable();
-    for t in 0..n {
-        let (done, rest) = out.split_at_mut(t * size);
-        let cur = &mut rest[..size];
-        match breaks.peek() {
-            Some((step, frames)) if *step == t && frames.len() == older => {
-                cur[..older].copy_from_slice(frames);
-                breaks.next();
+    let hi = hi.min(newest.len().checked_div(frame).unwrap_or(0));
+    if hi <= lo {
+        return Vec::new();
+    }
+    let mut out = vec![0u8; (hi - lo) * size];
+    let first = stack.breaks.partition_point(|(s, _)| *s < lo);
+    let is_break = |b: &&(usize, Vec<u8>), t: usize| b.0 == t && b.1.len() == older;
+    let mut breaks = stack.breaks[first..].iter().peekable();
+    // Step `lo` from scratch: older slot `i` holds the newest frame of step `lo - (k-1-i)`,
+    // or, after a break at `b` in between, the break's slot `i + (lo - b)`.
+    {
+        let cur = &mut out[..size];
+        if let Some((_, frames)) = breaks.next_if(|b| is_break(b, lo)) {
+            cur[..older].copy_from_slice(frames);
+        } else {
+            let before = first
+                .checked_sub(1)
+                .and_then(|j| stack.breaks.get(j))
+                .filter(|b| b.1.len() == older);
+            for i in 0..k - 1 {
+                let back = k - 1 - i;
+                let src = match before {
+                    Some((b, frames)) if b + back > lo => {
+                        let slot = i + (lo - b);
+                        Some(&frames[slot * frame..(slot + 1) * frame])
+                    }
+                    _ if lo >= back => Some(&newest[(lo - back) * frame..(lo - back + 1) * frame]),
+                    // Before step 0 with no break there: blank frames, as `restack` leaves them.
+                    _ => None,
+                };
+                if let Some(src) = src {
+                    cur[i * frame..(i + 1) * frame].copy_from_slice(src);
+                }
             }
-            _ if t > 0 => cur[..older].copy_from_slice(&done[(t - 1) * size + frame..]),
-            _ => {}
+        }
+        cur[older..].copy_from_slice(&newest[lo * frame..(lo + 1) * frame]);
+    }
+    for t in lo + 1..hi {
+        let (done, rest) = out.split_at_mut((t - lo) * size);
+        let cur = &mut rest[..size];
+        match breaks.next_if(|b| is_break(b, t)) {
+            Some((_, frames)) => cur[..older].copy_from_slice(frames),
+            None => cur[..older].copy_from_slice(&done[(t - lo - 1) * size + frame..]),
         }
         cur[older..].copy_from_slice(&newest[t * frame..(t + 1) * frame]);
     }
@@ -311,5 +354,33 @@ mod tests {
             vec![0, 4]
         );
         assert_eq!(restack(&newest, 2, &stack), data);
+    }
+
+    /// Every range comes out as that range of the whole: right after a break, within a
+    /// stack's reach of one, far from any, and with no break at step 0 (blank frames).
+    #[test]
+    fn a_range_of_stacks_is_that_range_of_the_whole() {
+        let (k, frame, n) = (4, 3, 23);
+        let newest: Vec<u8> = (0..n * frame).map(|i| (i * 7 % 251) as u8).collect();
+        let brk = |t: usize, v: u8| (t, vec![v; (k - 1) * frame]);
+        for breaks in [
+            vec![brk(0, 1), brk(6, 2), brk(8, 3), brk(20, 4)],
+            vec![brk(5, 9), brk(6, 8)],
+            vec![],
+        ] {
+            let stack = FrameStack { depth: k, breaks };
+            let whole = restack(&newest, frame, &stack);
+            let size = k * frame;
+            for lo in 0..n {
+                for hi in lo + 1..=n {
+                    assert_eq!(
+                        restack_range(&newest, frame, &stack, lo, hi),
+                        whole[lo * size..hi * size],
+                        "{lo}..{hi} with breaks at {:?}",
+                        stack.breaks.iter().map(|b| b.0).collect::<Vec<_>>()
+                    );
+                }
+            }
+        }
     }
 }
