@@ -12,6 +12,7 @@ use super::model::{InputSpec, Model, RewardEnsemble, RewardNet, StepIndex};
 use super::nn::FastRng;
 use super::predict::{self, ObsChunk, Relabeler};
 use super::train::{EpochReport, Trained, TrainingSet, train};
+use super::transformer::PtBatch;
 use super::{artifact, losses};
 
 pub(super) fn uniform(rng: &mut FastRng) -> f32 {
@@ -672,6 +673,25 @@ fn banded_relabel_equals_one_window_per_step_and_streams() -> Result<()> {
             "step {t}: {} vs {}",
             banded[t],
             windows[t]
+        );
+    }
+    // And both are the last r_t of the segment model's own forward pass over that window
+    // (relabeling computes the reward column of the preference layer alone).
+    for t in [h - 1, 12, 40] {
+        let lo = t + 1 - h;
+        let batch = PtBatch {
+            obs: Tensor::from_slice(&data[lo * 3..(t + 1) * 3], (1, h, 3), &Device::Cpu)?,
+            act: Tensor::from_slice(&steps.act[lo * 2..(t + 1) * 2], (1, h, 2), &Device::Cpu)?,
+            pos: idx.timesteps[lo..=t].to_vec(),
+            episode: None,
+            valid: None,
+        };
+        let (r, _) = m.forward(&batch, None)?;
+        let last = r.squeeze(0)?.to_vec1::<f32>()?[h - 1];
+        assert!(
+            (last - banded[t]).abs() < 1e-4,
+            "step {t}: {last} vs {}",
+            banded[t]
         );
     }
     // Pushing the same data in uneven chunks gives the same rewards.

@@ -566,11 +566,22 @@ impl PreferenceTransformer {
         memo: &BandMemo,
     ) -> Result<Tensor> {
         let x = self.encode(batch, query, Some(window), None, Some(memo))?;
+        Ok(self.step_reward(&x)?.squeeze(0)?)
+    }
+
+    /// r_t alone, `[B, T]` of `x` `[B, T, D]`: the preference layer's reward column, without
+    /// the q and k columns only segment scores use (`2p` of its `2p + 1` outputs, about a
+    /// tenth of a relabeled step's work).
+    fn step_reward(&self, x: &Tensor) -> Result<Tensor> {
         let p = self.cfg.pref_attn_dim;
-        let r = nn::apply_fused(&self.pref, &x, self.fused())?
-            .narrow(2, 2 * p, 1)?
-            .squeeze(2)?
-            .squeeze(0)?;
+        let (b, t, d) = x.dims3()?;
+        let w = self.pref.weight().narrow(0, 2 * p, 1)?;
+        let r = x.contiguous()?.reshape((b * t, d))?.matmul(&w.t()?)?;
+        let r = match self.pref.bias() {
+            Some(bias) => r.broadcast_add(&bias.narrow(0, 2 * p, 1)?)?,
+            None => r,
+        }
+        .reshape((b, t))?;
         Ok(if self.cfg.reward_tanh { r.tanh()? } else { r })
     }
 
@@ -579,12 +590,7 @@ impl PreferenceTransformer {
     pub fn step_rewards_windows(&self, batch: &PtBatch) -> Result<Tensor> {
         let (_, l, _) = batch.obs.dims3()?;
         let x = self.encode(batch, l - 1..l, None, None, None)?;
-        let p = self.cfg.pref_attn_dim;
-        let r = nn::apply_fused(&self.pref, &x, self.fused())?
-            .narrow(2, 2 * p, 1)?
-            .squeeze(2)?
-            .squeeze(1)?;
-        Ok(if self.cfg.reward_tanh { r.tanh()? } else { r })
+        Ok(self.step_reward(&x)?.squeeze(1)?)
     }
 
     pub fn n_layer(&self) -> usize {
