@@ -138,7 +138,7 @@ fn f32_data<'a>(s: &'a CpuStorage, layout: &Layout) -> candle_core::Result<&'a [
 
 /// gemm on this thread: `dst = beta·lhs·rhs (+ dst when accumulate)`, strides in elements.
 #[allow(clippy::too_many_arguments)]
-unsafe fn mm(
+pub(super) unsafe fn mm(
     m: usize,
     n: usize,
     k: usize,

@@ -207,6 +207,11 @@ impl LayerNorm {
         })
     }
 
+    /// Scale, shift and epsilon (for kernels that apply the norm themselves).
+    pub fn parts(&self) -> (&Tensor, &Tensor, f32) {
+        (&self.weight, &self.bias, self.eps)
+    }
+
     pub fn forward(&self, x: &Tensor) -> Result<Tensor> {
         Ok(if self.fused {
             super::ops::layer_norm(x, &self.weight, &self.bias, self.eps)?

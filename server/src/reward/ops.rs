@@ -59,7 +59,7 @@ fn row_stats(x: &[f32], eps: f32) -> (f32, f32) {
 }
 
 simd_kernel! {
-    fn ln_row(x: &[f32], w: &[f32], b: &[f32], eps: f32, y: &mut [f32]) {
+    pub(super) fn ln_row(x: &[f32], w: &[f32], b: &[f32], eps: f32, y: &mut [f32]) {
         let (mean, rstd) = row_stats(x, eps);
         for (((yv, &xv), &wv), &bv) in y.iter_mut().zip(x).zip(w).zip(b) {
             *yv = (xv - mean) * rstd * wv + bv;
@@ -332,7 +332,7 @@ fn tanh_rational(x: f32) -> f32 {
 }
 
 simd_kernel! {
-    fn gelu_chunk(x: &[f32], y: &mut [f32]) {
+    pub(super) fn gelu_chunk(x: &[f32], y: &mut [f32]) {
         for (yv, &v) in y.iter_mut().zip(x) {
             let t = tanh_rational(SQRT_2_OVER_PI * (v + GELU_C * v * v * v));
             *yv = 0.5 * v * (1.0 + t);

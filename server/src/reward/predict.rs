@@ -17,7 +17,7 @@ use super::error::{Result, config_err, data_err};
 use super::fused::FusedMlp;
 use super::fused::cnn::FusedCnn;
 use super::model::{AttributeModel, KeypointModel, RewardEnsemble, RewardNet, SaliencyModel};
-use super::transformer::{BandMemo, PtBatch};
+use super::transformer::{BandMemo, FusedRelabel, PtBatch};
 
 /// Observations of a chunk of transitions.
 #[derive(Clone, Copy, Debug)]
@@ -32,6 +32,9 @@ const CNN_BATCH: usize = 256;
 /// 13: 128 → 5.8k steps/s, 256 → 7.0k, 512 → 5.7k, 8192 → 0.86k at 15 GB; session 15 (blocked
 /// attention, memoized bias): 256 → 10.6–12.6k, 512 → 10.1k, 1024 → 12.8k (noisy).
 const TRANSFORMER_QUERIES: usize = 256;
+/// New steps per push into the fused transformer kernel ([`FusedRelabel`]), which keeps its
+/// context's keys and values: past a few windows a larger push only costs memory.
+const KERNEL_QUERIES: usize = 1024;
 
 /// Streaming per-step reward prediction.
 pub struct Relabeler<'m> {
@@ -54,6 +57,8 @@ pub struct Relabeler<'m> {
     fused_cnn: Option<Vec<FusedCnn>>,
     /// Per transformer member: attention bias and mask kept across chunks.
     memos: Vec<BandMemo>,
+    /// The members as the fused one-layer transformer kernel (CPU, `transformer.fused_cpu`).
+    kernels: Option<Vec<FusedRelabel>>,
 }
 
 impl<'m> Relabeler<'m> {
@@ -92,12 +97,23 @@ impl<'m> Relabeler<'m> {
         let fused_cnn = (0..model.len())
             .map(|i| model.fused_cnn_member(i))
             .collect::<Result<Option<Vec<_>>>>()?;
+        let kernels = if model.kind() == ModelKind::Transformer && cond.is_none() {
+            (0..model.len())
+                .map(|i| match model.member(i) {
+                    RewardNet::Transformer(m) => FusedRelabel::new(m, window),
+                    _ => Ok(None),
+                })
+                .collect::<Result<Option<Vec<_>>>>()?
+        } else {
+            None
+        };
         // One batch's memory and work: a CNN batch holds its images' activations; a
         // transformer batch of n steps attends from each of them over the H−1 steps of
         // context plus the batch (2(H−1+n) tokens), so past a few windows a larger batch only
         // adds attention nobody uses (8192 steps: ~40x the work of H-step queries, 15 GB).
         let cap = match model.kind() {
             ModelKind::Cnn => CNN_BATCH,
+            ModelKind::Transformer if kernels.is_some() => KERNEL_QUERIES,
             ModelKind::Transformer => TRANSFORMER_QUERIES,
             ModelKind::Mlp => usize::MAX,
         };
@@ -115,6 +131,7 @@ impl<'m> Relabeler<'m> {
             fused,
             fused_cnn,
             memos: (0..model.len()).map(|_| BandMemo::default()).collect(),
+            kernels,
         })
     }
 
@@ -192,6 +209,13 @@ impl<'m> Relabeler<'m> {
             let mut r = vec![0f32; n];
             for m in fused {
                 m.predict(&x, &mut r);
+                acc.iter_mut().zip(&r).for_each(|(a, v)| *a += v / k);
+            }
+            return Ok(acc);
+        }
+        if let (Some(kernels), ObsChunk::Vector(o)) = (&mut self.kernels, obs) {
+            for kernel in kernels {
+                let r = kernel.push(o, act, ends, n)?;
                 acc.iter_mut().zip(&r).for_each(|(a, v)| *a += v / k);
             }
             return Ok(acc);

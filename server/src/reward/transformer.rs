@@ -28,6 +28,10 @@
 //! instead of one forward pass per step; the per-window pass is kept for deeper models and as
 //! the reference the banded pass is tested against.
 
+mod relabel;
+
+pub use self::relabel::FusedRelabel;
+
 use std::ops::Range;
 
 use candle_core::{DType, Device, Tensor};
