@@ -148,7 +148,7 @@ def bt_loss(s0, s1, y):
 
 
 def main():
-    global OBS, ACT, SEG
+    global OBS, ACT, SEG, PAIRS
     ap = argparse.ArgumentParser()
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--skip-transformer", action="store_true")
@@ -157,8 +157,10 @@ def main():
     ap.add_argument("--seg-len", type=int, default=SEG)
     ap.add_argument("--obs-dim", type=int, default=OBS)
     ap.add_argument("--act-dim", type=int, default=ACT)
+    ap.add_argument("--pairs", type=int, default=PAIRS,
+                    help="training pairs (fewer to time relabeling alone)")
     args = ap.parse_args()
-    OBS, ACT, SEG = args.obs_dim, args.act_dim, args.seg_len
+    OBS, ACT, SEG, PAIRS = args.obs_dim, args.act_dim, args.seg_len, args.pairs
     torch.set_num_threads(args.threads)
     torch.manual_seed(0)
     obs = torch.rand(DATASET, OBS) * 2 - 1

@@ -153,6 +153,11 @@ fn transformer_trains_the_same_on_the_composed_path_dropout_included() -> Result
     cfg.epochs = 2;
     cfg.batch_size = 16;
     cfg.lr = 1e-3;
+    // With a linear reward head, the reward bias gets cancelling gradients from two segments
+    // of equal length (Bradley-Terry is blind to an offset): pure round-off, which Adam turns
+    // into full steps, so the two paths' summation orders drift it apart. tanh makes it
+    // identifiable (the same remedy as the CNN's AdamW test).
+    cfg.transformer.reward_tanh = true;
     fused_and_composed_agree(&set, cfg, 2e-4)?;
     Ok(())
 }

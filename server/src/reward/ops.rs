@@ -49,12 +49,29 @@ pub struct LayerNormOp {
     pub eps: f32,
 }
 
-/// One row: (mean, 1/std). Inlined into the dispatched kernels below.
+/// One row: (mean, 1/std). Inlined into the dispatched kernels below. The sums run in 16
+/// independent lanes: one running sum is a chain the compiler may not reorder, which kept
+/// these loops scalar.
 #[inline(always)]
 fn row_stats(x: &[f32], eps: f32) -> (f32, f32) {
+    const LANES: usize = 16;
     let n = x.len() as f32;
-    let mean = x.iter().sum::<f32>() / n;
-    let var = x.iter().map(|v| (v - mean) * (v - mean)).sum::<f32>() / n;
+    let (chunks, tail) = x.as_chunks::<LANES>();
+    let mut acc = [0f32; LANES];
+    for c in chunks {
+        for i in 0..LANES {
+            acc[i] += c[i];
+        }
+    }
+    let mean = (acc.iter().sum::<f32>() + tail.iter().sum::<f32>()) / n;
+    let mut acc = [0f32; LANES];
+    for c in chunks {
+        for i in 0..LANES {
+            acc[i] += (c[i] - mean) * (c[i] - mean);
+        }
+    }
+    let var =
+        (acc.iter().sum::<f32>() + tail.iter().map(|v| (v - mean) * (v - mean)).sum::<f32>()) / n;
     (mean, 1.0 / (var + eps).sqrt())
 }
 

@@ -14,18 +14,20 @@
 //! order (tests: `reward::tests::fused_transformer_relabel_equals_every_window`).
 
 use candle_nn::Linear;
+use gemm::{Parallelism, gemm};
 use rayon::prelude::*;
 
 use super::super::attention::mm;
 use super::super::error::{Result, data_err};
 use super::super::nn::LayerNorm;
 use super::super::ops::{gelu_chunk, ln_row};
+use super::super::simd::simd_kernel;
 use super::PreferenceTransformer;
 
-/// Steps per parallel task (the rows of each product).
+/// Steps per parallel task of the row-wise passes and the attention.
 const ROWS: usize = 64;
 /// Query steps per attention product; their keys span the first one's window to the last.
-const QUERY_BLOCK: usize = 16;
+const QUERY_BLOCK: usize = 32;
 
 /// A layer norm's scale, shift and epsilon.
 struct Norm {
@@ -51,6 +53,14 @@ impl Norm {
             ln_row(xr, &self.w, &self.b, self.eps, yr);
         }
     }
+}
+
+/// [`Norm::rows`] over the rayon pool.
+fn rows_par(norm: &Norm, x: &[f32], y: &mut [f32]) {
+    let d = norm.w.len();
+    y.par_chunks_mut(ROWS * d)
+        .zip(x.par_chunks(ROWS * d))
+        .for_each(|(yb, xb)| norm.rows(xb, yb));
 }
 
 /// A linear layer as candle keeps it: weight `[out, in]`, bias `[out]`.
@@ -86,7 +96,9 @@ impl Dense {
         Self::rows_of(l, 0, out)
     }
 
-    /// `y[m, out] = x[m, in] · Wᵀ + b`, the rows of `x` `x_rs` elements apart.
+    /// `y[m, out] = x[m, in] · Wᵀ + b`, the rows of `x` `x_rs` elements apart, one product
+    /// over the rayon pool: the weights are packed once per call, so a call covers a whole
+    /// push (with 64-row calls, packing `W` cost as much as the product).
     fn apply(&self, m: usize, x: &[f32], x_rs: usize, y: &mut [f32]) {
         if m == 0 {
             return;
@@ -96,29 +108,64 @@ impl Dense {
             x.len() >= (m - 1) * x_rs + inp && y.len() >= m * out && x_rs >= inp,
             "dense layer: buffers too short"
         );
-        for yr in y[..m * out].chunks_exact_mut(out) {
-            yr.copy_from_slice(&self.b);
-        }
+        y[..m * out].par_chunks_mut(out * ROWS).for_each(|yb| {
+            yb.chunks_exact_mut(out)
+                .for_each(|r| r.copy_from_slice(&self.b))
+        });
+        let threads = rayon::current_num_threads();
+        let par = if threads > 1 && m * out * inp >= 1 << 18 {
+            Parallelism::Rayon(threads)
+        } else {
+            Parallelism::None
+        };
         // SAFETY: checked above: x covers m rows of `inp` values `x_rs` apart, y m rows of
         // `out`, and w is `[out, inp]` read as its transpose.
         unsafe {
-            mm(
+            gemm(
                 m,
                 out,
                 inp,
                 y.as_mut_ptr(),
-                out,
+                1,
+                out as isize,
                 true,
                 x.as_ptr(),
-                x_rs,
                 1,
+                x_rs as isize,
                 self.w.as_ptr(),
+                inp as isize,
                 1,
-                inp,
                 1.0,
+                1.0,
+                false,
+                false,
+                false,
+                par,
             );
         }
     }
+}
+
+/// Buffers of one push, kept for the next (a push allocates nothing once they have grown).
+#[derive(Default)]
+struct Scratch {
+    es: Vec<f32>,
+    ea: Vec<f32>,
+    x: Vec<f32>,
+    h: Vec<f32>,
+    q: Vec<f32>,
+    xa: Vec<f32>,
+    att: Vec<f32>,
+    x1: Vec<f32>,
+    h2: Vec<f32>,
+    f: Vec<f32>,
+    g: Vec<f32>,
+}
+
+/// `v` as `len` values (contents unspecified: every caller overwrites them).
+fn sized(v: &mut Vec<f32>, len: usize) -> &mut [f32] {
+    v.resize(len, 0.0);
+    &mut v[..len]
 }
 
 /// The kernel of one ensemble member, with the keys and values of the current episode's last
@@ -146,8 +193,9 @@ pub struct FusedRelabel {
     ln_f: Norm,
     w_r: Vec<f32>,
     b_r: f32,
-    /// Score bias of an action-token query: `[head][key type (state 0, action 1)][distance]`
-    /// for distances `0..window` (the relative-position table plus its recency prior).
+    /// Score bias of an action-token query (the relative-position table plus its recency
+    /// prior) per head, in key-token order: entry `2 (window - 1 - distance) + key type`
+    /// (state 0, action 1), so a query's keys read one contiguous run of it.
     bias: Vec<f32>,
     /// Key|value rows (`2d` each) of the context's tokens, two per step.
     ctx_kv: Vec<f32>,
@@ -155,6 +203,7 @@ pub struct FusedRelabel {
     ctx_ep: Vec<u32>,
     next_t: u32,
     next_ep: u32,
+    scratch: Scratch,
 }
 
 impl FusedRelabel {
@@ -172,6 +221,7 @@ impl FusedRelabel {
         let heads = block.n_head;
         let max_rel = block.max_rel;
         let mut bias = vec![0f32; heads * 2 * window];
+        let w2 = 2 * window;
         if let Some(table) = &block.rel_bias {
             let table: Vec<f32> = table.flatten_all()?.to_vec1()?;
             for h in 0..heads {
@@ -181,7 +231,7 @@ impl FusedRelabel {
                         let dd = dist.min(max_rel - 1);
                         // Query type 1 (action): pair (1, kt) as `Block::bias` indexes it.
                         let v = table[h * 4 * max_rel + (2 + kt) * max_rel + dd];
-                        bias[(h * 2 + kt) * window + dist] = v - slope * dd as f32;
+                        bias[h * w2 + 2 * (window - 1 - dist) + kt] = v - slope * dd as f32;
                     }
                 }
             }
@@ -217,6 +267,7 @@ impl FusedRelabel {
             ctx_ep: Vec::new(),
             next_t: 0,
             next_ep: 0,
+            scratch: Scratch::default(),
         }))
     }
 
@@ -259,111 +310,136 @@ impl FusedRelabel {
         let d2 = 2 * d;
         let mut kv = std::mem::take(&mut self.ctx_kv);
         kv.resize(2 * l * d2, 0.0);
-        let mut q = vec![0f32; n * d];
-        let mut xa = vec![0f32; n * d];
-        kv[2 * c * d2..]
-            .par_chunks_mut(ROWS * 2 * d2)
-            .zip(q.par_chunks_mut(ROWS * d))
-            .zip(xa.par_chunks_mut(ROWS * d))
-            .enumerate()
-            .for_each(|(bi, ((kvb, qb), xab))| {
-                let s0 = bi * ROWS;
-                let m = qb.len() / d;
-                self.tokens(
-                    &obs[s0 * od..],
-                    &act[s0 * ad..],
-                    &pos[s0..s0 + m],
-                    kvb,
-                    qb,
-                    xab,
-                );
-            });
+        let mut sc = std::mem::take(&mut self.scratch);
+        self.tokens(obs, act, &pos, &mut kv[2 * c * d2..], &mut sc);
         let mut r = vec![0f32; n];
-        r.par_chunks_mut(ROWS)
-            .enumerate()
-            .for_each(|(bi, rb)| self.outputs(bi * ROWS, c, &lo, &kv, &q, &xa, rb));
+        self.outputs(c, &lo, &kv, &mut sc, &mut r);
+        self.scratch = sc;
         let keep = l.min(self.window - 1);
-        self.ctx_kv = kv[2 * (l - keep) * d2..].to_vec();
+        kv.drain(..2 * (l - keep) * d2);
+        self.ctx_kv = kv;
         self.ctx_ep = ep[l - keep..].to_vec();
         Ok(r)
     }
 
-    /// Embeddings of `m` steps' two tokens: their keys and values into `kv`, the action
-    /// tokens' queries into `q` and their embeddings (the residual stream) into `xa`.
-    fn tokens(
-        &self,
-        obs: &[f32],
-        act: &[f32],
-        pos: &[usize],
-        kv: &mut [f32],
-        q: &mut [f32],
-        xa: &mut [f32],
-    ) {
+    /// Embeddings of the new steps' two tokens each: their keys and values into `kv`, the
+    /// action tokens' queries into `sc.q` and their embeddings (the residual stream) into
+    /// `sc.xa`.
+    fn tokens(&self, obs: &[f32], act: &[f32], pos: &[usize], kv: &mut [f32], sc: &mut Scratch) {
         let d = self.d;
-        let m = pos.len();
-        let mut es = vec![0f32; m * d];
-        let mut ea = vec![0f32; m * d];
-        self.obs_embed.apply(m, obs, self.obs_dim, &mut es);
+        let n = pos.len();
+        let es = sized(&mut sc.es, n * d);
+        self.obs_embed.apply(n, obs, self.obs_dim, es);
+        let ea = sized(&mut sc.ea, n * d);
         if self.act_dim == 0 {
             // A zero-width action is a zero input of width one: only the bias remains.
             for row in ea.chunks_exact_mut(d) {
                 row.copy_from_slice(&self.act_embed.b);
             }
         } else {
-            self.act_embed.apply(m, act, self.act_dim, &mut ea);
+            self.act_embed.apply(n, act, self.act_dim, ea);
         }
-        let mut x = vec![0f32; 2 * m * d];
-        let mut tok = vec![0f32; d];
-        for (j, &p) in pos.iter().enumerate() {
-            let pe = &self.pos[p * d..(p + 1) * d];
-            for (k, src) in [&es, &ea].into_iter().enumerate() {
-                for ((v, &a), &b) in tok.iter_mut().zip(&src[j * d..(j + 1) * d]).zip(pe) {
-                    *v = a + b;
+        let (es, ea) = (&sc.es[..n * d], &sc.ea[..n * d]);
+        let x = sized(&mut sc.x, 2 * n * d);
+        let xa = sized(&mut sc.xa, n * d);
+        x.par_chunks_mut(2 * ROWS * d)
+            .zip(xa.par_chunks_mut(ROWS * d))
+            .enumerate()
+            .for_each(|(bi, (xb, xab))| {
+                let mut tok = vec![0f32; d];
+                for (j, (pair, xa_row)) in xb
+                    .chunks_exact_mut(2 * d)
+                    .zip(xab.chunks_exact_mut(d))
+                    .enumerate()
+                {
+                    let step = bi * ROWS + j;
+                    let pe = &self.pos[pos[step] * d..(pos[step] + 1) * d];
+                    for (k, src) in [es, ea].into_iter().enumerate() {
+                        let e = &src[step * d..(step + 1) * d];
+                        for ((v, &a), &b) in tok.iter_mut().zip(e).zip(pe) {
+                            *v = a + b;
+                        }
+                        let ln = &self.ln_e;
+                        ln_row(&tok, &ln.w, &ln.b, ln.eps, &mut pair[k * d..(k + 1) * d]);
+                    }
+                    xa_row.copy_from_slice(&pair[d..]);
                 }
-                let row = 2 * j + k;
-                ln_row(
-                    &tok,
-                    &self.ln_e.w,
-                    &self.ln_e.b,
-                    self.ln_e.eps,
-                    &mut x[row * d..(row + 1) * d],
-                );
-            }
-            xa[j * d..(j + 1) * d].copy_from_slice(&x[(2 * j + 1) * d..(2 * j + 2) * d]);
-        }
-        let mut h = vec![0f32; 2 * m * d];
-        self.ln1.rows(&x, &mut h);
-        self.kv.apply(2 * m, &h, d, kv);
-        self.q.apply(m, &h[d..], 2 * d, q);
+            });
+        let h = sized(&mut sc.h, 2 * n * d);
+        rows_par(&self.ln1, &sc.x[..2 * n * d], h);
+        let h = &sc.h[..2 * n * d];
+        self.kv.apply(2 * n, h, d, kv);
+        self.q.apply(n, &h[d..], 2 * d, sized(&mut sc.q, n * d));
     }
 
-    /// Rewards of new steps `s0..s0 + r.len()`: attention over their windows' keys, the
-    /// projection, the feed-forward part and the reward column.
+    /// Rewards of the new steps: attention over their windows' keys, the projection, the
+    /// feed-forward part and the reward column.
+    fn outputs(&self, c: usize, lo: &[usize], kv: &[f32], sc: &mut Scratch, r: &mut [f32]) {
+        let (d, ff) = (self.d, self.ff);
+        let n = r.len();
+        let q = &sc.q[..n * d];
+        let att = sized(&mut sc.att, n * d);
+        att.par_chunks_mut(ROWS * d)
+            .enumerate()
+            .for_each_init(Vec::new, |s, (bi, ab)| {
+                self.attend(bi * ROWS, c, lo, kv, q, ab, s)
+            });
+        let x1 = sized(&mut sc.x1, n * d);
+        self.proj.apply(n, &sc.att[..n * d], d, x1);
+        x1.par_chunks_mut(ROWS * d)
+            .zip(sc.xa[..n * d].par_chunks(ROWS * d))
+            .for_each(|(v, a)| v.iter_mut().zip(a).for_each(|(v, a)| *v += a));
+        let h2 = sized(&mut sc.h2, n * d);
+        rows_par(&self.ln2, &sc.x1[..n * d], h2);
+        let f = sized(&mut sc.f, n * ff);
+        self.fc.apply(n, &sc.h2[..n * d], d, f);
+        let g = sized(&mut sc.g, n * ff);
+        g.par_chunks_mut(ROWS * ff)
+            .zip(sc.f[..n * ff].par_chunks(ROWS * ff))
+            .for_each(|(g, f)| gelu_chunk(f, g));
+        let h2 = sized(&mut sc.h2, n * d);
+        self.fc_proj.apply(n, &sc.g[..n * ff], ff, h2);
+        let x1 = &mut sc.x1[..n * d];
+        x1.par_chunks_mut(ROWS * d)
+            .zip(sc.h2[..n * d].par_chunks(ROWS * d))
+            .for_each(|(v, a)| v.iter_mut().zip(a).for_each(|(v, a)| *v += a));
+        r.par_chunks_mut(ROWS)
+            .zip(sc.x1[..n * d].par_chunks(ROWS * d))
+            .for_each(|(rb, xb)| {
+                let mut out = vec![0f32; d];
+                for (rv, row) in rb.iter_mut().zip(xb.chunks_exact(d)) {
+                    ln_row(row, &self.ln_f.w, &self.ln_f.b, self.ln_f.eps, &mut out);
+                    let v = out.iter().zip(&self.w_r).map(|(a, b)| a * b).sum::<f32>() + self.b_r;
+                    *rv = if self.reward_tanh { v.tanh() } else { v };
+                }
+            });
+    }
+
+    /// Attention outputs (heads merged) of new steps `s0..` into `att`, in blocks of
+    /// [`QUERY_BLOCK`] queries; `s` is the score buffer.
     #[allow(clippy::too_many_arguments)]
-    fn outputs(
+    fn attend(
         &self,
         s0: usize,
         c: usize,
         lo: &[usize],
         kv: &[f32],
         q: &[f32],
-        xa: &[f32],
-        r: &mut [f32],
+        att: &mut [f32],
+        s: &mut Vec<f32>,
     ) {
         let (d, heads) = (self.d, self.heads);
         let hd = d / heads;
         let d2 = 2 * d;
-        let m = r.len();
+        let m = att.len() / d;
         let scale = 1.0 / (hd as f32).sqrt();
-        let mut att = vec![0f32; m * d];
-        let mut s = vec![0f32; QUERY_BLOCK * 2 * (self.window + QUERY_BLOCK)];
         for b0 in (0..m).step_by(QUERY_BLOCK) {
             let nq = QUERY_BLOCK.min(m - b0);
             let i0 = s0 + b0;
             let key_lo = 2 * lo[i0];
             let key_hi = 2 * (c + i0 + nq);
             let kn = key_hi - key_lo;
-            let s = &mut s[..nq * kn];
+            let s = sized(s, nq * kn);
             for h in 0..heads {
                 // SAFETY: query rows i0..i0+nq of `q` (n×d), key/value rows key_lo..key_hi of
                 // `kv` (2l × 2d, key_hi ≤ 2l), head h's columns; `s` is nq×kn, `att` m×d.
@@ -407,31 +483,11 @@ impl FusedRelabel {
                 }
             }
         }
-        let mut x1 = vec![0f32; m * d];
-        self.proj.apply(m, &att, d, &mut x1);
-        for (v, &a) in x1.iter_mut().zip(&xa[s0 * d..(s0 + m) * d]) {
-            *v += a;
-        }
-        let mut h2 = vec![0f32; m * d];
-        self.ln2.rows(&x1, &mut h2);
-        let mut f = vec![0f32; m * self.ff];
-        self.fc.apply(m, &h2, d, &mut f);
-        let mut g = vec![0f32; m * self.ff];
-        gelu_chunk(&f, &mut g);
-        self.fc_proj.apply(m, &g, self.ff, &mut h2);
-        for (v, &a) in x1.iter_mut().zip(&h2) {
-            *v += a;
-        }
-        self.ln_f.rows(&x1, &mut h2);
-        for (rv, row) in r.iter_mut().zip(h2.chunks_exact(d)) {
-            let v = row.iter().zip(&self.w_r).map(|(a, b)| a * b).sum::<f32>() + self.b_r;
-            *rv = if self.reward_tanh { v.tanh() } else { v };
-        }
     }
 
     /// One score row of the query at buffer step `g`, head `h`, over key tokens from `key_lo`:
-    /// bias added, keys outside `valid_lo..valid_hi` (other episodes, beyond the window, the
-    /// future) dropped, softmax in place.
+    /// keys outside `valid_lo..valid_hi` (other episodes, beyond the window, the future)
+    /// dropped, the bias added, softmax in place.
     fn softmax(
         &self,
         row: &mut [f32],
@@ -441,30 +497,78 @@ impl FusedRelabel {
         valid_lo: usize,
         valid_hi: usize,
     ) {
-        let w = self.window;
-        let mut mx = f32::NEG_INFINITY;
-        for (j, v) in row.iter_mut().enumerate() {
-            let kt = key_lo + j;
-            if kt < valid_lo || kt >= valid_hi {
-                continue;
+        let w2 = 2 * self.window;
+        // Key token kt sits at bias entry kt + w2 - 2 - 2g (≥ 0: kt ≥ 2(g - window + 1)).
+        let start = h * w2 + w2 + valid_lo - (2 + 2 * g);
+        let bias = &self.bias[start..start + (valid_hi - valid_lo)];
+        let (a, b) = (valid_lo - key_lo, valid_hi - key_lo);
+        row[..a].fill(0.0);
+        row[b..].fill(0.0);
+        softmax_biased(&mut row[a..b], bias);
+    }
+}
+
+/// e^x for x ≤ 0 (scores minus their maximum), to about 2 ulp, branch-free so it vectorizes:
+/// `2^n · p(r)` with `n = round(x / ln 2)` and a degree-6 polynomial on |r| ≤ ln 2 / 2
+/// (libm's `expf` is a call per element, and its underflow path was a tenth of the kernel).
+#[inline(always)]
+fn exp_neg(x: f32) -> f32 {
+    const LOG2E: f32 = std::f32::consts::LOG2_E;
+    const LN2_HI: f32 = 0.693_145_75;
+    const LN2_LO: f32 = 1.428_606_8e-6;
+    let x = x.max(-87.0);
+    let n = (x * LOG2E).round();
+    let r = x - n * LN2_HI - n * LN2_LO;
+    let p = 1.0 / 720.0;
+    let p = p * r + 1.0 / 120.0;
+    let p = p * r + 1.0 / 24.0;
+    let p = p * r + 1.0 / 6.0;
+    let p = p * r + 0.5;
+    let p = p * r + 1.0;
+    let p = p * r + 1.0;
+    // n ∈ [-126, 0]: a normal power of two.
+    p * f32::from_bits(((n as i32 + 127) as u32) << 23)
+}
+
+simd_kernel! {
+    /// `row += bias`, then softmax in place. The maximum and the sum run in [`LANES`]
+    /// independent lanes: a single running max or sum is a chain the compiler may not
+    /// reorder, and it kept this loop scalar (a third of the kernel).
+    fn softmax_biased(row: &mut [f32], bias: &[f32]) {
+        let mut lanes = [f32::NEG_INFINITY; LANES];
+        let (rows, row_tail) = row.as_chunks_mut::<LANES>();
+        let (biases, bias_tail) = bias.as_chunks::<LANES>();
+        for (r, b) in rows.iter_mut().zip(biases) {
+            for i in 0..LANES {
+                r[i] += b[i];
+                lanes[i] = lanes[i].max(r[i]);
             }
-            *v += self.bias[(h * 2 + kt % 2) * w + (g - kt / 2)];
+        }
+        let mut mx = lanes.iter().fold(f32::NEG_INFINITY, |m, &v| m.max(v));
+        for (v, &b) in row_tail.iter_mut().zip(bias_tail) {
+            *v += b;
             mx = mx.max(*v);
         }
-        let mut sum = 0f32;
-        for (j, v) in row.iter_mut().enumerate() {
-            let kt = key_lo + j;
-            *v = if kt < valid_lo || kt >= valid_hi {
-                0.0
-            } else {
-                (*v - mx).exp()
-            };
+        let mut sums = [0f32; LANES];
+        let (rows, row_tail) = row.as_chunks_mut::<LANES>();
+        for r in rows.iter_mut() {
+            for i in 0..LANES {
+                r[i] = exp_neg(r[i] - mx);
+                sums[i] += r[i];
+            }
+        }
+        let mut sum: f32 = sums.iter().sum();
+        for v in row_tail.iter_mut() {
+            *v = exp_neg(*v - mx);
             sum += *v;
         }
         let inv = 1.0 / sum;
         row.iter_mut().for_each(|v| *v *= inv);
     }
 }
+
+/// Independent accumulators of a vectorized reduction (one AVX-512 register of f32).
+const LANES: usize = 16;
 
 #[cfg(test)]
 mod tests;

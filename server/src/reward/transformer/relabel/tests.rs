@@ -135,3 +135,16 @@ fn the_kernel_is_for_one_layer_fused_models_only() -> Result<()> {
     }
     Ok(())
 }
+
+#[test]
+fn the_polynomial_exp_is_within_a_few_ulp_of_libm() {
+    let mut worst = 0f32;
+    for i in 0..=870_000 {
+        let x = -(i as f32) * 1e-4;
+        let (a, b) = (super::exp_neg(x), x.exp());
+        worst = worst.max((a - b).abs() / b);
+    }
+    assert!(worst < 4e-7, "relative error {worst}");
+    assert_eq!(super::exp_neg(0.0), 1.0);
+    assert!(super::exp_neg(-1e4) < 1e-37);
+}
