@@ -125,6 +125,8 @@ pub struct Standing {
     pub flagged: bool,
     /// Flagged in a project that pauses: no queries at all.
     pub paused: bool,
+    /// Gold queries the project has (none: no gold turn can find any).
+    pub gold_queries: usize,
 }
 
 impl Standing {
@@ -146,6 +148,7 @@ impl Standing {
             qualified,
             flagged,
             paused: flagged && settings.pause_below,
+            gold_queries,
         }
     }
 

@@ -298,11 +298,12 @@ pub async fn get_query_segments(
     let (q, p) = visible_query(&state, &user, id).await?;
     let reads = state.hot.reads();
     let d = datasets::by_id(&reads, p.dataset_id).await?;
+    let starts = queries::starts(&q);
+    let read =
+        datasets::read_segments_cached(&reads, &state.blocks, &d, &starts, i64::from(q.length))
+            .await?;
     let mut segments = Vec::with_capacity(2);
-    for start in queries::starts(&q) {
-        let steps =
-            datasets::read_steps_cached(&reads, &state.blocks, &d, start, i64::from(q.length))
-                .await?;
+    for (start, steps) in starts.into_iter().zip(read) {
         let proposals = proposals::for_segment(&reads, &d, start, i64::from(q.length)).await?;
         segments.push(segment_data(
             &d,

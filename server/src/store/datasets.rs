@@ -475,33 +475,50 @@ pub async fn read_steps(
     )
 }
 
-/// [`read_steps`] through `cache`: only the block ids are read from the store, and the data of
-/// the blocks the cache lacks.
-pub async fn read_steps_cached(
+/// [`read_steps`] of segments of `length` steps at each of `starts` through `cache`: the block
+/// ids of all of them come from one statement (a query's two segments are one round trip),
+/// and from the store only the data of the blocks the cache lacks.
+pub async fn read_segments_cached(
     db: &impl ConnectionTrait,
     cache: &BlockCache,
     d: &dataset::Model,
-    start: i64,
+    starts: &[i64],
     length: i64,
-) -> StoreResult<Steps> {
-    let span = block_span(d, start, length)?;
+) -> StoreResult<Vec<Steps>> {
+    let spans = starts
+        .iter()
+        .map(|&s| block_span(d, s, length))
+        .collect::<StoreResult<Vec<_>>>()?;
+    if spans.is_empty() {
+        return Ok(Vec::new());
+    }
     let backend = db.get_database_backend();
+    let ranges: Vec<String> = (0..spans.len())
+        .map(|i| {
+            format!(
+                "block_index BETWEEN {} AND {}",
+                super::ph(backend, 2 + 2 * i),
+                super::ph(backend, 3 + 2 * i)
+            )
+        })
+        .collect();
     // Read by name: the lite rows of a tuple select do not keep the column order.
     let sql = format!(
         "SELECT id AS id, block_index AS block_index FROM dataset_blocks \
-         WHERE dataset_id = {} AND block_index BETWEEN {} AND {} ORDER BY block_index",
+         WHERE dataset_id = {} AND ({}) ORDER BY block_index",
         super::ph(backend, 1),
-        super::ph(backend, 2),
-        super::ph(backend, 3)
+        ranges.join(" OR ")
     );
+    let mut values: Vec<sea_orm::Value> = vec![d.id.into()];
+    for &(lo, hi) in &spans {
+        values.extend([lo.into(), hi.into()]);
+    }
     let rows = db
         .query_all_raw(sea_orm::Statement::from_sql_and_values(
-            backend,
-            sql,
-            [d.id.into(), span.0.into(), span.1.into()],
+            backend, sql, values,
         ))
         .await?;
-    let mut blocks = Vec::with_capacity(rows.len());
+    let mut blocks = std::collections::BTreeMap::new();
     for row in rows {
         let (id, index) = (
             row.try_get::<i32>("", "id")?,
@@ -524,13 +541,18 @@ pub async fn read_steps_cached(
                 data
             }
         };
-        blocks.push((index, data));
+        blocks.insert(index, data);
     }
-    decode_span(
-        d,
-        span,
-        blocks.iter().map(|(i, b)| (*i, b.as_slice())),
-        start,
-        length,
-    )
+    spans
+        .iter()
+        .zip(starts)
+        .map(|(&span, &start)| {
+            let (first, last) = span;
+            let these: Vec<(i32, &[u8])> = blocks
+                .range(first..=last)
+                .map(|(i, b)| (*i, b.as_slice()))
+                .collect();
+            decode_span(d, span, these.into_iter(), start, length)
+        })
+        .collect()
 }

@@ -265,6 +265,24 @@ pub async fn standing(
     Ok(Standing::of(record, &settings, gold_queries))
 }
 
+/// [`standing`] when the project's gold count was read already (in the same transaction).
+pub async fn standing_given(
+    db: &impl ConnectionTrait,
+    p: &project::Model,
+    user_id: i32,
+    gold_queries: usize,
+) -> StoreResult<Standing> {
+    let record = if gold_queries == 0 {
+        Record::default()
+    } else {
+        records(db, p, Some(user_id))
+            .await?
+            .remove(&user_id)
+            .unwrap_or_default()
+    };
+    Ok(Standing::of(record, &projects::quality(p), gold_queries))
+}
+
 /// [`refresh_counted`] for `user_id` from a hot-path transaction that holds project `p` as
 /// `how`: `Some(changed)`, or `None` when the transaction must start over holding the project
 /// alone ([`super::ProjectLock::Exclusive`]) first. That is when, side by side (PostgreSQL),

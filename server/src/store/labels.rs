@@ -183,27 +183,44 @@ async fn insert_in(
         ));
     }
     let backend = txn.get_database_backend();
+    // One round trip: whether the query is gold, its counted labels, the caller's assignment
+    // of it and the project's gold count (for their standing).
     let sql = format!(
-        "SELECT (SELECT COUNT(*) FROM gold_answers g WHERE g.query_id = {p}) AS gold, \
-         (SELECT COUNT(*) FROM labels l WHERE l.query_id = {p} AND l.counted = 1) AS n",
-        p = ph(backend, 1)
+        "SELECT (SELECT COUNT(*) FROM gold_answers g WHERE g.query_id = {p1}) AS gold, \
+         (SELECT COUNT(*) FROM labels l WHERE l.query_id = {p1} AND l.counted = 1) AS n, \
+         (SELECT COUNT(*) FROM gold_answers g WHERE g.project_id = {p3}) AS project_gold, \
+         a.status AS status, a.leased_at AS leased_at, a.expires_at AS expires_at \
+         FROM (SELECT 1 AS one) o LEFT JOIN assignments a \
+         ON a.query_id = {p1} AND a.user_id = {p2}",
+        p1 = ph(backend, 1),
+        p2 = ph(backend, 2),
+        p3 = ph(backend, 3)
     );
     let row = txn
-        .query_one_raw(Statement::from_sql_and_values(backend, sql, [q.id.into()]))
-        .await?;
-    let (gold, n) = match row {
-        Some(r) => (
-            r.try_get::<i64>("", "gold")? > 0,
-            r.try_get::<i64>("", "n")?,
-        ),
-        None => (false, 0),
+        .query_one_raw(Statement::from_sql_and_values(
+            backend,
+            sql,
+            [q.id.into(), user_id.into(), p.id.into()],
+        ))
+        .await?
+        .ok_or_else(|| StoreError::Db(sea_orm::DbErr::RecordNotFound("query state".into())))?;
+    let gold = row.try_get::<i64>("", "gold")? > 0;
+    let n = row.try_get::<i64>("", "n")?;
+    let project_gold = usize::try_from(row.try_get::<i64>("", "project_gold")?).unwrap_or(0);
+    let handed = match row.try_get::<Option<String>>("", "status")? {
+        Some(status) => Some(Handed {
+            status,
+            leased_at: row.try_get::<i64>("", "leased_at")?,
+            expires_at: row.try_get::<i64>("", "expires_at")?,
+        }),
+        None => None,
     };
     let counted = match mode {
         // Imported labels count as they come; the import judges everyone at its end.
         Mode::Import => true,
         Mode::Crowd => {
-            check_handed_out(txn, q, user_id, created_at).await?;
-            let standing = super::gold::standing(txn, p, user_id).await?;
+            check_handed_out(handed.as_ref(), created_at)?;
+            let standing = super::gold::standing_given(txn, p, user_id, project_gold).await?;
             if standing.paused {
                 return Err(StoreError::Forbidden(
                     "you are paused in this project: your accuracy on checked answers is below \
@@ -259,17 +276,19 @@ async fn insert_in(
     })
 }
 
+/// The caller's assignment of a query, as the label path reads it.
+struct Handed {
+    status: String,
+    leased_at: i64,
+    expires_at: i64,
+}
+
 /// A crowd label needs the query handed to its annotator: leased to them now, or leased within
 /// one more lease period (the lease ran out while they worked), and not skipped since. Without
 /// this anyone could label any query of the project: gold they have spotted, or the same
 /// easy query over and over under other accounts.
-async fn check_handed_out(
-    txn: &impl ConnectionTrait,
-    q: &query::Model,
-    user_id: i32,
-    now: i64,
-) -> StoreResult<()> {
-    let Some(a) = queries::assignment_of(txn, q.id, user_id).await? else {
+fn check_handed_out(a: Option<&Handed>, now: i64) -> StoreResult<()> {
+    let Some(a) = a else {
         // The messages never name the id: an annotator knows the query by its handle.
         return Err(StoreError::Forbidden(
             "this query was not handed to you: label the queries `next` gives you".into(),

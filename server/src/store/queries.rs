@@ -265,7 +265,8 @@ async fn gold_turn(
     standing: &Standing,
 ) -> StoreResult<bool> {
     let settings = super::projects::quality(p);
-    if settings.gold_rate <= 0.0 {
+    // Without gold queries a turn would find none: skip counting the caller's answers.
+    if settings.gold_rate <= 0.0 || standing.gold_queries == 0 {
         return Ok(false);
     }
     let backend = db.get_database_backend();
