@@ -17,7 +17,7 @@ use super::error::{Result, config_err, data_err};
 use super::fused::FusedMlp;
 use super::fused::cnn::FusedCnn;
 use super::model::{AttributeModel, KeypointModel, RewardEnsemble, RewardNet, SaliencyModel};
-use super::transformer::{BandMemo, FusedRelabel, PtBatch};
+use super::transformer::{BandMemo, EpisodeClock, FusedRelabel, PtBatch};
 
 /// Observations of a chunk of transitions.
 #[derive(Clone, Copy, Debug)]
@@ -49,8 +49,7 @@ pub struct Relabeler<'m> {
     /// Episode ids of the context steps (ids of adjacent episodes differ).
     ctx_ep: Vec<u32>,
     /// Episode timestep and id of the next step pushed.
-    next_t: u32,
-    next_ep: u32,
+    clock: EpisodeClock,
     /// The members as fused CPU kernels (MLP models with `mlp.fused_cpu`).
     fused: Option<Vec<FusedMlp>>,
     /// The members as the fused CPU CNN (CNN models with `cnn.fused_cpu`).
@@ -126,8 +125,7 @@ impl<'m> Relabeler<'m> {
             ctx_act: Vec::new(),
             ctx_pos: Vec::new(),
             ctx_ep: Vec::new(),
-            next_t: 0,
-            next_ep: 0,
+            clock: EpisodeClock::default(),
             fused,
             fused_cnn,
             memos: (0..model.len()).map(|_| BandMemo::default()).collect(),
@@ -317,19 +315,10 @@ impl<'m> Relabeler<'m> {
         seq_act.extend_from_slice(act);
         let mut pos = std::mem::take(&mut self.ctx_pos);
         let mut ep = std::mem::take(&mut self.ctx_ep);
-        let mut e = self.next_ep;
-        let mut t = self.next_t;
-        for i in 0..n {
+        self.clock.advance(n, ends, |t, e| {
             pos.push(t);
             ep.push(e);
-            if ends.get(i).copied().unwrap_or(false) {
-                e = e.wrapping_add(1);
-                t = 0;
-            } else {
-                t = t.saturating_add(1);
-            }
-        }
-        (self.next_t, self.next_ep) = (t, e);
+        });
         let crosses = ep.windows(2).any(|w| w[0] != w[1]);
         let k = self.model.len() as f32;
         let mut acc = vec![0f32; n];

@@ -330,6 +330,30 @@ fn fused_ops(vb: &VarBuilder, cfg: &TransformerConfig) -> bool {
     cfg.fused_cpu && vb.device().is_cpu()
 }
 
+/// Episode timestep and id of the next step of a relabeled stream: a step after an episode
+/// end starts the next episode at timestep 0 (ids of adjacent episodes differ).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct EpisodeClock {
+    t: u32,
+    ep: u32,
+}
+
+impl EpisodeClock {
+    /// Calls `f(timestep, episode)` for each of `n` steps in order; `ends` (terminals |
+    /// timeouts, or empty when none ends) moves the clock to the next episode after a step.
+    pub fn advance(&mut self, n: usize, ends: &[bool], mut f: impl FnMut(u32, u32)) {
+        for i in 0..n {
+            f(self.t, self.ep);
+            if ends.get(i).copied().unwrap_or(false) {
+                self.ep = self.ep.wrapping_add(1);
+                self.t = 0;
+            } else {
+                self.t = self.t.saturating_add(1);
+            }
+        }
+    }
+}
+
 /// Inputs for `B` sequences of `L` steps (tensors on the model's device).
 pub struct PtBatch {
     /// `[B, L, obs_dim]`

@@ -22,7 +22,7 @@ use super::super::error::{Result, data_err};
 use super::super::nn::LayerNorm;
 use super::super::ops::{gelu_chunk, ln_row};
 use super::super::simd::simd_kernel;
-use super::PreferenceTransformer;
+use super::{EpisodeClock, PreferenceTransformer};
 
 /// Steps per parallel task of the row-wise passes and the attention.
 const ROWS: usize = 64;
@@ -201,8 +201,8 @@ pub struct FusedRelabel {
     ctx_kv: Vec<f32>,
     /// Episode ids of the context's steps.
     ctx_ep: Vec<u32>,
-    next_t: u32,
-    next_ep: u32,
+    /// Timestep and episode of the next step pushed.
+    clock: EpisodeClock,
     scratch: Scratch,
 }
 
@@ -265,8 +265,7 @@ impl FusedRelabel {
             bias,
             ctx_kv: Vec::new(),
             ctx_ep: Vec::new(),
-            next_t: 0,
-            next_ep: 0,
+            clock: EpisodeClock::default(),
             scratch: Scratch::default(),
         }))
     }
@@ -284,18 +283,10 @@ impl FusedRelabel {
         let l = c + n;
         let mut ep = std::mem::take(&mut self.ctx_ep);
         let mut pos = Vec::with_capacity(n);
-        let (mut t, mut e) = (self.next_t, self.next_ep);
-        for i in 0..n {
+        self.clock.advance(n, ends, |t, e| {
             pos.push((t as usize).min(self.max_pos - 1));
             ep.push(e);
-            if ends.get(i).copied().unwrap_or(false) {
-                e = e.wrapping_add(1);
-                t = 0;
-            } else {
-                t = t.saturating_add(1);
-            }
-        }
-        (self.next_t, self.next_ep) = (t, e);
+        });
         // First step of each new step's window, within the buffer (context first).
         let mut lo = Vec::with_capacity(n);
         let mut first = 0;
