@@ -2,7 +2,7 @@
 
 use super::openapi::Stored;
 use super::projects::accessible;
-use super::queries::{accessible_query, wire_id};
+use super::queries::{accessible_in_context, wire_id};
 use super::{ApiJson, ApiPath, ApiQuery};
 use crate::auth::{Admin, CurrentUser};
 use crate::error::{ApiError, ApiResult};
@@ -11,7 +11,7 @@ use crate::imports::{self, ImportFormat};
 use crate::state::AppState;
 use crate::store::entities::project;
 use crate::store::labels::{IdempotencyKey, ImportSummary};
-use crate::store::{datasets, examples, gold, labels, online, projects, rounds};
+use crate::store::{datasets, examples, gold, labels, online, projects, queries, rounds};
 use crate::{crowd, feedback};
 use app::wire::{
     Agreement, ExpertExample, FeedbackType, GoldItem, LabelInfo, LabelRequest, PutExamples,
@@ -57,8 +57,12 @@ pub async fn create_label(
     headers: HeaderMap,
     ApiJson(req): ApiJson<LabelRequest>,
 ) -> ApiResult<(StatusCode, Json<LabelInfo>)> {
-    let (q, p) = accessible_query(&state, &user, id).await?;
-    let d = datasets::by_id(&state.hot.reads(), p.dataset_id).await?;
+    let queries::InContext {
+        query: q,
+        project: p,
+        dataset: d,
+        ..
+    } = accessible_in_context(&state, &user, id).await?;
     let config = projects::feedback_config(&p);
     let ctx = feedback::LabelContext::for_query(&config, &q, &d);
     let value = feedback::normalize(projects::feedback_type(&p), &ctx, &req.label)

@@ -74,21 +74,37 @@ pub(super) async fn accessible_query(
     Ok((q, p))
 }
 
-/// [`accessible_query`] for looking at a query: an annotator sees only the queries handed to
-/// them and the project's expert examples, so nobody can walk the project (and its gold)
+/// [`accessible_query`] with the project's dataset and whether the query was handed to the
+/// caller, in one read (the label and segment requests of every annotation).
+pub(super) async fn accessible_in_context(
+    state: &AppState,
+    user: &CurrentUser,
+    wire: i32,
+) -> ApiResult<queries::InContext> {
+    let missing = || ApiError::NotFound(format!("no query {wire}"));
+    let id = real_id(state, user.id, user.is_admin(), wire).ok_or_else(missing)?;
+    let c = queries::in_context(&state.hot.reads(), id, user.id)
+        .await?
+        .ok_or_else(missing)?;
+    if !user.is_admin() && (c.project.archived || !c.member) {
+        return Err(ApiError::Forbidden(
+            "you are not a member of this project".into(),
+        ));
+    }
+    Ok(c)
+}
+
+/// [`accessible_in_context`] for looking at a query: an annotator sees only the queries handed
+/// to them and the project's expert examples, so nobody can walk the project (and its gold)
 /// before being given it.
 async fn visible_query(
     state: &AppState,
     user: &CurrentUser,
     id: i32,
-) -> ApiResult<(query::Model, project::Model)> {
-    let (q, p) = accessible_query(state, user, id).await?;
-    let reads = state.hot.reads();
-    if user.is_admin()
-        || queries::handed_to(&reads, q.id, user.id).await?
-        || examples::is_example(&reads, q.id).await?
-    {
-        return Ok((q, p));
+) -> ApiResult<queries::InContext> {
+    let c = accessible_in_context(state, user, id).await?;
+    if user.is_admin() || c.handed || examples::is_example(&state.hot.reads(), c.query.id).await? {
+        return Ok(c);
     }
     Err(ApiError::Forbidden(format!(
         "query {id} was not handed to you: see the queries `next` gives you"
@@ -232,8 +248,8 @@ pub async fn get_query(
     user: CurrentUser,
     ApiPath(id): ApiPath<i32>,
 ) -> ApiResult<Json<QueryInfo>> {
-    let (q, p) = visible_query(&state, &user, id).await?;
-    Ok(Json(info_for(&state, &user, &q, &p)))
+    let c = visible_query(&state, &user, id).await?;
+    Ok(Json(info_for(&state, &user, &c.query, &c.project)))
 }
 
 /// `GET /api/v1/users/{id}/queries/{number}` (admin): the query behind a number annotator `id`
@@ -295,9 +311,12 @@ pub async fn get_query_segments(
     user: CurrentUser,
     ApiPath(id): ApiPath<i32>,
 ) -> ApiResult<Json<QuerySegments>> {
-    let (q, p) = visible_query(&state, &user, id).await?;
+    let queries::InContext {
+        query: q,
+        dataset: d,
+        ..
+    } = visible_query(&state, &user, id).await?;
     let reads = state.hot.reads();
-    let d = datasets::by_id(&reads, p.dataset_id).await?;
     let starts = queries::starts(&q);
     let read =
         datasets::read_segments_cached(&reads, &state.blocks, &d, &starts, i64::from(q.length))

@@ -1,7 +1,7 @@
 //! Queries and their assignment: which query an annotator gets next, leases that expire so
 //! abandoned work goes back, and skips.
 
-use super::entities::{assignment, project, query};
+use super::entities::{assignment, dataset, project, query};
 use super::{StoreError, StoreResult, ph};
 use crate::crowd::gold::{self, Standing};
 use crate::now_ms;
@@ -24,6 +24,64 @@ pub async fn by_id(db: &impl ConnectionTrait, id: i32) -> StoreResult<query::Mod
 /// The query, if there is one (for callers that word their own "not found").
 pub async fn find(db: &impl ConnectionTrait, id: i32) -> StoreResult<Option<query::Model>> {
     Ok(query::Entity::find_by_id(id).one(db).await?)
+}
+
+/// A query with what an annotator's request on it needs, read in one statement ([`in_context`]).
+pub struct InContext {
+    pub query: query::Model,
+    pub project: project::Model,
+    pub dataset: dataset::Model,
+    /// The caller is a member of the project.
+    pub member: bool,
+    /// The query was handed to the caller (an assignment of any status).
+    pub handed: bool,
+}
+
+/// `"t.col AS \"pre_col\""` for every column of entity `E`, for reading joined rows by prefix.
+fn prefixed<E: EntityTrait>(table: &str, pre: &str) -> String {
+    use sea_orm::{Iden, Iterable};
+    E::Column::iter()
+        .map(|c| {
+            let name = c.to_string();
+            format!("{table}.{name} AS \"{pre}{name}\"")
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Query `id` with its project, its dataset, whether `user_id` is a member and whether it was
+/// handed to them: one round trip where the label and segment requests took four.
+pub async fn in_context(
+    db: &impl ConnectionTrait,
+    id: i32,
+    user_id: i32,
+) -> StoreResult<Option<InContext>> {
+    use sea_orm::FromQueryResult;
+    let backend = db.get_database_backend();
+    let sql = format!(
+        "SELECT {}, {}, {}, \
+         EXISTS (SELECT 1 FROM project_members m WHERE m.project_id = p.id \
+         AND m.user_id = {p2}) AS is_member, \
+         EXISTS (SELECT 1 FROM assignments a WHERE a.query_id = q.id \
+         AND a.user_id = {p2}) AS is_handed \
+         FROM queries q JOIN projects p ON p.id = q.project_id \
+         JOIN datasets d ON d.id = p.dataset_id WHERE q.id = {p1}",
+        prefixed::<query::Entity>("q", "q_"),
+        prefixed::<project::Entity>("p", "p_"),
+        prefixed::<dataset::Entity>("d", "d_"),
+        p1 = ph(backend, 1),
+        p2 = ph(backend, 2),
+    );
+    let Some(row) = super::one_row(db, sql, [id.into(), user_id.into()]).await? else {
+        return Ok(None);
+    };
+    Ok(Some(InContext {
+        query: query::Model::from_query_result(&row, "q_")?,
+        project: project::Model::from_query_result(&row, "p_")?,
+        dataset: dataset::Model::from_query_result(&row, "d_")?,
+        member: row.try_get::<bool>("", "is_member")?,
+        handed: row.try_get::<bool>("", "is_handed")?,
+    }))
 }
 
 /// The starts of the segments a query shows (one or two).
