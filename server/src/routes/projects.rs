@@ -20,6 +20,22 @@ pub(super) async fn accessible(
     id: i32,
 ) -> ApiResult<project::Model> {
     let (p, member) = projects::by_id_with_membership(&state.hot.reads(), id, user.id).await?;
+    allow(user, p, member)
+}
+
+/// [`accessible`] with the project's gold count, in the same read.
+pub(super) async fn accessible_with_gold(
+    state: &AppState,
+    user: &CurrentUser,
+    id: i32,
+) -> ApiResult<(project::Model, usize)> {
+    let (p, member, gold) =
+        projects::by_id_with_membership_and_gold(&state.hot.reads(), id, user.id).await?;
+    Ok((allow(user, p, member)?, gold))
+}
+
+/// Admins reach every project, others the active ones they are members of.
+fn allow(user: &CurrentUser, p: project::Model, member: bool) -> ApiResult<project::Model> {
     if user.is_admin() {
         return Ok(p);
     }

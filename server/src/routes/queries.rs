@@ -1,6 +1,6 @@
 //! The annotator's queue: the next query, a query's segments, skipping.
 
-use super::projects::accessible;
+use super::projects::{accessible, accessible_with_gold};
 use super::{ApiPath, ApiQuery};
 use crate::auth::{Admin, CurrentUser};
 use crate::dataset::segment::segment_data;
@@ -143,9 +143,9 @@ pub async fn get_next_query(
     ApiPath(id): ApiPath<i32>,
     ApiQuery(params): ApiQuery<NextParams>,
 ) -> ApiResult<Json<NextQuery>> {
-    let p = accessible(&state, &user, id).await?;
+    let (p, gold_queries) = accessible_with_gold(&state, &user, id).await?;
     let lease_ms = state.settings.lease_ttl.as_millis() as i64;
-    let standing = gold::standing(&state.hot.reads(), &p, user.id).await?;
+    let standing = gold::standing_given(&state.hot.reads(), &p, user.id, gold_queries).await?;
     let next = if standing.paused {
         None
     } else {

@@ -540,18 +540,47 @@ pub async fn by_id_with_membership(
     id: i32,
     user_id: i32,
 ) -> StoreResult<(project::Model, bool)> {
+    let (p, member, _) = with_membership(db, id, user_id, false).await?;
+    Ok((p, member))
+}
+
+/// [`by_id_with_membership`] and the project's gold count (`next` judges the caller on it).
+pub async fn by_id_with_membership_and_gold(
+    db: &impl ConnectionTrait,
+    id: i32,
+    user_id: i32,
+) -> StoreResult<(project::Model, bool, usize)> {
+    with_membership(db, id, user_id, true).await
+}
+
+async fn with_membership(
+    db: &impl ConnectionTrait,
+    id: i32,
+    user_id: i32,
+    gold: bool,
+) -> StoreResult<(project::Model, bool, usize)> {
     let backend = db.get_database_backend();
     let (p1, p2) = (ph(backend, 1), ph(backend, 2));
+    let gold_count = if gold {
+        ", (SELECT COUNT(*) FROM gold_answers g WHERE g.project_id = p.id) AS gold_count"
+    } else {
+        ""
+    };
     let sql = format!(
         "SELECT p.*, EXISTS (SELECT 1 FROM project_members m \
-         WHERE m.project_id = p.id AND m.user_id = {p2}) AS is_member \
+         WHERE m.project_id = p.id AND m.user_id = {p2}) AS is_member{gold_count} \
          FROM projects p WHERE p.id = {p1}"
     );
     let row = super::one_row(db, sql, [id.into(), user_id.into()])
         .await?
         .ok_or_else(|| StoreError::NotFound(format!("no project {id}")))?;
     let p = project::Model::from_query_result(&row, "")?;
-    Ok((p, row.try_get::<bool>("", "is_member")?))
+    let gold_queries = if gold {
+        usize::try_from(row.try_get::<i64>("", "gold_count")?).unwrap_or(0)
+    } else {
+        0
+    };
+    Ok((p, row.try_get::<bool>("", "is_member")?, gold_queries))
 }
 
 pub async fn is_member(

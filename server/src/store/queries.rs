@@ -272,7 +272,7 @@ pub async fn next_for(
         }
     }
     let mut frontier = from;
-    let mut take_fresh = async || -> StoreResult<Option<i32>> {
+    let mut take_fresh = async || -> StoreResult<Option<(i32, Option<query::Model>)>> {
         let Some(found) = fresh(db, p, user_id, now, from).await? else {
             return Ok(None);
         };
@@ -289,29 +289,36 @@ pub async fn next_for(
             frontier.fresh = found.ordinal + 1;
             frontier.fresh_until = until;
         }
-        Ok(Some(found.id))
+        Ok(Some((found.id, found.row)))
     };
-    let id = match held {
-        Some(id) => Some(id),
+    let gold = async || -> StoreResult<Option<(i32, Option<query::Model>)>> {
+        Ok(unanswered_gold(db, p, user_id, now)
+            .await?
+            .map(|g| (g, None)))
+    };
+    let picked = match held {
+        Some(id) => Some((id, None)),
         // Their labels no longer count: only gold, which may lift them back over the threshold.
-        None if standing.flagged => unanswered_gold(db, p, user_id, now).await?,
-        None if gold_turn(db, p, user_id, standing).await? => {
-            match unanswered_gold(db, p, user_id, now).await? {
-                Some(g) => Some(g),
-                None => take_fresh().await?,
-            }
-        }
+        None if standing.flagged => gold().await?,
+        None if gold_turn(db, p, user_id, standing).await? => match gold().await? {
+            Some(g) => Some(g),
+            None => take_fresh().await?,
+        },
         // Gold also fills in once the ordinary queries are done, so everyone meets all of it.
         None => match take_fresh().await? {
             Some(q) => Some(q),
-            None => unanswered_gold(db, p, user_id, now).await?,
+            None => gold().await?,
         },
     };
-    let Some(id) = id else {
+    let Some((id, row)) = picked else {
         return Ok((None, frontier));
     };
     set_assignment(db, id, user_id, LEASED, now, now.saturating_add(lease_ms)).await?;
-    Ok((Some(by_id(db, id).await?), frontier))
+    let q = match row {
+        Some(q) => q,
+        None => by_id(db, id).await?,
+    };
+    Ok((Some(q), frontier))
 }
 
 /// Whether the caller's next query should be gold: a keyed draw on how many queries they have
@@ -379,6 +386,8 @@ struct Found {
     id: i32,
     ordinal: i32,
     from: i32,
+    /// The query's row, when the search read it again (side by side, [`still_fresh`]).
+    row: Option<query::Model>,
 }
 
 /// The first ordinary (not gold) query the caller has not seen, still short of the project's
@@ -407,11 +416,20 @@ async fn fresh(
             else {
                 break;
             };
-            if !super::locks_rows(db) || still_fresh(db, p, user_id, now, id).await? {
+            if !super::locks_rows(db) {
                 return Ok(Some(Found {
                     id,
                     ordinal,
                     from: start,
+                    row: None,
+                }));
+            }
+            if let Some(row) = still_fresh(db, p, user_id, now, id).await? {
+                return Ok(Some(Found {
+                    id,
+                    ordinal,
+                    from: start,
+                    row: Some(row),
                 }));
             }
         }
@@ -442,14 +460,20 @@ async fn still_fresh(
     user_id: i32,
     now: i64,
     id: i32,
-) -> StoreResult<bool> {
+) -> StoreResult<Option<query::Model>> {
+    use sea_orm::FromQueryResult;
     let backend = db.get_database_backend();
+    // The whole row: the hand-out answers with it, so it need not be read a third time.
     let sql = format!(
-        "SELECT q.id AS id FROM queries q WHERE q.id = {p5} AND {cond}",
+        "SELECT q.* FROM queries q WHERE q.id = {p5} AND {cond}",
         p5 = ph(backend, 5),
         cond = fresh_condition(backend),
     );
-    Ok(fresh_row(db, sql, p, user_id, now, id).await?.is_some())
+    fresh_row(db, sql, p, user_id, now, id)
+        .await?
+        .map(|r| query::Model::from_query_result(&r, ""))
+        .transpose()
+        .map_err(Into::into)
 }
 
 /// Runs `sql`, a test of [`fresh_condition`] whose 5th parameter is `last`.
