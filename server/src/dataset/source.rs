@@ -212,27 +212,31 @@ trait Backend {
     fn read_f32(&mut self, key: &str, info: &ArrayInfo) -> Result<Vec<f32>, ImportError>;
     /// Only called for uint8 arrays.
     fn read_u8(&mut self, key: &str, info: &ArrayInfo) -> Result<Vec<u8>, ImportError>;
-    /// Reads `key` (already checked) `rows` first-axis rows at a time, row-major, handing each
-    /// piece with the index of its first row to `f`, which returns false to stop. `Ok(false)`
-    /// when this backend cannot read `key` in pieces; nothing was read then.
+    /// Whether `key` (already checked) can be read in pieces of rows ([`Backend::stream_f32`]).
+    fn streams(&self, _key: &str) -> bool {
+        false
+    }
+    /// Reads `key` (already checked, [`Backend::streams`]) `rows` first-axis rows at a time,
+    /// row-major, handing each piece with the index of its first row to `f`, which returns
+    /// false to stop.
     fn stream_f32(
         &mut self,
-        _key: &str,
+        key: &str,
         _info: &ArrayInfo,
         _rows: usize,
         _f: &mut dyn FnMut(usize, &[f32]) -> bool,
-    ) -> Result<bool, ImportError> {
-        Ok(false)
+    ) -> Result<(), ImportError> {
+        Err(bad_key(self.path(), key, "cannot be read in pieces"))
     }
     /// [`Backend::stream_f32`] for uint8 arrays.
     fn stream_u8(
         &mut self,
-        _key: &str,
+        key: &str,
         _info: &ArrayInfo,
         _rows: usize,
         _f: &mut dyn FnMut(usize, &[u8]) -> bool,
-    ) -> Result<bool, ImportError> {
-        Ok(false)
+    ) -> Result<(), ImportError> {
+        Err(bad_key(self.path(), key, "cannot be read in pieces"))
     }
     /// Bool, integer or float arrays whose every value must be 0 or 1.
     fn read_flags(&mut self, key: &str, info: &ArrayInfo) -> Result<Vec<bool>, ImportError>;

@@ -331,6 +331,17 @@ pub fn frame_stack(d: &dataset::Model) -> Option<crate::dataset::source::FrameSt
     Some(crate::dataset::source::FrameStack { depth, breaks })
 }
 
+/// The frame shape `[H, W, C]` of a dataset whose observations are images (not frames shown
+/// beside vector observations).
+pub fn image_shape(d: &dataset::Model) -> Option<[usize; 3]> {
+    if !image_observations(d) {
+        return None;
+    }
+    d.frame_shape
+        .as_deref()
+        .and_then(|f| serde_json::from_str(f).ok())
+}
+
 pub fn image_observations(d: &dataset::Model) -> bool {
     d.frame_shape.is_some()
         && serde_json::from_str::<Vec<usize>>(&d.obs_shape).is_ok_and(|s| s.len() == 3)

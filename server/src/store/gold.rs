@@ -260,9 +260,8 @@ pub async fn standing(
     p: &project::Model,
     user_id: i32,
 ) -> StoreResult<Standing> {
-    let (settings, gold_queries, mut records) = judging(db, p, Some(user_id)).await?;
-    let record = records.remove(&user_id).unwrap_or_default();
-    Ok(Standing::of(record, &settings, gold_queries))
+    let gold_queries = count(db, p.id).await?;
+    standing_given(db, p, user_id, gold_queries).await
 }
 
 /// [`standing`] when the project's gold count was read already (in the same transaction).

@@ -49,6 +49,34 @@ fn prefixed<E: EntityTrait>(table: &str, pre: &str) -> String {
         .join(", ")
 }
 
+/// The statement of [`in_context`], built once per backend (it lists every column of three
+/// tables, and runs on every label and segment request).
+fn in_context_sql(backend: sea_orm::DbBackend) -> &'static str {
+    static POSTGRES: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    static SQLITE: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    let cell = if backend == sea_orm::DbBackend::Postgres {
+        &POSTGRES
+    } else {
+        &SQLITE
+    };
+    cell.get_or_init(|| {
+        format!(
+            "SELECT {}, {}, {}, \
+             EXISTS (SELECT 1 FROM project_members m WHERE m.project_id = p.id \
+             AND m.user_id = {p2}) AS is_member, \
+             EXISTS (SELECT 1 FROM assignments a WHERE a.query_id = q.id \
+             AND a.user_id = {p2}) AS is_handed \
+             FROM queries q JOIN projects p ON p.id = q.project_id \
+             JOIN datasets d ON d.id = p.dataset_id WHERE q.id = {p1}",
+            prefixed::<query::Entity>("q", "q_"),
+            prefixed::<project::Entity>("p", "p_"),
+            prefixed::<dataset::Entity>("d", "d_"),
+            p1 = ph(backend, 1),
+            p2 = ph(backend, 2),
+        )
+    })
+}
+
 /// Query `id` with its project, its dataset, whether `user_id` is a member and whether it was
 /// handed to them: one round trip where the label and segment requests took four.
 pub async fn in_context(
@@ -57,21 +85,7 @@ pub async fn in_context(
     user_id: i32,
 ) -> StoreResult<Option<InContext>> {
     use sea_orm::FromQueryResult;
-    let backend = db.get_database_backend();
-    let sql = format!(
-        "SELECT {}, {}, {}, \
-         EXISTS (SELECT 1 FROM project_members m WHERE m.project_id = p.id \
-         AND m.user_id = {p2}) AS is_member, \
-         EXISTS (SELECT 1 FROM assignments a WHERE a.query_id = q.id \
-         AND a.user_id = {p2}) AS is_handed \
-         FROM queries q JOIN projects p ON p.id = q.project_id \
-         JOIN datasets d ON d.id = p.dataset_id WHERE q.id = {p1}",
-        prefixed::<query::Entity>("q", "q_"),
-        prefixed::<project::Entity>("p", "p_"),
-        prefixed::<dataset::Entity>("d", "d_"),
-        p1 = ph(backend, 1),
-        p2 = ph(backend, 2),
-    );
+    let sql = in_context_sql(db.get_database_backend()).to_owned();
     let Some(row) = super::one_row(db, sql, [id.into(), user_id.into()]).await? else {
         return Ok(None);
     };

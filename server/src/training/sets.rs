@@ -163,19 +163,14 @@ pub fn predict_store(
         .zip(&s.timeouts)
         .map(|(t, o)| t | o)
         .collect();
-    let frame_shape: Option<Vec<usize>> = d
-        .frame_shape
-        .as_deref()
-        .and_then(|f| serde_json::from_str(f).ok());
-    let image = match frame_shape.as_deref() {
-        Some(&[h, w, c]) if datasets::image_observations(d) => Some((h, w, c)),
-        _ => None,
-    };
+    let image = datasets::image_shape(d);
     let stack = datasets::frame_stack(d);
     let spec = ObsSpec::Image {
-        channels: stack.as_ref().map_or(image.map_or(0, |i| i.2), |s| s.depth),
-        height: image.map_or(0, |i| i.0),
-        width: image.map_or(0, |i| i.1),
+        channels: stack
+            .as_ref()
+            .map_or(image.map_or(0, |i| i[2]), |s| s.depth),
+        height: image.map_or(0, |i| i[0]),
+        width: image.map_or(0, |i| i[1]),
     };
     let want = if image.is_some() {
         spec
@@ -196,7 +191,7 @@ pub fn predict_store(
     }
     let mut relabeler = Relabeler::new(model, PREDICT_BATCH)?;
     let mut out = Vec::with_capacity(n);
-    let Some((h, w, c)) = image else {
+    let Some([h, w, c]) = image else {
         relabeler.push(
             ObsChunk::Vector(&s.observations),
             &s.actions,
@@ -227,20 +222,15 @@ pub fn predict_store(
 
 /// Steps and ground-truth rewards of a dataset read back from the store.
 pub fn steps_from_store(d: &dataset::Model, s: blocks::Steps) -> Result<(Steps, Vec<f32>), String> {
-    let layout = crate::store::datasets::layout(d);
-    let frame_shape: Option<Vec<usize>> = d
-        .frame_shape
-        .as_deref()
-        .and_then(|f| serde_json::from_str(f).ok());
-    let image = crate::store::datasets::image_observations(d);
-    let obs = match frame_shape.as_deref() {
-        Some([h, w, c]) if image => Observations::Image {
+    let layout = datasets::layout(d);
+    let obs = match datasets::image_shape(d) {
+        Some([height, width, channels]) => Observations::Image {
             data: s.frames,
-            height: *h,
-            width: *w,
-            channels: *c,
+            height,
+            width,
+            channels,
         },
-        _ => Observations::Vector {
+        None => Observations::Vector {
             data: s.observations,
             dim: layout.obs_dim,
         },
@@ -636,12 +626,8 @@ pub fn write_store_dataset(
     minari: Option<&MinariExtras>,
 ) -> Result<Option<MinariWritten>, RelabelError> {
     let layout = datasets::layout(d);
-    let frame_shape: Option<Vec<usize>> = d
-        .frame_shape
-        .as_deref()
-        .and_then(|f| serde_json::from_str(f).ok());
     // Frames shown beside vector observations (online runs) are not part of the dataset file.
-    let frame_shape = frame_shape.filter(|_| datasets::image_observations(d));
+    let frame_shape = datasets::image_shape(d).map(|s| s.to_vec());
     let mut obs_shape = frame_shape.clone().unwrap_or_else(|| vec![layout.obs_dim]);
     // Frame stacks go out as they came in: `[N, K, H, W]`.
     let stacks = datasets::frame_stack(d).and_then(|stack| match obs_shape[..] {

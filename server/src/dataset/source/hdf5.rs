@@ -164,11 +164,10 @@ impl Hdf5Backend<'_> {
         info: &ArrayInfo,
         rows: usize,
         f: &mut dyn FnMut(usize, &[T]) -> bool,
-    ) -> Result<bool, ImportError> {
+    ) -> Result<(), ImportError> {
         let ds = self.dataset(key)?;
-        let (n, rest) = match info.shape.split_first() {
-            Some((&n, rest)) => (n, rest),
-            None => return Ok(false),
+        let Some((&n, rest)) = info.shape.split_first() else {
+            return Err(bad_key(self.path, key, "a scalar has no rows"));
         };
         let row: usize = rest.iter().product();
         let mut start = 0;
@@ -196,7 +195,7 @@ impl Hdf5Backend<'_> {
             }
             start = end;
         }
-        Ok(true)
+        Ok(())
     }
 }
 
@@ -309,13 +308,17 @@ impl Backend for Hdf5Backend<'_> {
         self.read_as::<u8>(key, info)
     }
 
+    fn streams(&self, _key: &str) -> bool {
+        true
+    }
+
     fn stream_f32(
         &mut self,
         key: &str,
         info: &ArrayInfo,
         rows: usize,
         f: &mut dyn FnMut(usize, &[f32]) -> bool,
-    ) -> Result<bool, ImportError> {
+    ) -> Result<(), ImportError> {
         self.stream_as(key, info, rows, f)
     }
 
@@ -325,7 +328,7 @@ impl Backend for Hdf5Backend<'_> {
         info: &ArrayInfo,
         rows: usize,
         f: &mut dyn FnMut(usize, &[u8]) -> bool,
-    ) -> Result<bool, ImportError> {
+    ) -> Result<(), ImportError> {
         self.stream_as(key, info, rows, f)
     }
 

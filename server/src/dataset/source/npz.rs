@@ -204,18 +204,23 @@ impl Backend for NpzBackend<'_> {
         result.map_err(|e| e.into_import_error(path, key, |never| match never {}))
     }
 
+    fn streams(&self, key: &str) -> bool {
+        // A Fortran-order member does not store its rows one after another.
+        self.members
+            .get(key)
+            .is_some_and(|m| !m.fortran || m.shape.len() <= 1)
+    }
+
     fn stream_f32(
         &mut self,
         key: &str,
         info: &ArrayInfo,
         rows: usize,
         f: &mut dyn FnMut(usize, &[f32]) -> bool,
-    ) -> Result<bool, ImportError> {
+    ) -> Result<(), ImportError> {
         let path = self.path;
         let m = member(&self.members, path, key)?;
-        let Some(out) = Pieces::for_rows(m, info, rows, f) else {
-            return Ok(false);
-        };
+        let out = Pieces::for_rows(path, key, m, info, rows, f)?;
         let mut r = open_data(&mut self.zip, path, key, m)?;
         let result = decode_f32!(decode_pieces, &mut r, m, out)
             .ok_or_else(|| unexpected_dtype(path, key, m))?;
@@ -228,15 +233,13 @@ impl Backend for NpzBackend<'_> {
         info: &ArrayInfo,
         rows: usize,
         f: &mut dyn FnMut(usize, &[u8]) -> bool,
-    ) -> Result<bool, ImportError> {
+    ) -> Result<(), ImportError> {
         let path = self.path;
         let m = member(&self.members, path, key)?;
         if m.dtype != Dtype::UINT8 {
             return Err(unexpected_dtype(path, key, m));
         }
-        let Some(out) = Pieces::for_rows(m, info, rows, f) else {
-            return Ok(false);
-        };
+        let out = Pieces::for_rows(path, key, m, info, rows, f)?;
         let mut r = open_data(&mut self.zip, path, key, m)?;
         decode_pieces::<1, _, Infallible>(&mut r, m, out, |[b]| Ok(b))
             .map_err(|e| e.into_import_error(path, key, |never| match never {}))
@@ -629,20 +632,25 @@ struct Pieces<'f, T> {
 }
 
 impl<'f, T> Pieces<'f, T> {
-    /// `rows` rows of `m` per piece; `None` for a Fortran-order member, whose rows are not
-    /// stored one after another.
+    /// `rows` rows of `m` per piece (a C-order member: [`Backend::streams`]).
     fn for_rows(
+        path: &Path,
+        key: &str,
         m: &Member,
         info: &ArrayInfo,
         rows: usize,
         f: &'f mut dyn FnMut(usize, &[T]) -> bool,
-    ) -> Option<Self> {
+    ) -> Result<Self, ImportError> {
         if m.fortran && m.shape.len() > 1 {
-            return None;
+            return Err(bad_key(
+                path,
+                key,
+                "Fortran-order rows cannot be read in pieces",
+            ));
         }
         let row: usize = info.shape.iter().skip(1).product();
-        Some(Pieces {
-            len: info.len()?,
+        Ok(Pieces {
+            len: elements(path, key, info)?,
             piece: row.max(1).saturating_mul(rows.max(1)),
             row: row.max(1),
             f,
@@ -650,14 +658,14 @@ impl<'f, T> Pieces<'f, T> {
     }
 }
 
-/// [`decode`] of a C-order member, handing the values to `out.f` a piece at a time. `Ok(true)`
-/// once every value went out or `f` stopped the read.
+/// [`decode`] of a C-order member, handing the values to `out.f` a piece at a time, until
+/// every value went out or `f` stopped the read.
 fn decode_pieces<const N: usize, T: Copy, E>(
     r: &mut impl Read,
     _m: &Member,
     out: Pieces<'_, T>,
     mut conv: impl FnMut([u8; N]) -> Result<T, E>,
-) -> Result<bool, DecodeError<E>> {
+) -> Result<(), DecodeError<E>> {
     let Pieces { len, piece, row, f } = out;
     let mut values = Vec::with_capacity(piece.min(len));
     let mut buf = vec![0u8; N * BATCH.min(len.max(1))];
@@ -673,13 +681,12 @@ fn decode_pieces<const N: usize, T: Copy, E>(
         done += count;
         if values.len() == piece || done == len {
             if !f((done - values.len()) / row, &values) {
-                return Ok(true);
+                return Ok(());
             }
             values.clear();
         }
     }
-    expect_eof(r).map_err(DecodeError::Io)?;
-    Ok(true)
+    expect_eof(r).map_err(DecodeError::Io)
 }
 
 /// Reading to the end makes the zip reader verify the member's CRC.

@@ -121,6 +121,11 @@ fn stream_backend<B: Backend, E: From<ImportError>>(
     f: &mut impl FnMut(StepRows) -> Result<(), E>,
 ) -> Result<Streamed, E> {
     let plan = plan(b, opts, false)?;
+    if !b.streams(OBSERVATIONS) {
+        return Ok(Streamed::Whole(
+            "Fortran-order observations are not stored row by row and are read whole",
+        ));
+    }
     let n = plan.n;
     let act_dim = plan.act_dim;
     let actions = read_checked_f32(b, ACTIONS, &plan.act)?;
@@ -171,10 +176,10 @@ fn stream_backend<B: Backend, E: From<ImportError>>(
     };
     let path = plan.path.clone();
     let info: &ArrayInfo = &plan.obs;
-    let streamed = match plan.obs_layout {
+    match plan.obs_layout {
         ObsLayout::Vector { dim } => {
             let mut bad = None;
-            let streamed = b.stream_f32(OBSERVATIONS, info, rows, &mut |start, values| {
+            b.stream_f32(OBSERVATIONS, info, rows, &mut |start, values| {
                 if let Err(e) = check_finite_from(&path, OBSERVATIONS, values, info, start * dim) {
                     bad = Some(e);
                     return false;
@@ -184,7 +189,6 @@ fn stream_backend<B: Backend, E: From<ImportError>>(
             if let Some(e) = bad {
                 return Err(e.into());
             }
-            streamed
         }
         ObsLayout::Image {
             height,
@@ -201,16 +205,11 @@ fn stream_backend<B: Backend, E: From<ImportError>>(
                     let chw = hwc_to_chw(values, height, width, channels);
                     hand(start, ObsRows::Image(&chw), count)
                 }
-            })?
+            })?;
         }
-    };
+    }
     if let Some(e) = failed {
         return Err(e);
-    }
-    if !streamed {
-        return Ok(Streamed::Whole(
-            "Fortran-order observations are not stored row by row and are read whole",
-        ));
     }
     Ok(Streamed::Done { steps: n })
 }

@@ -43,7 +43,8 @@ fn candle_loss(net: &RewardMlp, x: &[f32], d: usize, seg: usize, labels: &[[f32;
     losses::bradley_terry(&pairs, &target).expect("loss")
 }
 
-fn close(a: &[f32], b: &[f32], tol: f32, what: &str) {
+/// Asserts `a` (fused) is `b` (candle) to `tol` relative to `b`'s largest magnitude.
+pub(super) fn close(a: &[f32], b: &[f32], tol: f32, what: &str) {
     assert_eq!(a.len(), b.len(), "{what}: lengths");
     let scale = b.iter().fold(1e-3f32, |m, v| m.max(v.abs()));
     for (i, (x, y)) in a.iter().zip(b).enumerate() {

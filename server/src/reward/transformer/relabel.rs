@@ -46,11 +46,16 @@ impl Norm {
         })
     }
 
+    /// One row `x` into `y`.
+    fn row(&self, x: &[f32], y: &mut [f32]) {
+        ln_row(x, &self.w, &self.b, self.eps, y);
+    }
+
     /// Every `w.len()`-wide row of `x` into `y`.
     fn rows(&self, x: &[f32], y: &mut [f32]) {
         let d = self.w.len();
         for (xr, yr) in x.chunks_exact(d).zip(y.chunks_exact_mut(d)) {
-            ln_row(xr, &self.w, &self.b, self.eps, yr);
+            self.row(xr, yr);
         }
     }
 }
@@ -350,8 +355,7 @@ impl FusedRelabel {
                         for ((v, &a), &b) in tok.iter_mut().zip(e).zip(pe) {
                             *v = a + b;
                         }
-                        let ln = &self.ln_e;
-                        ln_row(&tok, &ln.w, &ln.b, ln.eps, &mut pair[k * d..(k + 1) * d]);
+                        self.ln_e.row(&tok, &mut pair[k * d..(k + 1) * d]);
                     }
                     xa_row.copy_from_slice(&pair[d..]);
                 }
@@ -399,7 +403,7 @@ impl FusedRelabel {
             .for_each(|(rb, xb)| {
                 let mut out = vec![0f32; d];
                 for (rv, row) in rb.iter_mut().zip(xb.chunks_exact(d)) {
-                    ln_row(row, &self.ln_f.w, &self.ln_f.b, self.ln_f.eps, &mut out);
+                    self.ln_f.row(row, &mut out);
                     let v = out.iter().zip(&self.w_r).map(|(a, b)| a * b).sum::<f32>() + self.b_r;
                     *rv = if self.reward_tanh { v.tanh() } else { v };
                 }

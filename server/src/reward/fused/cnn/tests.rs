@@ -3,6 +3,7 @@
 use super::*;
 use crate::reward::cnn::RewardCnn;
 use crate::reward::config::{Activation, ConvLayer};
+use crate::reward::fused::tests::close;
 use crate::reward::losses;
 use crate::reward::model::{Params, build_fresh};
 use crate::reward::nn::FastRng;
@@ -69,17 +70,6 @@ fn candle_loss(net: &RewardCnn, data: &[u8], starts: &[[usize; 2]], labels: &[[f
     let y: Vec<f32> = labels.iter().flatten().copied().collect();
     let target = Tensor::from_vec(y, (b, 2), &Device::Cpu).expect("target");
     losses::bradley_terry(&pairs, &target).expect("loss")
-}
-
-fn close(a: &[f32], b: &[f32], tol: f32, what: &str) {
-    assert_eq!(a.len(), b.len(), "{what}: lengths");
-    let scale = b.iter().fold(1e-3f32, |m, v| m.max(v.abs()));
-    for (i, (x, y)) in a.iter().zip(b).enumerate() {
-        assert!(
-            (x - y).abs() <= tol * scale,
-            "{what}[{i}]: fused {x} vs candle {y}"
-        );
-    }
 }
 
 fn pair_starts(n: usize) -> Vec<[usize; 2]> {
