@@ -228,7 +228,7 @@ async fn run(cli: Cli) -> anyhow::Result<()> {
             Ok(())
         }
         other => {
-            let db = store::connect(&cli.database_url)
+            let db = store::connect(&cli.database_url, None)
                 .await
                 .with_context(|| format!("cannot open the store {}", cli.database_url))?;
             store::migrate(&db).await?;

@@ -143,7 +143,7 @@ pub(crate) async fn store_dataset(
     sea_orm::DatabaseConnection,
     crate::store::entities::dataset::Model,
 )> {
-    let db = store::connect(database_url)
+    let db = store::connect(database_url, None)
         .await
         .with_context(|| format!("no file `{key}`, and cannot open the store"))?;
     store::migrate(&db).await?;

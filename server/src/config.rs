@@ -13,6 +13,8 @@ use crate::reward::device::{DeviceError, TrainingDevice};
 pub enum SettingsError {
     #[error("UNIRLHF_TRAINING_DEVICE: {0}")]
     TrainingDevice(DeviceError),
+    #[error("UNIRLHF_DB_POOL: {0:?} is not a number of connections from 1 to 1000")]
+    DbPool(String),
 }
 
 /// Everything the running server needs to know. Built by the CLI or by tests.
@@ -64,6 +66,9 @@ pub struct Settings {
     pub password_check_wait: Duration,
     /// Array cap, memory and time of a dataset read (`UNIRLHF_DATASET_*`).
     pub dataset_limits: ReaderLimits,
+    /// Connections to PostgreSQL (`UNIRLHF_DB_POOL`; [`crate::store::DEFAULT_PG_POOL`] when
+    /// unset). Size it to the database's cores, not to the number of annotators.
+    pub db_pool: Option<u32>,
 }
 
 pub const DEFAULT_DATABASE_URL: &str = "sqlite://unirlhf.db?mode=rwc";
@@ -96,6 +101,7 @@ impl Settings {
             password_checks: std::thread::available_parallelism().map_or(2, |n| 2 * n.get()),
             password_check_wait: Duration::from_secs(2),
             dataset_limits: ReaderLimits::default(),
+            db_pool: None,
         }
     }
 
@@ -172,6 +178,9 @@ impl Settings {
         if let Ok(v) = std::env::var("UNIRLHF_TRAINING_DEVICE") {
             s.training_device = parse_training_device(&v)?;
         }
+        if let Ok(v) = std::env::var("UNIRLHF_DB_POOL") {
+            s.db_pool = Some(parse_db_pool(&v)?);
+        }
         Ok(s)
     }
 }
@@ -198,6 +207,14 @@ fn parse_training_device(v: &str) -> Result<TrainingDevice, SettingsError> {
         return Ok(TrainingDevice::Cpu);
     }
     v.parse().map_err(SettingsError::TrainingDevice)
+}
+
+fn parse_db_pool(v: &str) -> Result<u32, SettingsError> {
+    v.trim()
+        .parse::<u32>()
+        .ok()
+        .filter(|n| (1..=1000).contains(n))
+        .ok_or_else(|| SettingsError::DbPool(v.to_owned()))
 }
 
 /// `target/site` of this checkout when it exists (a development run), else `./site`.
@@ -237,5 +254,14 @@ mod tests {
             Settings::new("sqlite::memory:").training_device,
             TrainingDevice::Cpu
         );
+    }
+
+    #[test]
+    fn db_pool_values_and_errors() {
+        assert_eq!(parse_db_pool(" 8 ").ok(), Some(8));
+        for bad in ["0", "1001", "-1", "eight", ""] {
+            let err = parse_db_pool(bad).expect_err(bad).to_string();
+            assert!(err.starts_with("UNIRLHF_DB_POOL: "), "{err}");
+        }
     }
 }

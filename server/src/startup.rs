@@ -39,7 +39,7 @@ impl Application {
             }
             None
         };
-        let db = store::connect(&settings.database_url).await?;
+        let db = store::connect(&settings.database_url, settings.db_pool).await?;
         let listener = TcpListener::bind(settings.addr)
             .await
             .with_context(|| format!("cannot listen on {}", settings.addr))?;

@@ -45,9 +45,15 @@ pub enum StoreError {
 
 pub type StoreResult<T> = Result<T, StoreError>;
 
-/// Opens a pool. SQLite runs in WAL mode with `synchronous=FULL`: an acknowledged commit
-/// survives a killed process and a power loss, and readers never block the writer.
-pub async fn connect(url: &str) -> Result<DatabaseConnection, DbErr> {
+/// Connections a process keeps to PostgreSQL by default. More than the database's cores only
+/// add context switches: on 2 cores shared with the server, 8 gave more labels per second and
+/// a lower p99 than 16 (`scripts/load.sh`, NOTES).
+pub const DEFAULT_PG_POOL: u32 = 8;
+
+/// Opens a pool (`pool` connections to PostgreSQL, [`DEFAULT_PG_POOL`] when `None`). SQLite
+/// runs in WAL mode with `synchronous=FULL`: an acknowledged commit survives a killed process
+/// and a power loss, and readers never block the writer.
+pub async fn connect(url: &str, pool: Option<u32>) -> Result<DatabaseConnection, DbErr> {
     let mut opts = ConnectOptions::new(url.to_owned());
     opts.sqlx_logging(false)
         .connect_timeout(Duration::from_secs(10))
@@ -63,7 +69,7 @@ pub async fn connect(url: &str) -> Result<DatabaseConnection, DbErr> {
                     .create_if_missing(true)
             });
     } else {
-        opts.max_connections(16);
+        opts.max_connections(pool.unwrap_or(DEFAULT_PG_POOL));
     }
     Database::connect(opts).await
 }
@@ -286,6 +292,29 @@ pub async fn lock_query(txn: &impl ConnectionTrait, query_id: i32) -> Result<(),
             DbBackend::Postgres,
             "SELECT id FROM queries WHERE id = $1 FOR UPDATE",
             [query_id.into()],
+        ))
+        .await?;
+    }
+    Ok(())
+}
+
+/// [`lock_project`] and then [`lock_query`], in one round trip on PostgreSQL: the advisory lock
+/// is taken as the row is read, before the row lock, the order the two calls take them in.
+pub async fn lock_project_and_query(
+    txn: &impl ConnectionTrait,
+    project_id: i32,
+    query_id: i32,
+    how: ProjectLock,
+) -> Result<(), DbErr> {
+    if txn.get_database_backend() == DbBackend::Postgres {
+        let f = match how {
+            ProjectLock::Shared => "pg_advisory_xact_lock_shared",
+            ProjectLock::Exclusive => "pg_advisory_xact_lock",
+        };
+        txn.execute_raw(Statement::from_sql_and_values(
+            DbBackend::Postgres,
+            format!("SELECT {f}($1, $2), id FROM queries WHERE id = $3 FOR UPDATE"),
+            [LOCK_NS.into(), project_id.into(), query_id.into()],
         ))
         .await?;
     }

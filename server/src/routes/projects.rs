@@ -23,15 +23,14 @@ pub(super) async fn accessible(
     allow(user, p, member)
 }
 
-/// [`accessible`] with the project's gold count, in the same read.
-pub(super) async fn accessible_with_gold(
+/// [`accessible`] with the project's gold count and the caller's progress, in the same read.
+pub(super) async fn accessible_for_next(
     state: &AppState,
     user: &CurrentUser,
     id: i32,
-) -> ApiResult<(project::Model, usize)> {
-    let (p, member, gold) =
-        projects::by_id_with_membership_and_gold(&state.hot.reads(), id, user.id).await?;
-    Ok((allow(user, p, member)?, gold))
+) -> ApiResult<(project::Model, usize, app::wire::ProjectProgress)> {
+    let (p, member, gold, progress) = projects::for_next(&state.hot.reads(), id, user.id).await?;
+    Ok((allow(user, p, member)?, gold, progress))
 }
 
 /// Admins reach every project, others the active ones they are members of.

@@ -1,6 +1,6 @@
 //! The annotator's queue: the next query, a query's segments, skipping.
 
-use super::projects::{accessible, accessible_with_gold};
+use super::projects::{accessible, accessible_for_next};
 use super::{ApiPath, ApiQuery};
 use crate::auth::{Admin, CurrentUser};
 use crate::dataset::segment::segment_data;
@@ -143,7 +143,8 @@ pub async fn get_next_query(
     ApiPath(id): ApiPath<i32>,
     ApiQuery(params): ApiQuery<NextParams>,
 ) -> ApiResult<Json<NextQuery>> {
-    let (p, gold_queries) = accessible_with_gold(&state, &user, id).await?;
+    // The progress is read before the hand-out, which does not change it.
+    let (p, gold_queries, progress) = accessible_for_next(&state, &user, id).await?;
     let lease_ms = state.settings.lease_ttl.as_millis() as i64;
     let standing = gold::standing_given(&state.hot.reads(), &p, user.id, gold_queries).await?;
     let next = if standing.paused {
@@ -168,7 +169,6 @@ pub async fn get_next_query(
     };
     // A flagged annotator out of gold to answer has nothing left to do here.
     let paused = standing.paused || (standing.flagged && next.is_none());
-    let progress = projects::progress(&state.hot.reads(), &p, user.id).await?;
     let more_coming = if next.is_some() || paused || p.archived {
         false
     } else if rounds::of(&p).is_some() {

@@ -63,8 +63,7 @@ pub async fn submit(
     let mut how = super::ProjectLock::Shared;
     loop {
         let txn = db.begin_write().await?;
-        super::lock_project(&txn, p.id, how).await?;
-        super::lock_query(&txn, q.id).await?;
+        super::lock_project_and_query(&txn, p.id, q.id, how).await?;
         return match insert_in(&txn, p, q, user_id, value, key, now_ms(), Mode::Crowd).await {
             Ok(Inserted {
                 label,
@@ -140,70 +139,70 @@ async fn insert_in(
     mode: Mode,
 ) -> StoreResult<Inserted> {
     let value_text = value.to_string();
-    // The caller's label of this query and the one under their idempotency key, in one read.
-    let mut mine = sea_orm::Condition::any().add(label::Column::QueryId.eq(q.id));
-    if let Some(key) = key {
-        mine = mine.add(label::Column::IdempotencyKey.eq(key.0.as_str()));
-    }
-    let found = label::Entity::find()
-        .filter(label::Column::UserId.eq(user_id))
-        .filter(mine)
-        .all(txn)
-        .await?;
-    if let Some(key) = key
-        && let Some(l) = found
-            .iter()
-            .find(|l| l.idempotency_key.as_deref() == Some(key.0.as_str()))
-    {
-        if l.query_id != q.id {
-            return Err(StoreError::Conflict(
-                "this idempotency key was used for another query".into(),
-            ));
-        }
-        return Ok(Inserted {
-            label: l.clone(),
-            created: false,
-            gold: false,
-        });
-    }
-    if let Some(l) = found.into_iter().find(|l| l.query_id == q.id) {
-        let same = serde_json::from_str::<serde_json::Value>(&l.value)
-            .ok()
-            .as_ref()
-            == Some(value);
-        if same {
-            return Ok(Inserted {
-                label: l,
-                created: false,
-                gold: false,
-            });
-        }
-        return Err(StoreError::Conflict(
-            "you have already labelled this query".into(),
-        ));
-    }
     let backend = txn.get_database_backend();
     // One round trip: whether the query is gold, its counted labels, the caller's assignment
-    // of it and the project's gold count (for their standing).
+    // of it, the project's gold count (for their standing), and the caller's label of it and
+    // the one under their idempotency key (a retry answers with what is stored).
     let sql = format!(
         "SELECT (SELECT COUNT(*) FROM gold_answers g WHERE g.query_id = {p1}) AS gold, \
          (SELECT COUNT(*) FROM labels l WHERE l.query_id = {p1} AND l.counted = 1) AS n, \
          (SELECT COUNT(*) FROM gold_answers g WHERE g.project_id = {p3}) AS project_gold, \
-         a.status AS status, a.leased_at AS leased_at, a.expires_at AS expires_at \
-         FROM (SELECT 1 AS one) o LEFT JOIN assignments a \
-         ON a.query_id = {p1} AND a.user_id = {p2}",
+         a.status AS status, a.leased_at AS leased_at, a.expires_at AS expires_at, \
+         m.id AS mine_id, m.value AS mine_value, k.id AS key_id, k.query_id AS key_query \
+         FROM (SELECT 1 AS one) o \
+         LEFT JOIN assignments a ON a.query_id = {p1} AND a.user_id = {p2} \
+         LEFT JOIN labels m ON m.query_id = {p1} AND m.user_id = {p2} \
+         LEFT JOIN labels k ON k.user_id = {p2} AND k.idempotency_key = {p4}",
         p1 = ph(backend, 1),
         p2 = ph(backend, 2),
-        p3 = ph(backend, 3)
+        p3 = ph(backend, 3),
+        p4 = ph(backend, 4)
     );
     let row = txn
         .query_one_raw(Statement::from_sql_and_values(
             backend,
             sql,
-            [q.id.into(), user_id.into(), p.id.into()],
+            [
+                q.id.into(),
+                user_id.into(),
+                p.id.into(),
+                key.map(|k| k.0.clone()).into(),
+            ],
         ))
         .await?
         .ok_or_else(|| StoreError::Db(sea_orm::DbErr::RecordNotFound("query state".into())))?;
+    let stored = async |id: i32| -> StoreResult<Inserted> {
+        let label = label::Entity::find_by_id(id)
+            .one(txn)
+            .await?
+            .ok_or_else(|| StoreError::Db(sea_orm::DbErr::RecordNotFound("label".into())))?;
+        Ok(Inserted {
+            label,
+            created: false,
+            gold: false,
+        })
+    };
+    if let Some(id) = row.try_get::<Option<i32>>("", "key_id")? {
+        if row.try_get::<Option<i32>>("", "key_query")? != Some(q.id) {
+            return Err(StoreError::Conflict(
+                "this idempotency key was used for another query".into(),
+            ));
+        }
+        return stored(id).await;
+    }
+    if let Some(id) = row.try_get::<Option<i32>>("", "mine_id")? {
+        let mine = row.try_get::<Option<String>>("", "mine_value")?;
+        let same = mine
+            .and_then(|m| serde_json::from_str::<serde_json::Value>(&m).ok())
+            .as_ref()
+            == Some(value);
+        if same {
+            return stored(id).await;
+        }
+        return Err(StoreError::Conflict(
+            "you have already labelled this query".into(),
+        ));
+    }
     let gold = row.try_get::<i64>("", "gold")? > 0;
     let n = row.try_get::<i64>("", "n")?;
     let project_gold = usize::try_from(row.try_get::<i64>("", "project_gold")?).unwrap_or(0);
@@ -256,24 +255,86 @@ async fn insert_in(
         created_at: Set(created_at),
         counted: Set(i32::from(counted)),
         ..Default::default()
-    }
-    .insert(txn)
-    .await?;
-    count_label(txn, p, q.id, user_id, 1, counted).await?;
-    queries::set_assignment(
-        txn,
-        q.id,
-        user_id,
-        queries::LABELLED,
-        created_at,
-        created_at,
-    )
-    .await?;
+    };
+    let l = if backend == sea_orm::DbBackend::Postgres {
+        // The query's row is locked, so `n` is its count of counted labels until commit.
+        let completes = counted && n + 1 == i64::from(p.overlap);
+        store_counted(txn, l, user_id, completes).await?
+    } else {
+        let l = l.insert(txn).await?;
+        count_label(txn, p, q.id, user_id, 1, counted).await?;
+        queries::set_assignment(
+            txn,
+            q.id,
+            user_id,
+            queries::LABELLED,
+            created_at,
+            created_at,
+        )
+        .await?;
+        l
+    };
     Ok(Inserted {
         label: l,
         created: true,
         gold,
     })
+}
+
+/// PostgreSQL: stores label `l`, adds it to its project's tallies (`completes`: it is the
+/// counted label that gives its query all it needs, see [`count_label`]) and marks the query
+/// labelled for its annotator, in one statement: three round trips were a sixth of a label's.
+async fn store_counted(
+    txn: &impl ConnectionTrait,
+    l: label::ActiveModel,
+    user_id: i32,
+    completes: bool,
+) -> StoreResult<label::Model> {
+    use sea_orm::FromQueryResult;
+    let sql = format!(
+        "WITH l AS (INSERT INTO labels (query_id, project_id, user_id, feedback_type, value, \
+             idempotency_key, created_at, counted) VALUES ($1, $2, $3, $4, $5, $6, $7, $8) \
+             RETURNING *), \
+         t AS (INSERT INTO project_tallies (project_id, shard, labels, complete) \
+             VALUES ($2, $9, 1, $10) ON CONFLICT (project_id, shard) DO UPDATE SET \
+             labels = project_tallies.labels + 1, \
+             complete = project_tallies.complete + excluded.complete), \
+         a AS (INSERT INTO assignments (query_id, user_id, status, leased_at, expires_at) \
+             VALUES ($1, $3, '{LABELLED}', $7, $7) ON CONFLICT (query_id, user_id) DO UPDATE \
+             SET status = excluded.status, leased_at = excluded.leased_at, \
+             expires_at = excluded.expires_at) \
+         SELECT * FROM l",
+        LABELLED = queries::LABELLED
+    );
+    fn value<T>(v: &sea_orm::ActiveValue<T>) -> StoreResult<sea_orm::Value>
+    where
+        T: Into<sea_orm::Value> + Clone,
+    {
+        v.clone()
+            .into_value()
+            .ok_or_else(|| StoreError::Db(sea_orm::DbErr::Custom("unset label column".into())))
+    }
+    let values = [
+        value(&l.query_id)?,
+        value(&l.project_id)?,
+        value(&l.user_id)?,
+        value(&l.feedback_type)?,
+        value(&l.value)?,
+        value(&l.idempotency_key)?,
+        value(&l.created_at)?,
+        value(&l.counted)?,
+        user_id.rem_euclid(TALLY_SHARDS).into(),
+        i64::from(completes).into(),
+    ];
+    let row = txn
+        .query_one_raw(Statement::from_sql_and_values(
+            sea_orm::DbBackend::Postgres,
+            sql,
+            values,
+        ))
+        .await?
+        .ok_or_else(|| StoreError::Db(sea_orm::DbErr::RecordNotFound("stored label".into())))?;
+    Ok(label::Model::from_query_result(&row, "")?)
 }
 
 /// The caller's assignment of a query, as the label path reads it.
@@ -449,8 +510,7 @@ pub async fn withdraw(
     loop {
         let txn = super::begin_write(db).await?;
         let l = own(label::Entity::find_by_id(label_id).one(&txn).await?)?;
-        super::lock_project(&txn, l.project_id, how).await?;
-        super::lock_query(&txn, l.query_id).await?;
+        super::lock_project_and_query(&txn, l.project_id, l.query_id, how).await?;
         // Read again under the locks: a second withdrawal of the same label may have won.
         let l = own(label::Entity::find_by_id(label_id).one(&txn).await?)?;
         let now = now_ms();

@@ -545,7 +545,7 @@ mod tests {
     async fn store() -> (tempfile::TempDir, DatabaseConnection, Hot) {
         let dir = tempfile::tempdir().unwrap();
         let url = format!("sqlite://{}?mode=rwc", dir.path().join("t.db").display());
-        let db = connect(&url).await.unwrap();
+        let db = connect(&url, None).await.unwrap();
         migrate(&db).await.unwrap();
         bootstrap::ensure_demo(&db, None).await.unwrap();
         let hot = Hot::new(db.clone(), &url).unwrap();

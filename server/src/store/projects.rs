@@ -544,43 +544,45 @@ pub async fn by_id_with_membership(
     Ok((p, member))
 }
 
-/// [`by_id_with_membership`] and the project's gold count (`next` judges the caller on it).
-pub async fn by_id_with_membership_and_gold(
+/// [`by_id_with_membership`], the project's gold count (`next` judges the caller on it) and
+/// the caller's [`progress`] (a hand-out does not change it), in the same read.
+pub async fn for_next(
     db: &impl ConnectionTrait,
     id: i32,
     user_id: i32,
-) -> StoreResult<(project::Model, bool, usize)> {
-    with_membership(db, id, user_id, true).await
+) -> StoreResult<(project::Model, bool, usize, ProjectProgress)> {
+    let (p, member, row) = with_membership(db, id, user_id, true).await?;
+    let gold = usize::try_from(row.try_get::<i64>("", "gold_count")?).unwrap_or(0);
+    Ok((p, member, gold, progress_of(&row)?))
 }
 
 async fn with_membership(
     db: &impl ConnectionTrait,
     id: i32,
     user_id: i32,
-    gold: bool,
-) -> StoreResult<(project::Model, bool, usize)> {
+    for_next: bool,
+) -> StoreResult<(project::Model, bool, sea_orm::QueryResult)> {
     let backend = db.get_database_backend();
     let (p1, p2) = (ph(backend, 1), ph(backend, 2));
-    let gold_count = if gold {
-        ", (SELECT COUNT(*) FROM gold_answers g WHERE g.project_id = p.id) AS gold_count"
+    let more = if for_next {
+        format!(
+            ", (SELECT COUNT(*) FROM gold_answers g WHERE g.project_id = p.id) AS gold_count, {}",
+            progress_columns(&p1, &p2)
+        )
     } else {
-        ""
+        String::new()
     };
     let sql = format!(
         "SELECT p.*, EXISTS (SELECT 1 FROM project_members m \
-         WHERE m.project_id = p.id AND m.user_id = {p2}) AS is_member{gold_count} \
+         WHERE m.project_id = p.id AND m.user_id = {p2}) AS is_member{more} \
          FROM projects p WHERE p.id = {p1}"
     );
     let row = super::one_row(db, sql, [id.into(), user_id.into()])
         .await?
         .ok_or_else(|| StoreError::NotFound(format!("no project {id}")))?;
     let p = project::Model::from_query_result(&row, "")?;
-    let gold_queries = if gold {
-        usize::try_from(row.try_get::<i64>("", "gold_count")?).unwrap_or(0)
-    } else {
-        0
-    };
-    Ok((p, row.try_get::<bool>("", "is_member")?, gold_queries))
+    let member = row.try_get::<bool>("", "is_member")?;
+    Ok((p, member, row))
 }
 
 pub async fn is_member(
@@ -638,30 +640,34 @@ pub async fn progress(
     p: &project::Model,
     user_id: i32,
 ) -> StoreResult<ProjectProgress> {
-    // One statement: `next` answers with the progress on every hand-out.
     let backend = db.get_database_backend();
-    let (p1, p2) = (ph(backend, 1), ph(backend, 2));
     let sql = format!(
-        "SELECT (SELECT MAX(ordinal) FROM queries WHERE project_id = {p1}) AS last, \
-         (SELECT COUNT(*) FROM labels WHERE user_id = {p2} AND project_id = {p1}) AS mine, {}",
-        super::labels::tally_columns(&p1)
+        "SELECT {}",
+        progress_columns(&ph(backend, 1), &ph(backend, 2))
     );
-    let row = super::one_row(db, sql, [p.id.into(), user_id.into()]).await?;
-    let (last, labelled_by_me, total_labels, complete_queries) = match row {
-        Some(r) => (
-            r.try_get::<Option<i32>>("", "last")?,
-            r.try_get::<i64>("", "mine")?,
-            r.try_get::<i64>("", "labels")?,
-            r.try_get::<i64>("", "complete")?,
-        ),
-        None => (None, 0, 0, 0),
-    };
-    let total_queries = last.map_or(0, |o| i64::from(o) + 1);
+    match super::one_row(db, sql, [p.id.into(), user_id.into()]).await? {
+        Some(r) => progress_of(&r),
+        None => Ok(ProjectProgress::default()),
+    }
+}
+
+/// Select-list columns of [`progress`] for the project in placeholder `project` and the
+/// user in `user`, read back by [`progress_of`].
+fn progress_columns(project: &str, user: &str) -> String {
+    format!(
+        "(SELECT MAX(ordinal) FROM queries WHERE project_id = {project}) AS last, \
+         (SELECT COUNT(*) FROM labels WHERE user_id = {user} AND project_id = {project}) AS mine, {}",
+        super::labels::tally_columns(project)
+    )
+}
+
+fn progress_of(r: &sea_orm::QueryResult) -> StoreResult<ProjectProgress> {
+    let last = r.try_get::<Option<i32>>("", "last")?;
     Ok(ProjectProgress {
-        total_queries,
-        labelled_by_me,
-        complete_queries,
-        total_labels,
+        total_queries: last.map_or(0, |o| i64::from(o) + 1),
+        labelled_by_me: r.try_get::<i64>("", "mine")?,
+        complete_queries: r.try_get::<i64>("", "complete")?,
+        total_labels: r.try_get::<i64>("", "labels")?,
     })
 }
 

@@ -129,36 +129,67 @@ pub fn info(q: &query::Model, p: &project::Model, admin: bool) -> QueryInfo {
 pub(crate) const ORDINARY: &str = "NOT EXISTS (SELECT 1 FROM gold_answers g WHERE g.query_id = q.id) \
      AND NOT EXISTS (SELECT 1 FROM expert_examples e WHERE e.query_id = q.id)";
 
-/// The smallest ordinal at or after `from` of an ordinary query still short of the overlap in
-/// labels (one past the last when there is none). Every query `next` may offer lies at or after
-/// it, so callers cache it per project and pass it back: the search then starts where the
-/// completed queries end instead of walking all of them on every call.
-pub async fn first_open(
+/// Where `next` begins, in one read: the smallest ordinal at or after `from` of an ordinary
+/// query still short of the overlap in labels (one past the last when there is none), and the
+/// query the caller already holds under an unexpired lease (see [`next_for`]). Every query
+/// `next` may offer lies at or after that ordinal, so callers cache it per project and pass it
+/// back: the search then starts where the completed queries end instead of walking all of them
+/// on every call.
+async fn open_and_held(
     db: &impl ConnectionTrait,
     p: &project::Model,
+    user_id: i32,
+    standing: &Standing,
+    after: Option<i32>,
     from: i32,
-) -> StoreResult<i32> {
+    now: i64,
+) -> StoreResult<(i32, Option<i32>)> {
     let backend = db.get_database_backend();
+    // The held query: not the one `after` names (the one on screen while the browser
+    // prefetches the next). From the caller's few assignments to their queries: SQLite keeps a
+    // CROSS JOIN's order, where it would otherwise walk every query of the project (10 ms at
+    // 100k queries). A flagged caller keeps only gold: their ordinary leases were given back.
+    let gold_only = if standing.flagged {
+        "AND EXISTS (SELECT 1 FROM gold_answers g WHERE g.query_id = q.id)"
+    } else {
+        ""
+    };
     let sql = format!(
-        "SELECT q.ordinal AS ordinal FROM queries q WHERE q.project_id = {p1} AND q.ordinal >= {p2} \
-         AND {ORDINARY} \
-         AND (SELECT COUNT(*) FROM labels l WHERE l.query_id = q.id AND l.counted = 1) < {p3} \
-         ORDER BY q.ordinal LIMIT 1",
+        "SELECT (SELECT q.ordinal FROM queries q WHERE q.project_id = {p1} AND q.ordinal >= {p2} \
+             AND {ORDINARY} \
+             AND (SELECT COUNT(*) FROM labels l WHERE l.query_id = q.id AND l.counted = 1) < {p3} \
+             ORDER BY q.ordinal LIMIT 1) AS open, \
+         (SELECT MAX(ordinal) FROM queries WHERE project_id = {p1}) AS last, \
+         (SELECT q.id FROM assignments a CROSS JOIN queries q \
+             WHERE q.id = a.query_id AND q.project_id = {p1} AND a.user_id = {p4} \
+             AND a.status = '{LEASED}' AND a.expires_at > {p5} \
+             AND q.id <> {p6} {gold_only} ORDER BY q.ordinal LIMIT 1) AS held",
         p1 = ph(backend, 1),
         p2 = ph(backend, 2),
-        p3 = ph(backend, 3)
+        p3 = ph(backend, 3),
+        p4 = ph(backend, 4),
+        p5 = ph(backend, 5),
+        p6 = ph(backend, 6)
     );
-    let row = db
-        .query_one_raw(Statement::from_sql_and_values(
-            backend,
-            sql,
-            [p.id.into(), from.into(), p.overlap.into()],
-        ))
-        .await?;
-    if let Some(r) = row {
-        return Ok(r.try_get::<i32>("", "ordinal")?);
-    }
-    Ok(count(db, p.id).await?.max(from))
+    let values = [
+        p.id.into(),
+        from.into(),
+        p.overlap.into(),
+        user_id.into(),
+        now.into(),
+        after.unwrap_or(-1).into(),
+    ];
+    let Some(r) = super::one_row(db, sql, values).await? else {
+        return Ok((from, None));
+    };
+    let open = match r.try_get::<Option<i32>>("", "open")? {
+        Some(open) => open,
+        None => r
+            .try_get::<Option<i32>>("", "last")?
+            .map_or(0, |o| o + 1)
+            .max(from),
+    };
+    Ok((open, r.try_get::<Option<i32>>("", "held")?))
 }
 
 /// How many queries the project has. Ordinals run 0..n without gaps (creation, rounds, imports
@@ -179,7 +210,7 @@ pub async fn count(db: &impl ConnectionTrait, project_id: i32) -> StoreResult<i3
 /// Where a project's search for a fresh query may begin, as a process caches it.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Frontier {
-    /// A lower bound for [`first_open`]: before it every ordinary query has its labels.
+    /// A lower bound for [`open_and_held`]: before it every ordinary query has its labels.
     pub open: i32,
     /// With overlap 1, where this process's last fresh lease ended: every query between `open`
     /// and here is labelled or leased, until the first of those leases runs out at
@@ -217,64 +248,32 @@ pub async fn lease_next(
 ) -> StoreResult<(Option<query::Model>, Frontier)> {
     let txn = db.begin_yielding_write().await?;
     super::lock_project(&txn, p.id, super::ProjectLock::Shared).await?;
-    let from = Frontier {
-        open: first_open(&txn, p, from.open).await?,
-        ..from
-    };
-    let (q, from) = next_for(&txn, p, user_id, standing, lease_ms, after, from).await?;
+    let now = now_ms();
+    let (open, held) = open_and_held(&txn, p, user_id, standing, after, from.open, now).await?;
+    let from = Frontier { open, ..from };
+    let (q, from) = next_for(&txn, p, user_id, standing, lease_ms, held, now, from).await?;
     txn.commit().await?;
     Ok((q, from))
 }
 
-/// The caller's next query: the one they already hold under an unexpired lease, else the first
-/// (by ordinal) they have not labelled or skipped that still lacks labels once the active leases
-/// of others are counted, or a gold query on a gold turn ([`gold::gold_turn`]). A flagged
-/// caller (`standing`) gets gold only. The lease is taken (or renewed) here; callers serialize
-/// this (see [`lease_next`]). `from.open` is a lower bound from [`first_open`]. Returns the
-/// query and the frontier after it.
+/// The caller's next query: `held`, the one they already hold under an unexpired lease at
+/// `now`, else the first (by ordinal) they have not labelled or skipped that still lacks labels
+/// once the active leases of others are counted, or a gold query on a gold turn
+/// ([`gold::gold_turn`]). A flagged caller (`standing`) gets gold only. The lease is taken (or
+/// renewed) here; callers serialize this (see [`lease_next`]). `from.open` is a lower bound
+/// from [`open_and_held`]. Returns the query and the frontier after it.
 #[allow(clippy::too_many_arguments)]
-pub async fn next_for(
+async fn next_for(
     db: &impl ConnectionTrait,
     p: &project::Model,
     user_id: i32,
     standing: &Standing,
     lease_ms: i64,
-    after: Option<i32>,
+    held: Option<i32>,
+    now: i64,
     from: Frontier,
 ) -> StoreResult<(Option<query::Model>, Frontier)> {
-    let now = now_ms();
-    let backend = db.get_database_backend();
-    // The query the caller already holds, unless it is the one `after` names (the one on screen
-    // while the browser prefetches the next). A fresh query is never one the caller holds.
-    // From the caller's few assignments to their queries: SQLite keeps a CROSS JOIN's order,
-    // where it would otherwise walk every query of the project (10 ms at 100k queries).
-    // A flagged caller keeps only gold: their ordinary leases were given back.
-    let gold_only = if standing.flagged {
-        "AND EXISTS (SELECT 1 FROM gold_answers g WHERE g.query_id = q.id)"
-    } else {
-        ""
-    };
-    let held = format!(
-        "SELECT q.id AS id FROM assignments a CROSS JOIN queries q \
-         WHERE q.id = a.query_id AND q.project_id = {p1} AND a.user_id = {p2} \
-         AND a.status = '{LEASED}' AND a.expires_at > {p3} \
-         AND q.id <> {p4} {gold_only} ORDER BY q.ordinal LIMIT 1",
-        p1 = ph(backend, 1),
-        p2 = ph(backend, 2),
-        p3 = ph(backend, 3),
-        p4 = ph(backend, 4)
-    );
-    let mut held = first_id(
-        db,
-        held,
-        [
-            p.id.into(),
-            user_id.into(),
-            now.into(),
-            after.unwrap_or(-1).into(),
-        ],
-    )
-    .await?;
+    let mut held = held;
     // Side by side (PostgreSQL), the lease may run out while this waits for the row; another
     // annotator who saw it lapse may then hold the query, and renewing it would overlap them.
     if let Some(id) = held
@@ -715,8 +714,7 @@ pub async fn skip(
     let mut how = super::ProjectLock::Shared;
     loop {
         let txn = super::begin_write(db).await?;
-        super::lock_project(&txn, q.project_id, how).await?;
-        super::lock_query(&txn, q.id).await?;
+        super::lock_project_and_query(&txn, q.project_id, q.id, how).await?;
         if !handed_to(&txn, q.id, user_id).await? {
             return Err(StoreError::Forbidden(
                 "this query was not handed to you: skip the queries `next` gives you".into(),

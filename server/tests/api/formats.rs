@@ -319,7 +319,7 @@ np.save(r"{d}/atari_obs.npy", obs)
         .collect();
     assert_eq!(frame_bytes(&seg), want);
     // The reward model reads the stacks, rebuilt exactly.
-    let db = server::store::connect(&app.db_url).await.unwrap();
+    let db = server::store::connect(&app.db_url, None).await.unwrap();
     let model = server::store::datasets::by_id(&db, d["id"].as_i64().unwrap() as i32)
         .await
         .unwrap();

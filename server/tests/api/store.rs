@@ -39,7 +39,7 @@ async fn migrations_round_trip(backend: Backend) {
         app.label_next(&ann, pid, serde_json::json!([1, 0])).await;
     }
     // A store that is one migration behind is not ready.
-    let db = server::store::connect(&app.db_url).await.unwrap();
+    let db = server::store::connect(&app.db_url, None).await.unwrap();
     Migrator::down(&db, Some(1)).await.unwrap();
     let r = client().get(app.at("/readyz")).send().await.unwrap();
     assert_eq!(r.status(), StatusCode::SERVICE_UNAVAILABLE);
