@@ -51,6 +51,9 @@ enum Command {
     Train(crate::cli_reward::TrainArgs),
     /// Write a dataset with its rewards replaced by a trained model's.
     Relabel(crate::cli_reward::RelabelArgs),
+    /// Offline RL: train a policy on a dataset's transitions, score it in an environment.
+    #[command(subcommand)]
+    Policy(crate::cli_policy::PolicyCmd),
     /// Time training and relabeling on the paper-sized workload.
     Bench(crate::cli_reward::BenchArgs),
     /// Log in N script-teacher annotators who label a comparative project by the true return
@@ -196,6 +199,7 @@ async fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Train(args) => crate::cli_reward::train(&cli.database_url, args).await,
         Command::Relabel(args) => crate::cli_reward::relabel(&cli.database_url, args).await,
+        Command::Policy(cmd) => crate::cli_policy::run(&cli.database_url, cmd).await,
         Command::Bench(args) => crate::cli_reward::bench(args).await,
         Command::Labels(LabelsCmd::Generate(args)) => {
             crate::teacher::generate::run(&cli.database_url, args).await
@@ -355,6 +359,7 @@ async fn run(cli: Cli) -> anyhow::Result<()> {
                 Command::Serve { .. }
                 | Command::Train(_)
                 | Command::Relabel(_)
+                | Command::Policy(_)
                 | Command::Bench(_)
                 | Command::Openapi
                 | Command::Loadtest(_)

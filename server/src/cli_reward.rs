@@ -20,7 +20,8 @@ use std::sync::atomic::AtomicBool;
 
 #[derive(Args)]
 pub struct TrainArgs {
-    /// An HDF5/NPZ file, or the name of a dataset in the store.
+    /// An HDF5/NPZ file, `demo` (the built-in demo data), or the name of a dataset in the
+    /// store.
     #[arg(long)]
     dataset: String,
     /// Comparative labels in the JSONL export format.
@@ -153,23 +154,20 @@ pub(crate) async fn store_dataset(
     Ok((db, d))
 }
 
-async fn load(database_url: &str, key: &str) -> anyhow::Result<(Steps, Vec<f32>, Source)> {
+/// The dataset's steps and true rewards: the built-in demo data, a file, or the store's.
+async fn load(database_url: &str, key: &str) -> anyhow::Result<(Steps, Vec<f32>)> {
+    if let Some(raw) = crate::dataset::demo::builtin(key) {
+        return sets::steps_from_raw(raw).map_err(anyhow::Error::msg);
+    }
     let path = PathBuf::from(key);
     if path.exists() {
         let p2 = path.clone();
         let raw = tokio::task::spawn_blocking(move || read_dataset(&p2)).await??;
-        let (steps, rewards) =
-            sets::steps_from_raw(raw).map_err(|e| anyhow!("{}: {e}", path.display()))?;
-        return Ok((steps, rewards, Source::File(path)));
+        return sets::steps_from_raw(raw).map_err(|e| anyhow!("{}: {e}", path.display()));
     }
     let (db, d) = store_dataset(database_url, key).await?;
     let raw = datasets::read_steps(&db, &d, 0, d.num_steps).await?;
-    let (steps, rewards) = sets::steps_from_store(&d, raw.clone()).map_err(anyhow::Error::msg)?;
-    Ok((
-        steps,
-        rewards,
-        Source::Store(Box::new(d), Box::new(raw), db),
-    ))
+    sets::steps_from_store(&d, raw).map_err(anyhow::Error::msg)
 }
 
 pub async fn train(database_url: &str, args: TrainArgs) -> anyhow::Result<()> {
@@ -228,7 +226,7 @@ pub async fn train(database_url: &str, args: TrainArgs) -> anyhow::Result<()> {
         (Some(s), Some(k)) => (s as usize, k),
         _ => bail!("{}: no labels", args.labels.display()),
     };
-    let (steps, true_rewards, _) = load(database_url, &args.dataset).await?;
+    let (steps, true_rewards) = load(database_url, &args.dataset).await?;
     let set = sets::training_set(kind, &Default::default(), steps, seg_len, &specs)
         .map_err(|e| anyhow!("{}: {e}", args.labels.display()))?;
     let out = args.out.clone();

@@ -3,6 +3,7 @@
 
 pub mod auth;
 pub mod cli;
+mod cli_policy;
 mod cli_reward;
 pub mod config;
 pub mod crowd;
@@ -15,6 +16,7 @@ mod fuzzing;
 pub mod imports;
 pub mod loadtest;
 pub mod metrics;
+pub mod policy;
 pub mod reward;
 pub mod routes;
 pub mod sampler;

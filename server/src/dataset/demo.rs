@@ -13,6 +13,10 @@ pub const OBS_DIM: usize = 6;
 pub const ACT_DIM: usize = 2;
 pub const DOMAIN: &str = "demo";
 pub const ENV: &str = "pointmass";
+/// Episodes of the built-in demo dataset, and their length (the demo environment truncates
+/// episodes there too).
+pub const EPISODES: usize = 40;
+pub const EPISODE_LEN: usize = 100;
 const DT: f32 = 0.1;
 const FORCE: f32 = 2.0;
 const DAMPING: f32 = 1.0;
@@ -80,7 +84,7 @@ pub enum Policy {
 }
 
 impl Policy {
-    fn act(self, s: &PointMass, rng: &mut impl Rng, wander: &mut [f32; 2]) -> [f32; 2] {
+    pub fn act(self, s: &PointMass, rng: &mut impl Rng, wander: &mut [f32; 2]) -> [f32; 2] {
         let pd = |gain: f32| {
             [
                 gain * (s.goal[0] - s.pos[0]) - 0.8 * s.vel[0],
@@ -166,6 +170,16 @@ pub fn generate(episodes: usize, episode_len: usize, seed: u64) -> RawDataset {
         }),
         warnings: vec![],
     }
+}
+
+/// What the CLI's `--dataset` takes for the built-in demo data (the store's demo dataset,
+/// without a store or a file): a first run needs no download.
+pub const BUILTIN_KEY: &str = "demo";
+
+/// The built-in demo data when `key` asks for it and no file of that name exists.
+pub fn builtin(key: &str) -> Option<RawDataset> {
+    (key == BUILTIN_KEY && !std::path::Path::new(key).exists())
+        .then(|| generate(EPISODES, EPISODE_LEN, 0))
 }
 
 pub fn render_hint() -> RenderHint {

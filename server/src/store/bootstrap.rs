@@ -56,7 +56,8 @@ pub async fn ensure_demo(db: &DatabaseConnection, gold_key: Option<&str>) -> any
     if !datasets::list(db).await?.is_empty() {
         return Ok(());
     }
-    let raw = tokio::task::spawn_blocking(|| demo::generate(40, 100, 0)).await?;
+    let raw = tokio::task::spawn_blocking(|| demo::generate(demo::EPISODES, demo::EPISODE_LEN, 0))
+        .await?;
     let name = datasets::DatasetName::parse(DEMO_DATASET).map_err(anyhow::Error::msg)?;
     let ds = datasets::insert(
         db,

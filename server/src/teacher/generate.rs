@@ -27,7 +27,8 @@ pub enum ScriptedFeedback {
 
 #[derive(Clone, Debug, clap::Args)]
 pub struct GenerateArgs {
-    /// An HDF5/NPZ file, or the name of a dataset in the store.
+    /// An HDF5/NPZ file, `demo` (the built-in demo data), or the name of a dataset in the
+    /// store.
     #[arg(long)]
     pub dataset: String,
     #[arg(long, value_enum, default_value_t = ScriptedFeedback::Comparative)]
@@ -175,11 +176,15 @@ pub fn generate(rewards: &[f32], spans: &[EpisodeSpan], plan: &Plan) -> Result<G
 /// Rewards and sampling spans of a dataset file or a stored dataset.
 async fn load(database_url: &str, key: &str) -> anyhow::Result<(Vec<f32>, Vec<EpisodeSpan>)> {
     let path = PathBuf::from(key);
-    if path.exists() {
+    let builtin = crate::dataset::demo::builtin(key);
+    if path.exists() || builtin.is_some() {
         let p = path.clone();
-        let raw = tokio::task::spawn_blocking(move || read_dataset(&p))
-            .await?
-            .map_err(|e| anyhow!("{}: {e}", path.display()))?;
+        let raw = match builtin {
+            Some(raw) => raw,
+            None => tokio::task::spawn_blocking(move || read_dataset(&p))
+                .await?
+                .map_err(|e| anyhow!("{}: {e}", path.display()))?,
+        };
         let timeouts = raw
             .timeouts
             .iter()

@@ -220,6 +220,30 @@ pub fn predict_store(
     Ok(out)
 }
 
+/// Per-step rewards (ensemble mean) of vector steps held in memory (the built-in demo data,
+/// a policy run's dataset).
+pub fn predict_vectors(
+    model: &RewardEnsemble,
+    obs: &[f32],
+    obs_dim: usize,
+    actions: &[f32],
+    act_dim: usize,
+    ends: &[bool],
+) -> anyhow::Result<Vec<f32>> {
+    if model.spec.obs != (ObsSpec::Vector { dim: obs_dim }) || model.spec.act_dim != act_dim {
+        anyhow::bail!(
+            "the dataset has observations of {obs_dim} and {act_dim} action values, the model \
+             expects {:?} and {}",
+            model.spec.obs,
+            model.spec.act_dim
+        );
+    }
+    let mut relabeler = Relabeler::new(model, PREDICT_BATCH)?;
+    let mut out = Vec::with_capacity(ends.len());
+    relabeler.push(ObsChunk::Vector(obs), actions, ends, &mut out)?;
+    Ok(out)
+}
+
 /// Steps and ground-truth rewards of a dataset read back from the store.
 pub fn steps_from_store(d: &dataset::Model, s: blocks::Steps) -> Result<(Steps, Vec<f32>), String> {
     let layout = datasets::layout(d);

@@ -16,6 +16,7 @@ mod labels;
 mod load;
 mod online;
 mod openapi;
+mod policy;
 mod relabel;
 mod replicas;
 mod simulate;

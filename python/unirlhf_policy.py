@@ -1,0 +1,81 @@
+"""Load a unirlhf policy (a `unirlhf policy train --out DIR` folder) with NumPy alone.
+
+    from unirlhf_policy import load
+    policy = load("runs/iql-hopper")
+    action = policy(observation)          # one observation, or a batch [N, obs_dim]
+
+The folder holds `policy.json` (dimensions, observation mean/std, max_action) and
+`policy.safetensors` (the actor's layers `actor.l{i}.weight` [out, in] and `.bias`). The action
+is `max_action * tanh(mlp((obs - obs_mean) / obs_std))` with ReLU between layers, for every
+algorithm (IQL's Gaussian actor by its mean). Run as a script to print the actions of
+observations read from a JSON file: `python3 unirlhf_policy.py DIR OBS.json`.
+"""
+
+import json
+import os
+import struct
+import sys
+
+import numpy as np
+
+_DTYPES = {"F32": np.float32, "F64": np.float64, "F16": np.float16, "BF16": None}
+
+
+def read_safetensors(path):
+    """All tensors of a .safetensors file as NumPy arrays (no safetensors package needed)."""
+    with open(path, "rb") as f:
+        data = f.read()
+    (header_len,) = struct.unpack("<Q", data[:8])
+    header = json.loads(data[8 : 8 + header_len])
+    body = data[8 + header_len :]
+    out = {}
+    for name, info in header.items():
+        if name == "__metadata__":
+            continue
+        dtype = _DTYPES.get(info["dtype"])
+        if dtype is None:
+            raise ValueError(f"{path}: tensor {name} has dtype {info['dtype']}, not a float")
+        start, end = info["data_offsets"]
+        out[name] = np.frombuffer(body[start:end], dtype=dtype).reshape(info["shape"])
+    return out
+
+
+class Policy:
+    def __init__(self, folder):
+        with open(os.path.join(folder, "policy.json")) as f:
+            self.config = json.load(f)
+        tensors = read_safetensors(os.path.join(folder, "policy.safetensors"))
+        n = len(self.config["hidden"]) + 1
+        self.layers = [
+            (
+                tensors[f"actor.l{i}.weight"].astype(np.float32),
+                tensors[f"actor.l{i}.bias"].astype(np.float32),
+            )
+            for i in range(n)
+        ]
+        self.mean = np.asarray(self.config["obs_mean"], np.float32)
+        self.std = np.asarray(self.config["obs_std"], np.float32)
+        self.max_action = np.float32(self.config["max_action"])
+
+    def __call__(self, obs):
+        x = np.asarray(obs, np.float32)
+        single = x.ndim == 1
+        x = (np.atleast_2d(x) - self.mean) / self.std
+        for i, (w, b) in enumerate(self.layers):
+            x = x @ w.T + b
+            if i + 1 < len(self.layers):
+                x = np.maximum(x, 0.0)
+        a = self.max_action * np.tanh(x)
+        return a[0] if single else a
+
+
+def load(folder):
+    return Policy(folder)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 3:
+        sys.exit("usage: unirlhf_policy.py POLICY_DIR OBSERVATIONS.json")
+    with open(sys.argv[2]) as f:
+        obs = json.load(f)
+    print(json.dumps(load(sys.argv[1])(obs).tolist()))

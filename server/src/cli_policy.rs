@@ -1,0 +1,315 @@
+//! The offline RL commands of the CLI: `policy train` (a policy from a dataset, with the
+//! file's rewards, a relabeled file's or a reward model's) and `policy evaluate` (a trained
+//! policy in an environment). Each prints one JSON object as its last line.
+
+use std::io::IsTerminal;
+use std::ops::ControlFlow;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, anyhow, bail};
+use clap::{Args, Subcommand};
+
+use crate::dataset::demo;
+use crate::dataset::source::{Observations, read_dataset};
+use crate::policy::artifact::Policy;
+use crate::policy::data::{Steps, Transitions};
+use crate::policy::env;
+use crate::policy::run::{self, EvalSpec, Progress, RunSpec};
+use crate::policy::{Algo, Hyper};
+use crate::reward::artifact;
+use crate::reward::device::TrainingDevice;
+use crate::store::datasets;
+use crate::training::sets;
+
+#[derive(Subcommand)]
+pub enum PolicyCmd {
+    /// Train a policy with offline RL (IQL, TD3+BC) or behaviour cloning.
+    Train(TrainArgs),
+    /// Score a trained policy in an environment over seeded episodes.
+    Evaluate(EvaluateArgs),
+}
+
+#[derive(Args)]
+pub struct TrainArgs {
+    #[arg(long, value_enum)]
+    algo: Algo,
+    /// An HDF5/NPZ file, `demo` (the built-in demo data), or the name of a dataset in the
+    /// store. Vector observations.
+    #[arg(long)]
+    dataset: String,
+    /// Rewards from a relabeled file of the same dataset (`unirlhf relabel --out`), instead
+    /// of the dataset's own.
+    #[arg(long, conflicts_with = "reward_model")]
+    rewards: Option<PathBuf>,
+    /// Rewards from a trained reward model (a `train` output folder), predicted here.
+    #[arg(long)]
+    reward_model: Option<PathBuf>,
+    /// Gradient steps.
+    #[arg(long, default_value_t = 1_000_000)]
+    steps: usize,
+    /// Folder to write `policy.safetensors` and `policy.json` into.
+    #[arg(long)]
+    out: PathBuf,
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Score in this environment (`demo`, a gymnasium id such as `Hopper-v5`, or
+    /// `exec:COMMAND`) every `--eval-every` steps and at the end.
+    #[arg(long)]
+    env: Option<String>,
+    #[arg(long, default_value_t = 5000)]
+    eval_every: usize,
+    #[arg(long, default_value_t = 10)]
+    eval_episodes: usize,
+    /// Hyperparameters as a JSON object over CORL's defaults, e.g. '{"batch_size": 256,
+    /// "hidden": [256, 256], "alpha": 2.5, "beta": 3.0, "expectile": 0.7}'.
+    #[arg(long)]
+    settings: Option<String>,
+    /// Train on `cpu`, `cuda` (= `cuda:0`) or `cuda:N` (needs a build with `--features cuda`).
+    #[arg(long, default_value = "cpu")]
+    device: TrainingDevice,
+}
+
+#[derive(Args)]
+pub struct EvaluateArgs {
+    /// A folder written by `policy train`.
+    #[arg(long)]
+    policy: PathBuf,
+    /// `demo`, a gymnasium id such as `Hopper-v5` (scored with its family's D4RL
+    /// references), or `exec:COMMAND` for any program that speaks the adapter protocol.
+    #[arg(long)]
+    env: String,
+    #[arg(long, default_value_t = 10)]
+    episodes: usize,
+    /// Episode `i` is reset with seed `seed + i`.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+}
+
+pub async fn run(database_url: &str, cmd: PolicyCmd) -> anyhow::Result<()> {
+    match cmd {
+        PolicyCmd::Train(args) => train(database_url, args).await,
+        PolicyCmd::Evaluate(args) => evaluate(args).await,
+    }
+}
+
+/// Rewards of `path` (a relabeled copy of the dataset), checked against its length.
+fn rewards_file(path: &Path, n: usize) -> anyhow::Result<Vec<f32>> {
+    let raw = read_dataset(path).map_err(|e| anyhow!("{}: {e}", path.display()))?;
+    if raw.rewards.len() != n {
+        bail!(
+            "{}: `rewards` has {} steps, the dataset {n}: relabel this dataset to get its rewards",
+            path.display(),
+            raw.rewards.len()
+        );
+    }
+    Ok(raw.rewards)
+}
+
+fn reward_model(dir: &Path) -> anyhow::Result<artifact::Artifact> {
+    artifact::load(dir).map_err(|e| anyhow!("{e}"))
+}
+
+/// The dataset's transitions with the chosen rewards, and the name of the reward source.
+async fn transitions(
+    database_url: &str,
+    args: &TrainArgs,
+) -> anyhow::Result<(Transitions, String)> {
+    let reward_name = match (&args.rewards, &args.reward_model) {
+        (Some(f), _) => format!("rewards:{}", f.display()),
+        (_, Some(m)) => format!("model:{}", m.display()),
+        _ => "oracle".into(),
+    };
+    let path = PathBuf::from(&args.dataset);
+    let rewards_path = args.rewards.clone();
+    let model_dir = args.reward_model.clone();
+    let builtin = demo::builtin(&args.dataset);
+    let t = if path.exists() || builtin.is_some() {
+        let demo_data = builtin.is_some();
+        tokio::task::spawn_blocking(move || -> anyhow::Result<Transitions> {
+            let raw = match builtin {
+                Some(raw) => raw,
+                None => read_dataset(&path).map_err(|e| anyhow!("{}: {e}", path.display()))?,
+            };
+            let rewards = match (&rewards_path, &model_dir) {
+                (Some(f), _) => rewards_file(f, raw.num_steps)?,
+                (_, Some(m)) => {
+                    let art = reward_model(m)?;
+                    let model = art
+                        .model
+                        .as_reward()
+                        .ok_or_else(|| anyhow!("{}: not a reward model", m.display()))?;
+                    if demo_data {
+                        let Observations::Vector { data, dim } = &raw.observations else {
+                            bail!("the demo data has vector observations");
+                        };
+                        let ends: Vec<bool> = raw
+                            .terminals
+                            .iter()
+                            .zip(&raw.timeouts)
+                            .map(|(t, o)| t | o)
+                            .collect();
+                        sets::predict_vectors(model, data, *dim, &raw.actions, raw.act_dim, &ends)?
+                    } else {
+                        sets::predict_file(model, &path)?
+                    }
+                }
+                _ => raw.rewards.clone(),
+            };
+            Transitions::from_raw(&raw, &rewards).map_err(|e| anyhow!("{}: {e}", path.display()))
+        })
+        .await??
+    } else {
+        let (db, d) = crate::cli_reward::store_dataset(database_url, &args.dataset).await?;
+        let s = datasets::read_steps(&db, &d, 0, d.num_steps).await?;
+        let layout = datasets::layout(&d);
+        if datasets::image_shape(&d).is_some() || layout.obs_dim == 0 {
+            bail!(
+                "dataset `{}` has image observations: policies need vectors",
+                d.name
+            );
+        }
+        let name = d.name.clone();
+        tokio::task::spawn_blocking(move || -> anyhow::Result<Transitions> {
+            let rewards = match (&rewards_path, &model_dir) {
+                (Some(f), _) => rewards_file(f, s.terminals.len())?,
+                (_, Some(m)) => {
+                    let art = reward_model(m)?;
+                    let model = art
+                        .model
+                        .as_reward()
+                        .ok_or_else(|| anyhow!("{}: not a reward model", m.display()))?;
+                    sets::predict_store(model, &d, &s)?
+                }
+                _ => s.rewards.clone(),
+            };
+            Transitions::from_parts(
+                Steps {
+                    obs: &s.observations,
+                    obs_dim: layout.obs_dim,
+                    actions: &s.actions,
+                    act_dim: layout.act_dim,
+                    terminals: &s.terminals,
+                    timeouts: &s.timeouts,
+                },
+                &rewards,
+            )
+            .map_err(|e| anyhow!("dataset `{name}`: {e}"))
+        })
+        .await??
+    };
+    Ok((t, reward_name))
+}
+
+async fn train(database_url: &str, args: TrainArgs) -> anyhow::Result<()> {
+    let hyper: Hyper = match &args.settings {
+        Some(s) => serde_json::from_str(s).context("--settings: not valid hyperparameters")?,
+        None => Hyper::default(),
+    };
+    hyper.validate().map_err(|e| anyhow!("--settings: {e}"))?;
+    let device = args.device.open()?;
+    let (t, reward) = transitions(database_url, &args).await?;
+    let spec = RunSpec {
+        algo: args.algo,
+        hyper,
+        steps: args.steps,
+        seed: args.seed,
+        eval: args.env.clone().map(|env| EvalSpec {
+            env,
+            every: args.eval_every,
+            episodes: args.eval_episodes,
+        }),
+        max_episode_steps: None,
+        reward,
+        dataset: args.dataset.clone(),
+    };
+    let out = args.out.clone();
+    let steps = args.steps;
+    let (policy, report) = tokio::task::spawn_blocking(move || {
+        let tty = std::io::stderr().is_terminal();
+        let bar = if tty {
+            indicatif::ProgressBar::new(steps as u64)
+        } else {
+            indicatif::ProgressBar::hidden()
+        };
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} steps {per_sec} {elapsed}/{eta} {msg}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        let result = run::train(t, &spec, &device, |p| {
+            match p {
+                Progress::Step(l) => {
+                    if l.step % 100 == 0 {
+                        bar.set_position(l.step as u64);
+                    }
+                }
+                Progress::Evaluated(step, r) => {
+                    let line = format!(
+                        "step {step}: return {:.2} ± {:.2}{}",
+                        r.return_mean,
+                        r.return_std,
+                        r.normalized
+                            .map(|n| format!(", normalized {n:.1}"))
+                            .unwrap_or_default()
+                    );
+                    if tty {
+                        bar.println(line);
+                    } else {
+                        eprintln!("{line}");
+                    }
+                }
+            }
+            ControlFlow::Continue(())
+        });
+        bar.finish_and_clear();
+        result
+    })
+    .await??;
+    policy
+        .save(&out)
+        .with_context(|| format!("cannot write the policy to {}", out.display()))?;
+    let last = report.evaluations.last().map(|(_, r)| r);
+    let summary = serde_json::json!({
+        "algo": report.algo,
+        "steps": report.steps,
+        "seconds": report.seconds,
+        "steps_per_s": report.steps_per_s,
+        "train_seconds": report.train_seconds,
+        "reward_scale": report.reward_scale,
+        "out": out,
+        "return_mean": last.map(|r| r.return_mean),
+        "normalized": last.and_then(|r| r.normalized),
+        "evaluations": report.evaluations.iter().map(|(s, r)| serde_json::json!({
+            "step": s, "return_mean": r.return_mean, "return_std": r.return_std,
+            "normalized": r.normalized,
+        })).collect::<Vec<_>>(),
+    });
+    println!("{summary}");
+    Ok(())
+}
+
+async fn evaluate(args: EvaluateArgs) -> anyhow::Result<()> {
+    let report = tokio::task::spawn_blocking(move || -> anyhow::Result<env::EvalReport> {
+        let policy = Policy::load(&args.policy).map_err(|e| anyhow!("{e}"))?;
+        let mut e = env::open(&args.env).map_err(|e| anyhow!("{e}"))?;
+        let spec = e.spec();
+        if spec.obs_dim != policy.config.obs_dim || spec.act_dim != policy.config.act_dim {
+            bail!(
+                "{}: the policy takes observations of {} and gives {} action values; {} has {} \
+                 and {}",
+                args.policy.display(),
+                policy.config.obs_dim,
+                policy.config.act_dim,
+                spec.name,
+                spec.obs_dim,
+                spec.act_dim
+            );
+        }
+        env::evaluate(e.as_mut(), args.episodes, args.seed, |o| policy.act(o))
+            .map_err(|e| anyhow!("{e}"))
+    })
+    .await??;
+    println!("{}", serde_json::to_string(&report)?);
+    Ok(())
+}

@@ -1,0 +1,180 @@
+//! Offline RL on labelled data: policies learned from a dataset's transitions with the oracle
+//! reward, a relabeled reward or a reward model's, and scored in an environment. The
+//! algorithms follow CORL's single-file implementations (Tarasov et al., 2022), whose D4RL
+//! locomotion hyperparameters Uni-RLHF reuses (paper, section 5): TD3+BC (Fujimoto & Gu,
+//! 2021), IQL (Kostrikov et al., 2021) and behaviour cloning.
+//!
+//! - [`data`]: D4RL `qlearning_dataset` transitions, state and reward normalization.
+//! - [`nets`]: the networks, as plain candle variables so that seeds decide everything.
+//! - [`td3bc`], [`iql`], [`bc`]: one gradient step each, and the deterministic action.
+//! - [`artifact`]: a trained policy on disk (safetensors + JSON), loaded by CLI and server.
+//! - [`env`]: environments behind one protocol (built-in demo, child processes, gymnasium).
+//! - [`run`]: the training loop with evaluations, used by the CLI.
+
+pub mod artifact;
+pub mod bc;
+pub mod data;
+pub mod env;
+pub mod iql;
+pub mod nets;
+pub mod run;
+pub mod td3bc;
+#[cfg(test)]
+mod tests;
+
+use std::path::PathBuf;
+
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, thiserror::Error)]
+pub enum PolicyError {
+    #[error("tensor error: {0}")]
+    Candle(#[from] candle_core::Error),
+    #[error("invalid training data: {0}")]
+    Data(String),
+    #[error("invalid configuration: {0}")]
+    Config(String),
+    #[error("policy artifact {}: {reason}", path.display())]
+    Artifact { path: PathBuf, reason: String },
+    #[error("environment {env}: {reason}")]
+    Env { env: String, reason: String },
+    #[error("i/o error on {}: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("json error: {0}")]
+    Json(#[from] serde_json::Error),
+}
+
+pub type Result<T> = std::result::Result<T, PolicyError>;
+
+pub(crate) fn config_err(msg: impl Into<String>) -> PolicyError {
+    PolicyError::Config(msg.into())
+}
+
+pub(crate) fn data_err(msg: impl Into<String>) -> PolicyError {
+    PolicyError::Data(msg.into())
+}
+
+/// The offline RL algorithms.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum Algo {
+    /// TD3+BC (Fujimoto & Gu, 2021).
+    #[value(name = "td3bc", alias = "td3_bc", alias = "td3+bc")]
+    #[serde(rename = "td3bc", alias = "td3_bc")]
+    Td3Bc,
+    /// Implicit Q-learning (Kostrikov et al., 2021).
+    Iql,
+    /// Behaviour cloning of the whole dataset (MSE to its actions).
+    Bc,
+}
+
+impl Algo {
+    pub fn name(self) -> &'static str {
+        match self {
+            Algo::Td3Bc => "td3bc",
+            Algo::Iql => "iql",
+            Algo::Bc => "bc",
+        }
+    }
+}
+
+/// Hyperparameters shared by the algorithms; the defaults are CORL's for D4RL locomotion.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Hyper {
+    pub hidden: Vec<usize>,
+    pub batch_size: usize,
+    pub discount: f64,
+    /// Soft target update rate.
+    pub tau: f64,
+    pub actor_lr: f64,
+    pub critic_lr: f64,
+    /// TD3+BC: weight of the Q term against the BC term.
+    pub alpha: f64,
+    /// TD3+BC: target policy smoothing noise and its clip, in units of the largest action.
+    pub policy_noise: f64,
+    pub noise_clip: f64,
+    /// TD3+BC: actor and target updates every this many critic updates.
+    pub policy_freq: usize,
+    /// IQL: inverse temperature of the advantage weights.
+    pub beta: f64,
+    /// IQL: the value expectile.
+    pub expectile: f64,
+    /// Standardize observations with the dataset's mean and std (CORL `normalize`).
+    pub normalize_states: bool,
+    /// Scale rewards as CORL does for the algorithm: IQL by `1000 / (max - min episode
+    /// return)`; TD3+BC and BC leave them as they are. `None` = the algorithm's default.
+    pub normalize_reward: Option<bool>,
+}
+
+impl Default for Hyper {
+    fn default() -> Self {
+        Hyper {
+            hidden: vec![256, 256],
+            batch_size: 256,
+            discount: 0.99,
+            tau: 0.005,
+            actor_lr: 3e-4,
+            critic_lr: 3e-4,
+            alpha: 2.5,
+            policy_noise: 0.2,
+            noise_clip: 0.5,
+            policy_freq: 2,
+            beta: 3.0,
+            expectile: 0.7,
+            normalize_states: true,
+            normalize_reward: None,
+        }
+    }
+}
+
+impl Hyper {
+    pub fn validate(&self) -> Result<()> {
+        if self.hidden.is_empty() || self.hidden.iter().any(|&h| h == 0 || h > 4096) {
+            return Err(config_err("hidden: 1 or more layers of 1 to 4096 units"));
+        }
+        if self.batch_size == 0 || self.batch_size > 65536 {
+            return Err(config_err("batch_size: 1 to 65536"));
+        }
+        let unit = |name: &str, v: f64| {
+            if (0.0..=1.0).contains(&v) {
+                Ok(())
+            } else {
+                Err(config_err(format!("{name}: from 0 to 1, got {v}")))
+            }
+        };
+        unit("discount", self.discount)?;
+        unit("tau", self.tau)?;
+        if !(self.expectile > 0.0 && self.expectile < 1.0) {
+            return Err(config_err("expectile: strictly between 0 and 1"));
+        }
+        for (name, v) in [("actor_lr", self.actor_lr), ("critic_lr", self.critic_lr)] {
+            if !(v > 0.0 && v.is_finite()) {
+                return Err(config_err(format!("{name}: a positive number")));
+            }
+        }
+        if self.policy_freq == 0 {
+            return Err(config_err("policy_freq: at least 1"));
+        }
+        for (name, v) in [
+            ("alpha", self.alpha),
+            ("beta", self.beta),
+            ("policy_noise", self.policy_noise),
+            ("noise_clip", self.noise_clip),
+        ] {
+            if !(v >= 0.0 && v.is_finite()) {
+                return Err(config_err(format!("{name}: zero or more")));
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether rewards are scaled for `algo` (CORL's per-algorithm default unless set).
+    pub fn scales_reward(&self, algo: Algo) -> bool {
+        self.normalize_reward.unwrap_or(algo == Algo::Iql)
+    }
+}
