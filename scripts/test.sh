@@ -22,4 +22,5 @@ bash scripts/guards.sh wasm
 cargo build -p server
 # The benchmark command still runs end to end (a tiny workload; the figures are not judged).
 target/debug/unirlhf bench --pairs 8 --relabel-steps 2000
+target/debug/unirlhf policy bench --steps 10 --warmup 2
 (cd end2end && node --test tests/)

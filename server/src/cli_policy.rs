@@ -27,6 +27,31 @@ pub enum PolicyCmd {
     Train(TrainArgs),
     /// Score a trained policy in an environment over seeded episodes.
     Evaluate(EvaluateArgs),
+    /// Gradient steps per second of each algorithm on synthetic transitions (the workload of
+    /// `scripts/bench_policy_pytorch.py`: batch 256, 2x256 MLPs, obs 17 / act 6).
+    Bench(BenchArgs),
+}
+
+#[derive(Args)]
+pub struct BenchArgs {
+    #[arg(long, default_value_t = 17)]
+    obs_dim: usize,
+    #[arg(long, default_value_t = 6)]
+    act_dim: usize,
+    #[arg(long, default_value_t = 256)]
+    batch: usize,
+    #[arg(long, default_value_t = 256)]
+    hidden: usize,
+    /// Timed steps per algorithm (after `--warmup` untimed ones).
+    #[arg(long, default_value_t = 1000)]
+    steps: usize,
+    #[arg(long, default_value_t = 50)]
+    warmup: usize,
+    /// Comma-separated: td3bc, iql, bc.
+    #[arg(long, default_value = "td3bc,iql,bc")]
+    algos: String,
+    #[arg(long, default_value = "cpu")]
+    device: TrainingDevice,
 }
 
 #[derive(Args)]
@@ -89,7 +114,53 @@ pub async fn run(database_url: &str, cmd: PolicyCmd) -> anyhow::Result<()> {
     match cmd {
         PolicyCmd::Train(args) => train(database_url, args).await,
         PolicyCmd::Evaluate(args) => evaluate(args).await,
+        PolicyCmd::Bench(args) => bench(args).await,
     }
+}
+
+async fn bench(args: BenchArgs) -> anyhow::Result<()> {
+    let algos = args
+        .algos
+        .split(',')
+        .map(|a| {
+            <Algo as clap::ValueEnum>::from_str(a.trim(), true)
+                .map_err(|_| anyhow!("--algos: unknown algorithm `{a}` (td3bc, iql, bc)"))
+        })
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    if args.batch == 0 || args.hidden == 0 || args.obs_dim == 0 || args.act_dim == 0 {
+        bail!("--batch, --hidden, --obs-dim and --act-dim must be above 0");
+    }
+    let device = args.device.open()?;
+    let report = tokio::task::spawn_blocking(move || -> anyhow::Result<serde_json::Value> {
+        let hyper = Hyper {
+            hidden: vec![args.hidden; 2],
+            batch_size: args.batch,
+            ..Hyper::default()
+        };
+        let t = crate::policy::bench::synthetic(100_000, args.obs_dim, args.act_dim, 0);
+        let mut out = serde_json::json!({
+            "obs_dim": args.obs_dim, "act_dim": args.act_dim, "batch": args.batch,
+            "hidden": args.hidden, "steps": args.steps,
+            "threads": rayon::current_num_threads(),
+        });
+        for algo in algos {
+            let sps = crate::policy::bench::steps_per_s(
+                algo,
+                &t,
+                &hyper,
+                args.warmup,
+                args.steps,
+                &device,
+            )
+            .map_err(|e| anyhow!("{e}"))?;
+            println!("{}: {sps:.1} steps/s", algo.name());
+            out[format!("{}_steps_per_s", algo.name())] = sps.into();
+        }
+        Ok(out)
+    })
+    .await??;
+    println!("{report}");
+    Ok(())
 }
 
 /// Rewards of `path` (a relabeled copy of the dataset), checked against its length.

@@ -13,6 +13,7 @@
 
 pub mod artifact;
 pub mod bc;
+pub mod bench;
 pub mod data;
 pub mod env;
 pub mod iql;

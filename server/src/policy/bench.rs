@@ -1,0 +1,81 @@
+//! Gradient steps per second of the algorithms on synthetic transitions, the Rust side of
+//! `scripts/bench_policy_pytorch.py` (`unirlhf policy bench`).
+
+use std::time::Instant;
+
+use candle_core::Device;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::bc::Bc;
+use super::data::{Batch, Transitions};
+use super::iql::Iql;
+use super::td3bc::Td3Bc;
+use super::{Algo, Hyper, Result};
+
+/// `n` random transitions: normal observations and rewards, uniform actions, 1% terminals.
+pub fn synthetic(n: usize, obs_dim: usize, act_dim: usize, seed: u64) -> Transitions {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut normal = |k: usize| -> Vec<f32> {
+        (0..k)
+            .map(|_| rand_distr::Distribution::<f32>::sample(&rand_distr::StandardNormal, &mut rng))
+            .collect()
+    };
+    let obs = normal(n * obs_dim);
+    let next_obs = normal(n * obs_dim);
+    let rew = normal(n);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed + 1);
+    Transitions {
+        obs_dim,
+        act_dim,
+        obs,
+        act: (0..n * act_dim).map(|_| rng.gen_range(-1.0..1.0)).collect(),
+        rew,
+        next_obs,
+        done: (0..n)
+            .map(|_| if rng.gen_bool(0.01) { 1.0 } else { 0.0 })
+            .collect(),
+        longest_episode: 1000,
+    }
+}
+
+/// One gradient step of whichever learner.
+type StepFn = Box<dyn FnMut(&Batch) -> Result<()>>;
+
+/// Steps per second of `algo` over `steps` timed steps after `warmup` untimed ones.
+pub fn steps_per_s(
+    algo: Algo,
+    t: &Transitions,
+    hyper: &Hyper,
+    warmup: usize,
+    steps: usize,
+    dev: &Device,
+) -> Result<f64> {
+    let (od, ad) = (t.obs_dim, t.act_dim);
+    let total = warmup + steps;
+    let mut step: StepFn = match algo {
+        Algo::Td3Bc => {
+            let mut l = Td3Bc::new(od, ad, 1.0, hyper, 0, dev)?;
+            Box::new(move |b| l.train_step(b).map(|_| ()))
+        }
+        Algo::Iql => {
+            let mut l = Iql::new(od, ad, 1.0, hyper, total, 0, dev)?;
+            Box::new(move |b| l.train_step(b).map(|_| ()))
+        }
+        Algo::Bc => {
+            let mut l = Bc::new(od, ad, 1.0, hyper, 0, dev)?;
+            Box::new(move |b| l.train_step(b).map(|_| ()))
+        }
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let mut b = Batch::default();
+    let mut started = Instant::now();
+    for i in 0..total {
+        if i == warmup {
+            started = Instant::now();
+        }
+        t.sample_into(&mut rng, hyper.batch_size, &mut b);
+        step(&b)?;
+    }
+    Ok(steps as f64 / started.elapsed().as_secs_f64().max(1e-9))
+}
