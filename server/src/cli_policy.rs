@@ -176,8 +176,17 @@ fn rewards_file(path: &Path, n: usize) -> anyhow::Result<Vec<f32>> {
     Ok(raw.rewards)
 }
 
-fn reward_model(dir: &Path) -> anyhow::Result<artifact::Artifact> {
-    artifact::load(dir).map_err(|e| anyhow!("{e}"))
+/// Runs `f` on the reward model in `dir` (a `train` output folder).
+fn with_reward_model<T>(
+    dir: &Path,
+    f: impl FnOnce(&crate::reward::model::RewardEnsemble) -> anyhow::Result<T>,
+) -> anyhow::Result<T> {
+    let art = artifact::load(dir).map_err(|e| anyhow!("{e}"))?;
+    let model = art
+        .model
+        .as_reward()
+        .ok_or_else(|| anyhow!("{}: not a reward model", dir.display()))?;
+    f(model)
 }
 
 /// The dataset's transitions with the chosen rewards, and the name of the reward source.
@@ -203,12 +212,7 @@ async fn transitions(
             };
             let rewards = match (&rewards_path, &model_dir) {
                 (Some(f), _) => rewards_file(f, raw.num_steps)?,
-                (_, Some(m)) => {
-                    let art = reward_model(m)?;
-                    let model = art
-                        .model
-                        .as_reward()
-                        .ok_or_else(|| anyhow!("{}: not a reward model", m.display()))?;
+                (_, Some(m)) => with_reward_model(m, |model| {
                     if demo_data {
                         let Observations::Vector { data, dim } = &raw.observations else {
                             bail!("the demo data has vector observations");
@@ -219,11 +223,11 @@ async fn transitions(
                             .zip(&raw.timeouts)
                             .map(|(t, o)| t | o)
                             .collect();
-                        sets::predict_vectors(model, data, *dim, &raw.actions, raw.act_dim, &ends)?
+                        sets::predict_vectors(model, data, *dim, &raw.actions, raw.act_dim, &ends)
                     } else {
-                        sets::predict_file(model, &path)?
+                        sets::predict_file(model, &path)
                     }
-                }
+                })?,
                 _ => raw.rewards.clone(),
             };
             Transitions::from_raw(&raw, &rewards).map_err(|e| anyhow!("{}: {e}", path.display()))
@@ -243,14 +247,7 @@ async fn transitions(
         tokio::task::spawn_blocking(move || -> anyhow::Result<Transitions> {
             let rewards = match (&rewards_path, &model_dir) {
                 (Some(f), _) => rewards_file(f, s.terminals.len())?,
-                (_, Some(m)) => {
-                    let art = reward_model(m)?;
-                    let model = art
-                        .model
-                        .as_reward()
-                        .ok_or_else(|| anyhow!("{}: not a reward model", m.display()))?;
-                    sets::predict_store(model, &d, &s)?
-                }
+                (_, Some(m)) => with_reward_model(m, |model| sets::predict_store(model, &d, &s))?,
                 _ => s.rewards.clone(),
             };
             Transitions::from_parts(

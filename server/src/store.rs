@@ -258,6 +258,16 @@ pub enum ProjectLock {
     Exclusive,
 }
 
+impl ProjectLock {
+    /// PostgreSQL's transaction-scoped advisory lock function for this mode.
+    fn advisory_function(self) -> &'static str {
+        match self {
+            ProjectLock::Shared => "pg_advisory_xact_lock_shared",
+            ProjectLock::Exclusive => "pg_advisory_xact_lock",
+        }
+    }
+}
+
 /// Holds project `project_id` for the rest of `txn`: on PostgreSQL a transaction-scoped
 /// advisory lock on it, shared or exclusive ([`ProjectLock`]); PostgreSQL queues a new shared
 /// request behind a waiting exclusive one, so an admin's change is not starved by annotators.
@@ -269,10 +279,7 @@ pub async fn lock_project(
     how: ProjectLock,
 ) -> Result<(), DbErr> {
     if txn.get_database_backend() == DbBackend::Postgres {
-        let f = match how {
-            ProjectLock::Shared => "pg_advisory_xact_lock_shared",
-            ProjectLock::Exclusive => "pg_advisory_xact_lock",
-        };
+        let f = how.advisory_function();
         txn.execute_raw(Statement::from_sql_and_values(
             DbBackend::Postgres,
             format!("SELECT {f}($1, $2)"),
@@ -307,10 +314,7 @@ pub async fn lock_project_and_query(
     how: ProjectLock,
 ) -> Result<(), DbErr> {
     if txn.get_database_backend() == DbBackend::Postgres {
-        let f = match how {
-            ProjectLock::Shared => "pg_advisory_xact_lock_shared",
-            ProjectLock::Exclusive => "pg_advisory_xact_lock",
-        };
+        let f = how.advisory_function();
         txn.execute_raw(Statement::from_sql_and_values(
             DbBackend::Postgres,
             format!("SELECT {f}($1, $2), id FROM queries WHERE id = $3 FOR UPDATE"),
