@@ -4,7 +4,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash .ci/install-tools.sh
-python3 -c "import h5py, numpy, minari, PIL" 2>/dev/null || pip install --quiet h5py numpy pillow "minari[hdf5]"
+python3 -c "import h5py, numpy, minari, PIL, mujoco, gymnasium" 2>/dev/null \
+  || pip install --quiet h5py numpy pillow "minari[hdf5]" "gymnasium[mujoco]"
 # The PostgreSQL tests fail without a server: use the machine's, or start a throwaway one.
 eval "$(bash scripts/test-postgres.sh)"
 

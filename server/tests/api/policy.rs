@@ -334,6 +334,49 @@ fn gymnasium_ids_go_to_the_adapter() {
             assert_eq!(e.spec().references(), Some((-20.272305, 3234.3)));
             let r = env::evaluate(e.as_mut(), 1, 0, |_| Ok(vec![0.0; 3])).unwrap();
             assert!(r.normalized.is_some());
+            // A policy trained on hopper-shaped data is scored in the real simulator.
+            let dir = tempfile::tempdir().unwrap();
+            let data = dir.path().join("hopper.npz");
+            let made = Command::new("python3")
+                .args([
+                    "-c",
+                    &format!(
+                        "import numpy as np; n = 200; r = np.random.default_rng(0); \
+                     t = np.zeros(n, bool); t[99::100] = True; \
+                     np.savez(r'{}', observations=r.normal(size=(n, 11)).astype('f4'), \
+                     actions=r.uniform(-1, 1, (n, 3)).astype('f4'), \
+                     rewards=r.normal(size=n).astype('f4'), terminals=np.zeros(n, bool), \
+                     timeouts=t)",
+                        data.display()
+                    ),
+                ])
+                .status()
+                .unwrap();
+            assert!(made.success());
+            let pol = dir.path().join("pol");
+            let report = last_json(&unirlhf(
+                &[
+                    "policy",
+                    "train",
+                    "--algo",
+                    "bc",
+                    "--dataset",
+                    data.to_str().unwrap(),
+                    "--steps",
+                    "20",
+                    "--env",
+                    "Hopper-v5",
+                    "--eval-every",
+                    "0",
+                    "--eval-episodes",
+                    "2",
+                    "--out",
+                    pol.to_str().unwrap(),
+                ],
+                dir.path(),
+            ));
+            let n = report["normalized"].as_f64().unwrap();
+            assert!(n.is_finite() && n < 50.0, "{report}");
         }
         Err(err) => {
             let err = err.to_string();
