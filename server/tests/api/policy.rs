@@ -243,6 +243,100 @@ fn bad_input_gets_errors_that_name_it() {
     );
 }
 
+/// A dataset in the store (imported from the CLI) trains a policy by its name, with its own
+/// rewards or a relabeled file's.
+#[test]
+fn a_store_dataset_trains_a_policy_by_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = dir.path().join("pm.npz");
+    let made = Command::new("python3")
+        .args([
+            "-c",
+            &format!(
+                "import numpy as np; n = 300; r = np.random.default_rng(1); \
+             t = np.zeros(n, bool); t[99::100] = True; \
+             np.savez(r'{}', observations=r.normal(size=(n, 6)).astype('f4'), \
+             actions=r.uniform(-1, 1, (n, 2)).astype('f4'), \
+             rewards=r.normal(size=n).astype('f4'), terminals=np.zeros(n, bool), timeouts=t)",
+                data.display()
+            ),
+        ])
+        .status()
+        .unwrap();
+    assert!(made.success());
+    let out = unirlhf(
+        &[
+            "dataset",
+            "import",
+            data.to_str().unwrap(),
+            "--name",
+            "pm-store",
+        ],
+        dir.path(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let pol = dir.path().join("pol");
+    let report = last_json(&unirlhf(
+        &[
+            "policy",
+            "train",
+            "--algo",
+            "iql",
+            "--dataset",
+            "pm-store",
+            "--steps",
+            "20",
+            "--settings",
+            r#"{"hidden": [16, 16], "batch_size": 32}"#,
+            "--out",
+            pol.to_str().unwrap(),
+        ],
+        dir.path(),
+    ));
+    assert_eq!(report["steps"], 20);
+    let policy = Policy::load(&pol).unwrap();
+    assert_eq!((policy.config.obs_dim, policy.config.act_dim), (6, 2));
+    assert_eq!(policy.config.dataset, "pm-store");
+    let report = last_json(&unirlhf(
+        &[
+            "policy",
+            "train",
+            "--algo",
+            "td3bc",
+            "--dataset",
+            "pm-store",
+            "--steps",
+            "4",
+            "--rewards",
+            data.to_str().unwrap(),
+            "--settings",
+            r#"{"hidden": [16]}"#,
+            "--out",
+            pol.to_str().unwrap(),
+        ],
+        dir.path(),
+    ));
+    assert_eq!(report["steps"], 4);
+    let err = failed(&unirlhf(
+        &[
+            "policy",
+            "train",
+            "--algo",
+            "bc",
+            "--dataset",
+            "no-such-dataset",
+            "--out",
+            pol.to_str().unwrap(),
+        ],
+        dir.path(),
+    ));
+    assert!(err.contains("no-such-dataset"), "{err}");
+}
+
 /// An environment in a child process: a script speaking the protocol, its action bounds
 /// clipping the policy, its own score references, and a crash reported with its stderr.
 #[test]
