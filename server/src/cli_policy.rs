@@ -204,29 +204,30 @@ async fn transitions(
     let model_dir = args.reward_model.clone();
     let builtin = demo::builtin(&args.dataset);
     let t = if path.exists() || builtin.is_some() {
-        let demo_data = builtin.is_some();
         tokio::task::spawn_blocking(move || -> anyhow::Result<Transitions> {
             let raw = match builtin {
                 Some(raw) => raw,
                 None => read_dataset(&path).map_err(|e| anyhow!("{}: {e}", path.display()))?,
             };
+            let Observations::Vector { data, dim } = &raw.observations else {
+                bail!(
+                    "{}: image observations: policies need vectors",
+                    path.display()
+                );
+            };
+            // The file is in memory already: predict on it rather than stream it again.
             let rewards = match (&rewards_path, &model_dir) {
                 (Some(f), _) => rewards_file(f, raw.num_steps)?,
                 (_, Some(m)) => with_reward_model(m, |model| {
-                    if demo_data {
-                        let Observations::Vector { data, dim } = &raw.observations else {
-                            bail!("the demo data has vector observations");
-                        };
-                        let ends: Vec<bool> = raw
-                            .terminals
-                            .iter()
-                            .zip(&raw.timeouts)
-                            .map(|(t, o)| t | o)
-                            .collect();
-                        sets::predict_vectors(model, data, *dim, &raw.actions, raw.act_dim, &ends)
-                    } else {
-                        sets::predict_file(model, &path)
-                    }
+                    sets::predict_vectors(
+                        model,
+                        data,
+                        *dim,
+                        &raw.actions,
+                        raw.act_dim,
+                        &raw.terminals,
+                        &raw.timeouts,
+                    )
                 })?,
                 _ => raw.rewards.clone(),
             };

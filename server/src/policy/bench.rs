@@ -7,10 +7,8 @@ use candle_core::Device;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::bc::Bc;
 use super::data::{Batch, Transitions};
-use super::iql::Iql;
-use super::td3bc::Td3Bc;
+use super::run::Learner;
 use super::{Algo, Hyper, Result};
 
 /// `n` random transitions: normal observations and rewards, uniform actions, 1% terminals.
@@ -39,9 +37,6 @@ pub fn synthetic(n: usize, obs_dim: usize, act_dim: usize, seed: u64) -> Transit
     }
 }
 
-/// One gradient step of whichever learner.
-type StepFn = Box<dyn FnMut(&Batch) -> Result<()>>;
-
 /// Steps per second of `algo` over `steps` timed steps after `warmup` untimed ones.
 pub fn steps_per_s(
     algo: Algo,
@@ -51,22 +46,8 @@ pub fn steps_per_s(
     steps: usize,
     dev: &Device,
 ) -> Result<f64> {
-    let (od, ad) = (t.obs_dim, t.act_dim);
     let total = warmup + steps;
-    let mut step: StepFn = match algo {
-        Algo::Td3Bc => {
-            let mut l = Td3Bc::new(od, ad, 1.0, hyper, 0, dev)?;
-            Box::new(move |b| l.train_step(b).map(|_| ()))
-        }
-        Algo::Iql => {
-            let mut l = Iql::new(od, ad, 1.0, hyper, total, 0, dev)?;
-            Box::new(move |b| l.train_step(b).map(|_| ()))
-        }
-        Algo::Bc => {
-            let mut l = Bc::new(od, ad, 1.0, hyper, 0, dev)?;
-            Box::new(move |b| l.train_step(b).map(|_| ()))
-        }
-    };
+    let mut learner = Learner::new(algo, t.obs_dim, t.act_dim, 1.0, hyper, total, 0, dev)?;
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     let mut b = Batch::default();
     let mut started = Instant::now();
@@ -75,7 +56,7 @@ pub fn steps_per_s(
             started = Instant::now();
         }
         t.sample_into(&mut rng, hyper.batch_size, &mut b);
-        step(&b)?;
+        learner.step(&b, i)?;
     }
     Ok(steps as f64 / started.elapsed().as_secs_f64().max(1e-9))
 }

@@ -70,14 +70,43 @@ pub struct RunReport {
     pub reward_scale: f32,
 }
 
-enum Learner {
+/// Whichever algorithm a run trains.
+pub(crate) enum Learner {
     Td3Bc(Box<Td3Bc>),
     Iql(Box<Iql>),
     Bc(Box<Bc>),
 }
 
 impl Learner {
-    fn step(&mut self, b: &Batch, step: usize) -> Result<StepLosses> {
+    /// `total_steps` sets IQL's actor schedule.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn new(
+        algo: Algo,
+        obs_dim: usize,
+        act_dim: usize,
+        max_action: f32,
+        h: &Hyper,
+        total_steps: usize,
+        seed: u64,
+        dev: &Device,
+    ) -> Result<Self> {
+        let (od, ad) = (obs_dim, act_dim);
+        Ok(match algo {
+            Algo::Td3Bc => Learner::Td3Bc(Box::new(Td3Bc::new(od, ad, max_action, h, seed, dev)?)),
+            Algo::Iql => Learner::Iql(Box::new(Iql::new(
+                od,
+                ad,
+                max_action,
+                h,
+                total_steps,
+                seed,
+                dev,
+            )?)),
+            Algo::Bc => Learner::Bc(Box::new(Bc::new(od, ad, max_action, h, seed, dev)?)),
+        })
+    }
+
+    pub(crate) fn step(&mut self, b: &Batch, step: usize) -> Result<StepLosses> {
         Ok(match self {
             Learner::Td3Bc(l) => {
                 let log = l.train_step(b)?;
@@ -107,11 +136,11 @@ impl Learner {
         })
     }
 
-    fn actor(&self) -> (&Mlp, f64) {
+    fn actor(&self) -> &Mlp {
         match self {
-            Learner::Td3Bc(l) => (&l.actor.net, l.actor.max_action),
-            Learner::Iql(l) => (&l.actor.net, l.actor.max_action),
-            Learner::Bc(l) => (&l.actor.net, l.actor.max_action),
+            Learner::Td3Bc(l) => &l.actor.net,
+            Learner::Iql(l) => &l.actor.net,
+            Learner::Bc(l) => &l.actor.net,
         }
     }
 }
@@ -164,13 +193,7 @@ pub fn train(
     };
     let max_action = t.max_action();
     let (od, ad) = (t.obs_dim, t.act_dim);
-    let mut learner = match spec.algo {
-        Algo::Td3Bc => Learner::Td3Bc(Box::new(Td3Bc::new(od, ad, max_action, h, spec.seed, dev)?)),
-        Algo::Iql => Learner::Iql(Box::new(Iql::new(
-            od, ad, max_action, h, spec.steps, spec.seed, dev,
-        )?)),
-        Algo::Bc => Learner::Bc(Box::new(Bc::new(od, ad, max_action, h, spec.seed, dev)?)),
-    };
+    let mut learner = Learner::new(spec.algo, od, ad, max_action, h, spec.steps, spec.seed, dev)?;
     let config = |steps: usize| PolicyConfig {
         format: FORMAT.into(),
         version: VERSION,
@@ -198,8 +221,7 @@ pub fn train(
         let (Some(e), Some(espec)) = (environment.as_mut(), spec.eval.as_ref()) else {
             return Ok(None);
         };
-        let (net, _) = learner.actor();
-        let policy = Policy::new(config(step), net)?;
+        let policy = Policy::new(config(step), learner.actor())?;
         // Evaluation seeds stay clear of training seeds' episodes and of each other's runs.
         let report = env::evaluate(e.as_mut(), espec.episodes, 10_000 + spec.seed * 1000, |o| {
             policy.act(o)
@@ -234,8 +256,7 @@ pub fn train(
         evaluations.push((done, r));
     }
     eval_time += t0.elapsed().as_secs_f64();
-    let (net, _) = learner.actor();
-    let policy = Policy::new(config(done), net)?;
+    let policy = Policy::new(config(done), learner.actor())?;
     let seconds = train_seconds + eval_time;
     Ok((
         policy,

@@ -15,7 +15,7 @@ use super::{Hyper, Result};
 
 pub struct Td3Bc {
     pub actor: Actor,
-    actor_target: Mlp,
+    actor_target: Actor,
     q1: Mlp,
     q2: Mlp,
     q1_target: Mlp,
@@ -92,13 +92,17 @@ impl Td3Bc {
         let q2 = Mlp::new(&mut rng, &critic_dims, dev)?;
         let actor_opt = adam(actor.vars(), hyper.actor_lr)?;
         let critic_opt = adam([q1.vars(), q2.vars()].concat(), hyper.critic_lr)?;
+        let max_action = f64::from(max_action);
         Ok(Td3Bc {
-            actor_target: actor.duplicate()?,
+            actor_target: Actor {
+                net: actor.duplicate()?,
+                max_action,
+            },
             q1_target: q1.duplicate()?,
             q2_target: q2.duplicate()?,
             actor: Actor {
                 net: actor,
-                max_action: f64::from(max_action),
+                max_action,
             },
             q1,
             q2,
@@ -128,8 +132,8 @@ impl Td3Bc {
             })
             .collect();
         let noise = Tensor::from_vec(noise, (b.size, act_dim), &self.dev)?;
-        let next_act = ((self.actor_target.forward(&t.next_obs)?.tanh()? * max_action)? + noise)?
-            .clamp(-max_action, max_action)?;
+        let next_act =
+            (self.actor_target.forward(&t.next_obs)? + noise)?.clamp(-max_action, max_action)?;
         let tq = q_value(&self.q1_target, &t.next_obs, &next_act)?.minimum(&q_value(
             &self.q2_target,
             &t.next_obs,
@@ -155,7 +159,7 @@ impl Td3Bc {
             let grads = actor_loss.backward()?;
             self.actor_opt.step(&grads)?;
             log.actor_loss = Some(actor_loss.to_scalar::<f32>()?);
-            self.actor_target.soft_update(&self.actor.net, h.tau)?;
+            self.actor_target.net.soft_update(&self.actor.net, h.tau)?;
             self.q1_target.soft_update(&self.q1, h.tau)?;
             self.q2_target.soft_update(&self.q2, h.tau)?;
         }

@@ -155,11 +155,11 @@ async fn open_and_held(
         ""
     };
     let sql = format!(
-        "SELECT (SELECT q.ordinal FROM queries q WHERE q.project_id = {p1} AND q.ordinal >= {p2} \
-             AND {ORDINARY} \
+        "SELECT COALESCE((SELECT q.ordinal FROM queries q WHERE q.project_id = {p1} \
+             AND q.ordinal >= {p2} AND {ORDINARY} \
              AND (SELECT COUNT(*) FROM labels l WHERE l.query_id = q.id AND l.counted = 1) < {p3} \
-             ORDER BY q.ordinal LIMIT 1) AS open, \
-         (SELECT MAX(ordinal) FROM queries WHERE project_id = {p1}) AS last, \
+             ORDER BY q.ordinal LIMIT 1), \
+             (SELECT COALESCE(MAX(ordinal) + 1, 0) FROM queries WHERE project_id = {p1})) AS open, \
          (SELECT q.id FROM assignments a CROSS JOIN queries q \
              WHERE q.id = a.query_id AND q.project_id = {p1} AND a.user_id = {p4} \
              AND a.status = '{LEASED}' AND a.expires_at > {p5} \
@@ -182,14 +182,8 @@ async fn open_and_held(
     let Some(r) = super::one_row(db, sql, values).await? else {
         return Ok((from, None));
     };
-    let open = match r.try_get::<Option<i32>>("", "open")? {
-        Some(open) => open,
-        None => r
-            .try_get::<Option<i32>>("", "last")?
-            .map_or(0, |o| o + 1)
-            .max(from),
-    };
-    Ok((open, r.try_get::<Option<i32>>("", "held")?))
+    let open = r.try_get::<i32>("", "open")?;
+    Ok((open.max(from), r.try_get::<Option<i32>>("", "held")?))
 }
 
 /// How many queries the project has. Ordinals run 0..n without gaps (creation, rounds, imports
@@ -269,11 +263,10 @@ async fn next_for(
     user_id: i32,
     standing: &Standing,
     lease_ms: i64,
-    held: Option<i32>,
+    mut held: Option<i32>,
     now: i64,
     from: Frontier,
 ) -> StoreResult<(Option<query::Model>, Frontier)> {
-    let mut held = held;
     // Side by side (PostgreSQL), the lease may run out while this waits for the row; another
     // annotator who saw it lapse may then hold the query, and renewing it would overlap them.
     if let Some(id) = held

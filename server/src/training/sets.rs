@@ -156,13 +156,6 @@ pub fn predict_store(
     s: &blocks::Steps,
 ) -> anyhow::Result<Vec<f32>> {
     let layout = datasets::layout(d);
-    let n = s.terminals.len();
-    let ends: Vec<bool> = s
-        .terminals
-        .iter()
-        .zip(&s.timeouts)
-        .map(|(t, o)| t | o)
-        .collect();
     let image = datasets::image_shape(d);
     let stack = datasets::frame_stack(d);
     let spec = ObsSpec::Image {
@@ -189,17 +182,21 @@ pub fn predict_store(
             model.spec.act_dim
         );
     }
+    let Some([h, w, c]) = image else {
+        return predict_vectors(
+            model,
+            &s.observations,
+            layout.obs_dim,
+            &s.actions,
+            layout.act_dim,
+            &s.terminals,
+            &s.timeouts,
+        );
+    };
+    let ends = episode_ends(&s.terminals, &s.timeouts);
+    let n = ends.len();
     let mut relabeler = Relabeler::new(model, PREDICT_BATCH)?;
     let mut out = Vec::with_capacity(n);
-    let Some([h, w, c]) = image else {
-        relabeler.push(
-            ObsChunk::Vector(&s.observations),
-            &s.actions,
-            &ends,
-            &mut out,
-        )?;
-        return Ok(out);
-    };
     let frame = h * w * c;
     let step_bytes = stack.as_ref().map_or(frame, |k| k.depth * frame).max(1);
     let rows = (STORE_PIECE_BYTES / step_bytes).max(1);
@@ -220,15 +217,21 @@ pub fn predict_store(
     Ok(out)
 }
 
-/// Per-step rewards (ensemble mean) of vector steps held in memory (the built-in demo data,
-/// a policy run's dataset).
+/// Where episodes end: a terminal or a timeout.
+fn episode_ends(terminals: &[bool], timeouts: &[bool]) -> Vec<bool> {
+    terminals.iter().zip(timeouts).map(|(t, o)| t | o).collect()
+}
+
+/// Per-step rewards (ensemble mean) of vector steps held in memory (a store dataset's, a
+/// policy run's dataset).
 pub fn predict_vectors(
     model: &RewardEnsemble,
     obs: &[f32],
     obs_dim: usize,
     actions: &[f32],
     act_dim: usize,
-    ends: &[bool],
+    terminals: &[bool],
+    timeouts: &[bool],
 ) -> anyhow::Result<Vec<f32>> {
     if model.spec.obs != (ObsSpec::Vector { dim: obs_dim }) || model.spec.act_dim != act_dim {
         anyhow::bail!(
@@ -238,9 +241,10 @@ pub fn predict_vectors(
             model.spec.act_dim
         );
     }
+    let ends = episode_ends(terminals, timeouts);
     let mut relabeler = Relabeler::new(model, PREDICT_BATCH)?;
     let mut out = Vec::with_capacity(ends.len());
-    relabeler.push(ObsChunk::Vector(obs), actions, ends, &mut out)?;
+    relabeler.push(ObsChunk::Vector(obs), actions, &ends, &mut out)?;
     Ok(out)
 }
 

@@ -42,6 +42,24 @@ fn failed(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
+/// A D4RL-layout NPZ of `n` random steps (normal observations and rewards, uniform actions,
+/// episodes of 100 steps ending in timeouts).
+fn write_npz(path: &Path, n: usize, obs_dim: usize, act_dim: usize) {
+    let code = format!(
+        "import numpy as np; n = {n}; r = np.random.default_rng(0); \
+         t = np.zeros(n, bool); t[99::100] = True; \
+         np.savez(r'{}', observations=r.normal(size=(n, {obs_dim})).astype('f4'), \
+         actions=r.uniform(-1, 1, (n, {act_dim})).astype('f4'), \
+         rewards=r.normal(size=n).astype('f4'), terminals=np.zeros(n, bool), timeouts=t)",
+        path.display()
+    );
+    let made = Command::new("python3")
+        .args(["-c", &code])
+        .status()
+        .unwrap();
+    assert!(made.success(), "cannot write {}", path.display());
+}
+
 fn repo() -> &'static Path {
     Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
 }
@@ -209,19 +227,7 @@ fn bad_input_gets_errors_that_name_it() {
     );
     // Rewards of another dataset (a relabeled file of a different length) are refused.
     let other = dir.path().join("other.npz");
-    let made = Command::new("python3")
-        .args([
-            "-c",
-            &format!(
-                "import numpy as np; n = 7; np.savez(r'{}', observations=np.zeros((n, 6), 'f4'), \
-             actions=np.zeros((n, 2), 'f4'), rewards=np.zeros(n, 'f4'), \
-             terminals=np.zeros(n, bool), timeouts=np.zeros(n, bool))",
-                other.display()
-            ),
-        ])
-        .status()
-        .unwrap();
-    assert!(made.success());
+    write_npz(&other, 7, 6, 2);
     let err = failed(&unirlhf(
         &[
             "policy",
@@ -249,21 +255,7 @@ fn bad_input_gets_errors_that_name_it() {
 fn a_store_dataset_trains_a_policy_by_name() {
     let dir = tempfile::tempdir().unwrap();
     let data = dir.path().join("pm.npz");
-    let made = Command::new("python3")
-        .args([
-            "-c",
-            &format!(
-                "import numpy as np; n = 300; r = np.random.default_rng(1); \
-             t = np.zeros(n, bool); t[99::100] = True; \
-             np.savez(r'{}', observations=r.normal(size=(n, 6)).astype('f4'), \
-             actions=r.uniform(-1, 1, (n, 2)).astype('f4'), \
-             rewards=r.normal(size=n).astype('f4'), terminals=np.zeros(n, bool), timeouts=t)",
-                data.display()
-            ),
-        ])
-        .status()
-        .unwrap();
-    assert!(made.success());
+    write_npz(&data, 300, 6, 2);
     let out = unirlhf(
         &[
             "dataset",
@@ -431,22 +423,7 @@ fn gymnasium_ids_go_to_the_adapter() {
             // A policy trained on hopper-shaped data is scored in the real simulator.
             let dir = tempfile::tempdir().unwrap();
             let data = dir.path().join("hopper.npz");
-            let made = Command::new("python3")
-                .args([
-                    "-c",
-                    &format!(
-                        "import numpy as np; n = 200; r = np.random.default_rng(0); \
-                     t = np.zeros(n, bool); t[99::100] = True; \
-                     np.savez(r'{}', observations=r.normal(size=(n, 11)).astype('f4'), \
-                     actions=r.uniform(-1, 1, (n, 3)).astype('f4'), \
-                     rewards=r.normal(size=n).astype('f4'), terminals=np.zeros(n, bool), \
-                     timeouts=t)",
-                        data.display()
-                    ),
-                ])
-                .status()
-                .unwrap();
-            assert!(made.success());
+            write_npz(&data, 200, 11, 3);
             let pol = dir.path().join("pol");
             let report = last_json(&unirlhf(
                 &[
