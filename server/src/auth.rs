@@ -50,39 +50,118 @@ impl FromRequestParts<AppState> for CurrentUser {
 
     async fn from_request_parts(parts: &mut Parts, state: &AppState) -> Result<Self, ApiError> {
         if let Some(value) = parts.headers.get(AUTHORIZATION) {
-            let value = value.to_str().map_err(|_| ApiError::Unauthorized)?;
-            let token = value
-                .strip_prefix("Bearer ")
-                .ok_or(ApiError::Unauthorized)?
-                .trim();
-            let (t, user) =
-                store::users::user_for_api_token(&state.hot.reads(), &token::hash(token))
-                    .await?
-                    .ok_or(ApiError::Unauthorized)?;
-            note_token_use(state, &t);
-            return CurrentUser::from_model(user);
+            return bearer_user(state, value).await;
         }
-        if let Some(token) = cookie_value(&parts.headers, SESSION_COOKIE)
-            && let Some(user) =
-                store::users::user_for_session(&state.hot.reads(), &token::hash(token)).await?
-        {
-            return CurrentUser::from_model(user);
+        if let Some(token) = cookie_value(&parts.headers, SESSION_COOKIE) {
+            return session_user(state, token).await;
         }
         Err(ApiError::Unauthorized)
     }
 }
 
+async fn bearer_user(
+    state: &AppState,
+    value: &axum::http::HeaderValue,
+) -> Result<CurrentUser, ApiError> {
+    let value = value.to_str().map_err(|_| ApiError::Unauthorized)?;
+    let token = value
+        .strip_prefix("Bearer ")
+        .ok_or(ApiError::Unauthorized)?
+        .trim();
+    let (t, user) = store::users::user_for_api_token(&state.hot.reads(), &token::hash(token))
+        .await?
+        .ok_or(ApiError::Unauthorized)?;
+    note_token_use(state, &t);
+    CurrentUser::from_model(user)
+}
+
+async fn session_user(state: &AppState, token: &str) -> Result<CurrentUser, ApiError> {
+    let user = store::users::user_for_session(&state.hot.reads(), &token::hash(token))
+        .await?
+        .ok_or(ApiError::Unauthorized)?;
+    CurrentUser::from_model(user)
+}
+
 impl CurrentUser {
     fn from_model(user: store::entities::user::Model) -> Result<Self, ApiError> {
-        if !user.active {
+        Self::from_parts(user.id, user.name, &user.role, user.active)
+    }
+
+    /// The caller of a [`SessionClaim`] whose session a statement found valid.
+    pub fn from_account(
+        claim: &SessionClaim,
+        account: store::users::SessionAccount,
+    ) -> Result<Self, ApiError> {
+        Self::from_parts(claim.user_id, account.name, &account.role, account.active)
+    }
+
+    fn from_parts(id: i32, name: String, role: &str, active: bool) -> Result<Self, ApiError> {
+        if !active {
             return Err(ApiError::Forbidden("this account is deactivated".into()));
         }
-        let role = Role::parse(&user.role).unwrap_or(Role::Annotator);
-        Ok(CurrentUser {
-            id: user.id,
-            name: user.name,
-            role,
-        })
+        let role = Role::parse(role).unwrap_or(Role::Annotator);
+        Ok(CurrentUser { id, name, role })
+    }
+}
+
+/// A session cookie that names its account ([`token::session_token`]), not checked yet.
+pub struct SessionClaim {
+    pub user_id: i32,
+    token_hash: String,
+}
+
+impl SessionClaim {
+    /// The check for a statement to make (see [`store::users::caller_join`]).
+    pub fn check(&self) -> store::users::SessionCheck<'_> {
+        store::users::SessionCheck {
+            user_id: self.user_id,
+            token_hash: &self.token_hash,
+            now: crate::now_ms(),
+        }
+    }
+}
+
+/// The caller of an annotator's hot route (next, segments, label). A bearer token, or a session
+/// cookie of the old form, is checked at once, as [`CurrentUser`] does. A session cookie that
+/// names its account is left to the handler, whose first read checks it in the same statement:
+/// on PostgreSQL each round trip costs the server more than the statement itself. Handlers must
+/// learn the caller from that read (or [`Caller::verify`]) before anything else.
+pub enum Caller {
+    Checked(CurrentUser),
+    Claimed(SessionClaim),
+}
+
+impl FromRequestParts<AppState> for Caller {
+    type Rejection = ApiError;
+
+    async fn from_request_parts(parts: &mut Parts, state: &AppState) -> Result<Self, ApiError> {
+        if let Some(value) = parts.headers.get(AUTHORIZATION) {
+            return Ok(Caller::Checked(bearer_user(state, value).await?));
+        }
+        let token = cookie_value(&parts.headers, SESSION_COOKIE).ok_or(ApiError::Unauthorized)?;
+        match token::session_user_id(token) {
+            Some(user_id) => Ok(Caller::Claimed(SessionClaim {
+                user_id,
+                token_hash: token::hash(token),
+            })),
+            None => Ok(Caller::Checked(session_user(state, token).await?)),
+        }
+    }
+}
+
+impl Caller {
+    /// The caller, checked by a statement of its own.
+    pub async fn verify(&self, state: &AppState) -> Result<CurrentUser, ApiError> {
+        match self {
+            Caller::Checked(user) => Ok(user.clone()),
+            Caller::Claimed(claim) => {
+                let user = store::users::user_for_session(&state.hot.reads(), &claim.token_hash)
+                    .await?
+                    .filter(|u| u.id == claim.user_id)
+                    .ok_or(ApiError::Unauthorized)?;
+                CurrentUser::from_model(user)
+            }
+        }
     }
 }
 

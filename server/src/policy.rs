@@ -9,11 +9,15 @@
 //! - [`td3bc`], [`iql`], [`bc`]: one gradient step each, and the deterministic action.
 //! - [`artifact`]: a trained policy on disk (safetensors + JSON), loaded by CLI and server.
 //! - [`env`]: environments behind one protocol (built-in demo, child processes, gymnasium).
-//! - [`run`]: the training loop with evaluations, used by the CLI.
+//! - [`run`]: the training loop with evaluations, used by the CLI and the server's worker.
+//! - [`checkpoint`]: a run's whole state, so that a run resumes exactly where it stopped.
+//! - [`adam`]: PyTorch's Adam with its state in the open (for checkpoints).
 
+pub mod adam;
 pub mod artifact;
 pub mod bc;
 pub mod bench;
+pub mod checkpoint;
 pub mod data;
 pub mod env;
 pub mod iql;

@@ -2,19 +2,20 @@
 //! regresses the dataset's actions with MSE. The baseline the RL algorithms must beat on data
 //! that mixes good and bad behaviour.
 
-use candle_core::{Device, Tensor};
-use candle_nn::{AdamW, Optimizer};
+use candle_core::{Device, Tensor, Var};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+use super::adam::Adam;
+use super::checkpoint::Counters;
 use super::data::Batch;
 use super::nets::{Actor, Mlp, dims};
 use super::td3bc::adam;
-use super::{Hyper, Result};
+use super::{Hyper, Result, config_err};
 
 pub struct Bc {
     pub actor: Actor,
-    opt: AdamW,
+    opt: Adam,
     dev: Device,
 }
 
@@ -37,6 +38,29 @@ impl Bc {
             },
             dev: dev.clone(),
         })
+    }
+
+    /// Every variable of the learner's state, by name (checkpoints).
+    pub(crate) fn state_vars(&self) -> Vec<(String, &Var)> {
+        let mut v = self.actor.net.state_vars("actor");
+        v.extend(self.opt.state_vars("opt"));
+        v
+    }
+
+    pub(crate) fn counters(&self) -> Counters {
+        Counters {
+            steps: 0,
+            adam_steps: vec![self.opt.t],
+            rng_word_pos: None,
+        }
+    }
+
+    pub(crate) fn set_counters(&mut self, c: &Counters) -> Result<()> {
+        let [t] = c.adam_steps[..] else {
+            return Err(config_err("checkpoint: BC has one optimizer"));
+        };
+        self.opt.t = t;
+        Ok(())
     }
 
     /// One step; returns the MSE.

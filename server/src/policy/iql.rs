@@ -6,14 +6,15 @@
 //! rate on a cosine schedule over the run.
 
 use candle_core::{DType, Device, Tensor, Var};
-use candle_nn::{AdamW, Optimizer};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+use super::adam::Adam;
+use super::checkpoint::Counters;
 use super::data::Batch;
 use super::nets::{GaussianActor, Mlp, dims, q_value};
 use super::td3bc::{Tensors, adam};
-use super::{Hyper, Result};
+use super::{Hyper, Result, config_err};
 
 /// CORL's `EXP_ADV_MAX`.
 const EXP_ADV_MAX: f64 = 100.0;
@@ -25,9 +26,9 @@ pub struct Iql {
     q1_target: Mlp,
     q2_target: Mlp,
     v: Mlp,
-    actor_opt: AdamW,
-    q_opt: AdamW,
-    v_opt: AdamW,
+    actor_opt: Adam,
+    q_opt: Adam,
+    v_opt: Adam,
     hyper: Hyper,
     total_steps: usize,
     steps: usize,
@@ -93,6 +94,37 @@ impl Iql {
         })
     }
 
+    /// Every variable of the learner's state, by name (checkpoints).
+    pub(crate) fn state_vars(&self) -> Vec<(String, &Var)> {
+        let mut v = self.actor.net.state_vars("actor");
+        v.push(("actor.log_std".into(), &self.actor.log_std));
+        v.extend(self.q1.state_vars("q1"));
+        v.extend(self.q2.state_vars("q2"));
+        v.extend(self.q1_target.state_vars("q1_target"));
+        v.extend(self.q2_target.state_vars("q2_target"));
+        v.extend(self.v.state_vars("v"));
+        v.extend(self.actor_opt.state_vars("actor_opt"));
+        v.extend(self.q_opt.state_vars("q_opt"));
+        v.extend(self.v_opt.state_vars("v_opt"));
+        v
+    }
+
+    pub(crate) fn counters(&self) -> Counters {
+        Counters {
+            steps: self.steps,
+            adam_steps: vec![self.actor_opt.t, self.q_opt.t, self.v_opt.t],
+            rng_word_pos: None,
+        }
+    }
+
+    pub(crate) fn set_counters(&mut self, c: &Counters) -> Result<()> {
+        let [a, q, v] = c.adam_steps[..] else {
+            return Err(config_err("checkpoint: IQL has three optimizers"));
+        };
+        (self.steps, self.actor_opt.t, self.q_opt.t, self.v_opt.t) = (c.steps, a, q, v);
+        Ok(())
+    }
+
     pub fn train_step(&mut self, b: &Batch) -> Result<IqlLog> {
         let h = &self.hyper;
         let act_dim = b.act.len() / b.size.max(1);
@@ -126,7 +158,7 @@ impl Iql {
         let actor_loss = (weights * bc)?.mean_all()?;
         let progress = self.steps as f64 / self.total_steps as f64;
         let lr = h.actor_lr * 0.5 * (1.0 + (std::f64::consts::PI * progress.min(1.0)).cos());
-        self.actor_opt.set_learning_rate(lr);
+        self.actor_opt.lr = lr;
         self.actor_opt.backward_step(&actor_loss)?;
         self.steps += 1;
         Ok(IqlLog {

@@ -68,6 +68,16 @@ impl Mlp {
             .collect()
     }
 
+    /// Every parameter under its artifact name (checkpoints).
+    pub fn state_vars(&self, prefix: &str) -> Vec<(String, &Var)> {
+        let mut out = Vec::with_capacity(2 * self.layers.len());
+        for (i, l) in self.layers.iter().enumerate() {
+            out.push((format!("{prefix}.l{i}.weight"), &l.w));
+            out.push((format!("{prefix}.l{i}.bias"), &l.b));
+        }
+        out
+    }
+
     pub fn named(&self, prefix: &str, out: &mut HashMap<String, Tensor>) {
         for (i, l) in self.layers.iter().enumerate() {
             out.insert(format!("{prefix}.l{i}.weight"), l.w.as_tensor().clone());

@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use super::artifact::{FORMAT, Policy, PolicyConfig, VERSION};
 use super::bc::Bc;
+use super::checkpoint::{self, Checkpoint, CheckpointMeta, Counters};
 use super::data::{Batch, ObsNorm, Transitions};
 use super::env::{self, EvalReport};
 use super::iql::Iql;
@@ -145,130 +146,283 @@ impl Learner {
     }
 }
 
+impl Learner {
+    fn state_vars(&self) -> Vec<(String, &candle_core::Var)> {
+        match self {
+            Learner::Td3Bc(l) => l.state_vars(),
+            Learner::Iql(l) => l.state_vars(),
+            Learner::Bc(l) => l.state_vars(),
+        }
+    }
+
+    fn counters(&self) -> Counters {
+        match self {
+            Learner::Td3Bc(l) => l.counters(),
+            Learner::Iql(l) => l.counters(),
+            Learner::Bc(l) => l.counters(),
+        }
+    }
+
+    fn set_counters(&mut self, c: &Counters) -> Result<()> {
+        match self {
+            Learner::Td3Bc(l) => l.set_counters(c),
+            Learner::Iql(l) => l.set_counters(c),
+            Learner::Bc(l) => l.set_counters(c),
+        }
+    }
+}
+
+/// Reports progress; `Break` stops the run (the policy is then the one trained so far).
+pub type ProgressFn<'a> = dyn FnMut(Progress) -> ControlFlow<()> + 'a;
+
+/// A run in progress: its data (normalized), learner, minibatch stream and evaluations. Runs
+/// in pieces ([`Trainer::run_to`]) so a caller can take [`Trainer::checkpoint`]s between them.
+pub struct Trainer<'s> {
+    spec: &'s RunSpec,
+    t: Transitions,
+    norm: ObsNorm,
+    reward_scale: f32,
+    max_action: f32,
+    learner: Learner,
+    rng: ChaCha8Rng,
+    batch: Batch,
+    environment: Option<Box<dyn env::Env>>,
+    done: usize,
+    evaluations: Vec<(usize, EvalReport)>,
+    last: StepLosses,
+    train_seconds: f64,
+    eval_seconds: f64,
+}
+
+impl<'s> Trainer<'s> {
+    /// A fresh run on `t` (consumed: normalized in place).
+    pub fn new(mut t: Transitions, spec: &'s RunSpec, dev: &Device) -> Result<Self> {
+        spec.hyper.validate()?;
+        if spec.steps == 0 {
+            return Err(config_err("steps: at least 1"));
+        }
+        // Open the environment first: a missing simulator should fail before any training.
+        let environment = match &spec.eval {
+            Some(e) => Some(env::open(&e.env)?),
+            None => None,
+        };
+        if let Some(e) = &environment
+            && (e.spec().obs_dim != t.obs_dim || e.spec().act_dim != t.act_dim)
+        {
+            return Err(config_err(format!(
+                "environment {} has observations of {} and actions of {}, the dataset {} and {}",
+                e.spec().name,
+                e.spec().obs_dim,
+                e.spec().act_dim,
+                t.obs_dim,
+                t.act_dim
+            )));
+        }
+        let h = &spec.hyper;
+        let norm = if h.normalize_states {
+            ObsNorm::of(&t.obs, t.obs_dim)
+        } else {
+            ObsNorm::identity(t.obs_dim)
+        };
+        t.normalize_states(&norm);
+        let reward_scale = if h.scales_reward(spec.algo) {
+            let horizon = spec
+                .max_episode_steps
+                .or_else(|| environment.as_ref().map(|e| e.spec().max_episode_steps))
+                .unwrap_or(t.longest_episode)
+                .max(1);
+            t.scale_rewards(horizon)
+        } else {
+            1.0
+        };
+        let max_action = t.max_action();
+        let (od, ad) = (t.obs_dim, t.act_dim);
+        let learner = Learner::new(spec.algo, od, ad, max_action, h, spec.steps, spec.seed, dev)?;
+        Ok(Trainer {
+            spec,
+            t,
+            norm,
+            reward_scale,
+            max_action,
+            learner,
+            // Batches from their own stream, so the networks' draws do not change with batch
+            // size.
+            rng: ChaCha8Rng::seed_from_u64(spec.seed ^ 0x5eed_ba7c),
+            batch: Batch::default(),
+            environment,
+            done: 0,
+            evaluations: Vec::new(),
+            last: StepLosses::default(),
+            train_seconds: 0.0,
+            eval_seconds: 0.0,
+        })
+    }
+
+    /// The run of `spec` on `t` as it was when `cp` was taken: the same data, spec and seed
+    /// give the steps the uninterrupted run takes.
+    pub fn resume(
+        t: Transitions,
+        spec: &'s RunSpec,
+        dev: &Device,
+        cp: &Checkpoint,
+    ) -> Result<Self> {
+        let m = &cp.meta;
+        if m.algo != spec.algo || m.seed != spec.seed || m.total_steps != spec.steps {
+            return Err(config_err(format!(
+                "checkpoint of a {} run (seed {}, {} steps) cannot resume a {} run (seed {}, {} steps)",
+                m.algo.name(),
+                m.seed,
+                m.total_steps,
+                spec.algo.name(),
+                spec.seed,
+                spec.steps
+            )));
+        }
+        if m.step > spec.steps {
+            return Err(config_err("checkpoint: past the run's steps"));
+        }
+        let mut run = Trainer::new(t, spec, dev)?;
+        checkpoint::restore(&run.learner.state_vars(), &cp.tensors)?;
+        run.learner.set_counters(&m.learner)?;
+        checkpoint::set_word_pos(&mut run.rng, &m.batch_rng_word_pos)?;
+        run.done = m.step;
+        run.evaluations = m.evaluations.clone();
+        run.last = m.last.clone();
+        run.train_seconds = m.train_seconds;
+        run.eval_seconds = m.eval_seconds;
+        Ok(run)
+    }
+
+    /// Steps done so far.
+    pub fn step(&self) -> usize {
+        self.done
+    }
+
+    pub fn checkpoint(&self) -> Result<Checkpoint> {
+        Ok(Checkpoint {
+            meta: CheckpointMeta {
+                format: checkpoint::FORMAT.into(),
+                version: checkpoint::VERSION,
+                algo: self.spec.algo,
+                seed: self.spec.seed,
+                total_steps: self.spec.steps,
+                step: self.done,
+                batch_rng_word_pos: checkpoint::word_pos(&self.rng),
+                learner: self.learner.counters(),
+                evaluations: self.evaluations.clone(),
+                last: self.last.clone(),
+                train_seconds: self.train_seconds,
+                eval_seconds: self.eval_seconds,
+            },
+            tensors: checkpoint::encode(&self.learner.state_vars())?,
+        })
+    }
+
+    fn config(&self, steps: usize) -> PolicyConfig {
+        let (spec, h) = (self.spec, &self.spec.hyper);
+        PolicyConfig {
+            format: FORMAT.into(),
+            version: VERSION,
+            algo: spec.algo,
+            obs_dim: self.t.obs_dim,
+            act_dim: self.t.act_dim,
+            hidden: h.hidden.clone(),
+            max_action: self.max_action,
+            obs_mean: self.norm.mean.clone(),
+            obs_std: self.norm.std.clone(),
+            steps,
+            seed: spec.seed,
+            reward: spec.reward.clone(),
+            dataset: spec.dataset.clone(),
+        }
+    }
+
+    fn evaluate(&mut self) -> Result<Option<EvalReport>> {
+        let Some(espec) = self.spec.eval.as_ref() else {
+            return Ok(None);
+        };
+        let policy = Policy::new(self.config(self.done), self.learner.actor())?;
+        let Some(e) = self.environment.as_mut() else {
+            return Ok(None);
+        };
+        // Evaluation seeds stay clear of training seeds' episodes and of each other's runs.
+        let t0 = Instant::now();
+        let seed = 10_000 + self.spec.seed * 1000;
+        let report = env::evaluate(e.as_mut(), espec.episodes, seed, |o| policy.act(o))?;
+        self.eval_seconds += t0.elapsed().as_secs_f64();
+        Ok(Some(report))
+    }
+
+    /// Trains until `until` steps are done (at most the run's), evaluating on the way.
+    /// `Break` from `progress` stops early; returns whether it did.
+    pub fn run_to(&mut self, until: usize, progress: &mut ProgressFn) -> Result<bool> {
+        let (spec, h) = (self.spec, &self.spec.hyper);
+        let until = until.min(spec.steps);
+        let mut started = Instant::now();
+        while self.done < until {
+            let step = self.done + 1;
+            self.t
+                .sample_into(&mut self.rng, h.batch_size, &mut self.batch);
+            self.last = self.learner.step(&self.batch, step)?;
+            self.done = step;
+            let mut stop = progress(Progress::Step(&self.last)).is_break();
+            let due = spec
+                .eval
+                .as_ref()
+                .is_some_and(|e| e.every > 0 && step % e.every == 0 && step < spec.steps);
+            if due {
+                self.train_seconds += started.elapsed().as_secs_f64();
+                if let Some(r) = self.evaluate()? {
+                    stop |= progress(Progress::Evaluated(step, &r)).is_break();
+                    self.evaluations.push((step, r));
+                }
+                started = Instant::now();
+            }
+            if stop {
+                self.train_seconds += started.elapsed().as_secs_f64();
+                return Ok(true);
+            }
+        }
+        self.train_seconds += started.elapsed().as_secs_f64();
+        Ok(false)
+    }
+
+    /// The final evaluation and the trained policy.
+    pub fn finish(mut self, progress: &mut ProgressFn) -> Result<(Policy, RunReport)> {
+        let done = self.done;
+        if self.evaluations.last().map(|(s, _)| *s) != Some(done)
+            && let Some(r) = self.evaluate()?
+        {
+            let _ = progress(Progress::Evaluated(done, &r));
+            self.evaluations.push((done, r));
+        }
+        let policy = Policy::new(self.config(done), self.learner.actor())?;
+        let train_seconds = self.train_seconds;
+        Ok((
+            policy,
+            RunReport {
+                algo: self.spec.algo,
+                steps: done,
+                seconds: train_seconds + self.eval_seconds,
+                steps_per_s: done as f64 / train_seconds.max(1e-9),
+                train_seconds,
+                evaluations: self.evaluations,
+                last: self.last,
+                reward_scale: self.reward_scale,
+            },
+        ))
+    }
+}
+
 /// Trains a policy on `t` (consumed: normalized in place). `progress` may stop the run early
 /// by answering `Break`; the policy is then the one trained so far.
 pub fn train(
-    mut t: Transitions,
+    t: Transitions,
     spec: &RunSpec,
     dev: &Device,
     mut progress: impl FnMut(Progress) -> ControlFlow<()>,
 ) -> Result<(Policy, RunReport)> {
-    spec.hyper.validate()?;
-    if spec.steps == 0 {
-        return Err(config_err("steps: at least 1"));
-    }
-    // Open the environment first: a missing simulator should fail before any training.
-    let mut environment = match &spec.eval {
-        Some(e) => Some(env::open(&e.env)?),
-        None => None,
-    };
-    if let Some(e) = &environment
-        && (e.spec().obs_dim != t.obs_dim || e.spec().act_dim != t.act_dim)
-    {
-        return Err(config_err(format!(
-            "environment {} has observations of {} and actions of {}, the dataset {} and {}",
-            e.spec().name,
-            e.spec().obs_dim,
-            e.spec().act_dim,
-            t.obs_dim,
-            t.act_dim
-        )));
-    }
-    let h = &spec.hyper;
-    let norm = if h.normalize_states {
-        ObsNorm::of(&t.obs, t.obs_dim)
-    } else {
-        ObsNorm::identity(t.obs_dim)
-    };
-    t.normalize_states(&norm);
-    let reward_scale = if h.scales_reward(spec.algo) {
-        let horizon = spec
-            .max_episode_steps
-            .or_else(|| environment.as_ref().map(|e| e.spec().max_episode_steps))
-            .unwrap_or(t.longest_episode)
-            .max(1);
-        t.scale_rewards(horizon)
-    } else {
-        1.0
-    };
-    let max_action = t.max_action();
-    let (od, ad) = (t.obs_dim, t.act_dim);
-    let mut learner = Learner::new(spec.algo, od, ad, max_action, h, spec.steps, spec.seed, dev)?;
-    let config = |steps: usize| PolicyConfig {
-        format: FORMAT.into(),
-        version: VERSION,
-        algo: spec.algo,
-        obs_dim: od,
-        act_dim: ad,
-        hidden: h.hidden.clone(),
-        max_action,
-        obs_mean: norm.mean.clone(),
-        obs_std: norm.std.clone(),
-        steps,
-        seed: spec.seed,
-        reward: spec.reward.clone(),
-        dataset: spec.dataset.clone(),
-    };
-    // Batches from their own stream, so the networks' draws do not change with batch size.
-    let mut rng = ChaCha8Rng::seed_from_u64(spec.seed ^ 0x5eed_ba7c);
-    let mut batch = Batch::default();
-    let started = Instant::now();
-    let mut eval_time = 0f64;
-    let mut evaluations = Vec::new();
-    let mut last = StepLosses::default();
-    let mut done = 0;
-    let mut evaluate = |learner: &Learner, step: usize| -> Result<Option<EvalReport>> {
-        let (Some(e), Some(espec)) = (environment.as_mut(), spec.eval.as_ref()) else {
-            return Ok(None);
-        };
-        let policy = Policy::new(config(step), learner.actor())?;
-        // Evaluation seeds stay clear of training seeds' episodes and of each other's runs.
-        let report = env::evaluate(e.as_mut(), espec.episodes, 10_000 + spec.seed * 1000, |o| {
-            policy.act(o)
-        })?;
-        Ok(Some(report))
-    };
-    for step in 1..=spec.steps {
-        t.sample_into(&mut rng, h.batch_size, &mut batch);
-        last = learner.step(&batch, step)?;
-        done = step;
-        let mut stop = progress(Progress::Step(&last)).is_break();
-        let due = spec
-            .eval
-            .as_ref()
-            .is_some_and(|e| e.every > 0 && step % e.every == 0 && step < spec.steps);
-        if due {
-            let t0 = Instant::now();
-            if let Some(r) = evaluate(&learner, step)? {
-                stop |= progress(Progress::Evaluated(step, &r)).is_break();
-                evaluations.push((step, r));
-            }
-            eval_time += t0.elapsed().as_secs_f64();
-        }
-        if stop {
-            break;
-        }
-    }
-    let train_seconds = started.elapsed().as_secs_f64() - eval_time;
-    let t0 = Instant::now();
-    if let Some(r) = evaluate(&learner, done)? {
-        let _ = progress(Progress::Evaluated(done, &r));
-        evaluations.push((done, r));
-    }
-    eval_time += t0.elapsed().as_secs_f64();
-    let policy = Policy::new(config(done), learner.actor())?;
-    let seconds = train_seconds + eval_time;
-    Ok((
-        policy,
-        RunReport {
-            algo: spec.algo,
-            steps: done,
-            seconds,
-            steps_per_s: done as f64 / train_seconds.max(1e-9),
-            train_seconds,
-            evaluations,
-            last,
-            reward_scale,
-        },
-    ))
+    let mut run = Trainer::new(t, spec, dev)?;
+    run.run_to(spec.steps, &mut progress)?;
+    run.finish(&mut progress)
 }

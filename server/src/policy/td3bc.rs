@@ -3,15 +3,16 @@
 //! every `policy_freq` steps the actor maximizes `λ·Q(s, π(s)) − ‖π(s) − a‖²` with
 //! `λ = α / mean|Q|`, and the targets move by `tau`.
 
-use candle_core::{Device, Tensor};
-use candle_nn::{AdamW, Optimizer, ParamsAdamW};
+use candle_core::{Device, Tensor, Var};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
+use super::adam::Adam;
+use super::checkpoint::{self, Counters};
 use super::data::Batch;
 use super::nets::{Actor, Mlp, dims, q_value};
-use super::{Hyper, Result};
+use super::{Hyper, Result, config_err};
 
 pub struct Td3Bc {
     pub actor: Actor,
@@ -20,8 +21,8 @@ pub struct Td3Bc {
     q2: Mlp,
     q1_target: Mlp,
     q2_target: Mlp,
-    actor_opt: AdamW,
-    critic_opt: AdamW,
+    actor_opt: Adam,
+    critic_opt: Adam,
     hyper: Hyper,
     steps: usize,
     rng: ChaCha8Rng,
@@ -36,18 +37,8 @@ pub struct Td3BcLog {
     pub q_mean: f32,
 }
 
-pub(crate) fn adam(vars: Vec<candle_core::Var>, lr: f64) -> Result<AdamW> {
-    // PyTorch's Adam: no weight decay.
-    Ok(AdamW::new(
-        vars,
-        ParamsAdamW {
-            lr,
-            beta1: 0.9,
-            beta2: 0.999,
-            eps: 1e-8,
-            weight_decay: 0.0,
-        },
-    )?)
+pub(crate) fn adam(vars: Vec<candle_core::Var>, lr: f64) -> Result<Adam> {
+    Adam::new(vars, lr)
 }
 
 /// A batch as tensors: observations, actions, rewards, next observations, not-done.
@@ -113,6 +104,36 @@ impl Td3Bc {
             rng,
             dev: dev.clone(),
         })
+    }
+
+    /// Every variable of the learner's state, by name (checkpoints).
+    pub(crate) fn state_vars(&self) -> Vec<(String, &Var)> {
+        let mut v = self.actor.net.state_vars("actor");
+        v.extend(self.actor_target.net.state_vars("actor_target"));
+        v.extend(self.q1.state_vars("q1"));
+        v.extend(self.q2.state_vars("q2"));
+        v.extend(self.q1_target.state_vars("q1_target"));
+        v.extend(self.q2_target.state_vars("q2_target"));
+        v.extend(self.actor_opt.state_vars("actor_opt"));
+        v.extend(self.critic_opt.state_vars("critic_opt"));
+        v
+    }
+
+    pub(crate) fn counters(&self) -> Counters {
+        Counters {
+            steps: self.steps,
+            adam_steps: vec![self.actor_opt.t, self.critic_opt.t],
+            rng_word_pos: Some(checkpoint::word_pos(&self.rng)),
+        }
+    }
+
+    pub(crate) fn set_counters(&mut self, c: &Counters) -> Result<()> {
+        let [a, q] = c.adam_steps[..] else {
+            return Err(config_err("checkpoint: TD3+BC has two optimizers"));
+        };
+        (self.steps, self.actor_opt.t, self.critic_opt.t) = (c.steps, a, q);
+        let pos = c.rng_word_pos.as_deref().unwrap_or("0");
+        checkpoint::set_word_pos(&mut self.rng, pos)
     }
 
     pub fn train_step(&mut self, b: &Batch) -> Result<Td3BcLog> {

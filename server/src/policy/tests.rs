@@ -245,3 +245,87 @@ fn offline_rl_beats_behaviour_cloning_on_the_demo_data() {
         "bc {bc:.1}, td3bc {td3:.1}, iql {iql:.1}"
     );
 }
+
+/// A run stopped at a checkpoint and resumed from it (through the stored form) takes exactly
+/// the steps of the uninterrupted run: same losses, same evaluations, same actions.
+#[test]
+fn a_resumed_run_takes_the_steps_of_the_uninterrupted_one() {
+    use super::checkpoint::Checkpoint;
+    use crate::dataset::demo;
+    use std::ops::ControlFlow;
+    let raw = demo::generate(8, 50, 3);
+    let t = Transitions::from_raw(&raw, &raw.rewards).expect("transitions");
+    let d = t.obs_dim;
+    let probe: Vec<Vec<f32>> = (0..5)
+        .map(|i| t.obs[i * 37 * d..(i * 37 + 1) * d].to_vec())
+        .collect();
+    for algo in [super::Algo::Td3Bc, super::Algo::Iql, super::Algo::Bc] {
+        let spec = run::RunSpec {
+            algo,
+            hyper: Hyper {
+                hidden: vec![32, 32],
+                batch_size: 32,
+                ..Hyper::default()
+            },
+            steps: 30,
+            seed: 5,
+            eval: Some(run::EvalSpec {
+                env: "demo".into(),
+                every: 10,
+                episodes: 2,
+            }),
+            max_episode_steps: None,
+            reward: "oracle".into(),
+            dataset: "demo".into(),
+        };
+        let go = |_: run::Progress| ControlFlow::Continue(());
+        let (straight, straight_report) =
+            run::train(t.clone(), &spec, &Device::Cpu, go).expect("run");
+
+        let mut first = run::Trainer::new(t.clone(), &spec, &Device::Cpu).expect("trainer");
+        assert!(
+            !first
+                .run_to(13, &mut |_| ControlFlow::Continue(()))
+                .expect("run")
+        );
+        assert_eq!(first.step(), 13);
+        let cp = first.checkpoint().expect("checkpoint");
+        drop(first);
+        let stored = Checkpoint::from_parts(&cp.meta_json().expect("json"), cp.tensors.clone())
+            .expect("read back");
+        let mut second =
+            run::Trainer::resume(t.clone(), &spec, &Device::Cpu, &stored).expect("resume");
+        second
+            .run_to(spec.steps, &mut |_| ControlFlow::Continue(()))
+            .expect("run");
+        let (resumed, resumed_report) = second
+            .finish(&mut |_| ControlFlow::Continue(()))
+            .expect("finish");
+
+        let json = |v: &run::StepLosses| serde_json::to_string(v).expect("json");
+        assert_eq!(
+            json(&straight_report.last),
+            json(&resumed_report.last),
+            "{algo:?}"
+        );
+        assert_eq!(
+            straight_report.evaluations, resumed_report.evaluations,
+            "{algo:?}"
+        );
+        assert_eq!(resumed_report.steps, 30);
+        for o in &probe {
+            assert_eq!(
+                straight.act(o).expect("act"),
+                resumed.act(o).expect("act"),
+                "{algo:?}"
+            );
+        }
+
+        // A checkpoint resumes only the run it was taken from.
+        let other = run::RunSpec {
+            seed: 6,
+            ..spec.clone()
+        };
+        assert!(run::Trainer::resume(t.clone(), &other, &Device::Cpu, &stored).is_err());
+    }
+}

@@ -19,7 +19,7 @@ use serde::Deserialize;
 /// Checks the name and password and opens a session; returns the user and the cookie token.
 async fn log_in(state: &AppState, name: &str, pw: &str) -> ApiResult<(UserInfo, String)> {
     let user = login::log_in(state, name, pw).await?;
-    let secret = token::generate();
+    let secret = token::session_token(user.id);
     let ttl = state.settings.session_ttl.as_millis() as i64;
     users::create_session(&state.db, user.id, token::hash(&secret), ttl).await?;
     Ok((users::info(&user), secret))

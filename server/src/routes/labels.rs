@@ -2,9 +2,9 @@
 
 use super::openapi::Stored;
 use super::projects::accessible;
-use super::queries::{accessible_in_context, wire_id};
+use super::queries::{caller_in_context, wire_id};
 use super::{ApiJson, ApiPath, ApiQuery};
-use crate::auth::{Admin, CurrentUser};
+use crate::auth::{Admin, Caller, CurrentUser};
 use crate::error::{ApiError, ApiResult};
 use crate::export::{aggregated, clean_offline, jsonl};
 use crate::imports::{self, ImportFormat};
@@ -52,17 +52,20 @@ use serde::Deserialize;
 )]
 pub async fn create_label(
     State(state): State<AppState>,
-    user: CurrentUser,
+    caller: Caller,
     ApiPath(id): ApiPath<i32>,
     headers: HeaderMap,
     ApiJson(req): ApiJson<LabelRequest>,
 ) -> ApiResult<(StatusCode, Json<LabelInfo>)> {
-    let queries::InContext {
-        query: q,
-        project: p,
-        dataset: d,
-        ..
-    } = accessible_in_context(&state, &user, id).await?;
+    let (
+        user,
+        queries::InContext {
+            query: q,
+            project: p,
+            dataset: d,
+            ..
+        },
+    ) = caller_in_context(&state, &caller, id).await?;
     let config = projects::feedback_config(&p);
     let ctx = feedback::LabelContext::for_query(&config, &q, &d);
     let value = feedback::normalize(projects::feedback_type(&p), &ctx, &req.label)

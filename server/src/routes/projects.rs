@@ -1,9 +1,10 @@
 //! Projects: list, create (samples the queries), show, members.
 
 use super::{ApiJson, ApiPath};
-use crate::auth::{Admin, CurrentUser};
+use crate::auth::{Admin, Caller, CurrentUser};
 use crate::error::{ApiError, ApiResult};
 use crate::state::AppState;
+use crate::store::StoreError;
 use crate::store::entities::project;
 use crate::store::{datasets, people, projects, rounds, users};
 use app::wire::{CandidatesAdded, CreateProject, ProjectInfo, ScoredCandidates};
@@ -24,13 +25,37 @@ pub(super) async fn accessible(
 }
 
 /// [`accessible`] with the project's gold count and the caller's progress, in the same read.
-pub(super) async fn accessible_for_next(
+pub(super) async fn caller_for_next(
     state: &AppState,
-    user: &CurrentUser,
+    caller: &Caller,
     id: i32,
-) -> ApiResult<(project::Model, usize, app::wire::ProjectProgress)> {
-    let (p, member, gold, progress) = projects::for_next(&state.hot.reads(), id, user.id).await?;
-    Ok((allow(user, p, member)?, gold, progress))
+) -> ApiResult<(
+    CurrentUser,
+    project::Model,
+    usize,
+    app::wire::ProjectProgress,
+)> {
+    let claim = match caller {
+        Caller::Checked(user) => {
+            let (p, member, gold, progress) =
+                projects::for_next(&state.hot.reads(), id, user.id).await?;
+            return Ok((user.clone(), allow(user, p, member)?, gold, progress));
+        }
+        Caller::Claimed(claim) => claim,
+    };
+    match projects::for_next_checked(&state.hot.reads(), id, &claim.check()).await {
+        Ok(f) => {
+            let user = CurrentUser::from_account(claim, f.account.ok_or(ApiError::Unauthorized)?)?;
+            let p = allow(&user, f.project, f.member)?;
+            Ok((user, p, f.gold_queries, f.progress))
+        }
+        Err(StoreError::NotFound(e)) => {
+            // A 404 only for a caller who is let in.
+            caller.verify(state).await?;
+            Err(StoreError::NotFound(e).into())
+        }
+        Err(e) => Err(e.into()),
+    }
 }
 
 /// Admins reach every project, others the active ones they are members of.

@@ -1,8 +1,8 @@
 //! The annotator's queue: the next query, a query's segments, skipping.
 
-use super::projects::{accessible, accessible_for_next};
+use super::projects::{accessible, caller_for_next};
 use super::{ApiPath, ApiQuery};
-use crate::auth::{Admin, CurrentUser};
+use crate::auth::{Admin, Caller, CurrentUser};
 use crate::dataset::segment::segment_data;
 use crate::error::{ApiError, ApiResult};
 use crate::state::AppState;
@@ -94,17 +94,57 @@ pub(super) async fn accessible_in_context(
     Ok(c)
 }
 
-/// [`accessible_in_context`] for looking at a query: an annotator sees only the queries handed
+/// [`accessible_in_context`] for a [`Caller`], who they are learnt from the same read when
+/// their session names them (see [`Caller`]).
+pub(super) async fn caller_in_context(
+    state: &AppState,
+    caller: &Caller,
+    wire: i32,
+) -> ApiResult<(CurrentUser, queries::InContext)> {
+    let claim = match caller {
+        Caller::Checked(user) => {
+            return Ok((
+                user.clone(),
+                accessible_in_context(state, user, wire).await?,
+            ));
+        }
+        Caller::Claimed(claim) => claim,
+    };
+    // Read as an annotator's number; admins send real ids and take the second path below.
+    if let Some(id) = state.handles.open(claim.user_id, wire)
+        && let Some((c, account)) =
+            queries::in_context_checked(&state.hot.reads(), id, &claim.check()).await?
+    {
+        let user = CurrentUser::from_account(claim, account.ok_or(ApiError::Unauthorized)?)?;
+        if !user.is_admin() {
+            if c.project.archived || !c.member {
+                return Err(ApiError::Forbidden(
+                    "you are not a member of this project".into(),
+                ));
+            }
+            return Ok((user, c));
+        }
+        let c = accessible_in_context(state, &user, wire).await?;
+        return Ok((user, c));
+    }
+    // No query behind the number for that account: whether the caller is let in at all, and
+    // what the number means, is for the checked path to say.
+    let user = caller.verify(state).await?;
+    let c = accessible_in_context(state, &user, wire).await?;
+    Ok((user, c))
+}
+
+/// [`caller_in_context`] for looking at a query: an annotator sees only the queries handed
 /// to them and the project's expert examples, so nobody can walk the project (and its gold)
 /// before being given it.
 async fn visible_query(
     state: &AppState,
-    user: &CurrentUser,
+    caller: &Caller,
     id: i32,
-) -> ApiResult<queries::InContext> {
-    let c = accessible_in_context(state, user, id).await?;
+) -> ApiResult<(CurrentUser, queries::InContext)> {
+    let (user, c) = caller_in_context(state, caller, id).await?;
     if user.is_admin() || c.handed || examples::is_example(&state.hot.reads(), c.query.id).await? {
-        return Ok(c);
+        return Ok((user, c));
     }
     Err(ApiError::Forbidden(format!(
         "query {id} was not handed to you: see the queries `next` gives you"
@@ -139,12 +179,12 @@ pub struct NextParams {
 )]
 pub async fn get_next_query(
     State(state): State<AppState>,
-    user: CurrentUser,
+    caller: Caller,
     ApiPath(id): ApiPath<i32>,
     ApiQuery(params): ApiQuery<NextParams>,
 ) -> ApiResult<Json<NextQuery>> {
     // The progress is read before the hand-out, which does not change it.
-    let (p, gold_queries, progress) = accessible_for_next(&state, &user, id).await?;
+    let (user, p, gold_queries, progress) = caller_for_next(&state, &caller, id).await?;
     let lease_ms = state.settings.lease_ttl.as_millis() as i64;
     let standing = gold::standing_given(&state.hot.reads(), &p, user.id, gold_queries).await?;
     let next = if standing.paused {
@@ -245,10 +285,10 @@ pub async fn get_expert_queue(
 )]
 pub async fn get_query(
     State(state): State<AppState>,
-    user: CurrentUser,
+    caller: Caller,
     ApiPath(id): ApiPath<i32>,
 ) -> ApiResult<Json<QueryInfo>> {
-    let c = visible_query(&state, &user, id).await?;
+    let (user, c) = visible_query(&state, &caller, id).await?;
     Ok(Json(info_for(&state, &user, &c.query, &c.project)))
 }
 
@@ -308,14 +348,17 @@ pub async fn get_user_query(
 )]
 pub async fn get_query_segments(
     State(state): State<AppState>,
-    user: CurrentUser,
+    caller: Caller,
     ApiPath(id): ApiPath<i32>,
 ) -> ApiResult<Json<QuerySegments>> {
-    let queries::InContext {
-        query: q,
-        dataset: d,
-        ..
-    } = visible_query(&state, &user, id).await?;
+    let (
+        user,
+        queries::InContext {
+            query: q,
+            dataset: d,
+            ..
+        },
+    ) = visible_query(&state, &caller, id).await?;
     let reads = state.hot.reads();
     let starts = queries::starts(&q);
     let read =

@@ -2,6 +2,7 @@
 //! and progress figures.
 
 use super::entities::{dataset, episode, project, project_member, query};
+use super::users::{SessionAccount, SessionCheck};
 use super::{StoreError, StoreResult, datasets, ph};
 use crate::now_ms;
 use crate::sampler::{self, EpisodeSpan};
@@ -540,7 +541,7 @@ pub async fn by_id_with_membership(
     id: i32,
     user_id: i32,
 ) -> StoreResult<(project::Model, bool)> {
-    let (p, member, _) = with_membership(db, id, user_id, false).await?;
+    let (p, member, _) = with_membership(db, id, user_id, false, None).await?;
     Ok((p, member))
 }
 
@@ -551,9 +552,36 @@ pub async fn for_next(
     id: i32,
     user_id: i32,
 ) -> StoreResult<(project::Model, bool, usize, ProjectProgress)> {
-    let (p, member, row) = with_membership(db, id, user_id, true).await?;
+    let (p, member, row) = with_membership(db, id, user_id, true, None).await?;
     let gold = usize::try_from(row.try_get::<i64>("", "gold_count")?).unwrap_or(0);
     Ok((p, member, gold, progress_of(&row)?))
+}
+
+/// What [`for_next`] reads, for the user of `session`, with the session's account when the
+/// session is valid, in the same round trip.
+pub struct ForNext {
+    pub project: project::Model,
+    pub member: bool,
+    pub gold_queries: usize,
+    pub progress: ProjectProgress,
+    pub account: Option<SessionAccount>,
+}
+
+/// [`for_next`] with the session check of `session` in the same statement.
+pub async fn for_next_checked(
+    db: &impl ConnectionTrait,
+    id: i32,
+    session: &SessionCheck<'_>,
+) -> StoreResult<ForNext> {
+    let (project, member, row) =
+        with_membership(db, id, session.user_id, true, Some(session)).await?;
+    Ok(ForNext {
+        project,
+        member,
+        gold_queries: usize::try_from(row.try_get::<i64>("", "gold_count")?).unwrap_or(0),
+        progress: progress_of(&row)?,
+        account: super::users::caller_of(&row)?,
+    })
 }
 
 async fn with_membership(
@@ -561,6 +589,7 @@ async fn with_membership(
     id: i32,
     user_id: i32,
     for_next: bool,
+    session: Option<&SessionCheck<'_>>,
 ) -> StoreResult<(project::Model, bool, sea_orm::QueryResult)> {
     let backend = db.get_database_backend();
     let (p1, p2) = (ph(backend, 1), ph(backend, 2));
@@ -572,14 +601,26 @@ async fn with_membership(
     } else {
         String::new()
     };
+    let (caller_columns, caller) = match session {
+        Some(_) => (
+            ", caller.caller_name, caller.caller_role, caller.caller_active",
+            super::users::caller_join(&p2, &ph(backend, 3), &ph(backend, 4)),
+        ),
+        None => ("", String::new()),
+    };
     let sql = format!(
         "SELECT p.*, EXISTS (SELECT 1 FROM project_members m \
-         WHERE m.project_id = p.id AND m.user_id = {p2}) AS is_member{more} \
-         FROM projects p WHERE p.id = {p1}"
+         WHERE m.project_id = p.id AND m.user_id = {p2}) AS is_member{more}{caller_columns} \
+         FROM projects p {caller} WHERE p.id = {p1}"
     );
-    let row = super::one_row(db, sql, [id.into(), user_id.into()])
-        .await?
-        .ok_or_else(|| StoreError::NotFound(format!("no project {id}")))?;
+    let row = match session {
+        Some(s) => {
+            let values = [id.into(), user_id.into(), s.token_hash.into(), s.now.into()];
+            super::one_row(db, sql, values).await?
+        }
+        None => super::one_row(db, sql, [id.into(), user_id.into()]).await?,
+    }
+    .ok_or_else(|| StoreError::NotFound(format!("no project {id}")))?;
     let p = project::Model::from_query_result(&row, "")?;
     let member = row.try_get::<bool>("", "is_member")?;
     Ok((p, member, row))

@@ -2,6 +2,7 @@
 //! abandoned work goes back, and skips.
 
 use super::entities::{assignment, dataset, project, query};
+use super::users::{SessionAccount, SessionCheck};
 use super::{StoreError, StoreResult, ph};
 use crate::crowd::gold::{self, Standing};
 use crate::now_ms;
@@ -51,29 +52,44 @@ fn prefixed<E: EntityTrait>(table: &str, pre: &str) -> String {
 
 /// The statement of [`in_context`], built once per backend (it lists every column of three
 /// tables, and runs on every label and segment request).
-fn in_context_sql(backend: sea_orm::DbBackend) -> &'static str {
-    static POSTGRES: std::sync::OnceLock<String> = std::sync::OnceLock::new();
-    static SQLITE: std::sync::OnceLock<String> = std::sync::OnceLock::new();
-    let cell = if backend == sea_orm::DbBackend::Postgres {
-        &POSTGRES
-    } else {
-        &SQLITE
-    };
-    cell.get_or_init(|| {
+fn in_context_sql(backend: sea_orm::DbBackend, checked: bool) -> &'static str {
+    static CELLS: [std::sync::OnceLock<String>; 4] = [const { std::sync::OnceLock::new() }; 4];
+    let postgres = backend == sea_orm::DbBackend::Postgres;
+    CELLS[usize::from(postgres) * 2 + usize::from(checked)].get_or_init(|| {
+        let (p1, p2) = (ph(backend, 1), ph(backend, 2));
+        let caller = if checked {
+            super::users::caller_join(&p2, &ph(backend, 3), &ph(backend, 4))
+        } else {
+            String::new()
+        };
+        let caller_columns = if checked {
+            ", caller.caller_name, caller.caller_role, caller.caller_active"
+        } else {
+            ""
+        };
         format!(
             "SELECT {}, {}, {}, \
              EXISTS (SELECT 1 FROM project_members m WHERE m.project_id = p.id \
              AND m.user_id = {p2}) AS is_member, \
              EXISTS (SELECT 1 FROM assignments a WHERE a.query_id = q.id \
-             AND a.user_id = {p2}) AS is_handed \
+             AND a.user_id = {p2}) AS is_handed{caller_columns} \
              FROM queries q JOIN projects p ON p.id = q.project_id \
-             JOIN datasets d ON d.id = p.dataset_id WHERE q.id = {p1}",
+             JOIN datasets d ON d.id = p.dataset_id {caller} WHERE q.id = {p1}",
             prefixed::<query::Entity>("q", "q_"),
             prefixed::<project::Entity>("p", "p_"),
             prefixed::<dataset::Entity>("d", "d_"),
-            p1 = ph(backend, 1),
-            p2 = ph(backend, 2),
         )
+    })
+}
+
+fn in_context_of(row: &sea_orm::QueryResult) -> StoreResult<InContext> {
+    use sea_orm::FromQueryResult;
+    Ok(InContext {
+        query: query::Model::from_query_result(row, "q_")?,
+        project: project::Model::from_query_result(row, "p_")?,
+        dataset: dataset::Model::from_query_result(row, "d_")?,
+        member: row.try_get::<bool>("", "is_member")?,
+        handed: row.try_get::<bool>("", "is_handed")?,
     })
 }
 
@@ -84,18 +100,31 @@ pub async fn in_context(
     id: i32,
     user_id: i32,
 ) -> StoreResult<Option<InContext>> {
-    use sea_orm::FromQueryResult;
-    let sql = in_context_sql(db.get_database_backend()).to_owned();
-    let Some(row) = super::one_row(db, sql, [id.into(), user_id.into()]).await? else {
-        return Ok(None);
-    };
-    Ok(Some(InContext {
-        query: query::Model::from_query_result(&row, "q_")?,
-        project: project::Model::from_query_result(&row, "p_")?,
-        dataset: dataset::Model::from_query_result(&row, "d_")?,
-        member: row.try_get::<bool>("", "is_member")?,
-        handed: row.try_get::<bool>("", "is_handed")?,
-    }))
+    let sql = in_context_sql(db.get_database_backend(), false).to_owned();
+    match super::one_row(db, sql, [id.into(), user_id.into()]).await? {
+        Some(row) => Ok(Some(in_context_of(&row)?)),
+        None => Ok(None),
+    }
+}
+
+/// [`in_context`] for the user of `session`, with the session's account when the session is
+/// valid, in the same round trip.
+pub async fn in_context_checked(
+    db: &impl ConnectionTrait,
+    id: i32,
+    session: &SessionCheck<'_>,
+) -> StoreResult<Option<(InContext, Option<SessionAccount>)>> {
+    let sql = in_context_sql(db.get_database_backend(), true).to_owned();
+    let values = [
+        id.into(),
+        session.user_id.into(),
+        session.token_hash.into(),
+        session.now.into(),
+    ];
+    match super::one_row(db, sql, values).await? {
+        Some(row) => Ok(Some((in_context_of(&row)?, super::users::caller_of(&row)?))),
+        None => Ok(None),
+    }
 }
 
 /// The starts of the segments a query shows (one or two).

@@ -138,6 +138,44 @@ pub async fn user_for_session(
     })
 }
 
+/// A session to check inside another statement, by the account id its cookie names (see
+/// `auth::Caller`): saves the round trip of a session look-up of its own.
+pub struct SessionCheck<'a> {
+    pub user_id: i32,
+    pub token_hash: &'a str,
+    pub now: i64,
+}
+
+/// The account of a session checked by [`caller_join`].
+pub struct SessionAccount {
+    pub name: String,
+    pub role: String,
+    pub active: bool,
+}
+
+/// A `LEFT JOIN` that adds the columns of [`caller_of`] to a one-row select: the account of the
+/// unexpired session `hash` of user `user` (placeholders), or nulls.
+pub(crate) fn caller_join(user: &str, hash: &str, now: &str) -> String {
+    format!(
+        "LEFT JOIN (SELECT u.name AS caller_name, u.role AS caller_role, \
+         u.active AS caller_active FROM sessions s JOIN users u ON u.id = s.user_id \
+         WHERE s.id = {hash} AND s.user_id = {user} AND s.expires_at > {now}) caller ON 1 = 1"
+    )
+}
+
+/// The session account of a row selected with [`caller_join`]; `None` when the session is
+/// not valid.
+pub(crate) fn caller_of(row: &sea_orm::QueryResult) -> StoreResult<Option<SessionAccount>> {
+    let Some(name) = row.try_get::<Option<String>>("", "caller_name")? else {
+        return Ok(None);
+    };
+    Ok(Some(SessionAccount {
+        name,
+        role: row.try_get("", "caller_role")?,
+        active: row.try_get("", "caller_active")?,
+    }))
+}
+
 pub async fn create_session(
     db: &impl ConnectionTrait,
     user_id: i32,

@@ -2,6 +2,7 @@
 //! API tokens, and the form login; `throttle` has the login throttle and the CLI's unlock,
 //! `tokens` the token list, revocation, expiry and password changes.
 
+mod sessions;
 mod throttle;
 mod tokens;
 
