@@ -4,6 +4,8 @@
 use crate::bodies::BodyRef;
 use serde::{Deserialize, Serialize};
 
+pub mod policy;
+
 /// Body of every error response: `{"error": "..."}`.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]

@@ -23,6 +23,7 @@ mod m20261218_000014_obs_keys;
 mod m20261218_000015_frame_stacks;
 mod m20261219_000016_final_observations;
 mod m20261223_000017_project_tallies;
+mod m20261224_000018_policy_runs;
 
 /// A foreign key `from_table.from_col -> to_table.id` that cascades deletes.
 pub(crate) fn fk(
@@ -61,6 +62,7 @@ impl MigratorTrait for Migrator {
             Box::new(m20261218_000015_frame_stacks::Migration),
             Box::new(m20261219_000016_final_observations::Migration),
             Box::new(m20261223_000017_project_tallies::Migration),
+            Box::new(m20261224_000018_policy_runs::Migration),
         ]
     }
 }

@@ -10,6 +10,7 @@ mod health;
 mod labels;
 mod online;
 mod openapi;
+mod policies;
 mod projects;
 mod queries;
 mod reward_models;
@@ -95,6 +96,13 @@ fn api_parts(upload_limit: usize) -> (Router<AppState>, utoipa::openapi::OpenApi
         .routes(routes!(reward_models::get_artifact))
         .routes(routes!(reward_models::predict))
         .routes(routes!(reward_models::get_relabeled))
+        .routes(routes!(
+            policies::list_policy_runs,
+            policies::create_policy_run
+        ))
+        .routes(routes!(policies::get_policy_run))
+        .routes(routes!(policies::cancel_policy_run))
+        .routes(routes!(policies::get_policy_artifact))
         .routes(routes!(online::create_online_run))
         .routes(routes!(online::get_online_run))
         .routes(routes!(online::push_segments))

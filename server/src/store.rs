@@ -10,6 +10,7 @@ pub mod labels;
 pub mod lite;
 pub mod online;
 pub mod people;
+pub mod policy_runs;
 pub mod projects;
 pub mod proposals;
 pub mod queries;

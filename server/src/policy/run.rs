@@ -369,7 +369,7 @@ impl<'s> Trainer<'s> {
             let due = spec
                 .eval
                 .as_ref()
-                .is_some_and(|e| e.every > 0 && step % e.every == 0 && step < spec.steps);
+                .is_some_and(|e| e.every > 0 && step.is_multiple_of(e.every) && step < spec.steps);
             if due {
                 self.train_seconds += started.elapsed().as_secs_f64();
                 if let Some(r) = self.evaluate()? {

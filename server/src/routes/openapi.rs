@@ -42,6 +42,7 @@ pub const SESSION: &str = "session";
         (name = "labels", description = "Submitting, listing, exporting and importing labels"),
         (name = "crowd", description = "Quality control: gold, expert examples, agreement, people, progress"),
         (name = "reward-models", description = "Training reward models on a project's labels, and using them"),
+        (name = "policies", description = "Offline RL on a dataset's transitions with its own or a reward model's rewards, scored in an environment"),
         (name = "online", description = "Online runs: a training RL agent pushes segments, annotators label them, the server retrains"),
     ),
     components(schemas(ErrorBody, DatasetUpload))

@@ -12,7 +12,7 @@ use crate::reward::config::{ModelKind, TrainConfig};
 use crate::reward::error::RewardError;
 use crate::reward::train::{EpochReport, train_cancellable};
 use crate::store::entities::reward_model;
-use crate::store::{datasets, gold, projects, reward_models, rounds};
+use crate::store::{datasets, gold, policy_runs, projects, reward_models, rounds};
 use app::wire::{EpochInfo, RewardReport};
 use candle_core::Device;
 use sea_orm::DatabaseConnection;
@@ -45,11 +45,23 @@ pub fn spawn_worker(
             if let Err(e) = reward_models::fail_stale(&db, stale_ms).await {
                 tracing::warn!(error = %e, "could not check for stale training runs");
             }
+            // A policy run whose worker died resumes from its checkpoint (reward runs are short
+            // and start over).
+            if let Err(e) = policy_runs::requeue_stale(&db, stale_ms).await {
+                tracing::warn!(error = %e, "could not check for stale policy runs");
+            }
             match reward_models::claim_next(&db, &id).await {
                 Ok(Some(run)) => execute(&db, run, &device).await,
-                Ok(None) => {
-                    let _ = tokio::time::timeout(poll, notify.notified()).await;
-                }
+                Ok(None) => match policy_runs::claim_next(&db, &id).await {
+                    Ok(Some(run)) => super::policies::execute(&db, run, &device).await,
+                    Ok(None) => {
+                        let _ = tokio::time::timeout(poll, notify.notified()).await;
+                    }
+                    Err(e) => {
+                        tracing::warn!(error = %e, "could not claim a policy run");
+                        tokio::time::sleep(poll).await;
+                    }
+                },
                 Err(e) => {
                     tracing::warn!(error = %e, "could not claim a training run");
                     tokio::time::sleep(poll).await;

@@ -168,6 +168,8 @@ enum Id {
     RewardModel,
     /// An online run (its project), the member is a member of it.
     OnlineRun,
+    /// A policy run on P's dataset.
+    PolicyRun,
     /// A throwaway dataset with a project the member is in.
     FreshDataset,
     /// A throwaway annotator who is a member of P.
@@ -247,6 +249,7 @@ fn default_id(path: &str) -> Id {
         "users" => Id::User,
         "reward-models" => Id::RewardModel,
         "online-runs" => Id::OnlineRun,
+        "policies" => Id::PolicyRun,
         other => panic!("{path}: say which object `{{id}}` names ({other})"),
     }
 }
@@ -313,6 +316,11 @@ fn table() -> Vec<Route> {
         route("get", "/api/v1/reward-models/{id}/artifact", Admins),
         route("post", "/api/v1/reward-models/{id}/predict", Admins).json(json!({})),
         route("get", "/api/v1/reward-models/{id}/relabel", Admins).query("format=npz"),
+        // Policy runs.
+        route("get", "/api/v1/policies", Admins),
+        route("post", "/api/v1/policies", Admins).json(json!({})),
+        route("get", "/api/v1/policies/{id}", Admins),
+        route("get", "/api/v1/policies/{id}/artifact", Admins),
         // Online runs.
         route("post", "/api/v1/online-runs", Admins).json(json!({})),
         route("get", "/api/v1/online-runs/{id}", Admins),
@@ -322,6 +330,7 @@ fn table() -> Vec<Route> {
         route("get", "/metrics", Admins),
         // Destructive: last, and on throwaway objects or sessions.
         route("post", "/api/v1/reward-models/{id}/cancel", Admins),
+        route("post", "/api/v1/policies/{id}/cancel", Admins),
         route("delete", "/api/v1/labels/{id}", Owner).param("id", Id::FreshLabel),
         route("delete", "/api/v1/tokens/{id}", Owner).param("id", Id::FreshToken),
         route("delete", "/api/v1/projects/{id}/members/{user_id}", Admins)
@@ -355,6 +364,7 @@ struct World {
     label: i64,
     reward_model: i64,
     online_run: i64,
+    policy_run: i64,
     npz: PathBuf,
     serial: AtomicUsize,
 }
@@ -574,6 +584,7 @@ impl World {
             label: 0,
             reward_model: 0,
             online_run: 0,
+            policy_run: 0,
             npz,
             serial: AtomicUsize::new(0),
         };
@@ -636,6 +647,15 @@ impl World {
             tokio::time::sleep(std::time::Duration::from_millis(250)).await;
         }
         println!("reward model {}: {status}", world.reward_model);
+        let run = ok(
+            &app.admin,
+            app.at("/api/v1/policies"),
+            json!({"dataset_id": world.dataset, "algo": "bc", "steps": 5,
+                "settings": {"hidden": [8], "batch_size": 8}}),
+            StatusCode::ACCEPTED,
+        )
+        .await;
+        world.policy_run = id(&run, "id");
 
         let run = ok(
             &app.admin,
@@ -698,6 +718,7 @@ impl World {
             Id::User => self.member_id,
             Id::RewardModel => self.reward_model,
             Id::OnlineRun => self.online_run,
+            Id::PolicyRun => self.policy_run,
             Id::FreshDataset => {
                 let (s, d) = upload(app, &self.npz, &format!("throwaway-{n}")).await;
                 assert_eq!(s, StatusCode::CREATED, "{d}");

@@ -17,6 +17,7 @@ mod load;
 mod online;
 mod openapi;
 mod policy;
+mod policy_runs;
 mod relabel;
 mod replicas;
 mod simulate;
