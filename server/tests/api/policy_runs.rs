@@ -226,8 +226,10 @@ async fn a_policy_run_killed_with_its_server_resumes_from_its_checkpoint() {
     let env = [("UNIRLHF_TRAINING_STALE_SECS", "3")];
     let mut server = serve(port, &db, dir.path(), &env).await;
     let admin = login(&url, "admin", ADMIN_PASSWORD).await;
+    // Loss points are means over steps/200 = 30 steps: checkpoints fall on their boundaries
+    // (the means restart at a resume), so the resumed curves can equal the straight ones.
     let body = json!({"dataset_id": 1, "algo": "iql", "steps": 6000, "seed": 7, "env": "demo",
-        "eval_every": 3000, "eval_episodes": 1, "checkpoint_every": 1000,
+        "eval_every": 3000, "eval_episodes": 1, "checkpoint_every": 1200,
         "settings": {"hidden": [16, 16], "batch_size": 32}});
     let (s, run) = post(&admin, format!("{url}/api/v1/policies"), body.clone()).await;
     assert_eq!(s, StatusCode::ACCEPTED, "{run}");
@@ -240,7 +242,7 @@ async fn a_policy_run_killed_with_its_server_resumes_from_its_checkpoint() {
             r["status"], "succeeded",
             "the run ended before the kill: make it longer"
         );
-        if r["checkpoint_step"].as_i64().is_some_and(|s| s >= 1000) {
+        if r["checkpoint_step"].as_i64().is_some_and(|s| s >= 1200) {
             break r;
         }
         assert!(Instant::now() < deadline, "no checkpoint in 120 s: {r}");
