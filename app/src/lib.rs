@@ -26,7 +26,7 @@ use leptos_router::{
 use crate::components::CurrentUser;
 use crate::pages::{
     AnnotatePage, CrowdPage, ExpertPage, HomePage, ImportPage, LoginPage, ModelPage, ModelsPage,
-    NewProjectPage, NotFound, PeoplePage, ProjectSettingsPage,
+    NewProjectPage, NotFound, PeoplePage, PoliciesPage, PolicyPage, ProjectSettingsPage,
 };
 
 /// The whole HTML document; the server renders it for every page route.
@@ -79,6 +79,8 @@ pub fn App() -> impl IntoView {
                 <Route path=path!("/projects/:id/import") view=ImportPage/>
                 <Route path=path!("/models") view=ModelsPage/>
                 <Route path=path!("/models/:id") view=ModelPage/>
+                <Route path=path!("/policies") view=PoliciesPage/>
+                <Route path=path!("/policies/:id") view=PolicyPage/>
             </Routes>
         </Router>
     }

@@ -54,6 +54,9 @@ enum Command {
     /// Offline RL: train a policy on a dataset's transitions, score it in an environment.
     #[command(subcommand)]
     Policy(crate::cli_policy::PolicyCmd),
+    /// The paper's result table for a dataset: reward models from each label set, relabeled
+    /// data, offline RL per seed, scored in an environment beside the oracle reward.
+    Benchmark(crate::cli_benchmark::BenchmarkArgs),
     /// Time training and relabeling on the paper-sized workload.
     Bench(crate::cli_reward::BenchArgs),
     /// Log in N script-teacher annotators who label a comparative project by the true return
@@ -201,6 +204,7 @@ async fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Relabel(args) => crate::cli_reward::relabel(&cli.database_url, args).await,
         Command::Policy(cmd) => crate::cli_policy::run(&cli.database_url, cmd).await,
         Command::Bench(args) => crate::cli_reward::bench(args).await,
+        Command::Benchmark(args) => crate::cli_benchmark::run(args).await,
         Command::Labels(LabelsCmd::Generate(args)) => {
             crate::teacher::generate::run(&cli.database_url, args).await
         }
@@ -361,6 +365,7 @@ async fn run(cli: Cli) -> anyhow::Result<()> {
                 | Command::Relabel(_)
                 | Command::Policy(_)
                 | Command::Bench(_)
+                | Command::Benchmark(_)
                 | Command::Openapi
                 | Command::Loadtest(_)
                 | Command::ReadDataset { .. }

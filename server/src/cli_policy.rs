@@ -47,7 +47,7 @@ pub struct BenchArgs {
     steps: usize,
     #[arg(long, default_value_t = 50)]
     warmup: usize,
-    /// Comma-separated: td3bc, iql, bc.
+    /// Comma-separated: td3bc, iql, cql, bc.
     #[arg(long, default_value = "td3bc,iql,bc")]
     algos: String,
     #[arg(long, default_value = "cpu")]
@@ -85,8 +85,10 @@ pub struct TrainArgs {
     eval_every: usize,
     #[arg(long, default_value_t = 10)]
     eval_episodes: usize,
-    /// Hyperparameters as a JSON object over CORL's defaults, e.g. '{"batch_size": 256,
-    /// "hidden": [256, 256], "alpha": 2.5, "beta": 3.0, "expectile": 0.7}'.
+    /// Hyperparameters as a JSON object over CORL's defaults for the algorithm, e.g.
+    /// '{"batch_size": 256, "hidden": [256, 256], "alpha": 2.5, "beta": 3.0, "expectile": 0.7}'
+    /// (CQL: `cql_alpha` 10, `cql_n_actions` 10, `cql_temp` 1, `target_entropy`, three hidden
+    /// layers and an actor learning rate of 3e-5 by default).
     #[arg(long)]
     settings: Option<String>,
     /// Train on `cpu`, `cuda` (= `cuda:0`) or `cuda:N` (needs a build with `--features cuda`).
@@ -124,7 +126,7 @@ async fn bench(args: BenchArgs) -> anyhow::Result<()> {
         .split(',')
         .map(|a| {
             <Algo as clap::ValueEnum>::from_str(a.trim(), true)
-                .map_err(|_| anyhow!("--algos: unknown algorithm `{a}` (td3bc, iql, bc)"))
+                .map_err(|_| anyhow!("--algos: unknown algorithm `{a}` (td3bc, iql, cql, bc)"))
         })
         .collect::<anyhow::Result<Vec<_>>>()?;
     if args.batch == 0 || args.hidden == 0 || args.obs_dim == 0 || args.act_dim == 0 {
@@ -270,11 +272,12 @@ async fn transitions(
 }
 
 async fn train(database_url: &str, args: TrainArgs) -> anyhow::Result<()> {
-    let hyper: Hyper = match &args.settings {
-        Some(s) => serde_json::from_str(s).context("--settings: not valid hyperparameters")?,
-        None => Hyper::default(),
+    let settings: serde_json::Value = match &args.settings {
+        Some(s) => serde_json::from_str(s).context("--settings: not valid JSON")?,
+        None => serde_json::Value::Null,
     };
-    hyper.validate().map_err(|e| anyhow!("--settings: {e}"))?;
+    let hyper =
+        Hyper::from_settings(args.algo, &settings).map_err(|e| anyhow!("--settings: {e}"))?;
     let device = args.device.open()?;
     let (t, reward) = transitions(database_url, &args).await?;
     let spec = RunSpec {

@@ -170,6 +170,49 @@ async fn load(database_url: &str, key: &str) -> anyhow::Result<(Steps, Vec<f32>)
     sets::steps_from_store(&d, raw).map_err(anyhow::Error::msg)
 }
 
+/// A JSONL label file (the export format): its feedback type, segment length and labels, all
+/// lines of one type and one length. Errors name the file and the line.
+pub(crate) fn read_labels(
+    path: &std::path::Path,
+) -> anyhow::Result<(app::wire::FeedbackType, usize, Vec<sets::LabelSpec>)> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let lines = jsonl::parse(&text).map_err(|e| anyhow!("{}: {e}", path.display()))?;
+    let mut specs = Vec::with_capacity(lines.len());
+    let mut seg_len = None;
+    let mut kind = None;
+    for (n, l) in &lines {
+        let here = app::wire::FeedbackType::parse(&l.feedback).ok_or_else(|| {
+            anyhow!(
+                "{}: line {n}: unknown feedback `{}`",
+                path.display(),
+                l.feedback
+            )
+        })?;
+        if *kind.get_or_insert(here) != here {
+            bail!(
+                "{}: line {n}: all labels must have the same feedback type",
+                path.display()
+            );
+        }
+        if *seg_len.get_or_insert(l.length) != l.length {
+            bail!(
+                "{}: line {n}: all labels must have the same length",
+                path.display()
+            );
+        }
+        specs.push(sets::LabelSpec {
+            start_0: l.start_0,
+            start_1: l.start_1,
+            value: l.label.clone(),
+        });
+    }
+    match (seg_len, kind) {
+        (Some(s), Some(k)) => Ok((k, s as usize, specs)),
+        _ => bail!("{}: no labels", path.display()),
+    }
+}
+
 pub async fn train(database_url: &str, args: TrainArgs) -> anyhow::Result<()> {
     let kind: ModelKind = args.model.parse()?;
     let mut overrides: serde_json::Value = match &args.settings {
@@ -190,42 +233,7 @@ pub async fn train(database_url: &str, args: TrainArgs) -> anyhow::Result<()> {
     let refit = args.holdout == Holdout::Refit && cfg.val_fraction > 0.0;
     // Open the device first: a missing GPU should fail before the dataset is read.
     let device = args.device.open()?;
-    let text = std::fs::read_to_string(&args.labels)
-        .with_context(|| format!("cannot read {}", args.labels.display()))?;
-    let lines = jsonl::parse(&text).map_err(|e| anyhow!("{}: {e}", args.labels.display()))?;
-    let mut specs = Vec::with_capacity(lines.len());
-    let mut seg_len = None;
-    let mut kind = None;
-    for (n, l) in &lines {
-        let here = app::wire::FeedbackType::parse(&l.feedback).ok_or_else(|| {
-            anyhow!(
-                "{}: line {n}: unknown feedback `{}`",
-                args.labels.display(),
-                l.feedback
-            )
-        })?;
-        if *kind.get_or_insert(here) != here {
-            bail!(
-                "{}: line {n}: all labels must have the same feedback type",
-                args.labels.display()
-            );
-        }
-        if *seg_len.get_or_insert(l.length) != l.length {
-            bail!(
-                "{}: line {n}: all labels must have the same length",
-                args.labels.display()
-            );
-        }
-        specs.push(sets::LabelSpec {
-            start_0: l.start_0,
-            start_1: l.start_1,
-            value: l.label.clone(),
-        });
-    }
-    let (seg_len, kind) = match (seg_len, kind) {
-        (Some(s), Some(k)) => (s as usize, k),
-        _ => bail!("{}: no labels", args.labels.display()),
-    };
+    let (kind, seg_len, specs) = read_labels(&args.labels)?;
     let (steps, true_rewards) = load(database_url, &args.dataset).await?;
     let set = sets::training_set(kind, &Default::default(), steps, seg_len, &specs)
         .map_err(|e| anyhow!("{}: {e}", args.labels.display()))?;

@@ -3,6 +3,7 @@
 
 pub mod auth;
 pub mod cli;
+mod cli_benchmark;
 mod cli_policy;
 mod cli_reward;
 pub mod config;

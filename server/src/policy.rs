@@ -2,11 +2,11 @@
 //! reward, a relabeled reward or a reward model's, and scored in an environment. The
 //! algorithms follow CORL's single-file implementations (Tarasov et al., 2022), whose D4RL
 //! locomotion hyperparameters Uni-RLHF reuses (paper, section 5): TD3+BC (Fujimoto & Gu,
-//! 2021), IQL (Kostrikov et al., 2021) and behaviour cloning.
+//! 2021), IQL (Kostrikov et al., 2021), CQL (Kumar et al., 2020) and behaviour cloning.
 //!
 //! - [`data`]: D4RL `qlearning_dataset` transitions, state and reward normalization.
 //! - [`nets`]: the networks, as plain candle variables so that seeds decide everything.
-//! - [`td3bc`], [`iql`], [`bc`]: one gradient step each, and the deterministic action.
+//! - [`td3bc`], [`iql`], [`cql`], [`bc`]: one gradient step each, and the deterministic action.
 //! - [`artifact`]: a trained policy on disk (safetensors + JSON), loaded by CLI and server.
 //! - [`env`]: environments behind one protocol (built-in demo, child processes, gymnasium).
 //! - [`run`]: the training loop with evaluations, used by the CLI and the server's worker.
@@ -18,6 +18,7 @@ pub mod artifact;
 pub mod bc;
 pub mod bench;
 pub mod checkpoint;
+pub mod cql;
 pub mod data;
 pub mod env;
 pub mod iql;
@@ -73,6 +74,8 @@ pub enum Algo {
     Td3Bc,
     /// Implicit Q-learning (Kostrikov et al., 2021).
     Iql,
+    /// Conservative Q-learning (Kumar et al., 2020), continuous actions.
+    Cql,
     /// Behaviour cloning of the whole dataset (MSE to its actions).
     Bc,
 }
@@ -82,6 +85,7 @@ impl Algo {
         match self {
             Algo::Td3Bc => "td3bc",
             Algo::Iql => "iql",
+            Algo::Cql => "cql",
             Algo::Bc => "bc",
         }
     }
@@ -109,6 +113,14 @@ pub struct Hyper {
     pub beta: f64,
     /// IQL: the value expectile.
     pub expectile: f64,
+    /// CQL: weight of the conservative term (CORL `cql_alpha`).
+    pub cql_alpha: f64,
+    /// CQL: actions sampled per state and kind (uniform, policy at s, policy at s').
+    pub cql_n_actions: usize,
+    /// CQL: temperature of the logsumexp.
+    pub cql_temp: f64,
+    /// CQL: the entropy the temperature tuning aims at (`None` = −action dimensions).
+    pub target_entropy: Option<f64>,
     /// Standardize observations with the dataset's mean and std (CORL `normalize`).
     pub normalize_states: bool,
     /// Scale rewards as CORL does for the algorithm: IQL by `1000 / (max - min episode
@@ -131,6 +143,10 @@ impl Default for Hyper {
             policy_freq: 2,
             beta: 3.0,
             expectile: 0.7,
+            cql_alpha: 10.0,
+            cql_n_actions: 10,
+            cql_temp: 1.0,
+            target_entropy: None,
             normalize_states: true,
             normalize_reward: None,
         }
@@ -138,6 +154,37 @@ impl Default for Hyper {
 }
 
 impl Hyper {
+    /// CORL's defaults for `algo`: CQL has three hidden layers and a policy learning rate of
+    /// 3e-5 (`cql.py`); the others share [`Hyper::default`].
+    pub fn defaults_for(algo: Algo) -> Hyper {
+        match algo {
+            Algo::Cql => Hyper {
+                hidden: vec![256, 256, 256],
+                actor_lr: 3e-5,
+                ..Hyper::default()
+            },
+            _ => Hyper::default(),
+        }
+    }
+
+    /// `settings` (a JSON object, or null for none) over the defaults for `algo`; an unknown
+    /// key or a value of the wrong type is an error naming it.
+    pub fn from_settings(algo: Algo, settings: &serde_json::Value) -> Result<Hyper> {
+        let mut base = serde_json::to_value(Hyper::defaults_for(algo))?;
+        match (settings, &mut base) {
+            (serde_json::Value::Null, _) => {}
+            (serde_json::Value::Object(over), serde_json::Value::Object(base)) => {
+                for (k, v) in over {
+                    base.insert(k.clone(), v.clone());
+                }
+            }
+            _ => return Err(config_err("settings: a JSON object of hyperparameters")),
+        }
+        let h: Hyper = serde_json::from_value(base).map_err(|e| config_err(e.to_string()))?;
+        h.validate()?;
+        Ok(h)
+    }
+
     pub fn validate(&self) -> Result<()> {
         if self.hidden.is_empty() || self.hidden.iter().any(|&h| h == 0 || h > 4096) {
             return Err(config_err("hidden: 1 or more layers of 1 to 4096 units"));
@@ -165,9 +212,19 @@ impl Hyper {
         if self.policy_freq == 0 {
             return Err(config_err("policy_freq: at least 1"));
         }
+        if !(1..=1000).contains(&self.cql_n_actions) {
+            return Err(config_err("cql_n_actions: 1 to 1000"));
+        }
+        if !(self.cql_temp > 0.0 && self.cql_temp.is_finite()) {
+            return Err(config_err("cql_temp: a positive number"));
+        }
+        if self.target_entropy.is_some_and(|t| !t.is_finite()) {
+            return Err(config_err("target_entropy: a finite number"));
+        }
         for (name, v) in [
             ("alpha", self.alpha),
             ("beta", self.beta),
+            ("cql_alpha", self.cql_alpha),
             ("policy_noise", self.policy_noise),
             ("noise_clip", self.noise_clip),
         ] {

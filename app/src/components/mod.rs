@@ -83,6 +83,10 @@ pub fn TopBar() -> impl IntoView {
                             <span class="nav-long">"Reward models"</span>
                             <span class="nav-short" aria-hidden="true">"Models"</span>
                         </a>
+                        <a id="nav-policies" href="/policies" aria-label="Policies">
+                            <span class="nav-long">"Policies"</span>
+                            <span class="nav-short" aria-hidden="true">"Policies"</span>
+                        </a>
                     </nav>
                 </Show>
             </div>

@@ -8,6 +8,7 @@ pub mod import;
 pub mod login;
 pub mod models;
 pub mod people;
+pub mod policies;
 pub mod project_form;
 pub mod tokens;
 
@@ -19,6 +20,7 @@ pub use import::ImportPage;
 pub use login::LoginPage;
 pub use models::{ModelPage, ModelsPage};
 pub use people::PeoplePage;
+pub use policies::{PoliciesPage, PolicyPage};
 pub use project_form::{NewProjectPage, ProjectSettingsPage};
 
 use leptos::prelude::*;

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 #[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct CreatePolicyRun {
     pub dataset_id: i32,
-    /// `td3bc`, `iql` or `bc`.
+    /// `td3bc`, `iql`, `cql` or `bc`.
     pub algo: String,
     /// Rewards from this trained reward model; none: the dataset's own rewards (the oracle).
     #[serde(default)]

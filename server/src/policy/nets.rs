@@ -7,6 +7,7 @@ use std::collections::HashMap;
 
 use candle_core::{D, DType, Device, Tensor, Var};
 use rand::Rng;
+use rand_distr::{Distribution, StandardNormal};
 
 use super::{PolicyError, Result};
 
@@ -26,6 +27,70 @@ impl Dense {
         Ok(Dense {
             w: Var::from_tensor(&w)?,
             b: Var::from_tensor(&b)?,
+        })
+    }
+
+    /// PyTorch's `nn.init.orthogonal_` (the Q factor of a standard-normal matrix, signs fixed
+    /// by R's diagonal) times `gain`, with a zero bias: CORL's CQL critics.
+    pub fn orthogonal(
+        rng: &mut impl Rng,
+        fan_in: usize,
+        out: usize,
+        gain: f64,
+        dev: &Device,
+    ) -> Result<Self> {
+        // Gram-Schmidt on the columns of the tall orientation gives R a positive diagonal,
+        // which is what `q *= sign(diag(r))` makes of a Householder QR.
+        let (rows, cols) = (out.max(fan_in), out.min(fan_in));
+        let mut a: Vec<Vec<f64>> = (0..cols)
+            .map(|_| (0..rows).map(|_| StandardNormal.sample(rng)).collect())
+            .collect();
+        for j in 0..cols {
+            for k in 0..j {
+                let dot: f64 = (0..rows).map(|i| a[j][i] * a[k][i]).sum();
+                for i in 0..rows {
+                    a[j][i] -= dot * a[k][i];
+                }
+            }
+            let norm = a[j]
+                .iter()
+                .map(|x| x * x)
+                .sum::<f64>()
+                .sqrt()
+                .max(f64::MIN_POSITIVE);
+            a[j].iter_mut().for_each(|x| *x /= norm);
+        }
+        // `a[j]` is column j of the tall Q; the weight is `[out, in]`.
+        let w: Vec<f32> = (0..out)
+            .flat_map(|o| {
+                let a = &a;
+                (0..fan_in).map(move |i| {
+                    let q = if out >= fan_in { a[i][o] } else { a[o][i] };
+                    (gain * q) as f32
+                })
+            })
+            .collect();
+        Ok(Dense {
+            w: Var::from_tensor(&Tensor::from_vec(w, (out, fan_in), dev)?)?,
+            b: Var::zeros(out, DType::F32, dev)?,
+        })
+    }
+
+    /// `nn.init.xavier_uniform_` (bound `gain·√(6 / (fan_in + fan_out))`), zero bias.
+    pub fn xavier_uniform(
+        rng: &mut impl Rng,
+        fan_in: usize,
+        out: usize,
+        gain: f64,
+        dev: &Device,
+    ) -> Result<Self> {
+        let bound = (gain * (6.0 / (fan_in + out) as f64).sqrt()) as f32;
+        let w: Vec<f32> = (0..out * fan_in)
+            .map(|_| rng.gen_range(-bound..bound))
+            .collect();
+        Ok(Dense {
+            w: Var::from_tensor(&Tensor::from_vec(w, (out, fan_in), dev)?)?,
+            b: Var::zeros(out, DType::F32, dev)?,
         })
     }
 

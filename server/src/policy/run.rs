@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 use super::artifact::{FORMAT, Policy, PolicyConfig, VERSION};
 use super::bc::Bc;
 use super::checkpoint::{self, Checkpoint, CheckpointMeta, Counters};
+use super::cql::Cql;
 use super::data::{Batch, ObsNorm, Transitions};
 use super::env::{self, EvalReport};
 use super::iql::Iql;
@@ -75,6 +76,7 @@ pub struct RunReport {
 pub(crate) enum Learner {
     Td3Bc(Box<Td3Bc>),
     Iql(Box<Iql>),
+    Cql(Box<Cql>),
     Bc(Box<Bc>),
 }
 
@@ -103,6 +105,7 @@ impl Learner {
                 seed,
                 dev,
             )?)),
+            Algo::Cql => Learner::Cql(Box::new(Cql::new(od, ad, max_action, h, seed, dev)?)),
             Algo::Bc => Learner::Bc(Box::new(Bc::new(od, ad, max_action, h, seed, dev)?)),
         })
     }
@@ -129,6 +132,16 @@ impl Learner {
                     q_mean: Some(log.q_mean),
                 }
             }
+            Learner::Cql(l) => {
+                let log = l.train_step(b)?;
+                StepLosses {
+                    step,
+                    actor_loss: Some(log.actor_loss),
+                    critic_loss: Some(log.critic_loss),
+                    value_loss: None,
+                    q_mean: Some(log.q_mean),
+                }
+            }
             Learner::Bc(l) => StepLosses {
                 step,
                 actor_loss: Some(l.train_step(b)?),
@@ -137,12 +150,24 @@ impl Learner {
         })
     }
 
-    fn actor(&self) -> &Mlp {
-        match self {
-            Learner::Td3Bc(l) => &l.actor.net,
-            Learner::Iql(l) => &l.actor.net,
-            Learner::Bc(l) => &l.actor.net,
-        }
+    /// The net of the deterministic action `max_action · tanh(net(obs))`.
+    fn actor(&self) -> Result<Mlp> {
+        let shared = |m: &Mlp| Mlp {
+            layers: m
+                .layers
+                .iter()
+                .map(|l| super::nets::Dense {
+                    w: l.w.clone(),
+                    b: l.b.clone(),
+                })
+                .collect(),
+        };
+        Ok(match self {
+            Learner::Td3Bc(l) => shared(&l.actor.net),
+            Learner::Iql(l) => shared(&l.actor.net),
+            Learner::Cql(l) => l.actor.mean_net()?,
+            Learner::Bc(l) => shared(&l.actor.net),
+        })
     }
 }
 
@@ -151,6 +176,7 @@ impl Learner {
         match self {
             Learner::Td3Bc(l) => l.state_vars(),
             Learner::Iql(l) => l.state_vars(),
+            Learner::Cql(l) => l.state_vars(),
             Learner::Bc(l) => l.state_vars(),
         }
     }
@@ -159,6 +185,7 @@ impl Learner {
         match self {
             Learner::Td3Bc(l) => l.counters(),
             Learner::Iql(l) => l.counters(),
+            Learner::Cql(l) => l.counters(),
             Learner::Bc(l) => l.counters(),
         }
     }
@@ -167,6 +194,7 @@ impl Learner {
         match self {
             Learner::Td3Bc(l) => l.set_counters(c),
             Learner::Iql(l) => l.set_counters(c),
+            Learner::Cql(l) => l.set_counters(c),
             Learner::Bc(l) => l.set_counters(c),
         }
     }
@@ -341,7 +369,7 @@ impl<'s> Trainer<'s> {
         let Some(espec) = self.spec.eval.as_ref() else {
             return Ok(None);
         };
-        let policy = Policy::new(self.config(self.done), self.learner.actor())?;
+        let policy = Policy::new(self.config(self.done), &self.learner.actor()?)?;
         let Some(e) = self.environment.as_mut() else {
             return Ok(None);
         };
@@ -396,7 +424,7 @@ impl<'s> Trainer<'s> {
             let _ = progress(Progress::Evaluated(done, &r));
             self.evaluations.push((done, r));
         }
-        let policy = Policy::new(self.config(done), self.learner.actor())?;
+        let policy = Policy::new(self.config(done), &self.learner.actor()?)?;
         let train_seconds = self.train_seconds;
         Ok((
             policy,

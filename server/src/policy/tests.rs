@@ -259,7 +259,12 @@ fn a_resumed_run_takes_the_steps_of_the_uninterrupted_one() {
     let probe: Vec<Vec<f32>> = (0..5)
         .map(|i| t.obs[i * 37 * d..(i * 37 + 1) * d].to_vec())
         .collect();
-    for algo in [super::Algo::Td3Bc, super::Algo::Iql, super::Algo::Bc] {
+    for algo in [
+        super::Algo::Td3Bc,
+        super::Algo::Iql,
+        super::Algo::Cql,
+        super::Algo::Bc,
+    ] {
         let spec = run::RunSpec {
             algo,
             hyper: Hyper {

@@ -53,7 +53,7 @@ async fn info(state: &AppState, r: &policy_run::Model) -> ApiResult<PolicyRunInf
     path = "/policies",
     tag = "policies",
     summary = "Train a policy with offline RL",
-    description = "Admin only. Queues a run of `td3bc`, `iql` or `bc` (CORL's defaults, \
+    description = "Admin only. Queues a run of `td3bc`, `iql`, `cql` or `bc` (CORL's defaults, \
         `settings` overrides them) on a vector dataset's transitions, with the dataset's own \
         rewards or, with `reward_model_id`, a trained reward model's. With `env` (`demo` or a \
         gymnasium id such as `Hopper-v5`) the policy is scored every `eval_every` steps and \
@@ -74,9 +74,12 @@ pub async fn create_policy_run(
 ) -> ApiResult<(StatusCode, axum::Json<PolicyRunInfo>)> {
     let algo: Algo =
         serde_json::from_value(serde_json::Value::String(req.algo.clone())).map_err(|_| {
-            ApiError::Unprocessable(format!("algo: `{}` is not one of td3bc, iql, bc", req.algo))
+            ApiError::Unprocessable(format!(
+                "algo: `{}` is not one of td3bc, iql, cql, bc",
+                req.algo
+            ))
         })?;
-    let settings = PolicySettings::from_request(&req).map_err(ApiError::Unprocessable)?;
+    let settings = PolicySettings::from_request(&req, algo).map_err(ApiError::Unprocessable)?;
     let d = datasets::by_id(&state.db, req.dataset_id)
         .await
         .map_err(|_| ApiError::Unprocessable(format!("no dataset {}", req.dataset_id)))?;

@@ -40,17 +40,16 @@ pub const MAX_STEPS: usize = 10_000_000;
 
 impl PolicySettings {
     /// The settings of a request, checked; errors say which field is wrong.
-    pub fn from_request(r: &app::wire::policy::CreatePolicyRun) -> Result<Self, String> {
+    pub fn from_request(
+        r: &app::wire::policy::CreatePolicyRun,
+        algo: Algo,
+    ) -> Result<Self, String> {
         let steps = r.steps.unwrap_or(100_000);
         if !(1..=MAX_STEPS).contains(&steps) {
             return Err(format!("steps: 1 to {MAX_STEPS}"));
         }
-        let hyper: Hyper = if r.settings.is_null() {
-            Hyper::default()
-        } else {
-            serde_json::from_value(r.settings.clone()).map_err(|e| format!("settings: {e}"))?
-        };
-        hyper.validate().map_err(|e| format!("settings: {e}"))?;
+        let hyper =
+            Hyper::from_settings(algo, &r.settings).map_err(|e| format!("settings: {e}"))?;
         if let Some(env) = &r.env {
             check_env(env)?;
         }

@@ -577,3 +577,220 @@ fn a_reward_model_from_teacher_labels_trains_a_policy() {
     let learned = score("iql", Some(&model), 0);
     assert!(learned > 50.0, "learned-reward IQL scores {learned:.1}");
 }
+
+/// `unirlhf benchmark` on the demo data with scripted-teacher labels: the table has the
+/// paper's columns (Oracle, then a column per label set and reward model), every cell holds
+/// one run per seed with its curve, the means and spreads are those of the runs, the oracle's
+/// runs are exactly what `policy train` gives for the same seed, and the text, CSV and JSON
+/// outputs agree.
+#[test]
+fn the_benchmark_prints_the_papers_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let labels = d.join("teacher.jsonl");
+    let out = unirlhf(
+        &[
+            "labels",
+            "generate",
+            "--dataset",
+            "demo",
+            "--num",
+            "200",
+            "--length",
+            "10",
+            "--out",
+            labels.to_str().unwrap(),
+        ],
+        d,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let st = format!("ST={}", labels.display());
+    let bench_dir = d.join("bench");
+    let settings = r#"{"hidden": [32, 32]}"#;
+    let out = unirlhf(
+        &[
+            "benchmark",
+            "--dataset",
+            "demo",
+            "--labels",
+            &st,
+            "--models",
+            "mlp,transformer",
+            "--algo",
+            "td3bc",
+            "--seeds",
+            "2",
+            "--steps",
+            "300",
+            "--env",
+            "demo",
+            "--episodes",
+            "2",
+            "--eval-every",
+            "100",
+            "--settings",
+            settings,
+            "--reward-settings",
+            r#"{"epochs": 2}"#,
+            "--format",
+            "json",
+            "--out",
+            bench_dir.to_str().unwrap(),
+        ],
+        d,
+    );
+    let table = last_json(&out);
+    let progress = String::from_utf8_lossy(&out.stderr);
+    assert!(progress.contains("ST-MLP seed 1"), "{progress}");
+    assert_eq!(table["dataset"], "demo");
+    assert_eq!(table["normalized"], true);
+    let cells = table["cells"].as_array().unwrap();
+    let columns: Vec<&str> = cells
+        .iter()
+        .map(|c| c["column"].as_str().unwrap())
+        .collect();
+    assert_eq!(columns, ["Oracle", "ST-MLP", "ST-TFM"]);
+    for c in cells {
+        let runs = c["runs"].as_array().unwrap();
+        let seeds: Vec<u64> = runs.iter().map(|r| r["seed"].as_u64().unwrap()).collect();
+        assert_eq!(seeds, [0, 1], "{c}");
+        let scores: Vec<f64> = runs.iter().map(|r| r["score"].as_f64().unwrap()).collect();
+        let mean = (scores[0] + scores[1]) / 2.0;
+        let std = (scores[0] - scores[1]).abs() / 2f64.sqrt();
+        assert!((c["mean"].as_f64().unwrap() - mean).abs() < 1e-9, "{c}");
+        assert!((c["std"].as_f64().unwrap() - std).abs() < 1e-9, "{c}");
+        for r in runs {
+            let steps: Vec<u64> = r["curve"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|p| p[0].as_u64().unwrap())
+                .collect();
+            assert_eq!(steps, [100, 200, 300], "{r}");
+            // Learned rewards are compared with the dataset's; the oracle has nothing to compare.
+            assert_eq!(
+                r["reward_pearson"].is_null(),
+                c["column"] == "Oracle",
+                "{r}"
+            );
+        }
+    }
+
+    // The oracle column is a plain policy run of the same seed.
+    let pol = d.join("pol");
+    let plain = last_json(&unirlhf(
+        &[
+            "policy",
+            "train",
+            "--algo",
+            "td3bc",
+            "--dataset",
+            "demo",
+            "--steps",
+            "300",
+            "--seed",
+            "1",
+            "--env",
+            "demo",
+            "--eval-every",
+            "100",
+            "--eval-episodes",
+            "2",
+            "--settings",
+            settings,
+            "--out",
+            pol.to_str().unwrap(),
+        ],
+        d,
+    ));
+    assert_eq!(plain["normalized"], cells[0]["runs"][1]["score"]);
+
+    // The files hold the same table in three forms.
+    let text = std::fs::read_to_string(bench_dir.join("table.txt")).unwrap();
+    let csv = std::fs::read_to_string(bench_dir.join("table.csv")).unwrap();
+    let json: Value =
+        serde_json::from_slice(&std::fs::read(bench_dir.join("table.json")).unwrap()).unwrap();
+    assert_eq!(json, table);
+    let rows: Vec<&str> = text.lines().collect();
+    assert!(
+        rows[0].starts_with("demo · td3bc · 300 steps · 2 seeds"),
+        "{text}"
+    );
+    assert!(
+        rows[1]
+            .split_whitespace()
+            .eq(["dataset", "Oracle", "ST-MLP", "ST-TFM"]),
+        "{text}"
+    );
+    for c in cells {
+        let entry = format!(
+            "{:.1} ± {:.1}",
+            c["mean"].as_f64().unwrap(),
+            c["std"].as_f64().unwrap()
+        );
+        assert!(rows[2].contains(&entry), "{entry} not in {text}");
+    }
+    let mut csv_rows = csv.lines();
+    assert_eq!(
+        csv_rows.next().unwrap(),
+        "dataset,algo,Oracle mean,Oracle std,ST-MLP mean,ST-MLP std,ST-TFM mean,ST-TFM std"
+    );
+    let values: Vec<&str> = csv_rows.next().unwrap().split(',').collect();
+    let oracle_mean: f64 = values[2].parse().unwrap();
+    assert!(
+        (oracle_mean - cells[0]["mean"].as_f64().unwrap()).abs() < 1e-3,
+        "{csv}"
+    );
+
+    // Bad input names what is wrong.
+    let missing = d.join("missing.jsonl");
+    let err = failed(&unirlhf(
+        &[
+            "benchmark",
+            "--dataset",
+            "demo",
+            "--labels",
+            missing.to_str().unwrap(),
+            "--env",
+            "demo",
+        ],
+        d,
+    ));
+    assert!(err.contains("missing.jsonl"), "{err}");
+    let err = failed(&unirlhf(
+        &[
+            "benchmark",
+            "--dataset",
+            "demo",
+            "--labels",
+            &st,
+            "--models",
+            "gru",
+            "--env",
+            "demo",
+        ],
+        d,
+    ));
+    assert!(err.contains("--models") && err.contains("gru"), "{err}");
+    let err = failed(&unirlhf(
+        &[
+            "benchmark",
+            "--dataset",
+            "demo",
+            "--labels",
+            &st,
+            "--algo",
+            "cql",
+            "--env",
+            "demo",
+            "--settings",
+            r#"{"cql_alpha": -1}"#,
+        ],
+        d,
+    ));
+    assert!(err.contains("cql_alpha"), "{err}");
+}
