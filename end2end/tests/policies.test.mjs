@@ -27,7 +27,7 @@ after(async () => {
 test('an admin trains a policy in the browser and watches it learn', async () => {
   const api = await apiSession(server.url, 'admin', ADMIN_PASSWORD);
   const datasets = await api('GET', '/api/v1/datasets');
-  const demo = datasets.body.find((d) => d.env === 'demo');
+  const demo = datasets.body.find((d) => d.domain === 'demo');
   assert.ok(demo, 'the demo dataset exists');
 
   const page = await context.newPage();
@@ -68,8 +68,10 @@ test('an admin trains a policy in the browser and watches it learn', async () =>
   await page.waitForFunction(() => document.querySelector('#policy-status')?.textContent.trim() === 'succeeded', null, {
     timeout: 240_000,
   });
-  assert.match(await page.textContent('#policy-steps'), /^400 of 400 steps$/);
-  assert.match(await page.textContent('#policy-subtitle'), /TD3\+BC on dataset #\d+, the dataset's own rewards \(oracle\), scored in demo/);
+  assert.equal((await page.textContent('#policy-steps-done')).trim(), '400 of 400 steps');
+  await page.waitForFunction(() => document.querySelector('#policy-subtitle')?.textContent.includes('`demo-pointmass`'));
+  assert.equal(await page.textContent('#policy-subtitle'),
+    "TD3+BC on `demo-pointmass`, the dataset's own rewards (oracle), scored in demo");
   // What the server stored is what the charts draw: one score line, actor and critic losses, Q.
   const run = (await api('GET', `/api/v1/policies/${id}`)).body;
   assert.equal(run.status, 'succeeded');

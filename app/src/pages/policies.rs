@@ -70,7 +70,7 @@ pub fn reward_models_of(list: &[RewardModelInfo], dataset_id: i32) -> Vec<Reward
         .filter(|m| m.dataset_id == dataset_id && m.status == "succeeded")
         .cloned()
         .collect();
-    out.sort_by(|a, b| b.id.cmp(&a.id));
+    out.sort_by_key(|m| std::cmp::Reverse(m.id));
     out
 }
 
@@ -156,7 +156,8 @@ pub fn score_series(points: &[PolicyPoint]) -> (Vec<Series>, bool) {
 
 /// One series per loss the algorithm has (actor, critic, value), from the training points.
 pub fn loss_series(points: &[PolicyPoint]) -> Vec<Series> {
-    let pick: [(&str, fn(&PolicyPoint) -> Option<f64>); 3] = [
+    type Pick = fn(&PolicyPoint) -> Option<f64>;
+    let pick: [(&str, Pick); 3] = [
         ("Actor", |p| p.actor_loss),
         ("Critic", |p| p.critic_loss),
         ("Value", |p| p.value_loss),
@@ -316,10 +317,12 @@ fn NewPolicyForm(
     runs: Loaded<PolicyRunInfo>,
 ) -> impl IntoView {
     let datasets = StoredValue::new(datasets);
-    let first = datasets.with_value(|d| d.first().map(|d| (d.id, d.env.clone())));
+    let first = datasets.with_value(|d| d.first().map(|d| (d.id, d.domain.clone())));
     let dataset_id = RwSignal::new(first.as_ref().map(|f| f.0));
-    let env_for = |env: &str| {
-        if env == "demo" {
+    // The built-in demo data is scored in the built-in environment; other datasets wait for
+    // the admin to name one.
+    let env_for = |domain: &str| {
+        if domain == "demo" {
             "demo".to_string()
         } else {
             String::new()
@@ -416,6 +419,8 @@ fn NewPolicyForm(
         <form
             id="new-policy-form"
             class="model-form"
+            // The page's own messages say what to fix; the browser's would only point at a field.
+            novalidate=true
             on:submit=move |ev| {
                 ev.prevent_default();
                 submit();
@@ -432,7 +437,7 @@ fn NewPolicyForm(
                             reward.set(None);
                             created.set(None);
                             if let Some(d) = datasets.with_value(|l| l.iter().find(|d| Some(d.id) == id).cloned()) {
-                                env.set(env_for(&d.env));
+                                env.set(env_for(&d.domain));
                             }
                         }
                     >
@@ -542,7 +547,7 @@ fn PolicyRuns(runs: Loaded<PolicyRunInfo>, datasets: Loaded<DatasetInfo>) -> imp
                 .into_any(),
                 Some(Ok(list)) => view! {
                     <div class="table-wrap">
-                    <table class="runs-table" id="policy-runs">
+                    <table class="models-table" id="policy-runs">
                         <thead><tr>
                             <th scope="col">"Run"</th>
                             <th scope="col">"Algorithm"</th>

@@ -46,19 +46,15 @@ impl Dense {
             .map(|_| (0..rows).map(|_| StandardNormal.sample(rng)).collect())
             .collect();
         for j in 0..cols {
-            for k in 0..j {
-                let dot: f64 = (0..rows).map(|i| a[j][i] * a[k][i]).sum();
-                for i in 0..rows {
-                    a[j][i] -= dot * a[k][i];
-                }
+            let (done, rest) = a.split_at_mut(j);
+            let v = &mut rest[0];
+            for q in done.iter() {
+                let dot: f64 = v.iter().zip(q).map(|(x, y)| x * y).sum();
+                v.iter_mut().zip(q).for_each(|(x, y)| *x -= dot * y);
             }
-            let norm = a[j]
-                .iter()
-                .map(|x| x * x)
-                .sum::<f64>()
-                .sqrt()
-                .max(f64::MIN_POSITIVE);
-            a[j].iter_mut().for_each(|x| *x /= norm);
+            let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let norm = norm.max(f64::MIN_POSITIVE);
+            v.iter_mut().for_each(|x| *x /= norm);
         }
         // `a[j]` is column j of the tall Q; the weight is `[out, in]`.
         let w: Vec<f32> = (0..out)

@@ -10,6 +10,7 @@ use super::{POLICIES_URL, PoliciesNotice, algo_label, loss_series, q_series, sco
 use crate::components::charts::LineChart;
 use crate::components::{CurrentUser, TopBar};
 use crate::pages::models::{Access, access, is_active, poll_while, short_time};
+use crate::wire::DatasetInfo;
 use crate::wire::policy::PolicyRunInfo;
 
 const POLL_MS: u64 = 1000;
@@ -156,6 +157,14 @@ fn field<T>(run: Memo<Option<PolicyRunInfo>>, f: impl Fn(&PolicyRunInfo) -> T, d
 
 #[component]
 fn RunDetail(page: RunView, run: Memo<Option<PolicyRunInfo>>) -> impl IntoView {
+    // Dataset names, for the subtitle; the id stands in until they come (or if they fail).
+    let datasets = RwSignal::new(None::<Vec<DatasetInfo>>);
+    #[cfg(feature = "hydrate")]
+    leptos::task::spawn_local(async move {
+        if let Ok(list) = crate::api::get_json::<Vec<DatasetInfo>>("/api/v1/datasets").await {
+            datasets.try_set(Some(list));
+        }
+    });
     let status = move || field(run, |r| r.status.clone(), String::new());
     let run_id = move || field(run, |r| r.id, 0);
     let subtitle = move || {
@@ -170,11 +179,14 @@ fn RunDetail(page: RunView, run: Memo<Option<PolicyRunInfo>>) -> impl IntoView {
                     .as_str()
                     .map(|e| format!(", scored in {e}"))
                     .unwrap_or_else(|| ", no evaluation".into());
-                format!(
-                    "{} on dataset #{}, {rewards}{env}",
-                    algo_label(&r.algo),
-                    r.dataset_id
-                )
+                let dataset = datasets
+                    .with(|d| {
+                        d.as_ref()
+                            .and_then(|l| l.iter().find(|d| d.id == r.dataset_id))
+                            .map(|d| format!("`{}`", d.name))
+                    })
+                    .unwrap_or_else(|| format!("dataset #{}", r.dataset_id));
+                format!("{} on {dataset}, {rewards}{env}", algo_label(&r.algo))
             },
             String::new(),
         )
@@ -255,11 +267,14 @@ fn RunDetail(page: RunView, run: Memo<Option<PolicyRunInfo>>) -> impl IntoView {
                 <p><strong>"Training failed: "</strong>{e}</p>
             </div>
         })}
-        <div class="run-progress">
-            <progress id="policy-progress" max="100" value=move || format!("{:.1}", progress().2)></progress>
-            <span id="policy-steps">{move || { let (s, n, _) = progress(); format!("{s} of {n} steps") }}</span>
+        <div class="model-progress">
+            <p class="progress-line" id="policy-steps-done">
+                {move || { let (s, n, _) = progress(); format!("{s} of {n} steps") }}
+            </p>
+            <progress id="policy-progress" max="100" value=move || format!("{:.1}", progress().2)
+                aria-labelledby="policy-steps-done"></progress>
+            <p class="muted model-times" id="policy-times">{checkpoint}</p>
         </div>
-        <p class="muted" id="policy-times">{checkpoint}</p>
         <div class="model-actions">
             <Show when=move || is_active(&status())>
                 <button type="button" id="policy-cancel" class="button" on:click=move |_| page.cancel()>
