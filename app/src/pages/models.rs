@@ -19,7 +19,7 @@ pub const RUNS_URL: &str = "/api/v1/reward-models";
 const LIST_POLL_MS: u64 = 2000;
 
 /// `None` while loading.
-type Loaded<T> = RwSignal<Option<Result<Vec<T>, String>>>;
+pub(crate) type Loaded<T> = RwSignal<Option<Result<Vec<T>, String>>>;
 
 /// The architectures a run can train: wire name and label.
 pub const KINDS: [(&str, &str); 3] = [
@@ -250,9 +250,13 @@ pub(crate) fn poll_while(active: Signal<bool>, every_ms: u64, tick: impl Fn() + 
     });
 }
 
-/// Reloads the runs list unless a reload is already under way.
+/// Reloads the list at `url` into `list` unless a reload is already under way; a failed
+/// refresh keeps the list that is shown.
 #[cfg_attr(not(feature = "hydrate"), allow(unused_variables))]
-fn refresh_runs(runs: Loaded<RewardModelInfo>, busy: StoredValue<bool>) {
+pub(crate) fn refresh_list<T>(url: &'static str, list: Loaded<T>, busy: StoredValue<bool>)
+where
+    T: serde::de::DeserializeOwned + Send + Sync + 'static,
+{
     if busy.try_get_value() != Some(false) {
         return;
     }
@@ -260,20 +264,49 @@ fn refresh_runs(runs: Loaded<RewardModelInfo>, busy: StoredValue<bool>) {
     #[cfg(feature = "hydrate")]
     leptos::task::spawn_local(async move {
         use crate::api::{ApiError, get_json};
-        let result = get_json::<Vec<RewardModelInfo>>(RUNS_URL).await;
+        let result = get_json::<Vec<T>>(url).await;
         if busy.try_set_value(false).is_some() {
             return; // the page is gone
         }
         match result {
-            Ok(list) => runs.set(Some(Ok(list))),
+            Ok(items) => list.set(Some(Ok(items))),
             Err(ApiError::Unauthorized) => {}
-            // A failed refresh keeps the table that is shown.
-            Err(e) if runs.with_untracked(|r| matches!(r, Some(Ok(_)))) => {
-                leptos::logging::warn!("GET {RUNS_URL}: {}", e.message());
+            Err(e) if list.with_untracked(|r| matches!(r, Some(Ok(_)))) => {
+                leptos::logging::warn!("GET {url}: {}", e.message());
             }
-            Err(e) => runs.set(Some(Err(e.message()))),
+            Err(e) => list.set(Some(Err(e.message()))),
         }
     });
+}
+
+/// Puts a just-created run first in `list`, replacing an older copy with the same `id`.
+#[cfg(feature = "hydrate")]
+pub(crate) fn put_first<T: Send + Sync + 'static>(
+    list: Loaded<T>,
+    item: T,
+    id: impl Fn(&T) -> i32,
+) {
+    list.update(|r| match r {
+        Some(Ok(items)) => {
+            let new = id(&item);
+            items.retain(|m| id(m) != new);
+            items.insert(0, item);
+        }
+        _ => *r = Some(Ok(vec![item])),
+    });
+}
+
+/// The value getter and `input` handler of a text field bound to `signal`.
+pub(crate) fn text_field(
+    signal: RwSignal<String>,
+) -> (
+    impl Fn() -> String + Copy,
+    impl Fn(leptos::ev::Event) + Copy,
+) {
+    (
+        move || signal.get(),
+        move |ev: leptos::ev::Event| signal.set(event_target_value(&ev)),
+    )
 }
 
 #[component]
@@ -291,7 +324,7 @@ pub fn ModelsPage() -> impl IntoView {
             return;
         }
         started.set_value(true);
-        refresh_runs(runs, busy);
+        refresh_list(RUNS_URL, runs, busy);
         #[cfg(feature = "hydrate")]
         {
             use crate::api::get_json;
@@ -308,7 +341,9 @@ pub fn ModelsPage() -> impl IntoView {
     let any_active = Signal::derive(move || {
         runs.with(|r| matches!(r, Some(Ok(list)) if list.iter().any(|m| is_active(&m.status))))
     });
-    poll_while(any_active, LIST_POLL_MS, move || refresh_runs(runs, busy));
+    poll_while(any_active, LIST_POLL_MS, move || {
+        refresh_list(RUNS_URL, runs, busy)
+    });
 
     view! {
         <Title text="Reward models · Uni-RLHF"/>
@@ -445,13 +480,7 @@ fn NewModelForm(
             match result {
                 Ok(info) => {
                     created.set(Some(info.id));
-                    runs.update(|r| match r {
-                        Some(Ok(list)) => {
-                            list.retain(|m| m.id != info.id);
-                            list.insert(0, info);
-                        }
-                        _ => *r = Some(Ok(vec![info])),
-                    });
+                    put_first(runs, info, |m| m.id);
                 }
                 Err(ApiError::Unauthorized) => {}
                 Err(e) => error.set(Some(e.message())),
@@ -461,12 +490,6 @@ fn NewModelForm(
         let _ = (body, runs);
     };
 
-    let text_field = |signal: RwSignal<String>| {
-        (
-            move || signal.get(),
-            move |ev: leptos::ev::Event| signal.set(event_target_value(&ev)),
-        )
-    };
     let (epochs_value, epochs_input) = text_field(epochs);
     let (lr_value, lr_input) = text_field(lr);
     let (batch_value, batch_input) = text_field(batch_size);

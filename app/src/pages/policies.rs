@@ -11,7 +11,10 @@ pub use detail::PolicyPage;
 use leptos::prelude::*;
 use leptos_meta::Title;
 
-use super::models::{Access, StatusBadge, access, compact_time, is_active, poll_while};
+use super::models::{
+    Access, Loaded, StatusBadge, access, compact_time, is_active, poll_while, refresh_list,
+    text_field,
+};
 use crate::components::charts::Series;
 use crate::components::{CurrentUser, TopBar};
 use crate::wire::policy::{CreatePolicyRun, PolicyPoint, PolicyRunInfo};
@@ -20,8 +23,6 @@ use crate::wire::{DatasetInfo, RewardModelInfo};
 /// The runs collection of the REST API.
 pub const POLICIES_URL: &str = "/api/v1/policies";
 const LIST_POLL_MS: u64 = 2000;
-
-type Loaded<T> = RwSignal<Option<Result<Vec<T>, String>>>;
 
 /// The algorithms a run can train: wire name, label, and what it is.
 pub const ALGOS: [(&str, &str, &str); 4] = [
@@ -198,30 +199,6 @@ pub fn latest_score(points: &[PolicyPoint]) -> Option<String> {
     }
 }
 
-#[cfg_attr(not(feature = "hydrate"), allow(unused_variables))]
-fn refresh_runs(runs: Loaded<PolicyRunInfo>, busy: StoredValue<bool>) {
-    if busy.try_get_value() != Some(false) {
-        return;
-    }
-    busy.set_value(true);
-    #[cfg(feature = "hydrate")]
-    leptos::task::spawn_local(async move {
-        use crate::api::{ApiError, get_json};
-        let result = get_json::<Vec<PolicyRunInfo>>(POLICIES_URL).await;
-        if busy.try_set_value(false).is_some() {
-            return;
-        }
-        match result {
-            Ok(list) => runs.set(Some(Ok(list))),
-            Err(ApiError::Unauthorized) => {}
-            Err(e) if runs.with_untracked(|r| matches!(r, Some(Ok(_)))) => {
-                leptos::logging::warn!("GET {POLICIES_URL}: {}", e.message());
-            }
-            Err(e) => runs.set(Some(Err(e.message()))),
-        }
-    });
-}
-
 /// What an admin page shows instead of its content while the user is unknown or not an admin.
 #[component]
 pub fn PoliciesNotice(access: Access) -> impl IntoView {
@@ -251,7 +228,7 @@ pub fn PoliciesPage() -> impl IntoView {
             return;
         }
         started.set_value(true);
-        refresh_runs(runs, busy);
+        refresh_list(POLICIES_URL, runs, busy);
         #[cfg(feature = "hydrate")]
         {
             use crate::api::get_json;
@@ -268,7 +245,9 @@ pub fn PoliciesPage() -> impl IntoView {
     let any_active = Signal::derive(move || {
         runs.with(|r| matches!(r, Some(Ok(list)) if list.iter().any(|p| is_active(&p.status))))
     });
-    poll_while(any_active, LIST_POLL_MS, move || refresh_runs(runs, busy));
+    poll_while(any_active, LIST_POLL_MS, move || {
+        refresh_list(POLICIES_URL, runs, busy)
+    });
 
     view! {
         <Title text="Policies · Uni-RLHF"/>
@@ -380,6 +359,7 @@ fn NewPolicyForm(
         submitting.set(true);
         #[cfg(feature = "hydrate")]
         leptos::task::spawn_local(async move {
+            use super::models::put_first;
             use crate::api::{ApiError, post_json};
             let result = post_json::<_, PolicyRunInfo>(POLICIES_URL, &body).await;
             if submitting.try_set(false).is_some() {
@@ -388,13 +368,7 @@ fn NewPolicyForm(
             match result {
                 Ok(info) => {
                     created.set(Some(info.id));
-                    runs.update(|r| match r {
-                        Some(Ok(list)) => {
-                            list.retain(|p| p.id != info.id);
-                            list.insert(0, info);
-                        }
-                        _ => *r = Some(Ok(vec![info])),
-                    });
+                    put_first(runs, info, |p| p.id);
                 }
                 Err(ApiError::Unauthorized) => {}
                 Err(e) => error.set(Some(e.message())),
@@ -404,16 +378,10 @@ fn NewPolicyForm(
         let _ = (body, runs);
     };
 
-    let text = |s: RwSignal<String>| {
-        (
-            move || s.get(),
-            move |ev: leptos::ev::Event| s.set(event_target_value(&ev)),
-        )
-    };
-    let (steps_value, steps_input) = text(steps);
-    let (env_value, env_input) = text(env);
-    let (seed_value, seed_input) = text(seed);
-    let (episodes_value, episodes_input) = text(episodes);
+    let (steps_value, steps_input) = text_field(steps);
+    let (env_value, env_input) = text_field(env);
+    let (seed_value, seed_input) = text_field(seed);
+    let (episodes_value, episodes_input) = text_field(episodes);
 
     view! {
         <form

@@ -334,3 +334,28 @@ fn a_resumed_run_takes_the_steps_of_the_uninterrupted_one() {
         assert!(run::Trainer::resume(t.clone(), &other, &Device::Cpu, &stored).is_err());
     }
 }
+
+/// `settings` go over the defaults of the algorithm asked for: CQL's are CORL's `cql.py` (three
+/// hidden layers, a policy learning rate of 3e-5), the others share one set.
+#[test]
+fn settings_override_the_algorithms_own_defaults() {
+    use super::Algo;
+    use serde_json::json;
+    let cql = Hyper::from_settings(Algo::Cql, &json!({"batch_size": 32})).expect("cql");
+    assert_eq!(cql.hidden, [256, 256, 256]);
+    assert_eq!(cql.actor_lr, 3e-5);
+    assert_eq!(cql.batch_size, 32);
+    assert_eq!((cql.cql_alpha, cql.cql_n_actions), (10.0, 10));
+    let cql = Hyper::from_settings(Algo::Cql, &json!({"hidden": [64, 64]})).expect("cql");
+    assert_eq!(cql.hidden, [64, 64]);
+    for algo in [Algo::Iql, Algo::Td3Bc, Algo::Bc] {
+        let h = Hyper::from_settings(algo, &serde_json::Value::Null).expect("defaults");
+        assert_eq!(h, Hyper::default());
+    }
+    let e = Hyper::from_settings(Algo::Iql, &json!({"expectle": 0.8})).unwrap_err();
+    assert!(e.to_string().contains("expectle"), "{e}");
+    let e = Hyper::from_settings(Algo::Iql, &json!([1, 2])).unwrap_err();
+    assert!(e.to_string().contains("JSON object"), "{e}");
+    let e = Hyper::from_settings(Algo::Cql, &json!({"cql_temp": 0})).unwrap_err();
+    assert!(e.to_string().contains("cql_temp"), "{e}");
+}

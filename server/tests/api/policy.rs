@@ -748,49 +748,36 @@ fn the_benchmark_prints_the_papers_table() {
 
     // Bad input names what is wrong.
     let missing = d.join("missing.jsonl");
-    let err = failed(&unirlhf(
-        &[
-            "benchmark",
-            "--dataset",
-            "demo",
-            "--labels",
-            missing.to_str().unwrap(),
-            "--env",
-            "demo",
-        ],
-        d,
-    ));
-    assert!(err.contains("missing.jsonl"), "{err}");
-    let err = failed(&unirlhf(
-        &[
-            "benchmark",
-            "--dataset",
-            "demo",
-            "--labels",
-            &st,
-            "--models",
-            "gru",
-            "--env",
-            "demo",
-        ],
-        d,
-    ));
-    assert!(err.contains("--models") && err.contains("gru"), "{err}");
-    let err = failed(&unirlhf(
-        &[
-            "benchmark",
-            "--dataset",
-            "demo",
-            "--labels",
-            &st,
-            "--algo",
-            "cql",
-            "--env",
-            "demo",
-            "--settings",
-            r#"{"cql_alpha": -1}"#,
-        ],
-        d,
-    ));
-    assert!(err.contains("cql_alpha"), "{err}");
+    let missing = missing.to_str().unwrap();
+    for (extra, says) in [
+        (vec!["--labels", missing], vec!["missing.jsonl"]),
+        (
+            vec!["--labels", &st, "--models", "gru"],
+            vec!["--models", "gru"],
+        ),
+        (
+            vec![
+                "--labels",
+                &st,
+                "--algo",
+                "cql",
+                "--settings",
+                r#"{"cql_alpha": -1}"#,
+            ],
+            vec!["cql_alpha"],
+        ),
+        (
+            vec!["--labels", &st, &format!("CS={missing}")],
+            vec!["missing.jsonl"],
+        ),
+        (
+            vec!["--labels", &st, &st],
+            vec!["two label sets are named `ST`"],
+        ),
+    ] {
+        let mut args = vec!["benchmark", "--dataset", "demo", "--env", "demo"];
+        args.extend(extra.iter().copied());
+        let err = failed(&unirlhf(&args, d));
+        assert!(says.iter().all(|s| err.contains(s)), "{args:?}: {err}");
+    }
 }

@@ -86,6 +86,10 @@ async fn runs_train_on_the_worker(backend: Backend) {
             json!({"dataset_id": dataset, "algo": "iql", "settings": {"batch_size": 0}}),
             "batch",
         ),
+        (
+            json!({"dataset_id": dataset, "algo": "cql", "settings": {"cql_n_actions": 0}}),
+            "cql_n_actions",
+        ),
     ] {
         let (s, e) = post(&app.admin, app.at("/api/v1/policies"), body.clone()).await;
         assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{body}: {e}");
