@@ -55,7 +55,8 @@ impl Application {
             &store::secrets::query_handles(&db).await?,
         )
         .context("the query-handle key in server_secrets")?;
-        let hot = store::Hot::new(db.clone(), &settings.database_url)?;
+        let pool_size = settings.db_pool.unwrap_or(store::DEFAULT_PG_POOL);
+        let hot = store::Hot::new(db.clone(), &settings.database_url, pool_size)?;
         let leptos = LeptosOptions::builder()
             .output_name("unirlhf")
             .site_root(settings.site_root.to_string_lossy().to_string())

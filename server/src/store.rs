@@ -95,18 +95,36 @@ pub async fn begin_write(db: &DatabaseConnection) -> Result<sea_orm::DatabaseTra
 pub struct Hot {
     pool: DatabaseConnection,
     lite: Option<Arc<lite::Lite>>,
+    /// PostgreSQL: how many leases may hold or wait for pool connections at once. The rest
+    /// of the pool stays free for labels, so a label never queues behind a crowd of
+    /// hand-outs: finishing work comes before starting new work, as on the lite writer.
+    lease_gate: Option<Arc<tokio::sync::Semaphore>>,
+}
+
+/// Connections of a PostgreSQL pool that leases leave to the other hot-path work.
+pub fn lease_reserve(pool_size: u32) -> u32 {
+    (pool_size / 4).max(1)
 }
 
 impl Hot {
-    /// `url` is the one `pool` was opened with; open it after migrating.
-    pub fn new(pool: DatabaseConnection, url: &str) -> Result<Hot, DbErr> {
+    /// `url` is the one `pool` was opened with, `pool_size` its connections (PostgreSQL);
+    /// open it after migrating.
+    pub fn new(pool: DatabaseConnection, url: &str, pool_size: u32) -> Result<Hot, DbErr> {
         let lite = match lite::file_of(url) {
             Some(file) if pool.get_database_backend() == DbBackend::Sqlite => {
                 Some(Arc::new(lite::Lite::open(&file)?))
             }
             _ => None,
         };
-        Ok(Hot { pool, lite })
+        let lease_gate = (lite.is_none() && locks_rows(&pool) && pool_size > 1).then(|| {
+            let leases = pool_size - lease_reserve(pool_size);
+            Arc::new(tokio::sync::Semaphore::new(leases as usize))
+        });
+        Ok(Hot {
+            pool,
+            lite,
+            lease_gate,
+        })
     }
 
     /// True when this process's hot-path writes already run one at a time (the SQLite
@@ -134,10 +152,21 @@ impl Hot {
     /// [`Hot::begin_write`] that lets the other writes of this process go first
     /// ([`lite::Lite::begin_yielding_write`]); the same on a pool.
     pub async fn begin_yielding_write(&self) -> Result<Txn<'_>, DbErr> {
-        Ok(match &self.lite {
-            Some(l) => Txn::Lite(l.begin_yielding_write().await?),
-            None => Txn::Pool(begin_write(&self.pool).await?),
-        })
+        if let Some(l) = &self.lite {
+            return Ok(Txn::Lite(l.begin_yielding_write().await?));
+        }
+        let Some(gate) = &self.lease_gate else {
+            return Ok(Txn::Pool(begin_write(&self.pool).await?));
+        };
+        let permit = gate
+            .clone()
+            .acquire_owned()
+            .await
+            .map_err(|e| DbErr::Custom(format!("lease gate: {e}")))?;
+        Ok(Txn::Gated(GatedTxn {
+            txn: begin_write(&self.pool).await?,
+            _permit: permit,
+        }))
     }
 
     /// [`begin_write`] on whichever connections this uses.
@@ -158,13 +187,29 @@ pub enum Reads<'a> {
 /// See [`Hot::begin_write`]; rolls back when dropped uncommitted.
 pub enum Txn<'a> {
     Pool(DatabaseTransaction),
+    /// A lease's transaction, holding its place in [`Hot`]'s lease gate until it ends.
+    Gated(GatedTxn),
     Lite(lite::LiteTxn<'a>),
+}
+
+/// See [`Txn::Gated`].
+pub struct GatedTxn {
+    txn: DatabaseTransaction,
+    _permit: tokio::sync::OwnedSemaphorePermit,
+}
+
+impl std::ops::Deref for GatedTxn {
+    type Target = DatabaseTransaction;
+    fn deref(&self) -> &DatabaseTransaction {
+        &self.txn
+    }
 }
 
 impl Txn<'_> {
     pub async fn commit(self) -> Result<(), DbErr> {
         match self {
             Txn::Pool(t) => t.commit().await,
+            Txn::Gated(t) => t.txn.commit().await,
             Txn::Lite(t) => t.commit().await,
         }
     }
@@ -172,6 +217,7 @@ impl Txn<'_> {
     pub async fn rollback(self) -> Result<(), DbErr> {
         match self {
             Txn::Pool(t) => t.rollback().await,
+            Txn::Gated(t) => t.txn.rollback().await,
             Txn::Lite(t) => t.rollback(),
         }
     }
@@ -205,7 +251,7 @@ macro_rules! delegate_connection {
     };
 }
 delegate_connection!(Reads, Pool, Lite);
-delegate_connection!(Txn, Pool, Lite);
+delegate_connection!(Txn, Pool, Gated, Lite);
 
 /// Advisory-lock namespace of the project locks and the startup lock ("unir").
 const LOCK_NS: i32 = 0x756e_6972;

@@ -548,7 +548,7 @@ mod tests {
         let db = connect(&url, None).await.unwrap();
         migrate(&db).await.unwrap();
         bootstrap::ensure_demo(&db, None).await.unwrap();
-        let hot = Hot::new(db.clone(), &url).unwrap();
+        let hot = Hot::new(db.clone(), &url, 8).unwrap();
         assert!(hot.lite.is_some(), "a SQLite file gets the fast path");
         (dir, db, hot)
     }

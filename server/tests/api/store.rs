@@ -112,3 +112,40 @@ async fn metrics_count_requests_labels_and_runs() {
     assert_eq!(line("unirlhf_labels "), 3.0);
     assert_eq!(line(r#"unirlhf_training_runs{status="queued"}"#), 0.0);
 }
+
+/// On PostgreSQL, leases (`Hot::begin_yielding_write`) may hold at most the pool less its
+/// reserve: with every lease place taken, another lease waits, while a label's transaction
+/// (`begin_write`) still gets a connection at once; a lease that ends lets the next one in.
+#[tokio::test]
+async fn leases_leave_pool_connections_for_labels() {
+    use server::store::{self, Hot};
+    use std::time::Duration;
+    let dir = tempfile::tempdir().unwrap();
+    let url = fresh_database(Backend::Postgres, dir.path()).await;
+    let pool = store::connect(&url, Some(4)).await.unwrap();
+    store::migrate(&pool).await.unwrap();
+    let hot = Hot::new(pool, &url, 4).unwrap();
+    let places = 4 - store::lease_reserve(4);
+    assert_eq!(places, 3);
+    let mut leases = Vec::new();
+    for _ in 0..places {
+        leases.push(hot.begin_yielding_write().await.unwrap());
+    }
+    let waiting =
+        tokio::time::timeout(Duration::from_millis(300), hot.begin_yielding_write()).await;
+    assert!(waiting.is_err(), "a fourth lease got in past the gate");
+    let label = tokio::time::timeout(Duration::from_secs(5), hot.begin_write())
+        .await
+        .expect("a label waited behind the leases")
+        .unwrap();
+    label.rollback().await.unwrap();
+    leases.pop().unwrap().commit().await.unwrap();
+    let next = tokio::time::timeout(Duration::from_secs(5), hot.begin_yielding_write())
+        .await
+        .expect("the lease gate did not reopen")
+        .unwrap();
+    next.rollback().await.unwrap();
+    for l in leases {
+        l.rollback().await.unwrap();
+    }
+}
