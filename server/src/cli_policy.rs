@@ -211,7 +211,7 @@ async fn transitions(
                 Some(raw) => raw,
                 None => read_dataset(&path).map_err(|e| anyhow!("{}: {e}", path.display()))?,
             };
-            let Observations::Vector { data, dim } = &raw.observations else {
+            let Observations::Vector { .. } = &raw.observations else {
                 bail!(
                     "{}: image observations: policies need vectors",
                     path.display()
@@ -220,17 +220,7 @@ async fn transitions(
             // The file is in memory already: predict on it rather than stream it again.
             let rewards = match (&rewards_path, &model_dir) {
                 (Some(f), _) => rewards_file(f, raw.num_steps)?,
-                (_, Some(m)) => with_reward_model(m, |model| {
-                    sets::predict_vectors(
-                        model,
-                        data,
-                        *dim,
-                        &raw.actions,
-                        raw.act_dim,
-                        &raw.terminals,
-                        &raw.timeouts,
-                    )
-                })?,
+                (_, Some(m)) => with_reward_model(m, |model| sets::predict_raw(model, &raw))?,
                 _ => raw.rewards.clone(),
             };
             Transitions::from_raw(&raw, &rewards).map_err(|e| anyhow!("{}: {e}", path.display()))

@@ -66,6 +66,11 @@ impl Dense {
                 })
             })
             .collect();
+        Dense::unbiased(w, fan_in, out, dev)
+    }
+
+    /// A layer of weights `w` (`[out, in]`, row-major) and a zero bias.
+    fn unbiased(w: Vec<f32>, fan_in: usize, out: usize, dev: &Device) -> Result<Self> {
         Ok(Dense {
             w: Var::from_tensor(&Tensor::from_vec(w, (out, fan_in), dev)?)?,
             b: Var::zeros(out, DType::F32, dev)?,
@@ -84,10 +89,7 @@ impl Dense {
         let w: Vec<f32> = (0..out * fan_in)
             .map(|_| rng.gen_range(-bound..bound))
             .collect();
-        Ok(Dense {
-            w: Var::from_tensor(&Tensor::from_vec(w, (out, fan_in), dev)?)?,
-            b: Var::zeros(out, DType::F32, dev)?,
-        })
+        Dense::unbiased(w, fan_in, out, dev)
     }
 
     pub fn forward(&self, x: &Tensor) -> Result<Tensor> {

@@ -116,7 +116,7 @@ pub fn run(
     dev: &Device,
     progress: Progress,
 ) -> anyhow::Result<Table> {
-    let Observations::Vector { data, dim } = &raw.observations else {
+    let Observations::Vector { .. } = &raw.observations else {
         anyhow::bail!(
             "{}: image observations: policies need vectors",
             spec.dataset
@@ -206,15 +206,7 @@ pub fn run(
                 let model = trained.model.as_reward().ok_or_else(|| {
                     anyhow::anyhow!("{column}: the {} model does not predict rewards", set.name)
                 })?;
-                let rewards = sets::predict_vectors(
-                    model,
-                    data,
-                    *dim,
-                    &raw.actions,
-                    raw.act_dim,
-                    &raw.terminals,
-                    &raw.timeouts,
-                )?;
+                let rewards = sets::predict_raw(model, raw)?;
                 let reward_report = sets::report(
                     Some(model),
                     training.steps(),

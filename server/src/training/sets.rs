@@ -248,6 +248,22 @@ pub fn predict_vectors(
     Ok(out)
 }
 
+/// Per-step rewards of a dataset file read into memory with vector observations.
+pub fn predict_raw(model: &RewardEnsemble, raw: &RawDataset) -> anyhow::Result<Vec<f32>> {
+    let Observations::Vector { data, dim } = &raw.observations else {
+        anyhow::bail!("image observations: predict with `predict_file` or the store path");
+    };
+    predict_vectors(
+        model,
+        data,
+        *dim,
+        &raw.actions,
+        raw.act_dim,
+        &raw.terminals,
+        &raw.timeouts,
+    )
+}
+
 /// Steps and ground-truth rewards of a dataset read back from the store.
 pub fn steps_from_store(d: &dataset::Model, s: blocks::Steps) -> Result<(Steps, Vec<f32>), String> {
     let layout = datasets::layout(d);

@@ -60,6 +60,31 @@ fn write_npz(path: &Path, n: usize, obs_dim: usize, act_dim: usize) {
     assert!(made.success(), "cannot write {}", path.display());
 }
 
+/// Writes `num` scripted-teacher labels of 10-step demo segments to `path`.
+fn teacher_labels(path: &Path, num: usize, dir: &Path) {
+    let num = num.to_string();
+    let out = unirlhf(
+        &[
+            "labels",
+            "generate",
+            "--dataset",
+            "demo",
+            "--num",
+            &num,
+            "--length",
+            "10",
+            "--out",
+            path.to_str().unwrap(),
+        ],
+        dir,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 fn repo() -> &'static Path {
     Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
 }
@@ -495,26 +520,7 @@ fn a_reward_model_from_teacher_labels_trains_a_policy() {
     let d = dir.path();
     let labels = d.join("labels.jsonl");
     let model = d.join("model");
-    let out = unirlhf(
-        &[
-            "labels",
-            "generate",
-            "--dataset",
-            "demo",
-            "--num",
-            "1000",
-            "--length",
-            "10",
-            "--out",
-            labels.to_str().unwrap(),
-        ],
-        d,
-    );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    teacher_labels(&labels, 1000, d);
     let out = unirlhf(
         &[
             "train",
@@ -588,26 +594,7 @@ fn the_benchmark_prints_the_papers_table() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let labels = d.join("teacher.jsonl");
-    let out = unirlhf(
-        &[
-            "labels",
-            "generate",
-            "--dataset",
-            "demo",
-            "--num",
-            "200",
-            "--length",
-            "10",
-            "--out",
-            labels.to_str().unwrap(),
-        ],
-        d,
-    );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    teacher_labels(&labels, 200, d);
     let st = format!("ST={}", labels.display());
     let bench_dir = d.join("bench");
     let settings = r#"{"hidden": [32, 32]}"#;
