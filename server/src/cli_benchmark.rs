@@ -163,7 +163,6 @@ pub async fn run(args: BenchmarkArgs) -> anyhow::Result<()> {
         benchmark::run(&raw, &sets, &spec, &device, &mut progress)
     })
     .await??;
-    let json = serde_json::to_string(&table)?;
     if let Some(dir) = &args.out {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
         for (name, body) in [
@@ -180,7 +179,7 @@ pub async fn run(args: BenchmarkArgs) -> anyhow::Result<()> {
     match args.format {
         Format::Text => write!(out, "{}", table.text())?,
         Format::Csv => write!(out, "{}", table.csv())?,
-        Format::Json => writeln!(out, "{json}")?,
+        Format::Json => writeln!(out, "{}", serde_json::to_string(&table)?)?,
     }
     Ok(())
 }

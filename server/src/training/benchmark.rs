@@ -19,6 +19,7 @@ use crate::policy::data::Transitions;
 use crate::policy::run::{self, EvalSpec, RunSpec};
 use crate::policy::{Algo, Hyper};
 use crate::reward::config::{ModelKind, TrainConfig};
+use crate::reward::predict::pearson;
 use crate::reward::train::train_cancellable;
 
 /// Labels of one source (e.g. `ST`, the scripted teacher; `CS`, the crowd).
@@ -125,7 +126,7 @@ pub fn run(
     if spec.seeds.is_empty() {
         anyhow::bail!("no seeds");
     }
-    let (steps, true_rewards) = sets::steps_from_raw(raw.clone()).map_err(anyhow::Error::msg)?;
+    let (steps, _) = sets::steps_from_raw(raw.clone()).map_err(anyhow::Error::msg)?;
     let mut normalized = true;
     let mut policy = |rewards: &[f32], seed: u64, label: &str| -> anyhow::Result<SeedRun> {
         let t = Transitions::from_raw(raw, rewards)?;
@@ -175,6 +176,15 @@ pub fn run(
 
     let never = AtomicBool::new(false);
     for set in sets {
+        // The labels' training set is the same for every model and seed.
+        let training = sets::training_set(
+            set.feedback,
+            &Default::default(),
+            steps.clone(),
+            set.seg_len,
+            &set.labels,
+        )
+        .map_err(|e| anyhow::anyhow!("label set {}: {e}", set.name))?;
         for &kind in &spec.models {
             let column = format!("{}-{}", set.name, column_model(kind));
             let mut runs = Vec::new();
@@ -187,14 +197,6 @@ pub fn run(
                 }
                 let cfg = TrainConfig::with_overrides(kind, &overrides)
                     .map_err(|e| anyhow::anyhow!("{column}: {e}"))?;
-                let training = sets::training_set(
-                    set.feedback,
-                    &Default::default(),
-                    steps.clone(),
-                    set.seg_len,
-                    &set.labels,
-                )
-                .map_err(|e| anyhow::anyhow!("label set {}: {e}", set.name))?;
                 let started = std::time::Instant::now();
                 let trained = train_cancellable(
                     training.as_training(),
@@ -207,16 +209,8 @@ pub fn run(
                     anyhow::anyhow!("{column}: the {} model does not predict rewards", set.name)
                 })?;
                 let rewards = sets::predict_raw(model, raw)?;
-                let reward_report = sets::report(
-                    Some(model),
-                    training.steps(),
-                    &true_rewards,
-                    &trained.report,
-                    &sets::Truth::NONE,
-                )
-                .map_err(anyhow::Error::msg)?;
                 let mut r = policy(&rewards, seed, &column)?;
-                r.reward_pearson = reward_report.pearson;
+                r.reward_pearson = pearson(&raw.rewards, &rewards);
                 // The cell's time: reward model, relabel and policy.
                 r.seconds = started.elapsed().as_secs_f64();
                 progress(&column, &r);
