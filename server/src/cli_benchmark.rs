@@ -12,7 +12,8 @@ use crate::dataset::source::read_dataset;
 use crate::policy::{Algo, Hyper};
 use crate::reward::config::ModelKind;
 use crate::reward::device::TrainingDevice;
-use crate::training::benchmark::{self, BenchmarkSpec, LabelSet};
+use crate::training::ablation::{self, AblationSpec, Selection};
+use crate::training::benchmark::{self, BenchmarkSpec, LabelSet, PolicySpec};
 
 #[derive(Args)]
 pub struct BenchmarkArgs {
@@ -21,8 +22,32 @@ pub struct BenchmarkArgs {
     dataset: String,
     /// Label sets as `NAME=FILE` (JSONL export format), e.g. `--labels ST=teacher.jsonl
     /// CS=crowd.jsonl`; a bare `FILE` is named by its stem. Each becomes a column per model.
-    #[arg(long, num_args = 1.., required = true)]
+    #[arg(long, num_args = 1.., required_unless_present = "samplers")]
     labels: Vec<String>,
+    /// The query-sampler ablation instead of label files: a scripted teacher labels what each
+    /// of these samplers picks in rounds (random, disagreement, entropy), at one budget, and
+    /// the table compares them with 95% confidence intervals. The reward model is the
+    /// rounds' MLP ensemble; `--steps 0` compares reward models only.
+    #[arg(long, value_delimiter = ',', conflicts_with = "labels")]
+    samplers: Vec<String>,
+    /// Ablation: labels per seed and sampler, the first random batch included.
+    #[arg(long, default_value_t = 200)]
+    budget: usize,
+    /// Ablation: segment length in steps.
+    #[arg(long, default_value_t = 10)]
+    length: usize,
+    /// Ablation: the first batch, drawn at random for every sampler alike.
+    #[arg(long, default_value_t = 20)]
+    initial: usize,
+    /// Ablation: queries per round.
+    #[arg(long, default_value_t = 10)]
+    per_round: usize,
+    /// Ablation: candidates scored per round.
+    #[arg(long, default_value_t = 100)]
+    pool: usize,
+    /// Ablation: the teacher calls segments equal when their returns differ by at most this.
+    #[arg(long, default_value_t = 0.0)]
+    threshold: f64,
     /// Reward models trained from each label set, comma-separated (mlp, transformer, cnn).
     #[arg(long, value_delimiter = ',', default_value = "mlp,transformer")]
     models: Vec<String>,
@@ -120,6 +145,9 @@ pub async fn run(args: BenchmarkArgs) -> anyhow::Result<()> {
         v @ serde_json::Value::Object(_) => v,
         _ => bail!("--reward-settings: a JSON object"),
     };
+    if !args.samplers.is_empty() {
+        return run_ablation(args, hyper, reward_settings).await;
+    }
     if args.seeds == 0 || args.steps == 0 || args.episodes == 0 {
         bail!("--seeds, --steps and --episodes must be above 0");
     }
@@ -127,28 +155,21 @@ pub async fn run(args: BenchmarkArgs) -> anyhow::Result<()> {
     let device = args.device.open()?;
     let spec = BenchmarkSpec {
         dataset: args.dataset.clone(),
-        algo: args.algo,
-        hyper,
-        steps: args.steps,
+        policy: PolicySpec {
+            algo: args.algo,
+            hyper,
+            steps: args.steps,
+            env: args.env.clone(),
+            episodes: args.episodes,
+            eval_every: args.eval_every.unwrap_or((args.steps / 10).max(1)),
+        },
         seeds: (0..args.seeds).collect(),
-        env: args.env.clone(),
-        episodes: args.episodes,
-        eval_every: args.eval_every.unwrap_or((args.steps / 10).max(1)),
         models,
         reward_settings,
     };
     let key = args.dataset.clone();
     let table = tokio::task::spawn_blocking(move || -> anyhow::Result<benchmark::Table> {
-        let raw = match demo::builtin(&key) {
-            Some(raw) => raw,
-            None => {
-                let path = PathBuf::from(&key);
-                if !path.exists() {
-                    bail!("--dataset: no file `{key}` (the benchmark reads a file or `demo`)");
-                }
-                read_dataset(&path).map_err(|e| anyhow!("{}: {e}", path.display()))?
-            }
-        };
+        let raw = load(&key)?;
         let mut progress = |column: &str, r: &benchmark::SeedRun| {
             eprintln!(
                 "{column} seed {}: {:.1}{} ({:.1} s)",
@@ -163,23 +184,114 @@ pub async fn run(args: BenchmarkArgs) -> anyhow::Result<()> {
         benchmark::run(&raw, &sets, &spec, &device, &mut progress)
     })
     .await??;
+    let json = serde_json::to_string(&table)?;
+    print(&args, "table", table.text(), table.csv(), json)
+}
+
+/// The dataset: the built-in demo data or a file.
+fn load(key: &str) -> anyhow::Result<crate::dataset::source::RawDataset> {
+    match demo::builtin(key) {
+        Some(raw) => Ok(raw),
+        None => {
+            let path = PathBuf::from(key);
+            if !path.exists() {
+                bail!("--dataset: no file `{key}` (the benchmark reads a file or `demo`)");
+            }
+            read_dataset(&path).map_err(|e| anyhow!("{}: {e}", path.display()))
+        }
+    }
+}
+
+/// Writes `{stem}.txt/.csv/.json` under `--out` and the chosen format to stdout.
+fn print(
+    args: &BenchmarkArgs,
+    stem: &str,
+    text: String,
+    csv: String,
+    json: String,
+) -> anyhow::Result<()> {
     if let Some(dir) = &args.out {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-        for (name, body) in [
-            ("table.txt", table.text()),
-            ("table.csv", table.csv()),
-            ("table.json", serde_json::to_string_pretty(&table)?),
-        ] {
-            let path = dir.join(name);
+        let pretty =
+            serde_json::to_string_pretty(&serde_json::from_str::<serde_json::Value>(&json)?)?;
+        for (ext, body) in [("txt", &text), ("csv", &csv), ("json", &pretty)] {
+            let path = dir.join(format!("{stem}.{ext}"));
             std::fs::write(&path, body)
                 .with_context(|| format!("cannot write {}", path.display()))?;
         }
     }
     let mut out = std::io::stdout().lock();
     match args.format {
-        Format::Text => write!(out, "{}", table.text())?,
-        Format::Csv => write!(out, "{}", table.csv())?,
-        Format::Json => writeln!(out, "{}", serde_json::to_string(&table)?)?,
+        Format::Text => write!(out, "{text}")?,
+        Format::Csv => write!(out, "{csv}")?,
+        Format::Json => writeln!(out, "{json}")?,
     }
     Ok(())
+}
+
+async fn run_ablation(
+    args: BenchmarkArgs,
+    hyper: Hyper,
+    reward_settings: serde_json::Value,
+) -> anyhow::Result<()> {
+    let selections = args
+        .samplers
+        .iter()
+        .map(|s| {
+            Selection::parse(s.trim())
+                .ok_or_else(|| anyhow!("--samplers: `{s}` is not random, disagreement or entropy"))
+        })
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    if args.seeds == 0 || args.episodes == 0 {
+        bail!("--seeds and --episodes must be above 0");
+    }
+    // The rounds' ensemble as a project's active rounds train it, under the user's settings.
+    let mut settings = app::wire::ActiveSettings::default().training;
+    if let (Some(base), Some(over)) = (settings.as_object_mut(), reward_settings.as_object()) {
+        base.extend(over.clone());
+    }
+    let spec = AblationSpec {
+        dataset: args.dataset.clone(),
+        selections,
+        seg_len: args.length,
+        budget: args.budget,
+        initial: args.initial,
+        per_round: args.per_round,
+        pool: args.pool,
+        threshold: args.threshold,
+        seeds: (0..args.seeds).collect(),
+        reward_settings: settings,
+        policy: (args.steps > 0).then(|| PolicySpec {
+            algo: args.algo,
+            hyper,
+            steps: args.steps,
+            env: args.env.clone(),
+            episodes: args.episodes,
+            eval_every: args.eval_every.unwrap_or(args.steps),
+        }),
+    };
+    let device = args.device.open()?;
+    let key = args.dataset.clone();
+    let table = tokio::task::spawn_blocking(move || -> anyhow::Result<ablation::AblationTable> {
+        let raw = load(&key)?;
+        let mut progress = |s: Selection, r: &ablation::AblationRun| {
+            let fig = |v: Option<f64>, d: usize| v.map_or("-".into(), |v| format!("{v:.d$}"));
+            eprintln!(
+                "{} seed {}: {} labels in {} rounds, pair accuracy {}, reward r {}, score {} \
+                 ({:.1} s)",
+                s.name(),
+                r.seed,
+                r.labels,
+                r.rounds,
+                fig(r.accuracy, 3),
+                fig(r.pearson, 3),
+                fig(r.score, 1),
+                r.seconds
+            );
+        };
+        ablation::run(&raw, &spec, &device, &mut progress)
+    })
+    .await??;
+    let json = serde_json::to_string(&table)?;
+    print(&args, "ablation", table.text(), table.csv(), json)
 }

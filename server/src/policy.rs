@@ -123,9 +123,14 @@ pub struct Hyper {
     pub target_entropy: Option<f64>,
     /// Standardize observations with the dataset's mean and std (CORL `normalize`).
     pub normalize_states: bool,
-    /// Scale rewards as CORL does for the algorithm: IQL by `1000 / (max - min episode
-    /// return)`; TD3+BC and BC leave them as they are. `None` = the algorithm's default.
+    /// Scale rewards as CORL does for the algorithm: IQL and CQL by `horizon / (max − min
+    /// episode return)`; TD3+BC and BC leave them as they are. `None` = the algorithm's
+    /// default.
     pub normalize_reward: Option<bool>,
+    /// After that normalization, rewards become `reward · reward_scale + reward_bias` (CORL
+    /// `cql.py`, whose defaults are 5 and −1; 1 and 0 for the others).
+    pub reward_scale: f64,
+    pub reward_bias: f64,
 }
 
 impl Default for Hyper {
@@ -149,18 +154,30 @@ impl Default for Hyper {
             target_entropy: None,
             normalize_states: true,
             normalize_reward: None,
+            reward_scale: 1.0,
+            reward_bias: 0.0,
         }
     }
 }
 
 impl Hyper {
-    /// CORL's defaults for `algo`: CQL has three hidden layers and a policy learning rate of
-    /// 3e-5 (`cql.py`); the others share [`Hyper::default`].
+    /// CORL's defaults for `algo`: CQL has three hidden layers, a policy learning rate of
+    /// 3e-5 and rewards normalized, then times 5 minus 1 (`cql.py` with its hopper-medium
+    /// config); the others share [`Hyper::default`].
+    ///
+    /// CQL's rewards are normalized by default because its soft actor-critic starts with an
+    /// entropy temperature of 1 that its policy learning rate lowers only slowly: on rewards
+    /// of a unit or less per step (the demo's are minus a distance) the entropy bonus
+    /// outweighs every Q difference between actions, the policy's mean drifts to the
+    /// entropy-maximizing zero, and the score falls as it trains.
     pub fn defaults_for(algo: Algo) -> Hyper {
         match algo {
             Algo::Cql => Hyper {
                 hidden: vec![256, 256, 256],
                 actor_lr: 3e-5,
+                normalize_reward: Some(true),
+                reward_scale: 5.0,
+                reward_bias: -1.0,
                 ..Hyper::default()
             },
             _ => Hyper::default(),
@@ -222,6 +239,14 @@ impl Hyper {
             return Err(config_err("target_entropy: a finite number"));
         }
         for (name, v) in [
+            ("reward_scale", self.reward_scale),
+            ("reward_bias", self.reward_bias),
+        ] {
+            if !v.is_finite() {
+                return Err(config_err(format!("{name}: a finite number")));
+            }
+        }
+        for (name, v) in [
             ("alpha", self.alpha),
             ("beta", self.beta),
             ("cql_alpha", self.cql_alpha),
@@ -237,6 +262,7 @@ impl Hyper {
 
     /// Whether rewards are scaled for `algo` (CORL's per-algorithm default unless set).
     pub fn scales_reward(&self, algo: Algo) -> bool {
-        self.normalize_reward.unwrap_or(algo == Algo::Iql)
+        self.normalize_reward
+            .unwrap_or(matches!(algo, Algo::Iql | Algo::Cql))
     }
 }

@@ -100,6 +100,26 @@ pub fn kept_spans(
         .collect()
 }
 
+/// [`kept_spans`] of a dataset read from a file (or the built-in demo data).
+pub fn raw_spans(raw: &crate::dataset::source::RawDataset) -> Vec<EpisodeSpan> {
+    let timeouts = raw
+        .timeouts
+        .iter()
+        .enumerate()
+        .filter(|(_, t)| **t)
+        .map(|(i, _)| i as i64);
+    let index = crate::dataset::qlearning::QIndex::new(raw.num_steps as i64, timeouts);
+    kept_spans(
+        crate::dataset::split_episodes(raw)
+            .into_iter()
+            .map(|e| EpisodeSpan {
+                start: e.start as i64,
+                length: e.length as i64,
+            }),
+        &index,
+    )
+}
+
 /// True when `[start, start + h)` lies inside one episode.
 pub fn segment_fits(episodes: &[EpisodeSpan], start: i64, h: i64) -> bool {
     let i = episodes.partition_point(|e| e.start + e.length <= start);

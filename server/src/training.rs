@@ -3,6 +3,7 @@
 //! (never on a tokio worker thread), and reporting on the result; offline RL policy runs on the
 //! same worker ([`policies`]).
 
+pub mod ablation;
 pub mod benchmark;
 pub mod policies;
 pub mod sets;

@@ -239,6 +239,14 @@ impl Transitions {
         factor
     }
 
+    /// Rewards become `reward · scale + bias` (CORL `cql.py`'s `reward_scale` and
+    /// `reward_bias`, after the return-range normalization).
+    pub fn shift_rewards(&mut self, scale: f32, bias: f32) {
+        if (scale, bias) != (1.0, 0.0) {
+            self.rew.iter_mut().for_each(|r| *r = *r * scale + bias);
+        }
+    }
+
     /// A minibatch of `size` transitions drawn uniformly with replacement (as CORL's
     /// `ReplayBuffer.sample`), into `b`'s buffers.
     pub fn sample_into(&self, rng: &mut impl Rng, size: usize, b: &mut Batch) {
@@ -311,6 +319,9 @@ mod tests {
         let f = t.scale_rewards(2);
         assert!((f - 2.0 / 3.0).abs() < 1e-6, "{f}");
         assert!((t.rew[2] - 2.0).abs() < 1e-6);
+        // CQL's scale and bias come after.
+        t.shift_rewards(5.0, -1.0);
+        assert!((t.rew[2] - 9.0).abs() < 1e-5);
     }
 
     #[test]

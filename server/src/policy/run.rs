@@ -259,7 +259,9 @@ impl<'s> Trainer<'s> {
                 .or_else(|| environment.as_ref().map(|e| e.spec().max_episode_steps))
                 .unwrap_or(t.longest_episode)
                 .max(1);
-            t.scale_rewards(horizon)
+            let factor = t.scale_rewards(horizon);
+            t.shift_rewards(h.reward_scale as f32, h.reward_bias as f32);
+            factor * h.reward_scale as f32
         } else {
             1.0
         };

@@ -246,6 +246,50 @@ fn offline_rl_beats_behaviour_cloning_on_the_demo_data() {
     );
 }
 
+/// CQL on the demo data improves as it trains with its default reward normalization. Without
+/// it (rewards of minus a distance, a unit or less per step) the entropy bonus of its starting
+/// temperature outweighs every Q difference and the score falls instead: 48, 44, 16 at steps
+/// 1k, 2k, 3k with these settings, against 37, 61, 68 with it (release build, s21).
+#[test]
+fn cql_improves_as_it_trains_on_the_demo_data() {
+    use crate::dataset::demo;
+    let raw = demo::generate(demo::EPISODES, demo::EPISODE_LEN, 0);
+    let t = Transitions::from_raw(&raw, &raw.rewards).expect("transitions");
+    let hyper = Hyper::from_settings(
+        super::Algo::Cql,
+        &serde_json::json!({"hidden": [64, 64], "cql_n_actions": 4}),
+    )
+    .expect("settings");
+    let spec = run::RunSpec {
+        algo: super::Algo::Cql,
+        hyper,
+        steps: 3000,
+        seed: 0,
+        eval: Some(run::EvalSpec {
+            env: "demo".into(),
+            every: 1000,
+            episodes: 20,
+        }),
+        max_episode_steps: None,
+        reward: "oracle".into(),
+        dataset: "demo".into(),
+    };
+    let (_, report) = run::train(t, &spec, &Device::Cpu, |_| {
+        std::ops::ControlFlow::Continue(())
+    })
+    .expect("run");
+    let scores: Vec<f64> = report
+        .evaluations
+        .iter()
+        .filter_map(|(_, r)| r.normalized)
+        .collect();
+    assert_eq!(scores.len(), 3, "{scores:?}");
+    assert!(
+        scores[2] > scores[0] + 10.0 && scores[2] > 55.0,
+        "CQL scores by 1k steps: {scores:?}"
+    );
+}
+
 /// A run stopped at a checkpoint and resumed from it (through the stored form) takes exactly
 /// the steps of the uninterrupted run: same losses, same evaluations, same actions.
 #[test]
@@ -346,6 +390,8 @@ fn settings_override_the_algorithms_own_defaults() {
     assert_eq!(cql.actor_lr, 3e-5);
     assert_eq!(cql.batch_size, 32);
     assert_eq!((cql.cql_alpha, cql.cql_n_actions), (10.0, 10));
+    assert!(cql.scales_reward(Algo::Cql));
+    assert_eq!((cql.reward_scale, cql.reward_bias), (5.0, -1.0));
     let cql = Hyper::from_settings(Algo::Cql, &json!({"hidden": [64, 64]})).expect("cql");
     assert_eq!(cql.hidden, [64, 64]);
     for algo in [Algo::Iql, Algo::Td3Bc, Algo::Bc] {
@@ -358,4 +404,10 @@ fn settings_override_the_algorithms_own_defaults() {
     assert!(e.to_string().contains("JSON object"), "{e}");
     let e = Hyper::from_settings(Algo::Cql, &json!({"cql_temp": 0})).unwrap_err();
     assert!(e.to_string().contains("cql_temp"), "{e}");
+    let bad = Hyper {
+        reward_scale: f64::INFINITY,
+        ..Hyper::default()
+    };
+    let e = bad.validate().unwrap_err();
+    assert!(e.to_string().contains("reward_scale"), "{e}");
 }

@@ -5,10 +5,9 @@
 //! Clean-Offline-RLHF files unchanged. Pairs are distinct, and so are single segments.
 
 use super::Teacher;
-use crate::dataset::qlearning::QIndex;
 use crate::dataset::source::read_dataset;
 use crate::export::jsonl::JsonlLabel;
-use crate::sampler::{EpisodeSpan, Sampler, kept_spans, random::RandomSampler};
+use crate::sampler::{EpisodeSpan, Sampler, random::RandomSampler};
 use crate::store::{datasets, projects};
 use anyhow::{Context, anyhow};
 use rand::{Rng, SeedableRng};
@@ -185,22 +184,7 @@ async fn load(database_url: &str, key: &str) -> anyhow::Result<(Vec<f32>, Vec<Ep
                 .await?
                 .map_err(|e| anyhow!("{}: {e}", path.display()))?,
         };
-        let timeouts = raw
-            .timeouts
-            .iter()
-            .enumerate()
-            .filter(|(_, t)| **t)
-            .map(|(i, _)| i as i64);
-        let index = QIndex::new(raw.num_steps as i64, timeouts);
-        let spans = kept_spans(
-            crate::dataset::split_episodes(&raw)
-                .into_iter()
-                .map(|e| EpisodeSpan {
-                    start: e.start as i64,
-                    length: e.length as i64,
-                }),
-            &index,
-        );
+        let spans = crate::sampler::raw_spans(&raw);
         return Ok((raw.rewards, spans));
     }
     let (db, d) = crate::cli_reward::store_dataset(database_url, key).await?;

@@ -30,16 +30,22 @@ pub struct LabelSet {
     pub labels: Vec<LabelSpec>,
 }
 
-pub struct BenchmarkSpec {
-    pub dataset: String,
+/// How each seed's policy is trained and scored.
+#[derive(Clone, Debug)]
+pub struct PolicySpec {
     pub algo: Algo,
     pub hyper: Hyper,
     pub steps: usize,
-    pub seeds: Vec<u64>,
     pub env: String,
     pub episodes: usize,
     /// Evaluate every this many steps for the curves (and at the end).
     pub eval_every: usize,
+}
+
+pub struct BenchmarkSpec {
+    pub dataset: String,
+    pub policy: PolicySpec,
+    pub seeds: Vec<u64>,
     pub models: Vec<ModelKind>,
     /// Reward-model settings over each kind's defaults (as `train --settings`).
     pub reward_settings: serde_json::Value,
@@ -57,6 +63,9 @@ pub struct SeedRun {
     /// Pearson r of the learned rewards with the dataset's (none for the oracle).
     pub reward_pearson: Option<f64>,
     pub seconds: f64,
+    /// Whether `score` is normalized (the environment has references).
+    #[serde(skip)]
+    pub normalized: bool,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -129,40 +138,9 @@ pub fn run(
     let (steps, _) = sets::steps_from_raw(raw.clone()).map_err(anyhow::Error::msg)?;
     let mut normalized = true;
     let mut policy = |rewards: &[f32], seed: u64, label: &str| -> anyhow::Result<SeedRun> {
-        let t = Transitions::from_raw(raw, rewards)?;
-        let run_spec = RunSpec {
-            algo: spec.algo,
-            hyper: spec.hyper.clone(),
-            steps: spec.steps,
-            seed,
-            eval: Some(EvalSpec {
-                env: spec.env.clone(),
-                every: spec.eval_every,
-                episodes: spec.episodes,
-            }),
-            max_episode_steps: None,
-            reward: label.to_string(),
-            dataset: spec.dataset.clone(),
-        };
-        let (_, report) = run::train(t, &run_spec, dev, |_| ControlFlow::Continue(()))?;
-        let score = |e: &crate::policy::env::EvalReport| e.normalized.unwrap_or(e.return_mean);
-        let (_, last) = report
-            .evaluations
-            .last()
-            .ok_or_else(|| anyhow::anyhow!("the run made no evaluation"))?;
-        normalized &= last.normalized.is_some();
-        Ok(SeedRun {
-            seed,
-            score: score(last),
-            return_mean: last.return_mean,
-            curve: report
-                .evaluations
-                .iter()
-                .map(|(s, e)| (*s, score(e)))
-                .collect(),
-            reward_pearson: None,
-            seconds: report.seconds,
-        })
+        let r = score_policy(raw, rewards, &spec.policy, &spec.dataset, seed, label, dev)?;
+        normalized &= r.normalized;
+        Ok(r)
     };
 
     let mut cells = Vec::new();
@@ -226,13 +204,60 @@ pub fn run(
     }
     Ok(Table {
         dataset: spec.dataset.clone(),
-        algo: spec.algo,
-        env: spec.env.clone(),
-        steps: spec.steps,
-        episodes: spec.episodes,
+        algo: spec.policy.algo,
+        env: spec.policy.env.clone(),
+        steps: spec.policy.steps,
+        episodes: spec.policy.episodes,
         seeds: spec.seeds.clone(),
         normalized,
         cells,
+    })
+}
+
+/// Trains one policy on `raw` with `rewards` in place of its own and scores it: the last
+/// evaluation, with the curve of all of them (blocking).
+pub fn score_policy(
+    raw: &RawDataset,
+    rewards: &[f32],
+    p: &PolicySpec,
+    dataset: &str,
+    seed: u64,
+    label: &str,
+    dev: &Device,
+) -> anyhow::Result<SeedRun> {
+    let t = Transitions::from_raw(raw, rewards)?;
+    let run_spec = RunSpec {
+        algo: p.algo,
+        hyper: p.hyper.clone(),
+        steps: p.steps,
+        seed,
+        eval: Some(EvalSpec {
+            env: p.env.clone(),
+            every: p.eval_every,
+            episodes: p.episodes,
+        }),
+        max_episode_steps: None,
+        reward: label.to_string(),
+        dataset: dataset.to_string(),
+    };
+    let (_, report) = run::train(t, &run_spec, dev, |_| ControlFlow::Continue(()))?;
+    let score = |e: &crate::policy::env::EvalReport| e.normalized.unwrap_or(e.return_mean);
+    let (_, last) = report
+        .evaluations
+        .last()
+        .ok_or_else(|| anyhow::anyhow!("the run made no evaluation"))?;
+    Ok(SeedRun {
+        seed,
+        score: score(last),
+        return_mean: last.return_mean,
+        curve: report
+            .evaluations
+            .iter()
+            .map(|(s, e)| (*s, score(e)))
+            .collect(),
+        reward_pearson: None,
+        seconds: report.seconds,
+        normalized: last.normalized.is_some(),
     })
 }
 

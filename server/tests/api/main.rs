@@ -4,6 +4,8 @@
 mod active;
 mod auth;
 mod authz;
+mod benchmark;
+mod cli;
 mod crowd;
 mod datasets;
 mod export;

@@ -1,0 +1,63 @@
+//! Running the `unirlhf` binary in tests: the command, its JSON answer, its errors, and a
+//! scripted teacher's labels of the demo data.
+
+use serde_json::Value;
+use std::path::Path;
+use std::process::{Command, Output};
+
+pub fn unirlhf(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_unirlhf"))
+        .args(args)
+        .current_dir(dir)
+        .env(
+            "DATABASE_URL",
+            format!("sqlite://{}?mode=rwc", dir.join("cli.db").display()),
+        )
+        .output()
+        .expect("run unirlhf")
+}
+
+/// The last line of a successful command's stdout, as JSON.
+pub fn last_json(out: &Output) -> Value {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    let line = text.lines().last().unwrap_or_default();
+    serde_json::from_str(line).unwrap_or_else(|e| panic!("{e}: {text}"))
+}
+
+pub fn failed(out: &Output) -> String {
+    assert!(
+        !out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+pub fn teacher_labels(path: &Path, num: usize, dir: &Path) {
+    let num = num.to_string();
+    let out = unirlhf(
+        &[
+            "labels",
+            "generate",
+            "--dataset",
+            "demo",
+            "--num",
+            &num,
+            "--length",
+            "10",
+            "--out",
+            path.to_str().unwrap(),
+        ],
+        dir,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
