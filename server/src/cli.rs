@@ -204,7 +204,7 @@ async fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Relabel(args) => crate::cli_reward::relabel(&cli.database_url, args).await,
         Command::Policy(cmd) => crate::cli_policy::run(&cli.database_url, cmd).await,
         Command::Bench(args) => crate::cli_reward::bench(args).await,
-        Command::Benchmark(args) => crate::cli_benchmark::run(args).await,
+        Command::Benchmark(args) => crate::cli_benchmark::run(&cli.database_url, args).await,
         Command::Labels(LabelsCmd::Generate(args)) => {
             crate::teacher::generate::run(&cli.database_url, args).await
         }

@@ -8,16 +8,18 @@ use anyhow::{Context, anyhow, bail};
 use clap::Args;
 
 use crate::dataset::demo;
-use crate::dataset::source::read_dataset;
+use crate::dataset::source::{RawDataset, read_dataset};
 use crate::policy::{Algo, Hyper};
 use crate::reward::config::ModelKind;
 use crate::reward::device::TrainingDevice;
+use crate::store::datasets;
 use crate::training::ablation::{self, AblationSpec, Selection};
 use crate::training::benchmark::{self, BenchmarkSpec, LabelSet, PolicySpec};
 
 #[derive(Args)]
 pub struct BenchmarkArgs {
-    /// An HDF5/NPZ file or `demo` (the built-in demo data).
+    /// An HDF5/NPZ file, `demo` (the built-in demo data), or the name of a dataset in the
+    /// store (vector observations).
     #[arg(long)]
     dataset: String,
     /// Label sets as `NAME=FILE` (JSONL export format), e.g. `--labels ST=teacher.jsonl
@@ -128,7 +130,7 @@ fn label_sets(args: &[String]) -> anyhow::Result<Vec<LabelSet>> {
     Ok(sets)
 }
 
-pub async fn run(args: BenchmarkArgs) -> anyhow::Result<()> {
+pub async fn run(database_url: &str, args: BenchmarkArgs) -> anyhow::Result<()> {
     let models = args
         .models
         .iter()
@@ -146,7 +148,7 @@ pub async fn run(args: BenchmarkArgs) -> anyhow::Result<()> {
         _ => bail!("--reward-settings: a JSON object"),
     };
     if !args.samplers.is_empty() {
-        return run_ablation(args, hyper, reward_settings).await;
+        return run_ablation(database_url, args, hyper, reward_settings).await;
     }
     if args.seeds == 0 || args.steps == 0 || args.episodes == 0 {
         bail!("--seeds, --steps and --episodes must be above 0");
@@ -167,9 +169,8 @@ pub async fn run(args: BenchmarkArgs) -> anyhow::Result<()> {
         models,
         reward_settings,
     };
-    let key = args.dataset.clone();
+    let raw = load(database_url, &args.dataset).await?;
     let table = tokio::task::spawn_blocking(move || -> anyhow::Result<benchmark::Table> {
-        let raw = load(&key)?;
         let mut progress = |column: &str, r: &benchmark::SeedRun| {
             eprintln!(
                 "{column} seed {}: {:.1}{} ({:.1} s)",
@@ -188,18 +189,36 @@ pub async fn run(args: BenchmarkArgs) -> anyhow::Result<()> {
     print(&args, "table", table.text(), table.csv(), json)
 }
 
-/// The dataset: the built-in demo data or a file.
-fn load(key: &str) -> anyhow::Result<crate::dataset::source::RawDataset> {
-    match demo::builtin(key) {
-        Some(raw) => Ok(raw),
-        None => {
-            let path = PathBuf::from(key);
-            if !path.exists() {
-                bail!("--dataset: no file `{key}` (the benchmark reads a file or `demo`)");
-            }
-            read_dataset(&path).map_err(|e| anyhow!("{}: {e}", path.display()))
-        }
+/// The dataset: the built-in demo data, a file, or a dataset of the store.
+async fn load(database_url: &str, key: &str) -> anyhow::Result<RawDataset> {
+    if let Some(raw) = demo::builtin(key) {
+        return Ok(raw);
     }
+    let path = PathBuf::from(key);
+    if path.exists() {
+        return tokio::task::spawn_blocking(move || {
+            read_dataset(&path).map_err(|e| anyhow!("{}: {e}", path.display()))
+        })
+        .await?;
+    }
+    let (db, d) = crate::cli_reward::store_dataset(database_url, key).await?;
+    let layout = datasets::layout(&d);
+    if datasets::image_shape(&d).is_some() || layout.obs_dim == 0 {
+        bail!(
+            "dataset `{}` has image observations: policies need vectors",
+            d.name
+        );
+    }
+    let s = datasets::read_steps(&db, &d, 0, d.num_steps).await?;
+    Ok(RawDataset::vectors(
+        s.observations,
+        layout.obs_dim,
+        s.actions,
+        layout.act_dim,
+        s.rewards,
+        s.terminals,
+        s.timeouts,
+    ))
 }
 
 /// Writes `{stem}.txt/.csv/.json` under `--out` and the chosen format to stdout.
@@ -230,6 +249,7 @@ fn print(
 }
 
 async fn run_ablation(
+    database_url: &str,
     args: BenchmarkArgs,
     hyper: Hyper,
     reward_settings: serde_json::Value,
@@ -271,9 +291,8 @@ async fn run_ablation(
         }),
     };
     let device = args.device.open()?;
-    let key = args.dataset.clone();
+    let raw = load(database_url, &args.dataset).await?;
     let table = tokio::task::spawn_blocking(move || -> anyhow::Result<ablation::AblationTable> {
-        let raw = load(&key)?;
         let mut progress = |s: Selection, r: &ablation::AblationRun| {
             let fig = |v: Option<f64>, d: usize| v.map_or("-".into(), |v| format!("{v:.d$}"));
             eprintln!(

@@ -73,6 +73,42 @@ pub struct RawDataset {
     pub warnings: Vec<String>,
 }
 
+impl RawDataset {
+    /// Vector observations and the D4RL core arrays alone (no infos, frames or keys), as a
+    /// store dataset or an online run holds them.
+    pub fn vectors(
+        observations: Vec<f32>,
+        obs_dim: usize,
+        actions: Vec<f32>,
+        act_dim: usize,
+        rewards: Vec<f32>,
+        terminals: Vec<bool>,
+        timeouts: Vec<bool>,
+    ) -> RawDataset {
+        RawDataset {
+            num_steps: rewards.len(),
+            observations: Observations::Vector {
+                data: observations,
+                dim: obs_dim,
+            },
+            actions,
+            act_dim,
+            rewards,
+            terminals,
+            timeouts,
+            qpos: None,
+            qpos_dim: 0,
+            qvel: None,
+            qvel_dim: 0,
+            frame_stack: None,
+            frames: None,
+            obs_keys: Vec::new(),
+            final_obs: None,
+            warnings: Vec::new(),
+        }
+    }
+}
+
 /// uint8 frames `[N, H, W, C]`, row-major.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Frames {

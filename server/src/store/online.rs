@@ -6,8 +6,8 @@
 
 use super::entities::{dataset, dataset_block, episode, label, project, query, reward_model};
 use super::{StoreError, StoreResult, datasets, ph, projects, reward_models};
+use crate::dataset::RawDataset;
 use crate::dataset::blocks::{self, Layout};
-use crate::dataset::{Observations, RawDataset};
 use crate::now_ms;
 use crate::reward::config::{ModelKind, TrainConfig};
 use app::wire::{
@@ -99,27 +99,15 @@ pub async fn create(
         active: None,
     })
     .map_err(bad)?;
-    let empty = RawDataset {
-        num_steps: 0,
-        observations: Observations::Vector {
-            data: Vec::new(),
-            dim: obs_dim,
-        },
-        actions: Vec::new(),
-        act_dim: req.act_dim as usize,
-        rewards: Vec::new(),
-        terminals: Vec::new(),
-        timeouts: Vec::new(),
-        qpos: None,
-        qpos_dim: 0,
-        qvel: None,
-        qvel_dim: 0,
-        frame_stack: None,
-        frames: None,
-        obs_keys: Vec::new(),
-        final_obs: None,
-        warnings: Vec::new(),
-    };
+    let empty = RawDataset::vectors(
+        Vec::new(),
+        obs_dim,
+        Vec::new(),
+        req.act_dim as usize,
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+    );
     let txn = super::begin_write(db).await?;
     let d = datasets::insert_in(
         &txn,

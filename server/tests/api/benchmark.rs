@@ -1,7 +1,7 @@
 //! `unirlhf benchmark`: the paper's result table from label files (cells against their runs,
 //! the three output forms, errors), and its query-sampler ablation mode.
 
-use super::cli::{failed, last_json, teacher_labels, unirlhf};
+use super::cli::{failed, last_json, teacher_labels, unirlhf, write_npz};
 use serde_json::Value;
 
 /// `unirlhf benchmark` on the demo data with scripted-teacher labels: the table has the
@@ -402,6 +402,73 @@ fn the_sampler_ablation_compares_selections_at_one_budget() {
         "{text}"
     );
     assert!(!text.contains(" in demo"), "no policy was trained: {text}");
+
+    // A dataset of the store, by name (random steps, episodes of 100 ending in timeouts).
+    let data = d.join("pm.npz");
+    write_npz(&data, 300, 6, 2);
+    let out = unirlhf(
+        &[
+            "dataset",
+            "import",
+            data.to_str().unwrap(),
+            "--name",
+            "pm-store",
+        ],
+        d,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let table = last_json(&unirlhf(
+        &[
+            "benchmark",
+            "--dataset",
+            "pm-store",
+            "--samplers",
+            "random",
+            "--budget",
+            "12",
+            "--initial",
+            "6",
+            "--per-round",
+            "3",
+            "--pool",
+            "6",
+            "--seeds",
+            "1",
+            "--steps",
+            "0",
+            "--env",
+            "demo",
+            "--reward-settings",
+            r#"{"epochs": 2, "ensemble_size": 1}"#,
+            "--format",
+            "json",
+        ],
+        d,
+    ));
+    assert_eq!(table["dataset"], "pm-store");
+    let run = &table["rows"][0]["runs"][0];
+    assert_eq!(
+        (run["labels"].as_u64(), run["rounds"].as_u64()),
+        (Some(12), Some(2))
+    );
+    assert!(run["score"].is_null(), "{run}");
+    let err = failed(&unirlhf(
+        &[
+            "benchmark",
+            "--dataset",
+            "nowhere",
+            "--samplers",
+            "random",
+            "--env",
+            "demo",
+        ],
+        d,
+    ));
+    assert!(err.contains("no file or dataset named `nowhere`"), "{err}");
 
     // Bad settings name what is wrong.
     for (extra, says) in [

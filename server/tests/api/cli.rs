@@ -38,6 +38,7 @@ pub fn failed(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
+/// Writes `num` scripted-teacher labels of 10-step demo segments to `path`.
 pub fn teacher_labels(path: &Path, num: usize, dir: &Path) {
     let num = num.to_string();
     let out = unirlhf(
@@ -60,4 +61,22 @@ pub fn teacher_labels(path: &Path, num: usize, dir: &Path) {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+}
+
+/// A D4RL-layout NPZ of `n` random steps (normal observations and rewards, uniform actions,
+/// episodes of 100 steps ending in timeouts).
+pub fn write_npz(path: &Path, n: usize, obs_dim: usize, act_dim: usize) {
+    let code = format!(
+        "import numpy as np; n = {n}; r = np.random.default_rng(0); \
+         t = np.zeros(n, bool); t[99::100] = True; \
+         np.savez(r'{}', observations=r.normal(size=(n, {obs_dim})).astype('f4'), \
+         actions=r.uniform(-1, 1, (n, {act_dim})).astype('f4'), \
+         rewards=r.normal(size=n).astype('f4'), terminals=np.zeros(n, bool), timeouts=t)",
+        path.display()
+    );
+    let made = Command::new("python3")
+        .args(["-c", &code])
+        .status()
+        .unwrap();
+    assert!(made.success(), "cannot write {}", path.display());
 }

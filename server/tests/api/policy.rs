@@ -3,32 +3,13 @@
 //! the gymnasium adapter), clear errors, and the whole loop from scripted-teacher labels
 //! through a reward model to a policy that scores like the oracle reward's.
 
-use super::cli::{failed, last_json, teacher_labels, unirlhf};
+use super::cli::{failed, last_json, teacher_labels, unirlhf, write_npz};
 use serde_json::Value;
 use server::policy::artifact::Policy;
 use server::policy::env;
 use std::path::Path;
 use std::process::Command;
 
-/// A D4RL-layout NPZ of `n` random steps (normal observations and rewards, uniform actions,
-/// episodes of 100 steps ending in timeouts).
-fn write_npz(path: &Path, n: usize, obs_dim: usize, act_dim: usize) {
-    let code = format!(
-        "import numpy as np; n = {n}; r = np.random.default_rng(0); \
-         t = np.zeros(n, bool); t[99::100] = True; \
-         np.savez(r'{}', observations=r.normal(size=(n, {obs_dim})).astype('f4'), \
-         actions=r.uniform(-1, 1, (n, {act_dim})).astype('f4'), \
-         rewards=r.normal(size=n).astype('f4'), terminals=np.zeros(n, bool), timeouts=t)",
-        path.display()
-    );
-    let made = Command::new("python3")
-        .args(["-c", &code])
-        .status()
-        .unwrap();
-    assert!(made.success(), "cannot write {}", path.display());
-}
-
-/// Writes `num` scripted-teacher labels of 10-step demo segments to `path`.
 fn repo() -> &'static Path {
     Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
 }
