@@ -185,8 +185,7 @@ pub async fn run(database_url: &str, args: BenchmarkArgs) -> anyhow::Result<()> 
         benchmark::run(&raw, &sets, &spec, &device, &mut progress)
     })
     .await??;
-    let json = serde_json::to_string(&table)?;
-    print(&args, "table", table.text(), table.csv(), json)
+    print(&args, "table", table.text(), table.csv(), &table)
 }
 
 /// The dataset: the built-in demo data, a file, or a dataset of the store.
@@ -227,12 +226,11 @@ fn print(
     stem: &str,
     text: String,
     csv: String,
-    json: String,
+    table: &impl serde::Serialize,
 ) -> anyhow::Result<()> {
     if let Some(dir) = &args.out {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-        let pretty =
-            serde_json::to_string_pretty(&serde_json::from_str::<serde_json::Value>(&json)?)?;
+        let pretty = serde_json::to_string_pretty(table)?;
         for (ext, body) in [("txt", &text), ("csv", &csv), ("json", &pretty)] {
             let path = dir.join(format!("{stem}.{ext}"));
             std::fs::write(&path, body)
@@ -243,7 +241,7 @@ fn print(
     match args.format {
         Format::Text => write!(out, "{text}")?,
         Format::Csv => write!(out, "{csv}")?,
-        Format::Json => writeln!(out, "{json}")?,
+        Format::Json => writeln!(out, "{}", serde_json::to_string(table)?)?,
     }
     Ok(())
 }
@@ -311,6 +309,5 @@ async fn run_ablation(
         ablation::run(&raw, &spec, &device, &mut progress)
     })
     .await??;
-    let json = serde_json::to_string(&table)?;
-    print(&args, "ablation", table.text(), table.csv(), json)
+    print(&args, "ablation", table.text(), table.csv(), &table)
 }
