@@ -7,8 +7,11 @@
 The folder holds `policy.json` (dimensions, observation mean/std, max_action) and
 `policy.safetensors` (the actor's layers `actor.l{i}.weight` [out, in] and `.bias`). The action
 is `max_action * tanh(mlp((obs - obs_mean) / obs_std))` with ReLU between layers, for every
-algorithm (IQL's Gaussian actor by its mean). Run as a script to print the actions of
-observations read from a JSON file: `python3 unirlhf_policy.py DIR OBS.json`.
+algorithm (IQL's Gaussian actor by its mean). An attribute-conditioned policy (its
+`policy.json` has a `condition` with `attributes` and a default `target`) reads
+`concat(obs, target)` instead of `obs`: `policy(observation, target=[1.0, 0.5])`.
+Run as a script to print the actions of observations read from a JSON file:
+`python3 unirlhf_policy.py DIR OBS.json [TARGET,...]`.
 """
 
 import json
@@ -56,11 +59,21 @@ class Policy:
         self.mean = np.asarray(self.config["obs_mean"], np.float32)
         self.std = np.asarray(self.config["obs_std"], np.float32)
         self.max_action = np.float32(self.config["max_action"])
+        condition = self.config.get("condition")
+        self.target = None if condition is None else np.asarray(condition["target"], np.float32)
 
-    def __call__(self, obs):
+    def __call__(self, obs, target=None):
         x = np.asarray(obs, np.float32)
         single = x.ndim == 1
-        x = (np.atleast_2d(x) - self.mean) / self.std
+        x = np.atleast_2d(x)
+        if self.target is not None:
+            t = self.target if target is None else np.asarray(target, np.float32)
+            if t.shape != self.target.shape:
+                raise ValueError(f"target of {t.size} values for {self.target.size} attributes")
+            x = np.concatenate([x, np.broadcast_to(t, (x.shape[0], t.size))], axis=1)
+        elif target is not None:
+            raise ValueError("this policy is not conditioned on attributes: it takes no target")
+        x = (x - self.mean) / self.std
         for i, (w, b) in enumerate(self.layers):
             x = x @ w.T + b
             if i + 1 < len(self.layers):
@@ -74,8 +87,9 @@ def load(folder):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 3:
-        sys.exit("usage: unirlhf_policy.py POLICY_DIR OBSERVATIONS.json")
+    if len(sys.argv) not in (3, 4):
+        sys.exit("usage: unirlhf_policy.py POLICY_DIR OBSERVATIONS.json [TARGET,...]")
     with open(sys.argv[2]) as f:
         obs = json.load(f)
-    print(json.dumps(load(sys.argv[1])(obs).tolist()))
+    target = [float(v) for v in sys.argv[3].split(",")] if len(sys.argv) == 4 else None
+    print(json.dumps(load(sys.argv[1])(obs, target).tolist()))

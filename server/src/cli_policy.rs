@@ -11,15 +11,16 @@ use clap::{Args, Subcommand};
 
 use crate::dataset::demo;
 use crate::dataset::source::{Observations, read_dataset};
-use crate::policy::artifact::Policy;
+use crate::policy::artifact::{Condition, Policy};
 use crate::policy::data::{Steps, Transitions};
 use crate::policy::env;
 use crate::policy::run::{self, EvalSpec, Progress, RunSpec};
 use crate::policy::{Algo, Hyper};
 use crate::reward::artifact;
 use crate::reward::device::TrainingDevice;
+use crate::reward::model::{AttributeModel, Model};
 use crate::store::datasets;
-use crate::training::sets;
+use crate::training::{conditioned, sets};
 
 #[derive(Subcommand)]
 pub enum PolicyCmd {
@@ -69,6 +70,15 @@ pub struct TrainArgs {
     /// Rewards from a trained reward model (a `train` output folder), predicted here.
     #[arg(long)]
     reward_model: Option<PathBuf>,
+    /// An attribute model (a `train` output folder of attribute labels): trains the paper's
+    /// attribute-conditioned policy. Every step is conditioned on its episode's attribute
+    /// strengths and rewarded by the model for them; the policy then acts for `--target`.
+    #[arg(long, conflicts_with_all = ["rewards", "reward_model"], requires = "target")]
+    attribute_model: Option<PathBuf>,
+    /// With `--attribute-model`: the strengths in [0, 1] the policy acts for in evaluations,
+    /// one per attribute, comma-separated (e.g. `1,0.5`); `policy evaluate --target` changes it.
+    #[arg(long, value_delimiter = ',', requires = "attribute_model")]
+    target: Option<Vec<f32>>,
     /// Gradient steps.
     #[arg(long, default_value_t = 1_000_000)]
     steps: usize,
@@ -110,6 +120,10 @@ pub struct EvaluateArgs {
     /// Episode `i` is reset with seed `seed + i`.
     #[arg(long, default_value_t = 0)]
     seed: u64,
+    /// An attribute-conditioned policy: act for these strengths (comma-separated, one per
+    /// attribute, in [0, 1]) instead of the target it was trained with.
+    #[arg(long, value_delimiter = ',')]
+    target: Option<Vec<f32>>,
 }
 
 pub async fn run(database_url: &str, cmd: PolicyCmd) -> anyhow::Result<()> {
@@ -191,40 +205,116 @@ fn with_reward_model<T>(
     f(model)
 }
 
-/// The dataset's transitions with the chosen rewards, and the name of the reward source.
+/// The attribute model in `dir` (a `train` output folder of attribute labels).
+fn attribute_model(dir: &Path) -> anyhow::Result<AttributeModel> {
+    let art = artifact::load(dir).map_err(|e| anyhow!("{e}"))?;
+    match art.model {
+        Model::Attribute(m) => Ok(m),
+        _ => bail!(
+            "{}: not an attribute model (train one on attribute labels)",
+            dir.display()
+        ),
+    }
+}
+
+/// The transitions of `s` with `rewards`, or, for an attribute-conditioned run, with each
+/// step's strengths appended and the attribute model's rewards.
+fn build(
+    s: Steps,
+    rewards: &[f32],
+    attribute: Option<(&AttributeModel, Vec<f32>)>,
+) -> anyhow::Result<(Transitions, Option<Condition>)> {
+    let Some((model, target)) = attribute else {
+        return Ok((Transitions::from_parts(s, rewards)?, None));
+    };
+    let c = conditioned::attribute_conditioned(model, s, target)?;
+    let k = c.condition.target.len();
+    // What the data offers shows whether a target is within reach.
+    let ranges: Vec<String> = (0..k)
+        .map(|a| {
+            let v: Vec<f32> = c.episode_strengths.iter().map(|e| e[a]).collect();
+            let (lo, hi) = v
+                .iter()
+                .fold((1f32, 0f32), |(l, h), &x| (l.min(x), h.max(x)));
+            let mean = v.iter().sum::<f32>() / v.len().max(1) as f32;
+            format!(
+                "{} {lo:.2}–{hi:.2} (mean {mean:.2})",
+                c.condition.attributes[a]
+            )
+        })
+        .collect();
+    eprintln!(
+        "attribute strengths of the {} episodes: {}",
+        c.episode_strengths.len(),
+        ranges.join(", ")
+    );
+    let t = Transitions::from_parts(
+        Steps {
+            obs: &c.obs,
+            obs_dim: s.obs_dim + k,
+            ..s
+        },
+        &c.rewards,
+    )?;
+    Ok((t, Some(c.condition)))
+}
+
+/// The dataset's transitions with the chosen rewards, the name of the reward source, and the
+/// condition of an attribute-conditioned run.
 async fn transitions(
     database_url: &str,
     args: &TrainArgs,
-) -> anyhow::Result<(Transitions, String)> {
-    let reward_name = match (&args.rewards, &args.reward_model) {
-        (Some(f), _) => format!("rewards:{}", f.display()),
-        (_, Some(m)) => format!("model:{}", m.display()),
+) -> anyhow::Result<(Transitions, String, Option<Condition>)> {
+    let reward_name = match (&args.rewards, &args.reward_model, &args.attribute_model) {
+        (Some(f), _, _) => format!("rewards:{}", f.display()),
+        (_, Some(m), _) => format!("model:{}", m.display()),
+        (_, _, Some(m)) => format!("attribute-model:{}", m.display()),
         _ => "oracle".into(),
+    };
+    let attribute = match &args.attribute_model {
+        Some(dir) => {
+            let target = args.target.clone().unwrap_or_default();
+            let dir = dir.clone();
+            let model = tokio::task::spawn_blocking(move || attribute_model(&dir)).await??;
+            Some((model, target))
+        }
+        None => None,
     };
     let path = PathBuf::from(&args.dataset);
     let rewards_path = args.rewards.clone();
     let model_dir = args.reward_model.clone();
     let builtin = demo::builtin(&args.dataset);
-    let t = if path.exists() || builtin.is_some() {
-        tokio::task::spawn_blocking(move || -> anyhow::Result<Transitions> {
-            let raw = match builtin {
-                Some(raw) => raw,
-                None => read_dataset(&path).map_err(|e| anyhow!("{}: {e}", path.display()))?,
-            };
-            let Observations::Vector { .. } = &raw.observations else {
-                bail!(
-                    "{}: image observations: policies need vectors",
-                    path.display()
-                );
-            };
-            // The file is in memory already: predict on it rather than stream it again.
-            let rewards = match (&rewards_path, &model_dir) {
-                (Some(f), _) => rewards_file(f, raw.num_steps)?,
-                (_, Some(m)) => with_reward_model(m, |model| sets::predict_raw(model, &raw))?,
-                _ => raw.rewards.clone(),
-            };
-            Transitions::from_raw(&raw, &rewards).map_err(|e| anyhow!("{}: {e}", path.display()))
-        })
+    let built = if path.exists() || builtin.is_some() {
+        tokio::task::spawn_blocking(
+            move || -> anyhow::Result<(Transitions, Option<Condition>)> {
+                let raw = match builtin {
+                    Some(raw) => raw,
+                    None => read_dataset(&path).map_err(|e| anyhow!("{}: {e}", path.display()))?,
+                };
+                let Observations::Vector { data, dim } = &raw.observations else {
+                    bail!(
+                        "{}: image observations: policies need vectors",
+                        path.display()
+                    );
+                };
+                // The file is in memory already: predict on it rather than stream it again.
+                let rewards = match (&rewards_path, &model_dir) {
+                    (Some(f), _) => rewards_file(f, raw.num_steps)?,
+                    (_, Some(m)) => with_reward_model(m, |model| sets::predict_raw(model, &raw))?,
+                    _ => raw.rewards.clone(),
+                };
+                let s = Steps {
+                    obs: data,
+                    obs_dim: *dim,
+                    actions: &raw.actions,
+                    act_dim: raw.act_dim,
+                    terminals: &raw.terminals,
+                    timeouts: &raw.timeouts,
+                };
+                build(s, &rewards, attribute.as_ref().map(|(m, t)| (m, t.clone())))
+                    .map_err(|e| anyhow!("{}: {e}", path.display()))
+            },
+        )
         .await??
     } else {
         let (db, d) = crate::cli_reward::store_dataset(database_url, &args.dataset).await?;
@@ -237,28 +327,34 @@ async fn transitions(
             );
         }
         let name = d.name.clone();
-        tokio::task::spawn_blocking(move || -> anyhow::Result<Transitions> {
-            let rewards = match (&rewards_path, &model_dir) {
-                (Some(f), _) => rewards_file(f, s.terminals.len())?,
-                (_, Some(m)) => with_reward_model(m, |model| sets::predict_store(model, &d, &s))?,
-                _ => s.rewards.clone(),
-            };
-            Transitions::from_parts(
-                Steps {
+        tokio::task::spawn_blocking(
+            move || -> anyhow::Result<(Transitions, Option<Condition>)> {
+                let rewards = match (&rewards_path, &model_dir) {
+                    (Some(f), _) => rewards_file(f, s.terminals.len())?,
+                    (_, Some(m)) => {
+                        with_reward_model(m, |model| sets::predict_store(model, &d, &s))?
+                    }
+                    _ => s.rewards.clone(),
+                };
+                let steps = Steps {
                     obs: &s.observations,
                     obs_dim: layout.obs_dim,
                     actions: &s.actions,
                     act_dim: layout.act_dim,
                     terminals: &s.terminals,
                     timeouts: &s.timeouts,
-                },
-                &rewards,
-            )
-            .map_err(|e| anyhow!("dataset `{name}`: {e}"))
-        })
+                };
+                build(
+                    steps,
+                    &rewards,
+                    attribute.as_ref().map(|(m, t)| (m, t.clone())),
+                )
+                .map_err(|e| anyhow!("dataset `{name}`: {e}"))
+            },
+        )
         .await??
     };
-    Ok((t, reward_name))
+    Ok((built.0, reward_name, built.1))
 }
 
 async fn train(database_url: &str, args: TrainArgs) -> anyhow::Result<()> {
@@ -269,7 +365,7 @@ async fn train(database_url: &str, args: TrainArgs) -> anyhow::Result<()> {
     let hyper =
         Hyper::from_settings(args.algo, &settings).map_err(|e| anyhow!("--settings: {e}"))?;
     let device = args.device.open()?;
-    let (t, reward) = transitions(database_url, &args).await?;
+    let (t, reward, condition) = transitions(database_url, &args).await?;
     let spec = RunSpec {
         algo: args.algo,
         hyper,
@@ -283,6 +379,7 @@ async fn train(database_url: &str, args: TrainArgs) -> anyhow::Result<()> {
         max_episode_steps: None,
         reward,
         dataset: args.dataset.clone(),
+        condition,
     };
     let out = args.out.clone();
     let steps = args.steps;
@@ -353,7 +450,12 @@ async fn train(database_url: &str, args: TrainArgs) -> anyhow::Result<()> {
 
 async fn evaluate(args: EvaluateArgs) -> anyhow::Result<()> {
     let report = tokio::task::spawn_blocking(move || -> anyhow::Result<env::EvalReport> {
-        let policy = Policy::load(&args.policy).map_err(|e| anyhow!("{e}"))?;
+        let mut policy = Policy::load(&args.policy).map_err(|e| anyhow!("{e}"))?;
+        if let Some(target) = args.target {
+            policy = policy
+                .with_target(target)
+                .map_err(|e| anyhow!("--target: {}: {e}", args.policy.display()))?;
+        }
         let mut e = env::open(&args.env).map_err(|e| anyhow!("{e}"))?;
         let spec = e.spec();
         if spec.obs_dim != policy.config.obs_dim || spec.act_dim != policy.config.act_dim {

@@ -6,6 +6,10 @@
 //! reward rises by more than the threshold (the moment a sparse reward is earned), else the
 //! step of the largest reward. A share of answers may be made wrong on purpose (noise).
 //!
+//! Attribute: one comparison per attribute of what the segments measure (their return, their
+//! effort, the mean of an observation dimension, see [`AttributeSignal`]), as the paper's
+//! walker attributes (speed, torso height, ...) are measurable quantities of a segment.
+//!
 //! One teacher serves `unirlhf labels generate` (offline, [`generate`]) and the simulated
 //! crowd of `simulate-annotators` (through the REST API).
 
@@ -46,6 +50,98 @@ pub fn key_steps(rewards: &[f64], threshold: f64) -> Vec<i64> {
             _ => Some((t, r)),
         });
     best.map(|(t, _)| vec![t as i64]).unwrap_or_default()
+}
+
+/// What an attribute teacher measures on a segment (the larger value has more of it).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum AttributeSignal {
+    /// The sum of the rewards.
+    Return,
+    /// The mean Euclidean norm of the actions.
+    Effort,
+    /// The mean of observation dimension `i` (0-based), e.g. a torso height or a velocity.
+    Obs(usize),
+}
+
+impl std::str::FromStr for AttributeSignal {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s.trim() {
+            "return" => Ok(AttributeSignal::Return),
+            "effort" => Ok(AttributeSignal::Effort),
+            other => other
+                .strip_prefix("obs:")
+                .and_then(|i| i.parse().ok())
+                .map(AttributeSignal::Obs)
+                .ok_or_else(|| {
+                    format!(
+                        "unknown attribute `{other}`: `return`, `effort` or `obs:I` (the mean \
+                         of observation dimension I)"
+                    )
+                }),
+        }
+    }
+}
+
+impl std::fmt::Display for AttributeSignal {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            AttributeSignal::Return => f.write_str("return"),
+            AttributeSignal::Effort => f.write_str("effort"),
+            AttributeSignal::Obs(i) => write!(f, "obs:{i}"),
+        }
+    }
+}
+
+/// A dataset's per-step arrays as a teacher reads them (row-major; `obs_dim` 0 for images).
+#[derive(Clone, Debug, Default)]
+pub struct StepData {
+    pub rewards: Vec<f32>,
+    pub obs: Vec<f32>,
+    pub obs_dim: usize,
+    pub actions: Vec<f32>,
+    pub act_dim: usize,
+}
+
+impl StepData {
+    /// The value of `signal` on the segment `[start, start + len)`.
+    pub fn measure(
+        &self,
+        signal: AttributeSignal,
+        start: usize,
+        len: usize,
+    ) -> Result<f64, String> {
+        let steps = start..start + len;
+        let mean = |v: f64| v / len.max(1) as f64;
+        Ok(match signal {
+            AttributeSignal::Return => steps.map(|t| f64::from(self.rewards[t])).sum(),
+            AttributeSignal::Effort => {
+                let ad = self.act_dim;
+                if ad == 0 {
+                    return Err("the dataset has no actions to measure the effort of".into());
+                }
+                mean(
+                    steps
+                        .map(|t| {
+                            let a = &self.actions[t * ad..(t + 1) * ad];
+                            a.iter().map(|&x| f64::from(x).powi(2)).sum::<f64>().sqrt()
+                        })
+                        .sum(),
+                )
+            }
+            AttributeSignal::Obs(i) => {
+                let d = self.obs_dim;
+                if i >= d {
+                    return Err(format!(
+                        "attribute obs:{i}: the observations have {d} dimensions{}",
+                        if d == 0 { " (images)" } else { "" }
+                    ));
+                }
+                mean(steps.map(|t| f64::from(self.obs[t * d + i])).sum())
+            }
+        })
+    }
 }
 
 /// How a scripted teacher answers.

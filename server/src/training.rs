@@ -5,6 +5,7 @@
 
 pub mod ablation;
 pub mod benchmark;
+pub mod conditioned;
 pub mod policies;
 pub mod sets;
 pub mod worker;

@@ -116,6 +116,7 @@ pub fn build_request(f: &PolicyForm) -> Result<CreatePolicyRun, String> {
         dataset_id,
         algo: f.algo.clone(),
         reward_model_id: f.reward_model_id,
+        target: None,
         steps,
         seed,
         env: (!env.is_empty()).then(|| env.to_string()),

@@ -10,8 +10,15 @@ pub struct CreatePolicyRun {
     /// `td3bc`, `iql`, `cql` or `bc`.
     pub algo: String,
     /// Rewards from this trained reward model; none: the dataset's own rewards (the oracle).
+    /// An attribute model (of an attribute project) trains the paper's attribute-conditioned
+    /// policy: each step conditioned on its episode's attribute strengths and rewarded for
+    /// them; `target` is then required.
     #[serde(default)]
     pub reward_model_id: Option<i32>,
+    /// With an attribute model: the strengths in [0, 1] the policy acts for in evaluations,
+    /// one per attribute of the project.
+    #[serde(default)]
+    pub target: Option<Vec<f32>>,
     /// Gradient steps (default 100000).
     #[serde(default)]
     pub steps: Option<usize>,

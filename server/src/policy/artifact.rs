@@ -2,7 +2,9 @@
 //! `actor.l{i}.weight` `[out, in]` and `.bias`) and `policy.json` ([`PolicyConfig`]). Every
 //! algorithm acts the same way, `max_action · tanh(mlp((obs − obs_mean) / obs_std))` (IQL's
 //! Gaussian actor by its mean), so one loader serves all: this one, and the NumPy-only
-//! `python/unirlhf_policy.py` for a researcher's own code.
+//! `python/unirlhf_policy.py` for a researcher's own code. A conditioned policy (the paper's
+//! attribute-conditioned TD3+BC, [`Condition`]) takes `concat(obs, target)` in place of `obs`,
+//! and `obs_mean` / `obs_std` cover both.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -15,7 +17,9 @@ use super::nets::{Mlp, dims};
 use super::{Algo, PolicyError, Result};
 
 pub const FORMAT: &str = "unirlhf-policy";
-pub const VERSION: u32 = 1;
+/// Version 2 adds [`PolicyConfig::condition`]; an unconditioned policy is still written as
+/// version 1, so older loaders keep reading it.
+pub const VERSION: u32 = 2;
 pub const WEIGHTS: &str = "policy.safetensors";
 pub const CONFIG: &str = "policy.json";
 
@@ -36,6 +40,47 @@ pub struct PolicyConfig {
     /// Where the rewards came from: `oracle` (the file's), `rewards:FILE`, `model:DIR`.
     pub reward: String,
     pub dataset: String,
+    /// What the policy takes besides the observation (none: the observation alone).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub condition: Option<Condition>,
+}
+
+/// The target attribute strengths an attribute-conditioned policy acts for (the paper's
+/// §5.3: "we concatenated the target relative attribute strengths to the inputs of both the
+/// policy and value networks"), appended to every observation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Condition {
+    /// The attribute model's names, in input order.
+    pub attributes: Vec<String>,
+    /// Strengths in [0, 1], one per attribute: what the policy acts for unless told another.
+    pub target: Vec<f32>,
+}
+
+impl Condition {
+    /// A condition for `attributes` with `target`, checked: one value in [0, 1] each.
+    pub fn new(attributes: Vec<String>, target: Vec<f32>) -> Result<Self> {
+        if target.len() != attributes.len() {
+            return Err(PolicyError::Config(format!(
+                "the target has {} values for {} attributes ({})",
+                target.len(),
+                attributes.len(),
+                attributes.join(", ")
+            )));
+        }
+        if let Some(v) = target.iter().find(|v| !(0.0..=1.0).contains(*v)) {
+            return Err(PolicyError::Config(format!(
+                "target strength {v} is outside [0, 1]"
+            )));
+        }
+        Ok(Condition { attributes, target })
+    }
+}
+
+impl PolicyConfig {
+    /// Numbers the actor reads per step: the observation and the condition.
+    pub fn input_dim(&self) -> usize {
+        self.obs_dim + self.condition.as_ref().map_or(0, |c| c.target.len())
+    }
 }
 
 /// A loaded policy, acting on the CPU.
@@ -68,9 +113,20 @@ impl Policy {
         let net = Mlp::from_named(
             &tensors,
             "actor",
-            &dims(config.obs_dim, &config.hidden, config.act_dim),
+            &dims(config.input_dim(), &config.hidden, config.act_dim),
         )?;
         Ok(Policy { config, net, norm })
+    }
+
+    /// The same policy acting for another target (conditioned policies only).
+    pub fn with_target(mut self, target: Vec<f32>) -> Result<Self> {
+        let Some(c) = self.config.condition.take() else {
+            return Err(PolicyError::Config(
+                "this policy is not conditioned on attributes: it takes no target".into(),
+            ));
+        };
+        self.config.condition = Some(Condition::new(c.attributes, target)?);
+        Ok(self)
     }
 
     /// Actions for `n` observations, row-major.
@@ -82,9 +138,16 @@ impl Policy {
                 obs.len()
             )));
         }
-        let mut x = obs.to_vec();
+        let n = obs.len() / d;
+        let mut x = match &self.config.condition {
+            Some(c) => obs
+                .chunks_exact(d)
+                .flat_map(|o| o.iter().chain(&c.target).copied())
+                .collect(),
+            None => obs.to_vec(),
+        };
         self.norm.apply(&mut x);
-        let x = Tensor::from_vec(x, (obs.len() / d, d), &Device::Cpu)?;
+        let x = Tensor::from_vec(x, (n, self.config.input_dim()), &Device::Cpu)?;
         let a = (self.net.forward(&x)?.tanh()? * f64::from(self.config.max_action))?;
         Ok(a.flatten_all()?.to_vec1::<f32>()?)
     }
@@ -104,13 +167,15 @@ impl Policy {
     pub fn save(&self, dir: &Path) -> Result<()> {
         let io = |path: PathBuf| move |source| PolicyError::Io { path, source };
         std::fs::create_dir_all(dir).map_err(io(dir.to_path_buf()))?;
+        let mut config = self.config.clone();
+        config.version = if config.condition.is_some() { 2 } else { 1 };
         let mut tensors = HashMap::new();
         self.net.named("actor", &mut tensors);
         let tmp = dir.join(format!(".{WEIGHTS}.tmp"));
         candle_core::safetensors::save(&tensors, &tmp)?;
         std::fs::rename(&tmp, dir.join(WEIGHTS)).map_err(io(dir.join(WEIGHTS)))?;
         let tmp = dir.join(format!(".{CONFIG}.tmp"));
-        std::fs::write(&tmp, serde_json::to_vec_pretty(&self.config)?).map_err(io(tmp.clone()))?;
+        std::fs::write(&tmp, serde_json::to_vec_pretty(&config)?).map_err(io(tmp.clone()))?;
         std::fs::rename(&tmp, dir.join(CONFIG)).map_err(io(dir.join(CONFIG)))?;
         Ok(())
     }
@@ -134,10 +199,15 @@ impl Policy {
                 ),
             ));
         }
-        if config.obs_mean.len() != config.obs_dim || config.obs_std.len() != config.obs_dim {
+        if let Some(c) = config.condition.clone() {
+            Condition::new(c.attributes, c.target)
+                .map_err(|e| artifact_err(&cfg_path, format!("condition: {e}")))?;
+        }
+        let input = config.input_dim();
+        if config.obs_mean.len() != input || config.obs_std.len() != input {
             return Err(artifact_err(
                 &cfg_path,
-                "obs_mean / obs_std do not match obs_dim",
+                "obs_mean / obs_std do not match obs_dim (plus the condition's target)",
             ));
         }
         let weights = dir.join(WEIGHTS);
@@ -146,7 +216,7 @@ impl Policy {
         let net = Mlp::from_named(
             &tensors,
             "actor",
-            &dims(config.obs_dim, &config.hidden, config.act_dim),
+            &dims(config.input_dim(), &config.hidden, config.act_dim),
         )
         .map_err(|e| artifact_err(&weights, e.to_string()))?;
         let norm = ObsNorm {

@@ -9,7 +9,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use super::artifact::{FORMAT, Policy, PolicyConfig, VERSION};
+use super::artifact::{Condition, FORMAT, Policy, PolicyConfig, VERSION};
 use super::bc::Bc;
 use super::checkpoint::{self, Checkpoint, CheckpointMeta, Counters};
 use super::cql::Cql;
@@ -34,6 +34,9 @@ pub struct RunSpec {
     /// For the artifact: where the rewards and the data came from.
     pub reward: String,
     pub dataset: String,
+    /// A conditioned run: the transitions' observations end with the condition's values (its
+    /// `target` is what evaluations act for).
+    pub condition: Option<Condition>,
 }
 
 #[derive(Clone, Debug)]
@@ -234,15 +237,21 @@ impl<'s> Trainer<'s> {
             Some(e) => Some(env::open(&e.env)?),
             None => None,
         };
+        let cond_dim = spec.condition.as_ref().map_or(0, |c| c.target.len());
+        if cond_dim >= t.obs_dim {
+            return Err(config_err(
+                "the transitions have no observation besides the condition",
+            ));
+        }
         if let Some(e) = &environment
-            && (e.spec().obs_dim != t.obs_dim || e.spec().act_dim != t.act_dim)
+            && (e.spec().obs_dim != t.obs_dim - cond_dim || e.spec().act_dim != t.act_dim)
         {
             return Err(config_err(format!(
                 "environment {} has observations of {} and actions of {}, the dataset {} and {}",
                 e.spec().name,
                 e.spec().obs_dim,
                 e.spec().act_dim,
-                t.obs_dim,
+                t.obs_dim - cond_dim,
                 t.act_dim
             )));
         }
@@ -350,11 +359,12 @@ impl<'s> Trainer<'s> {
 
     fn config(&self, steps: usize) -> PolicyConfig {
         let (spec, h) = (self.spec, &self.spec.hyper);
+        let cond_dim = spec.condition.as_ref().map_or(0, |c| c.target.len());
         PolicyConfig {
             format: FORMAT.into(),
-            version: VERSION,
+            version: if spec.condition.is_some() { VERSION } else { 1 },
             algo: spec.algo,
-            obs_dim: self.t.obs_dim,
+            obs_dim: self.t.obs_dim - cond_dim,
             act_dim: self.t.act_dim,
             hidden: h.hidden.clone(),
             max_action: self.max_action,
@@ -364,6 +374,7 @@ impl<'s> Trainer<'s> {
             seed: spec.seed,
             reward: spec.reward.clone(),
             dataset: spec.dataset.clone(),
+            condition: spec.condition.clone(),
         }
     }
 

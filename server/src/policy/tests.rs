@@ -222,6 +222,7 @@ fn offline_rl_beats_behaviour_cloning_on_the_demo_data() {
             max_episode_steps: None,
             reward: "oracle".into(),
             dataset: "demo".into(),
+            condition: None,
         };
         let (_, report) = run::train(t.clone(), &spec, &Device::Cpu, |_| {
             std::ops::ControlFlow::Continue(())
@@ -273,6 +274,7 @@ fn cql_improves_as_it_trains_on_the_demo_data() {
         max_episode_steps: None,
         reward: "oracle".into(),
         dataset: "demo".into(),
+        condition: None,
     };
     let (_, report) = run::train(t, &spec, &Device::Cpu, |_| {
         std::ops::ControlFlow::Continue(())
@@ -326,6 +328,7 @@ fn a_resumed_run_takes_the_steps_of_the_uninterrupted_one() {
             max_episode_steps: None,
             reward: "oracle".into(),
             dataset: "demo".into(),
+            condition: None,
         };
         let go = |_: run::Progress| ControlFlow::Continue(());
         let (straight, straight_report) =

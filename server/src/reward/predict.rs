@@ -421,6 +421,119 @@ pub fn predict_rewards_conditioned(
     run_relabeler(&mut rel, steps)
 }
 
+/// Per-step rewards of an attribute-conditioned model where every step has its own target,
+/// `targets[t * k .. (t + 1) * k]` (k attributes): the rewards a conditioned policy learns
+/// from when each transition is conditioned on its trajectory's own strengths.
+pub fn predict_rewards_per_target(
+    model: &AttributeModel,
+    steps: &Steps,
+    targets: &[f32],
+    batch: usize,
+) -> Result<Vec<f32>> {
+    let ens = &model.reward;
+    let k = ens.spec.cond_dim;
+    let n = steps.len();
+    if steps.obs_spec() != ens.spec.obs || steps.act_dim != ens.spec.act_dim {
+        return Err(data_err("the dataset does not match the model's inputs"));
+    }
+    if k == 0 || targets.len() != n * k {
+        return Err(data_err(format!(
+            "{} target values for {n} steps of {k} attributes",
+            targets.len()
+        )));
+    }
+    let fused = (0..ens.len())
+        .map(|i| ens.fused_member(i))
+        .collect::<Result<Option<Vec<_>>>>()?;
+    let members = ens.len() as f32;
+    let mut out = Vec::with_capacity(n);
+    let batch = batch.max(1);
+    for lo in (0..n).step_by(batch) {
+        let hi = (lo + batch).min(n);
+        let starts: Vec<usize> = (lo..hi).collect();
+        let cond: Vec<Vec<f32>> = targets[lo * k..hi * k]
+            .chunks_exact(k)
+            .map(<[f32]>::to_vec)
+            .collect();
+        let rows = super::model::vector_rows(steps, &starts, 1, Some(&cond))?;
+        let mut acc = vec![0f32; hi - lo];
+        match &fused {
+            Some(fused) => {
+                let mut r = vec![0f32; hi - lo];
+                for m in fused {
+                    m.predict(&rows, &mut r);
+                    acc.iter_mut().zip(&r).for_each(|(a, v)| *a += v / members);
+                }
+            }
+            None => {
+                let d = rows.len() / (hi - lo);
+                let x = Tensor::from_vec(rows, (hi - lo, d), ens.device())?;
+                for i in 0..ens.len() {
+                    let RewardNet::Mlp(m) = ens.member(i) else {
+                        return Err(config_err("the attribute-conditioned reward is an mlp"));
+                    };
+                    for (a, v) in acc.iter_mut().zip(m.forward(&x)?.to_vec1::<f32>()?) {
+                        *a += v / members;
+                    }
+                }
+            }
+        }
+        out.extend(acc);
+    }
+    Ok(out)
+}
+
+/// Each step's attribute strengths in [0, 1]^k (row-major, `n * k`): ζ's mean over the
+/// step's whole episode (the paper's "attribute strengths of the trajectories"), normalized
+/// with the range the model saw on its training segments.
+pub fn attribute_strengths(
+    model: &AttributeModel,
+    steps: &Steps,
+    batch: usize,
+) -> Result<Vec<f32>> {
+    let zeta = &model.zeta;
+    let k = model.attributes.len();
+    let n = steps.len();
+    let Observations::Vector { .. } = &steps.obs else {
+        return Err(data_err("attribute strengths need vector observations"));
+    };
+    // ζ of every step on its own, then the mean over each episode.
+    let mut per_step = Vec::with_capacity(n * k);
+    let batch = batch.max(1);
+    for lo in (0..n).step_by(batch) {
+        let hi = (lo + batch).min(n);
+        let starts: Vec<usize> = (lo..hi).collect();
+        let rows = super::model::vector_rows(steps, &starts, 1, None)?;
+        let d = rows.len() / (hi - lo);
+        let x = Tensor::from_vec(rows, (hi - lo, d), zeta.net.device())?;
+        per_step.extend(zeta.net.forward_raw(&x)?.flatten_all()?.to_vec1::<f32>()?);
+    }
+    if per_step.len() != n * k {
+        return Err(config_err(
+            "ζ gives a different number of attributes than the model names",
+        ));
+    }
+    let mut out = vec![0f32; n * k];
+    let mut start = 0;
+    for t in 0..n {
+        let last = t + 1 == n || steps.episode_ends.get(t).copied().unwrap_or(false);
+        if !last {
+            continue;
+        }
+        let len = (t + 1 - start) as f32;
+        let mut mean = vec![0f32; k];
+        for row in per_step[start * k..(t + 1) * k].chunks_exact(k) {
+            mean.iter_mut().zip(row).for_each(|(m, v)| *m += v / len);
+        }
+        let strengths = zeta.norm.apply(&mean);
+        for row in out[start * k..(t + 1) * k].chunks_exact_mut(k) {
+            row.copy_from_slice(&strengths);
+        }
+        start = t + 1;
+    }
+    Ok(out)
+}
+
 fn run_relabeler(rel: &mut Relabeler, steps: &Steps) -> Result<Vec<f32>> {
     let mut out = Vec::with_capacity(steps.len());
     let obs = match &steps.obs {

@@ -366,6 +366,41 @@ fn attribute_learner_recovers_planted_attributes() -> Result<()> {
     let want: Vec<f32> = c0.iter().zip(&c1).map(|(a, b)| a - b).collect();
     let corr = predict::pearson(&r, &want).unwrap_or(0.0);
     assert!(corr > 0.7, "pearson {corr}");
+
+    // Per-step targets: the same rewards as one target for all, step by step.
+    let n = set.steps.len();
+    let same: Vec<f32> = (0..n).flat_map(|_| [1.0, 0.0]).collect();
+    let per = predict::predict_rewards_per_target(m, &set.steps, &same, 700)?;
+    for (a, b) in per.iter().zip(&r) {
+        assert!((a - b).abs() < 1e-5, "{a} vs {b}");
+    }
+    let mixed: Vec<f32> = (0..n)
+        .flat_map(|t| if t % 2 == 0 { [1.0, 0.0] } else { [0.0, 1.0] })
+        .collect();
+    let other = predict::predict_rewards_conditioned(m, &set.steps, &[0.0, 1.0], 512)?;
+    let per = predict::predict_rewards_per_target(m, &set.steps, &mixed, 700)?;
+    for t in 0..n {
+        let want = if t % 2 == 0 { r[t] } else { other[t] };
+        assert!((per[t] - want).abs() < 1e-5, "step {t}");
+    }
+    assert!(predict::predict_rewards_per_target(m, &set.steps, &same[2..], 700).is_err());
+
+    // Strengths: constant within an episode, ζ's episode mean normalized, and they order
+    // episodes as their mean obs0 does (the planted speed).
+    let mut steps = set.steps.clone();
+    steps.episode_ends = (0..n).map(|t| t % 500 == 499).collect();
+    let st = predict::attribute_strengths(m, &steps, 256)?;
+    assert_eq!(st.len(), n * 2);
+    for e in 0..6 {
+        let first = &st[e * 1000..e * 1000 + 2];
+        assert!(st[e * 1000..(e + 1) * 1000].chunks(2).all(|c| c == first));
+        assert!(first.iter().all(|v| (0.0..=1.0).contains(v)), "{first:?}");
+    }
+    let ep_mean = |e: usize| c0[e * 500..(e + 1) * 500].iter().sum::<f32>();
+    let by_strength: Vec<f32> = (0..6).map(|e| st[e * 1000]).collect();
+    let by_truth: Vec<f32> = (0..6).map(ep_mean).collect();
+    let corr = predict::pearson(&by_strength, &by_truth).unwrap_or(0.0);
+    assert!(corr > 0.7, "episode strengths vs mean obs0: {corr}");
     Ok(())
 }
 

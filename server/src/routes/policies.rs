@@ -5,11 +5,13 @@ use super::{ApiJson, ApiPath};
 use crate::auth::Admin;
 use crate::error::{ApiError, ApiResult};
 use crate::policy::Algo;
+use crate::policy::artifact::Condition;
 use crate::rfc3339;
 use crate::state::AppState;
 use crate::store::entities::policy_run;
-use crate::store::{datasets, policy_runs, reward_models};
+use crate::store::{datasets, policy_runs, projects, reward_models};
 use crate::training::policies::PolicySettings;
+use app::wire::FeedbackType;
 use app::wire::policy::{CreatePolicyRun, PolicyPoint, PolicyRunInfo};
 use axum::extract::State;
 use axum::http::StatusCode;
@@ -105,6 +107,17 @@ pub async fn create_policy_run(
                 run.dataset_id
             )));
         }
+        let project = projects::by_id(&state.db, run.project_id).await?;
+        check_target(
+            projects::feedback_type(&project),
+            &projects::feedback_config(&project),
+            req.target.as_deref(),
+            m,
+        )?;
+    } else if req.target.is_some() {
+        return Err(ApiError::Unprocessable(
+            "target: only a run with an attribute model acts for a target".into(),
+        ));
     }
     let settings_json = serde_json::to_value(&settings).map_err(ApiError::internal)?;
     let run = policy_runs::create(
@@ -120,6 +133,33 @@ pub async fn create_policy_run(
     .await?;
     state.training.notify_one();
     Ok((StatusCode::ACCEPTED, axum::Json(info(&state, &run).await?)))
+}
+
+/// An attribute model's run needs a target of one strength in [0, 1] per attribute; other
+/// models take none.
+fn check_target(
+    feedback: FeedbackType,
+    config: &app::wire::FeedbackConfig,
+    target: Option<&[f32]>,
+    model: i32,
+) -> ApiResult<()> {
+    let k = config.attributes.len();
+    match (feedback, target) {
+        (FeedbackType::Attribute, None) => Err(ApiError::Unprocessable(format!(
+            "target: reward model {model} is an attribute model; give the {k} strengths the \
+             policy acts for"
+        ))),
+        (FeedbackType::Attribute, Some(t)) => {
+            let names = config.attributes.iter().map(|a| a.name.clone()).collect();
+            Condition::new(names, t.to_vec())
+                .map(|_| ())
+                .map_err(|e| ApiError::Unprocessable(format!("target: {e}")))
+        }
+        (_, Some(_)) => Err(ApiError::Unprocessable(format!(
+            "target: reward model {model} is not an attribute model, so it takes no target"
+        ))),
+        (_, None) => Ok(()),
+    }
 }
 
 /// `GET /api/v1/policies` (admin).

@@ -4,8 +4,8 @@
 //! holding a step D4RL's `qlearning_dataset` drops, so the set also exports to the
 //! Clean-Offline-RLHF files unchanged. Pairs are distinct, and so are single segments.
 
-use super::Teacher;
-use crate::dataset::source::read_dataset;
+use super::{AttributeSignal, StepData, Teacher, compare};
+use crate::dataset::source::{Observations, read_dataset};
 use crate::export::jsonl::JsonlLabel;
 use crate::sampler::{EpisodeSpan, Sampler, random::RandomSampler};
 use crate::store::{datasets, projects};
@@ -22,6 +22,8 @@ pub enum ScriptedFeedback {
     Evaluative,
     /// The steps where the reward rises by more than `--threshold`, else the best step.
     Keypoint,
+    /// One comparison per `--attributes` entry: the segment with more of it wins.
+    Attribute,
 }
 
 #[derive(Clone, Debug, clap::Args)]
@@ -51,6 +53,11 @@ pub struct GenerateArgs {
     /// Evaluative: rating levels.
     #[arg(long, default_value_t = 3)]
     pub levels: usize,
+    /// Attribute: what each attribute measures, comma-separated: `return` (the sum of the
+    /// rewards; `--threshold` applies to it), `effort` (the mean action norm) or `obs:I` (the
+    /// mean of observation dimension I).
+    #[arg(long, value_delimiter = ',', default_value = "return,effort")]
+    pub attributes: Vec<AttributeSignal>,
     /// The annotator name written on every line.
     #[arg(long, default_value = "scripted-teacher")]
     pub annotator: String,
@@ -79,11 +86,14 @@ pub struct Plan {
     pub noise: f64,
     pub seed: u64,
     pub levels: usize,
+    pub attributes: Vec<AttributeSignal>,
     pub annotator: String,
 }
 
-/// Labels `plan.num` segments (or pairs) drawn from `spans` by their `rewards`.
-pub fn generate(rewards: &[f32], spans: &[EpisodeSpan], plan: &Plan) -> Result<Generated, String> {
+/// Labels `plan.num` segments (or pairs) drawn from `spans` by the data's rewards (and, for
+/// attributes, what the attributes measure).
+pub fn generate(data: &StepData, spans: &[EpisodeSpan], plan: &Plan) -> Result<Generated, String> {
+    let rewards = &data.rewards[..];
     if !(0.0..=1.0).contains(&plan.noise) {
         return Err(format!(
             "--noise {} is not a share between 0 and 1",
@@ -96,6 +106,9 @@ pub fn generate(rewards: &[f32], spans: &[EpisodeSpan], plan: &Plan) -> Result<G
     if plan.feedback == ScriptedFeedback::Evaluative && plan.levels < 2 {
         return Err("--levels must be at least 2".into());
     }
+    if plan.feedback == ScriptedFeedback::Attribute && plan.attributes.is_empty() {
+        return Err("--attributes: name at least one".into());
+    }
     let h = plan.length;
     let segment = |s: i64| -> Vec<f64> {
         rewards[s as usize..(s + h) as usize]
@@ -104,7 +117,11 @@ pub fn generate(rewards: &[f32], spans: &[EpisodeSpan], plan: &Plan) -> Result<G
             .collect()
     };
     let sampler = RandomSampler;
-    let starts: Vec<Vec<i64>> = if plan.feedback == ScriptedFeedback::Comparative {
+    let pairs = matches!(
+        plan.feedback,
+        ScriptedFeedback::Comparative | ScriptedFeedback::Attribute
+    );
+    let starts: Vec<Vec<i64>> = if pairs {
         sampler
             .sample(spans, h, plan.num, plan.seed)
             .map_err(|e| e.to_string())?
@@ -130,6 +147,28 @@ pub fn generate(rewards: &[f32], spans: &[EpisodeSpan], plan: &Plan) -> Result<G
             starts.iter().map(|s| segment(s[0]).iter().sum()).collect(),
             plan.levels,
         ),
+        // Any teacher: attribute answers are made below.
+        ScriptedFeedback::Attribute => Teacher::Compare {
+            threshold: plan.threshold,
+        },
+    };
+    let attribute_answer = |s: &[i64], rng: &mut rand_chacha::ChaCha8Rng, wrong: bool| {
+        let mut answer = Vec::with_capacity(plan.attributes.len());
+        for &signal in &plan.attributes {
+            let v0 = data.measure(signal, s[0] as usize, h as usize)?;
+            let v1 = data.measure(signal, s[1] as usize, h as usize)?;
+            let threshold = if signal == AttributeSignal::Return {
+                plan.threshold
+            } else {
+                0.0
+            };
+            answer.push(compare(v0, v1, threshold));
+        }
+        if wrong {
+            let i = rng.gen_range(0..answer.len());
+            answer[i] = serde_json::json!([answer[i][1], answer[i][0]]);
+        }
+        Ok::<_, String>(serde_json::Value::Array(answer))
     };
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(plan.seed ^ 0x7eac_4e55);
     let mut out = Generated {
@@ -141,8 +180,16 @@ pub fn generate(rewards: &[f32], spans: &[EpisodeSpan], plan: &Plan) -> Result<G
         ScriptedFeedback::Comparative => "comparative",
         ScriptedFeedback::Evaluative => "evaluative",
         ScriptedFeedback::Keypoint => "keypoint",
+        ScriptedFeedback::Attribute => "attribute",
     };
     for s in starts {
+        if plan.feedback == ScriptedFeedback::Attribute {
+            let wrong = plan.noise > 0.0 && rng.gen_bool(plan.noise);
+            let label = attribute_answer(&s, &mut rng, wrong)?;
+            out.flipped += usize::from(wrong);
+            out.lines.push(line(feedback, plan, &s, h, label)?);
+            continue;
+        }
         let shown: Vec<Vec<f64>> = s.iter().map(|&a| segment(a)).collect();
         let views: Vec<&[f64]> = shown.iter().map(Vec::as_slice).collect();
         let truth = teacher
@@ -157,23 +204,33 @@ pub fn generate(rewards: &[f32], spans: &[EpisodeSpan], plan: &Plan) -> Result<G
         out.flipped += usize::from(wrong);
         out.ties +=
             usize::from(plan.feedback == ScriptedFeedback::Comparative && Teacher::is_tie(&label));
-        out.lines.push(JsonlLabel {
-            feedback: feedback.into(),
-            query: None,
-            annotator: Some(plan.annotator.clone()),
-            start_0: s[0],
-            start_1: s.get(1).copied(),
-            length: i32::try_from(h).map_err(|_| "--length is too large")?,
-            label,
-            global_steps: None,
-            created_at: None,
-        });
+        out.lines.push(line(feedback, plan, &s, h, label)?);
     }
     Ok(out)
 }
 
-/// Rewards and sampling spans of a dataset file or a stored dataset.
-async fn load(database_url: &str, key: &str) -> anyhow::Result<(Vec<f32>, Vec<EpisodeSpan>)> {
+fn line(
+    feedback: &str,
+    plan: &Plan,
+    s: &[i64],
+    h: i64,
+    label: serde_json::Value,
+) -> Result<JsonlLabel, String> {
+    Ok(JsonlLabel {
+        feedback: feedback.into(),
+        query: None,
+        annotator: Some(plan.annotator.clone()),
+        start_0: s[0],
+        start_1: s.get(1).copied(),
+        length: i32::try_from(h).map_err(|_| "--length is too large")?,
+        label,
+        global_steps: None,
+        created_at: None,
+    })
+}
+
+/// Step arrays and sampling spans of a dataset file or a stored dataset.
+async fn load(database_url: &str, key: &str) -> anyhow::Result<(StepData, Vec<EpisodeSpan>)> {
     let path = PathBuf::from(key);
     let builtin = crate::dataset::demo::builtin(key);
     if path.exists() || builtin.is_some() {
@@ -185,17 +242,41 @@ async fn load(database_url: &str, key: &str) -> anyhow::Result<(Vec<f32>, Vec<Ep
                 .map_err(|e| anyhow!("{}: {e}", path.display()))?,
         };
         let spans = crate::sampler::raw_spans(&raw);
-        return Ok((raw.rewards, spans));
+        let (obs, obs_dim) = match raw.observations {
+            Observations::Vector { data, dim } => (data, dim),
+            Observations::Image { .. } => (Vec::new(), 0),
+        };
+        let data = StepData {
+            rewards: raw.rewards,
+            obs,
+            obs_dim,
+            actions: raw.actions,
+            act_dim: raw.act_dim,
+        };
+        return Ok((data, spans));
     }
     let (db, d) = crate::cli_reward::store_dataset(database_url, key).await?;
     let steps = datasets::read_steps(&db, &d, 0, d.num_steps).await?;
     let spans = projects::sampling_spans(&db, &d).await?;
-    Ok((steps.rewards, spans))
+    let layout = datasets::layout(&d);
+    let images = datasets::image_shape(&d).is_some();
+    let data = StepData {
+        rewards: steps.rewards,
+        obs: if images {
+            Vec::new()
+        } else {
+            steps.observations
+        },
+        obs_dim: if images { 0 } else { layout.obs_dim },
+        actions: steps.actions,
+        act_dim: layout.act_dim,
+    };
+    Ok((data, spans))
 }
 
 /// `unirlhf labels generate`.
 pub async fn run(database_url: &str, args: GenerateArgs) -> anyhow::Result<()> {
-    let (rewards, spans) = load(database_url, &args.dataset).await?;
+    let (data, spans) = load(database_url, &args.dataset).await?;
     let plan = Plan {
         feedback: args.feedback,
         num: args.num,
@@ -204,9 +285,10 @@ pub async fn run(database_url: &str, args: GenerateArgs) -> anyhow::Result<()> {
         noise: args.noise,
         seed: args.seed,
         levels: args.levels,
+        attributes: args.attributes.clone(),
         annotator: args.annotator.clone(),
     };
-    let g = generate(&rewards, &spans, &plan).map_err(|e| anyhow!("{}: {e}", args.dataset))?;
+    let g = generate(&data, &spans, &plan).map_err(|e| anyhow!("{}: {e}", args.dataset))?;
     let mut text = String::new();
     for line in &g.lines {
         text.push_str(&serde_json::to_string(line)?);
@@ -229,6 +311,7 @@ pub async fn run(database_url: &str, args: GenerateArgs) -> anyhow::Result<()> {
 mod tests {
     use super::*;
     use crate::sampler::segment_fits;
+    use serde_json::json;
 
     fn plan(feedback: ScriptedFeedback, num: u64, threshold: f64, noise: f64) -> Plan {
         Plan {
@@ -239,12 +322,13 @@ mod tests {
             noise,
             seed: 4,
             levels: 3,
+            attributes: vec![AttributeSignal::Return, AttributeSignal::Effort],
             annotator: "st".into(),
         }
     }
 
     /// Reward = global step, so a segment at `s` returns `10 s + 45`.
-    fn data() -> (Vec<f32>, Vec<EpisodeSpan>) {
+    fn data() -> (StepData, Vec<EpisodeSpan>) {
         let rewards = (0..400).map(|i| i as f32).collect();
         let spans = (0..4)
             .map(|e| EpisodeSpan {
@@ -252,7 +336,14 @@ mod tests {
                 length: 99,
             })
             .collect();
-        (rewards, spans)
+        (rewards_only(rewards), spans)
+    }
+
+    fn rewards_only(rewards: Vec<f32>) -> StepData {
+        StepData {
+            rewards,
+            ..StepData::default()
+        }
     }
 
     #[test]
@@ -331,7 +422,7 @@ mod tests {
         // Sparse rewards: 1 on every 25th step.
         let sparse: Vec<f32> = (0..400).map(|i| f32::from(i % 25 == 24)).collect();
         let g = generate(
-            &sparse,
+            &rewards_only(sparse),
             &spans,
             &plan(ScriptedFeedback::Keypoint, 50, 0.5, 0.0),
         )
@@ -343,6 +434,57 @@ mod tests {
             let want = if marks.is_empty() { vec![0] } else { marks };
             assert_eq!(l.label, serde_json::json!(want), "segment at {s}");
         }
+    }
+
+    /// Return grows with the start, effort shrinks with it, and observation 0 alternates 0 / 1
+    /// so every 10-step segment has the same mean: one comparison per attribute, each as it
+    /// measures; noise flips one attribute of an answer.
+    #[test]
+    fn attributes_compare_what_each_measures() {
+        let (mut data, spans) = data();
+        data.act_dim = 1;
+        data.actions = (0..400).map(|i| 400.0 - i as f32).collect();
+        data.obs_dim = 2;
+        data.obs = (0..400).flat_map(|i| [(i % 2) as f32, 0.0]).collect();
+        let mut p = plan(ScriptedFeedback::Attribute, 200, 0.0, 0.0);
+        p.attributes = vec![
+            AttributeSignal::Return,
+            AttributeSignal::Effort,
+            AttributeSignal::Obs(0),
+        ];
+        let g = generate(&data, &spans, &p).unwrap();
+        assert_eq!(g.lines.len(), 200);
+        for l in &g.lines {
+            assert_eq!(l.feedback, "attribute");
+            let (a, b) = (l.start_0, l.start_1.unwrap());
+            let later = if a > b { json!([1, 0]) } else { json!([0, 1]) };
+            let earlier = json!([later[1], later[0]]);
+            assert_eq!(l.label, json!([later, earlier, [0.5, 0.5]]), "{a} vs {b}");
+        }
+        p.noise = 1.0;
+        let noisy = generate(&data, &spans, &p).unwrap();
+        assert_eq!(noisy.flipped, 200);
+        for (clean, noisy) in g.lines.iter().zip(&noisy.lines) {
+            let changed = (0..2).filter(|&i| clean.label[i] != noisy.label[i]).count();
+            // A flipped tie stays a tie, so a flip of attribute 3 shows nowhere.
+            assert!(changed <= 1, "{:?} vs {:?}", clean.label, noisy.label);
+        }
+        p.attributes = vec![AttributeSignal::Obs(5)];
+        let e = generate(&data, &spans, &p).unwrap_err();
+        assert!(e.contains("obs:5") && e.contains("2 dimensions"), "{e}");
+        assert_eq!(
+            "effort,obs:3"
+                .split(',')
+                .map(|a| a.parse::<AttributeSignal>().unwrap())
+                .collect::<Vec<_>>(),
+            [AttributeSignal::Effort, AttributeSignal::Obs(3)]
+        );
+        assert!(
+            "speed"
+                .parse::<AttributeSignal>()
+                .unwrap_err()
+                .contains("obs:I")
+        );
     }
 
     #[test]

@@ -13,13 +13,14 @@ use candle_core::Device;
 use sea_orm::DatabaseConnection;
 use serde::{Deserialize, Serialize};
 
-use super::sets;
 use super::worker::write_artifact;
+use super::{conditioned, sets};
 use crate::policy::checkpoint::Checkpoint;
 use crate::policy::data::{Steps, Transitions};
 use crate::policy::run::{EvalSpec, Progress, RunSpec, StepLosses, Trainer};
 use crate::policy::{Algo, Hyper, PolicyError};
 use crate::reward::artifact;
+use crate::reward::model::Model;
 use crate::store::entities::policy_run;
 use crate::store::{datasets, policy_runs, reward_models};
 
@@ -33,6 +34,9 @@ pub struct PolicySettings {
     pub eval_episodes: usize,
     pub checkpoint_every: usize,
     pub hyper: Hyper,
+    /// An attribute-conditioned run's evaluation target.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target: Option<Vec<f32>>,
 }
 
 /// Most steps one run may ask for.
@@ -69,6 +73,7 @@ impl PolicySettings {
             eval_episodes,
             checkpoint_every,
             hyper,
+            target: r.target.clone(),
         })
     }
 }
@@ -140,33 +145,59 @@ async fn prepare(db: &DatabaseConnection, run: &policy_run::Model) -> Result<Pre
         None => None,
     };
     let name = d.name.clone();
-    let transitions = tokio::task::spawn_blocking(move || -> Result<Transitions, String> {
-        let rewards = match model {
+    let target = settings.target.clone();
+    let (transitions, condition) = tokio::task::spawn_blocking(move || -> Result<_, String> {
+        let steps = Steps {
+            obs: &s.observations,
+            obs_dim: layout.obs_dim,
+            actions: &s.actions,
+            act_dim: layout.act_dim,
+            terminals: &s.terminals,
+            timeouts: &s.timeouts,
+        };
+        let data_err = |e: String| format!("dataset `{}`: {e}", d.name);
+        let model = match model {
             Some(stored) => {
                 let dir = tempfile::tempdir().map_err(|e| e.to_string())?;
                 write_artifact(dir.path(), &stored.config, &stored.weights)
                     .map_err(|e| e.to_string())?;
-                let art = artifact::load(dir.path()).map_err(|e| e.to_string())?;
-                let model = art
-                    .model
+                Some(artifact::load(dir.path()).map_err(|e| e.to_string())?.model)
+            }
+            None => None,
+        };
+        match (model, target) {
+            (Some(Model::Attribute(m)), Some(target)) => {
+                let c = conditioned::attribute_conditioned(&m, steps, target)
+                    .map_err(|e| data_err(e.to_string()))?;
+                let t = Transitions::from_parts(
+                    Steps {
+                        obs: &c.obs,
+                        obs_dim: steps.obs_dim + c.condition.target.len(),
+                        ..steps
+                    },
+                    &c.rewards,
+                )
+                .map_err(|e| data_err(e.to_string()))?;
+                Ok((t, Some(c.condition)))
+            }
+            (Some(Model::Attribute(_)), None) => {
+                Err("an attribute model needs a target to act for".into())
+            }
+            (Some(model), _) => {
+                let model = model
                     .as_reward()
                     .ok_or("the reward model does not predict rewards")?;
-                sets::predict_store(model, &d, &s).map_err(|e| e.to_string())?
+                let rewards = sets::predict_store(model, &d, &s).map_err(|e| e.to_string())?;
+                let t = Transitions::from_parts(steps, &rewards)
+                    .map_err(|e| data_err(e.to_string()))?;
+                Ok((t, None))
             }
-            None => s.rewards.clone(),
-        };
-        Transitions::from_parts(
-            Steps {
-                obs: &s.observations,
-                obs_dim: layout.obs_dim,
-                actions: &s.actions,
-                act_dim: layout.act_dim,
-                terminals: &s.terminals,
-                timeouts: &s.timeouts,
-            },
-            &rewards,
-        )
-        .map_err(|e| format!("dataset `{}`: {e}", d.name))
+            (None, _) => {
+                let t = Transitions::from_parts(steps, &s.rewards)
+                    .map_err(|e| data_err(e.to_string()))?;
+                Ok((t, None))
+            }
+        }
     })
     .await
     .map_err(|e| e.to_string())??;
@@ -183,6 +214,7 @@ async fn prepare(db: &DatabaseConnection, run: &policy_run::Model) -> Result<Pre
         max_episode_steps: None,
         reward,
         dataset: name,
+        condition,
     };
     Ok(Prepared {
         transitions,

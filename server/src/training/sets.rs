@@ -218,7 +218,7 @@ pub fn predict_store(
 }
 
 /// Where episodes end: a terminal or a timeout.
-fn episode_ends(terminals: &[bool], timeouts: &[bool]) -> Vec<bool> {
+pub(crate) fn episode_ends(terminals: &[bool], timeouts: &[bool]) -> Vec<bool> {
     terminals.iter().zip(timeouts).map(|(t, o)| t | o).collect()
 }
 

@@ -6,6 +6,7 @@ mod auth;
 mod authz;
 mod benchmark;
 mod cli;
+mod conditioned;
 mod crowd;
 mod datasets;
 mod export;

@@ -218,6 +218,140 @@ async fn postgres_policy_runs_train_on_the_worker() {
     runs_train_on_the_worker(Backend::Postgres).await;
 }
 
+/// An attribute project's model trains the paper's attribute-conditioned policy on the
+/// worker: the run needs a target of one strength per attribute (and only such a model takes
+/// one), and its policy keeps the project's attribute names and the target it acts for.
+#[tokio::test]
+async fn an_attribute_model_trains_a_conditioned_policy_on_the_worker() {
+    let app = spawn(Backend::Sqlite).await;
+    let dataset = app.demo_project().await["dataset_id"].as_i64().unwrap();
+    let url = app.url.clone();
+    let (s, p) = post(
+        &app.admin,
+        app.at("/api/v1/projects"),
+        json!({"name": "attributes", "dataset_id": dataset, "segment_length": 10,
+            "num_queries": 1, "feedback_type": "attribute",
+            "feedback_config": {"attributes": [{"name": "return"}, {"name": "effort"}]}}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED, "{p}");
+    let pid = p["id"].as_i64().unwrap();
+    let labels = app.dir.path().join("attributes.jsonl");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_unirlhf"))
+        .args([
+            "labels",
+            "generate",
+            "--dataset",
+            "demo",
+            "--feedback",
+            "attribute",
+        ])
+        .args([
+            "--attributes",
+            "return,effort",
+            "--num",
+            "300",
+            "--length",
+            "10",
+            "--out",
+        ])
+        .arg(&labels)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let r = app
+        .admin
+        .post(app.at(&format!("/api/v1/projects/{pid}/labels/import")))
+        .body(std::fs::read_to_string(&labels).unwrap())
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::OK, "{}", r.text().await.unwrap());
+    let (s, m) = post(
+        &app.admin,
+        app.at("/api/v1/reward-models"),
+        json!({"project_id": pid, "kind": "mlp", "settings": {"epochs": 3, "ensemble_size": 1,
+            "mlp": {"hidden": [16]}, "attribute": {"zeta_epochs": 3, "zeta_hidden": [16]}}}),
+    )
+    .await;
+    assert_eq!(s, StatusCode::ACCEPTED, "{m}");
+    let model = m["id"].as_i64().unwrap();
+    let m = crate::training::wait_for(
+        &app,
+        model,
+        &["succeeded", "failed", "cancelled"],
+        Duration::from_secs(300),
+    )
+    .await;
+    assert_eq!(m["status"], "succeeded", "{m}");
+
+    let run = |extra: Value| {
+        let mut body = json!({"dataset_id": dataset, "algo": "td3bc", "steps": 200,
+            "env": "demo", "eval_every": 100, "eval_episodes": 2,
+            "settings": {"hidden": [16, 16], "batch_size": 32}});
+        for (k, v) in extra.as_object().unwrap() {
+            body[k] = v.clone();
+        }
+        body
+    };
+    for (extra, says) in [
+        (json!({"reward_model_id": model}), "give the 2 strengths"),
+        (
+            json!({"reward_model_id": model, "target": [1.0]}),
+            "1 values for 2 attributes",
+        ),
+        (
+            json!({"reward_model_id": model, "target": [1.0, 3.0]}),
+            "outside [0, 1]",
+        ),
+        (
+            json!({"target": [1.0, 0.0]}),
+            "only a run with an attribute model",
+        ),
+    ] {
+        let (s, e) = post(&app.admin, app.at("/api/v1/policies"), run(extra.clone())).await;
+        assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{extra}: {e}");
+        assert!(e["error"].as_str().unwrap().contains(says), "{extra}: {e}");
+    }
+    let (s, r) = post(
+        &app.admin,
+        app.at("/api/v1/policies"),
+        run(json!({"reward_model_id": model, "target": [1.0, 0.25]})),
+    )
+    .await;
+    assert_eq!(s, StatusCode::ACCEPTED, "{r}");
+    let id = r["id"].as_i64().unwrap();
+    let r = wait_status(
+        &app.admin,
+        &url,
+        id,
+        &["succeeded", "failed", "cancelled"],
+        Duration::from_secs(300),
+    )
+    .await;
+    assert_eq!(r["status"], "succeeded", "{r}");
+    let evals = r["curves"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|p| p["kind"] == "eval" && p["return_mean"].is_number())
+        .count();
+    assert_eq!(evals, 2, "{r}");
+    let (config, _) = policy_bytes(&app.admin, &url, id, app.dir.path()).await;
+    assert_eq!(config["version"], 2, "{config}");
+    assert_eq!(config["obs_dim"], 6, "{config}");
+    assert_eq!(config["obs_mean"].as_array().unwrap().len(), 8, "{config}");
+    assert_eq!(
+        config["condition"],
+        json!({"attributes": ["return", "effort"], "target": [1.0, 0.25]}),
+        "{config}"
+    );
+}
+
 #[tokio::test]
 async fn a_policy_run_killed_with_its_server_resumes_from_its_checkpoint() {
     let dir = tempfile::tempdir().unwrap();

@@ -1,0 +1,214 @@
+//! The paper's attribute-conditioned TD3+BC from the CLI: scripted attribute labels of the
+//! demo data (return and effort) -> an attribute model -> a policy conditioned on target
+//! strengths that acts for whichever target it is given, in Rust and in the NumPy loader.
+
+use super::cli::{failed, last_json, unirlhf};
+use server::policy::artifact::Policy;
+use std::path::Path;
+use std::process::Command;
+
+fn repo() -> &'static Path {
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+}
+
+fn evaluate(pol: &str, target: &str, dir: &Path) -> f64 {
+    let report = last_json(&unirlhf(
+        &[
+            "policy",
+            "evaluate",
+            "--policy",
+            pol,
+            "--env",
+            "demo",
+            "--episodes",
+            "20",
+            "--target",
+            target,
+        ],
+        dir,
+    ));
+    report["return_mean"].as_f64().unwrap()
+}
+
+/// The return attribute drives the policy: asked for a high return strength it reaches the
+/// goal, asked for a low one it does not, with the effort target unchanged. The artifact
+/// records the condition, and the NumPy loader acts as the server does for any target.
+#[test]
+fn an_attribute_conditioned_policy_acts_for_its_target() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let labels = d.join("attributes.jsonl");
+    let out = unirlhf(
+        &[
+            "labels",
+            "generate",
+            "--dataset",
+            "demo",
+            "--feedback",
+            "attribute",
+            "--attributes",
+            "return,effort",
+            "--num",
+            "1000",
+            "--length",
+            "10",
+            "--out",
+            labels.to_str().unwrap(),
+        ],
+        d,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&labels).unwrap();
+    let first: serde_json::Value = serde_json::from_str(text.lines().next().unwrap()).unwrap();
+    assert_eq!(first["feedback"], "attribute");
+    assert_eq!(first["label"].as_array().unwrap().len(), 2, "{first}");
+
+    let model = d.join("attr");
+    let out = unirlhf(
+        &[
+            "train",
+            "--dataset",
+            "demo",
+            "--labels",
+            labels.to_str().unwrap(),
+            "--model",
+            "mlp",
+            "--holdout",
+            "none",
+            "--epochs",
+            "30",
+            "--settings",
+            r#"{"ensemble_size": 2, "lr": 0.001, "mlp": {"hidden": [64, 64]},
+                "attribute": {"zeta_epochs": 60, "zeta_hidden": [64, 64]}}"#,
+            "--out",
+            model.to_str().unwrap(),
+        ],
+        d,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+
+    let pol = d.join("pol");
+    let p = pol.to_str().unwrap();
+    let trained = unirlhf(
+        &[
+            "policy",
+            "train",
+            "--algo",
+            "td3bc",
+            "--dataset",
+            "demo",
+            "--attribute-model",
+            model.to_str().unwrap(),
+            "--target",
+            "1,0.5",
+            "--steps",
+            "3000",
+            "--env",
+            "demo",
+            "--eval-every",
+            "0",
+            "--eval-episodes",
+            "5",
+            "--settings",
+            r#"{"hidden": [64, 64]}"#,
+            "--out",
+            p,
+        ],
+        d,
+    );
+    let report = last_json(&trained);
+    let report_err = trained.stderr;
+    assert_eq!(report["steps"], 3000, "{report}");
+    let high = evaluate(p, "1,0.5", d);
+    let low = evaluate(p, "0,0.5", d);
+    // Measured: -38.6 against -137.3 (the oracle-reward TD3+BC of this size: -18.9).
+    assert!(
+        high > low + 30.0,
+        "return for target 1: {high:.1}, for 0: {low:.1}"
+    );
+    let progress = String::from_utf8_lossy(&report_err);
+    assert!(progress.contains("attribute 1"), "{progress}");
+
+    let policy = Policy::load(&pol).unwrap();
+    let c = policy
+        .config
+        .condition
+        .clone()
+        .expect("a conditioned policy");
+    assert_eq!(c.target, [1.0, 0.5]);
+    assert_eq!(c.attributes.len(), 2);
+    assert_eq!(policy.config.obs_dim, 6);
+    assert_eq!(policy.config.obs_mean.len(), 8);
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(pol.join("policy.json")).unwrap()).unwrap();
+    assert_eq!(json["version"], 2);
+
+    // The NumPy loader, for another target than the default.
+    let policy = policy.with_target(vec![0.0, 0.5]).unwrap();
+    let obs: Vec<f32> = (0..18).map(|i| (i as f32 * 0.37).sin()).collect();
+    let ours = policy.act_batch(&obs).unwrap();
+    let rows: Vec<Vec<f32>> = obs.chunks(6).map(<[f32]>::to_vec).collect();
+    let obs_file = d.join("obs.json");
+    std::fs::write(&obs_file, serde_json::to_vec(&rows).unwrap()).unwrap();
+    let out = Command::new("python3")
+        .arg(repo().join("python/unirlhf_policy.py"))
+        .arg(&pol)
+        .arg(&obs_file)
+        .arg("0,0.5")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let theirs: Vec<Vec<f32>> = serde_json::from_slice(&out.stdout).unwrap();
+    for (a, b) in ours.iter().zip(theirs.iter().flatten()) {
+        assert!((a - b).abs() < 1e-5, "{a} vs {b}");
+    }
+
+    // Errors name what is wrong.
+    let err = failed(&unirlhf(
+        &[
+            "policy", "evaluate", "--policy", p, "--env", "demo", "--target", "1",
+        ],
+        d,
+    ));
+    assert!(err.contains("1 values for 2 attributes"), "{err}");
+    let err = failed(&unirlhf(
+        &[
+            "policy", "evaluate", "--policy", p, "--env", "demo", "--target", "2,0",
+        ],
+        d,
+    ));
+    assert!(err.contains("outside [0, 1]"), "{err}");
+    let plain = d.join("plain");
+    let err = failed(&unirlhf(
+        &[
+            "policy",
+            "train",
+            "--algo",
+            "td3bc",
+            "--dataset",
+            "demo",
+            "--attribute-model",
+            d.join("nothing").to_str().unwrap(),
+            "--target",
+            "1,1",
+            "--steps",
+            "1",
+            "--out",
+            plain.to_str().unwrap(),
+        ],
+        d,
+    ));
+    assert!(err.contains("nothing"), "{err}");
+}
