@@ -9,7 +9,9 @@ The folder holds `policy.json` (dimensions, observation mean/std, max_action) an
 is `max_action * tanh(mlp((obs - obs_mean) / obs_std))` with ReLU between layers, for every
 algorithm (IQL's Gaussian actor by its mean). An attribute-conditioned policy (its
 `policy.json` has a `condition` with `attributes` and a default `target`) reads
-`concat(obs, target)` instead of `obs`: `policy(observation, target=[1.0, 0.5])`.
+`concat(obs, target)` instead of `obs`: `policy(observation, target=[1.0, 0.5])`. A
+keypoint-conditioned one (a `subgoal` entry) carries its keypoint predictor g as
+`subgoal.l{i}.*` (leaky ReLU of the given slope between layers) and reads `concat(obs, g(obs))`.
 Run as a script to print the actions of observations read from a JSON file:
 `python3 unirlhf_policy.py DIR OBS.json [TARGET,...]`.
 """
@@ -59,6 +61,17 @@ class Policy:
         self.mean = np.asarray(self.config["obs_mean"], np.float32)
         self.std = np.asarray(self.config["obs_std"], np.float32)
         self.max_action = np.float32(self.config["max_action"])
+        subgoal = self.config.get("subgoal")
+        self.subgoal = None
+        if subgoal is not None:
+            self.slope = np.float32(subgoal["slope"])
+            self.subgoal = [
+                (
+                    tensors[f"subgoal.l{i}.weight"].astype(np.float32),
+                    tensors[f"subgoal.l{i}.bias"].astype(np.float32),
+                )
+                for i in range(len(subgoal["hidden"]) + 1)
+            ]
         condition = self.config.get("condition")
         self.target = None if condition is None else np.asarray(condition["target"], np.float32)
 
@@ -66,6 +79,13 @@ class Policy:
         x = np.asarray(obs, np.float32)
         single = x.ndim == 1
         x = np.atleast_2d(x)
+        if self.subgoal is not None:
+            g = x
+            for i, (w, b) in enumerate(self.subgoal):
+                g = g @ w.T + b
+                if i + 1 < len(self.subgoal):
+                    g = np.where(g > 0, g, self.slope * g)
+            x = np.concatenate([x, g], axis=1)
         if self.target is not None:
             t = self.target if target is None else np.asarray(target, np.float32)
             if t.shape != self.target.shape:

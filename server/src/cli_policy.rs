@@ -11,7 +11,7 @@ use clap::{Args, Subcommand};
 
 use crate::dataset::demo;
 use crate::dataset::source::{Observations, read_dataset};
-use crate::policy::artifact::{Condition, Policy};
+use crate::policy::artifact::{Condition, Policy, SubgoalNet};
 use crate::policy::data::{Steps, Transitions};
 use crate::policy::env;
 use crate::policy::run::{self, EvalSpec, Progress, RunSpec};
@@ -75,6 +75,11 @@ pub struct TrainArgs {
     /// strengths and rewarded by the model for them; the policy then acts for `--target`.
     #[arg(long, conflicts_with_all = ["rewards", "reward_model"], requires = "target")]
     attribute_model: Option<PathBuf>,
+    /// A keypoint model (a `train` output folder of keypoint labels): the paper's
+    /// keypoint-conditioned policy, whose inputs are the observation and the model's predicted
+    /// key state as a subgoal (with any reward source). The policy carries the predictor.
+    #[arg(long, conflicts_with = "attribute_model")]
+    keypoint_model: Option<PathBuf>,
     /// With `--attribute-model`: the strengths in [0, 1] the policy acts for in evaluations,
     /// one per attribute, comma-separated (e.g. `1,0.5`); `policy evaluate --target` changes it.
     #[arg(long, value_delimiter = ',', requires = "attribute_model")]
@@ -217,13 +222,36 @@ fn attribute_model(dir: &Path) -> anyhow::Result<AttributeModel> {
     }
 }
 
-/// The transitions of `s` with `rewards`, or, for an attribute-conditioned run, with each
-/// step's strengths appended and the attribute model's rewards.
+/// The keypoint model in `dir` as a policy's subgoal net.
+fn keypoint_model(dir: &Path) -> anyhow::Result<SubgoalNet> {
+    let art = artifact::load(dir).map_err(|e| anyhow!("{e}"))?;
+    match &art.model {
+        Model::Keypoint(m) => conditioned::subgoal_of(m),
+        _ => bail!(
+            "{}: not a keypoint model (train one on keypoint labels)",
+            dir.display()
+        ),
+    }
+}
+
+/// The transitions of `s` with `rewards`; for an attribute-conditioned run with each step's
+/// strengths appended and the attribute model's rewards, for a keypoint-conditioned one with
+/// each observation's subgoal appended.
 fn build(
     s: Steps,
     rewards: &[f32],
     attribute: Option<(&AttributeModel, Vec<f32>)>,
+    subgoal: Option<&SubgoalNet>,
 ) -> anyhow::Result<(Transitions, Option<Condition>)> {
+    if let Some(g) = subgoal {
+        let obs = conditioned::with_subgoals(g, &s)?;
+        let wide = Steps {
+            obs: &obs,
+            obs_dim: 2 * s.obs_dim,
+            ..s
+        };
+        return Ok((Transitions::from_parts(wide, rewards)?, None));
+    }
     let Some((model, target)) = attribute else {
         return Ok((Transitions::from_parts(s, rewards)?, None));
     };
@@ -264,7 +292,9 @@ fn build(
 async fn transitions(
     database_url: &str,
     args: &TrainArgs,
+    subgoal: Option<&SubgoalNet>,
 ) -> anyhow::Result<(Transitions, String, Option<Condition>)> {
+    let subgoal = subgoal.cloned();
     let reward_name = match (&args.rewards, &args.reward_model, &args.attribute_model) {
         (Some(f), _, _) => format!("rewards:{}", f.display()),
         (_, Some(m), _) => format!("model:{}", m.display()),
@@ -311,7 +341,8 @@ async fn transitions(
                     terminals: &raw.terminals,
                     timeouts: &raw.timeouts,
                 };
-                build(s, &rewards, attribute.as_ref().map(|(m, t)| (m, t.clone())))
+                let attribute = attribute.as_ref().map(|(m, t)| (m, t.clone()));
+                build(s, &rewards, attribute, subgoal.as_ref())
                     .map_err(|e| anyhow!("{}: {e}", path.display()))
             },
         )
@@ -344,12 +375,9 @@ async fn transitions(
                     terminals: &s.terminals,
                     timeouts: &s.timeouts,
                 };
-                build(
-                    steps,
-                    &rewards,
-                    attribute.as_ref().map(|(m, t)| (m, t.clone())),
-                )
-                .map_err(|e| anyhow!("dataset `{name}`: {e}"))
+                let attribute = attribute.as_ref().map(|(m, t)| (m, t.clone()));
+                build(steps, &rewards, attribute, subgoal.as_ref())
+                    .map_err(|e| anyhow!("dataset `{name}`: {e}"))
             },
         )
         .await??
@@ -365,7 +393,11 @@ async fn train(database_url: &str, args: TrainArgs) -> anyhow::Result<()> {
     let hyper =
         Hyper::from_settings(args.algo, &settings).map_err(|e| anyhow!("--settings: {e}"))?;
     let device = args.device.open()?;
-    let (t, reward, condition) = transitions(database_url, &args).await?;
+    let subgoal = match args.keypoint_model.clone() {
+        Some(dir) => Some(tokio::task::spawn_blocking(move || keypoint_model(&dir)).await??),
+        None => None,
+    };
+    let (t, reward, condition) = transitions(database_url, &args, subgoal.as_ref()).await?;
     let spec = RunSpec {
         algo: args.algo,
         hyper,
@@ -380,6 +412,7 @@ async fn train(database_url: &str, args: TrainArgs) -> anyhow::Result<()> {
         reward,
         dataset: args.dataset.clone(),
         condition,
+        subgoal,
     };
     let out = args.out.clone();
     let steps = args.steps;

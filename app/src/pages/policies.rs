@@ -117,6 +117,7 @@ pub fn build_request(f: &PolicyForm) -> Result<CreatePolicyRun, String> {
         algo: f.algo.clone(),
         reward_model_id: f.reward_model_id,
         target: None,
+        keypoint_model_id: None,
         steps,
         seed,
         env: (!env.is_empty()).then(|| env.to_string()),

@@ -19,6 +19,11 @@ pub struct CreatePolicyRun {
     /// one per attribute of the project.
     #[serde(default)]
     pub target: Option<Vec<f32>>,
+    /// A keypoint model (of a keypoint project on this dataset): the paper's
+    /// keypoint-conditioned policy, whose inputs are the observation and the model's predicted
+    /// key state as a subgoal; the policy carries the predictor. Any reward source.
+    #[serde(default)]
+    pub keypoint_model_id: Option<i32>,
     /// Gradient steps (default 100000).
     #[serde(default)]
     pub steps: Option<usize>,

@@ -3,8 +3,10 @@
 //! algorithm acts the same way, `max_action · tanh(mlp((obs − obs_mean) / obs_std))` (IQL's
 //! Gaussian actor by its mean), so one loader serves all: this one, and the NumPy-only
 //! `python/unirlhf_policy.py` for a researcher's own code. A conditioned policy (the paper's
-//! attribute-conditioned TD3+BC, [`Condition`]) takes `concat(obs, target)` in place of `obs`,
-//! and `obs_mean` / `obs_std` cover both.
+//! attribute-conditioned TD3+BC, [`Condition`]) takes `concat(obs, target)` in place of `obs`;
+//! a keypoint-conditioned one ([`Subgoal`]) `concat(obs, g(obs))`, with the keypoint predictor
+//! g stored beside the actor as `subgoal.l{i}.*`; `obs_mean` / `obs_std` cover the whole input
+//! (`obs`, then the subgoal, then the target).
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -17,8 +19,8 @@ use super::nets::{Mlp, dims};
 use super::{Algo, PolicyError, Result};
 
 pub const FORMAT: &str = "unirlhf-policy";
-/// Version 2 adds [`PolicyConfig::condition`]; an unconditioned policy is still written as
-/// version 1, so older loaders keep reading it.
+/// Version 2 adds [`PolicyConfig::condition`] and [`PolicyConfig::subgoal`]; an unconditioned
+/// policy is still written as version 1, so older loaders keep reading it.
 pub const VERSION: u32 = 2;
 pub const WEIGHTS: &str = "policy.safetensors";
 pub const CONFIG: &str = "policy.json";
@@ -43,6 +45,21 @@ pub struct PolicyConfig {
     /// What the policy takes besides the observation (none: the observation alone).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub condition: Option<Condition>,
+    /// A keypoint-conditioned policy's subgoal predictor.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub subgoal: Option<Subgoal>,
+}
+
+/// The keypoint predictor g(s) of a keypoint-conditioned policy (the paper's appendix on
+/// keypoint feedback: "the policy are trained with inputs that consist of the states and
+/// keypoint predictions as an additional concatenation, π(s_t, g(s_t))"): an MLP from the
+/// observation to the predicted nearest key state, leaky ReLU between layers.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Subgoal {
+    /// Hidden widths; input and output are the observation.
+    pub hidden: Vec<usize>,
+    /// The leaky ReLU's negative slope (0: ReLU).
+    pub slope: f32,
 }
 
 /// The target attribute strengths an attribute-conditioned policy acts for (the paper's
@@ -76,10 +93,47 @@ impl Condition {
     }
 }
 
+/// A subgoal predictor with its weights (`subgoal.l{i}.weight` / `.bias`, on the CPU), as a
+/// run carries it into its policy.
+#[derive(Clone, Debug)]
+pub struct SubgoalNet {
+    pub spec: Subgoal,
+    pub tensors: HashMap<String, Tensor>,
+}
+
+impl SubgoalNet {
+    pub fn mlp(&self, obs_dim: usize) -> Result<Mlp> {
+        Mlp::from_named(
+            &self.tensors,
+            "subgoal",
+            &dims(obs_dim, &self.spec.hidden, obs_dim),
+        )
+    }
+
+    /// g(s) of `n` observations, row-major.
+    pub fn predict(&self, obs: &[f32], obs_dim: usize) -> Result<Vec<f32>> {
+        let net = self.mlp(obs_dim)?;
+        let n = obs.len() / obs_dim.max(1);
+        let x = Tensor::from_slice(obs, (n, obs_dim), &Device::Cpu)?;
+        Ok(net
+            .forward_leaky(&x, f64::from(self.spec.slope))?
+            .flatten_all()?
+            .to_vec1::<f32>()?)
+    }
+}
+
 impl PolicyConfig {
-    /// Numbers the actor reads per step: the observation and the condition.
+    /// Numbers the actor reads per step: the observation, the subgoal and the condition.
     pub fn input_dim(&self) -> usize {
-        self.obs_dim + self.condition.as_ref().map_or(0, |c| c.target.len())
+        self.obs_dim
+            + self.subgoal.as_ref().map_or(0, |_| self.obs_dim)
+            + self.condition.as_ref().map_or(0, |c| c.target.len())
+    }
+
+    fn subgoal_dims(&self) -> Option<Vec<usize>> {
+        self.subgoal
+            .as_ref()
+            .map(|g| dims(self.obs_dim, &g.hidden, self.obs_dim))
     }
 }
 
@@ -88,6 +142,7 @@ pub struct Policy {
     pub config: PolicyConfig,
     net: Mlp,
     norm: ObsNorm,
+    subgoal: Option<Mlp>,
 }
 
 fn artifact_err(path: &Path, reason: impl Into<String>) -> PolicyError {
@@ -98,7 +153,9 @@ fn artifact_err(path: &Path, reason: impl Into<String>) -> PolicyError {
 }
 
 impl Policy {
-    pub fn new(config: PolicyConfig, net: &Mlp) -> Result<Self> {
+    /// The policy of `config` with the actor `net` (and the subgoal net when the config has
+    /// one).
+    pub fn new(config: PolicyConfig, net: &Mlp, subgoal: Option<&Mlp>) -> Result<Self> {
         let norm = ObsNorm {
             mean: config.obs_mean.clone(),
             std: config.obs_std.clone(),
@@ -106,6 +163,9 @@ impl Policy {
         // Its own copy on the CPU: the trainer's may live on a GPU and keep changing.
         let mut tensors = HashMap::new();
         net.named("actor", &mut tensors);
+        if let Some(g) = subgoal {
+            g.named("subgoal", &mut tensors);
+        }
         let tensors = tensors
             .into_iter()
             .map(|(k, t)| Ok((k, t.to_device(&Device::Cpu)?)))
@@ -115,7 +175,16 @@ impl Policy {
             "actor",
             &dims(config.input_dim(), &config.hidden, config.act_dim),
         )?;
-        Ok(Policy { config, net, norm })
+        let subgoal = match config.subgoal_dims() {
+            Some(d) => Some(Mlp::from_named(&tensors, "subgoal", &d)?),
+            None => None,
+        };
+        Ok(Policy {
+            config,
+            net,
+            norm,
+            subgoal,
+        })
     }
 
     /// The same policy acting for another target (conditioned policies only).
@@ -139,13 +208,28 @@ impl Policy {
             )));
         }
         let n = obs.len() / d;
-        let mut x = match &self.config.condition {
-            Some(c) => obs
-                .chunks_exact(d)
-                .flat_map(|o| o.iter().chain(&c.target).copied())
-                .collect(),
-            None => obs.to_vec(),
+        let goals = match (&self.subgoal, &self.config.subgoal) {
+            (Some(net), Some(g)) => {
+                let x = Tensor::from_slice(obs, (n, d), &Device::Cpu)?;
+                net.forward_leaky(&x, f64::from(g.slope))?
+                    .flatten_all()?
+                    .to_vec1::<f32>()?
+            }
+            _ => Vec::new(),
         };
+        let target = self
+            .config
+            .condition
+            .as_ref()
+            .map_or(&[][..], |c| &c.target);
+        let mut x = Vec::with_capacity(n * self.config.input_dim());
+        for (i, o) in obs.chunks_exact(d).enumerate() {
+            x.extend_from_slice(o);
+            if !goals.is_empty() {
+                x.extend_from_slice(&goals[i * d..(i + 1) * d]);
+            }
+            x.extend_from_slice(target);
+        }
         self.norm.apply(&mut x);
         let x = Tensor::from_vec(x, (n, self.config.input_dim()), &Device::Cpu)?;
         let a = (self.net.forward(&x)?.tanh()? * f64::from(self.config.max_action))?;
@@ -168,9 +252,13 @@ impl Policy {
         let io = |path: PathBuf| move |source| PolicyError::Io { path, source };
         std::fs::create_dir_all(dir).map_err(io(dir.to_path_buf()))?;
         let mut config = self.config.clone();
-        config.version = if config.condition.is_some() { 2 } else { 1 };
+        let conditioned = config.condition.is_some() || config.subgoal.is_some();
+        config.version = if conditioned { 2 } else { 1 };
         let mut tensors = HashMap::new();
         self.net.named("actor", &mut tensors);
+        if let Some(g) = &self.subgoal {
+            g.named("subgoal", &mut tensors);
+        }
         let tmp = dir.join(format!(".{WEIGHTS}.tmp"));
         candle_core::safetensors::save(&tensors, &tmp)?;
         std::fs::rename(&tmp, dir.join(WEIGHTS)).map_err(io(dir.join(WEIGHTS)))?;
@@ -219,10 +307,22 @@ impl Policy {
             &dims(config.input_dim(), &config.hidden, config.act_dim),
         )
         .map_err(|e| artifact_err(&weights, e.to_string()))?;
+        let subgoal = match config.subgoal_dims() {
+            Some(d) => Some(
+                Mlp::from_named(&tensors, "subgoal", &d)
+                    .map_err(|e| artifact_err(&weights, e.to_string()))?,
+            ),
+            None => None,
+        };
         let norm = ObsNorm {
             mean: config.obs_mean.clone(),
             std: config.obs_std.clone(),
         };
-        Ok(Policy { config, net, norm })
+        Ok(Policy {
+            config,
+            net,
+            norm,
+            subgoal,
+        })
     }
 }

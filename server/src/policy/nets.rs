@@ -124,6 +124,19 @@ impl Mlp {
         Ok(h)
     }
 
+    /// The forward pass with leaky ReLU of `slope` between layers (0: ReLU), for nets
+    /// taken over from a reward-model predictor.
+    pub fn forward_leaky(&self, x: &Tensor, slope: f64) -> Result<Tensor> {
+        let mut h = x.clone();
+        for (i, l) in self.layers.iter().enumerate() {
+            h = l.forward(&h)?;
+            if i + 1 < self.layers.len() {
+                h = (h.relu()? - (h.neg()?.relu()? * slope)?)?;
+            }
+        }
+        Ok(h)
+    }
+
     pub fn vars(&self) -> Vec<Var> {
         self.layers
             .iter()

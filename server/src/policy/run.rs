@@ -9,7 +9,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use super::artifact::{Condition, FORMAT, Policy, PolicyConfig, VERSION};
+use super::artifact::{Condition, FORMAT, Policy, PolicyConfig, SubgoalNet, VERSION};
 use super::bc::Bc;
 use super::checkpoint::{self, Checkpoint, CheckpointMeta, Counters};
 use super::cql::Cql;
@@ -37,6 +37,9 @@ pub struct RunSpec {
     /// A conditioned run: the transitions' observations end with the condition's values (its
     /// `target` is what evaluations act for).
     pub condition: Option<Condition>,
+    /// A keypoint-conditioned run: the transitions' observations are `concat(obs, g(obs))`
+    /// (before any condition) with this g.
+    pub subgoal: Option<SubgoalNet>,
 }
 
 #[derive(Clone, Debug)]
@@ -237,21 +240,16 @@ impl<'s> Trainer<'s> {
             Some(e) => Some(env::open(&e.env)?),
             None => None,
         };
-        let cond_dim = spec.condition.as_ref().map_or(0, |c| c.target.len());
-        if cond_dim >= t.obs_dim {
-            return Err(config_err(
-                "the transitions have no observation besides the condition",
-            ));
-        }
+        let obs_dim = env_obs_dim(spec, t.obs_dim)?;
         if let Some(e) = &environment
-            && (e.spec().obs_dim != t.obs_dim - cond_dim || e.spec().act_dim != t.act_dim)
+            && (e.spec().obs_dim != obs_dim || e.spec().act_dim != t.act_dim)
         {
             return Err(config_err(format!(
                 "environment {} has observations of {} and actions of {}, the dataset {} and {}",
                 e.spec().name,
                 e.spec().obs_dim,
                 e.spec().act_dim,
-                t.obs_dim - cond_dim,
+                obs_dim,
                 t.act_dim
             )));
         }
@@ -359,12 +357,12 @@ impl<'s> Trainer<'s> {
 
     fn config(&self, steps: usize) -> PolicyConfig {
         let (spec, h) = (self.spec, &self.spec.hyper);
-        let cond_dim = spec.condition.as_ref().map_or(0, |c| c.target.len());
+        let conditioned = spec.condition.is_some() || spec.subgoal.is_some();
         PolicyConfig {
             format: FORMAT.into(),
-            version: if spec.condition.is_some() { VERSION } else { 1 },
+            version: if conditioned { VERSION } else { 1 },
             algo: spec.algo,
-            obs_dim: self.t.obs_dim - cond_dim,
+            obs_dim: env_obs_dim(spec, self.t.obs_dim).unwrap_or(self.t.obs_dim),
             act_dim: self.t.act_dim,
             hidden: h.hidden.clone(),
             max_action: self.max_action,
@@ -375,14 +373,25 @@ impl<'s> Trainer<'s> {
             reward: spec.reward.clone(),
             dataset: spec.dataset.clone(),
             condition: spec.condition.clone(),
+            subgoal: spec.subgoal.as_ref().map(|g| g.spec.clone()),
         }
+    }
+
+    /// The policy as trained so far.
+    fn policy(&self, steps: usize) -> Result<Policy> {
+        let config = self.config(steps);
+        let subgoal = match &self.spec.subgoal {
+            Some(g) => Some(g.mlp(config.obs_dim)?),
+            None => None,
+        };
+        Policy::new(config, &self.learner.actor()?, subgoal.as_ref())
     }
 
     fn evaluate(&mut self) -> Result<Option<EvalReport>> {
         let Some(espec) = self.spec.eval.as_ref() else {
             return Ok(None);
         };
-        let policy = Policy::new(self.config(self.done), &self.learner.actor()?)?;
+        let policy = self.policy(self.done)?;
         let Some(e) = self.environment.as_mut() else {
             return Ok(None);
         };
@@ -437,7 +446,7 @@ impl<'s> Trainer<'s> {
             let _ = progress(Progress::Evaluated(done, &r));
             self.evaluations.push((done, r));
         }
-        let policy = Policy::new(self.config(done), &self.learner.actor()?)?;
+        let policy = self.policy(done)?;
         let train_seconds = self.train_seconds;
         Ok((
             policy,
@@ -453,6 +462,24 @@ impl<'s> Trainer<'s> {
             },
         ))
     }
+}
+
+/// The environment's observation width for transitions of `width` numbers per observation:
+/// less the condition's target, halved when a subgoal doubles it.
+fn env_obs_dim(spec: &RunSpec, width: usize) -> Result<usize> {
+    let k = spec.condition.as_ref().map_or(0, |c| c.target.len());
+    let rest = width.saturating_sub(k);
+    let obs = if spec.subgoal.is_some() {
+        rest / 2
+    } else {
+        rest
+    };
+    if obs == 0 || (spec.subgoal.is_some() && !rest.is_multiple_of(2)) {
+        return Err(config_err(
+            "the transitions' observations do not hold the observation, subgoal and condition",
+        ));
+    }
+    Ok(obs)
 }
 
 /// Trains a policy on `t` (consumed: normalized in place). `progress` may stop the run early

@@ -223,6 +223,7 @@ fn offline_rl_beats_behaviour_cloning_on_the_demo_data() {
             reward: "oracle".into(),
             dataset: "demo".into(),
             condition: None,
+            subgoal: None,
         };
         let (_, report) = run::train(t.clone(), &spec, &Device::Cpu, |_| {
             std::ops::ControlFlow::Continue(())
@@ -275,6 +276,7 @@ fn cql_improves_as_it_trains_on_the_demo_data() {
         reward: "oracle".into(),
         dataset: "demo".into(),
         condition: None,
+        subgoal: None,
     };
     let (_, report) = run::train(t, &spec, &Device::Cpu, |_| {
         std::ops::ControlFlow::Continue(())
@@ -329,6 +331,7 @@ fn a_resumed_run_takes_the_steps_of_the_uninterrupted_one() {
             reward: "oracle".into(),
             dataset: "demo".into(),
             condition: None,
+            subgoal: None,
         };
         let go = |_: run::Progress| ControlFlow::Continue(());
         let (straight, straight_report) =

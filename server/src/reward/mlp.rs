@@ -47,6 +47,10 @@ impl RewardMlp {
         })
     }
 
+    pub fn config(&self) -> &MlpConfig {
+        &self.cfg
+    }
+
     /// Where the weights live (inputs must be there too).
     pub fn device(&self) -> &Device {
         self.head.weight().device()

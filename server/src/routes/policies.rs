@@ -119,6 +119,32 @@ pub async fn create_policy_run(
             "target: only a run with an attribute model acts for a target".into(),
         ));
     }
+    if let Some(k) = req.keypoint_model_id {
+        if req.target.is_some() {
+            return Err(ApiError::Unprocessable(
+                "keypoint_model_id: a run is conditioned on attributes or on keypoints, not both"
+                    .into(),
+            ));
+        }
+        let run = reward_models::by_id(&state.db, k)
+            .await
+            .map_err(|_| ApiError::Unprocessable(format!("keypoint_model_id: no model {k}")))?;
+        let project = projects::by_id(&state.db, run.project_id).await?;
+        let why = if projects::feedback_type(&project) != FeedbackType::Keypoint {
+            Some("is not a keypoint model")
+        } else if run.status != reward_models::SUCCEEDED {
+            Some("has no trained weights")
+        } else if run.dataset_id != d.id {
+            Some("was trained on another dataset")
+        } else {
+            None
+        };
+        if let Some(why) = why {
+            return Err(ApiError::Unprocessable(format!(
+                "keypoint_model_id: model {k} {why}"
+            )));
+        }
+    }
     let settings_json = serde_json::to_value(&settings).map_err(ApiError::internal)?;
     let run = policy_runs::create(
         &state.db,

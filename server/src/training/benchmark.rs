@@ -240,6 +240,7 @@ pub fn score_policy(
         reward: label.to_string(),
         dataset: dataset.to_string(),
         condition: None,
+        subgoal: None,
     };
     let (_, report) = run::train(t, &run_spec, dev, |_| ControlFlow::Continue(()))?;
     let score = |e: &crate::policy::env::EvalReport| e.normalized.unwrap_or(e.return_mean);

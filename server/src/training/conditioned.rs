@@ -5,11 +5,16 @@
 //! So every step is conditioned on its own episode's strengths (ζ's mean over the episode,
 //! constant within it, so a transition and its successor share the condition) and rewarded by
 //! the conditioned reward for those strengths; the trained policy then acts for any target.
+//!
+//! And of a keypoint-conditioned run (the paper's appendix on keypoint feedback, TD3+BC on
+//! maze2d): the keypoint predictor g becomes the policy's subgoal net, so every observation is
+//! `concat(s, g(s))` in training and when the policy acts.
 
-use crate::policy::artifact::Condition;
+use crate::policy::artifact::{Condition, Subgoal, SubgoalNet};
 use crate::policy::data::Steps;
+use crate::reward::config::Activation;
 use crate::reward::data::Steps as RewardSteps;
-use crate::reward::model::AttributeModel;
+use crate::reward::model::{AttributeModel, KeypointModel};
 use crate::reward::predict::{attribute_strengths, predict_rewards_per_target};
 
 use super::sets::{PREDICT_BATCH, episode_ends};
@@ -22,6 +27,61 @@ pub struct Conditioned {
     pub condition: Condition,
     /// The dataset's own strengths per episode (for reports): `k` values per episode.
     pub episode_strengths: Vec<Vec<f32>>,
+}
+
+/// The keypoint predictor as a policy's subgoal net: its layers `l{i}` and `head` become
+/// `subgoal.l{i}` and `subgoal.l{last}`.
+pub fn subgoal_of(model: &KeypointModel) -> anyhow::Result<SubgoalNet> {
+    let cfg = model.net.config();
+    let slope = match cfg.activation {
+        Activation::LeakyRelu => cfg.leaky_slope as f32,
+        Activation::Relu => 0.0,
+    };
+    let tensors = model.params.tensors()?;
+    let n = cfg.hidden.len();
+    let mut out = std::collections::HashMap::new();
+    for i in 0..=n {
+        let from = if i == n {
+            "head".to_string()
+        } else {
+            format!("l{i}")
+        };
+        for p in ["weight", "bias"] {
+            let t = tensors
+                .get(&format!("{from}.{p}"))
+                .ok_or_else(|| anyhow::anyhow!("the keypoint model has no tensor {from}.{p}"))?;
+            out.insert(
+                format!("subgoal.l{i}.{p}"),
+                t.to_device(&candle_core::Device::Cpu)?,
+            );
+        }
+    }
+    Ok(SubgoalNet {
+        spec: Subgoal {
+            hidden: cfg.hidden.clone(),
+            slope,
+        },
+        tensors: out,
+    })
+}
+
+/// Observations of `s` with their subgoals appended: rows `concat(obs, g(obs))`.
+pub fn with_subgoals(g: &SubgoalNet, s: &Steps) -> anyhow::Result<Vec<f32>> {
+    let d = s.obs_dim;
+    let goals = g.predict(s.obs, d)?;
+    if goals.len() != s.obs.len() {
+        anyhow::bail!(
+            "the keypoint model predicts {} numbers for {} observation values: it was trained \
+             on another dataset",
+            goals.len(),
+            s.obs.len()
+        );
+    }
+    Ok(s.obs
+        .chunks_exact(d)
+        .zip(goals.chunks_exact(d))
+        .flat_map(|(o, g)| o.iter().chain(g).copied())
+        .collect())
 }
 
 /// The inputs of an attribute-conditioned run on `s` with `model`, acting for `target`.

@@ -15,6 +15,7 @@ use serde::{Deserialize, Serialize};
 
 use super::worker::write_artifact;
 use super::{conditioned, sets};
+use crate::policy::artifact::{Condition, SubgoalNet};
 use crate::policy::checkpoint::Checkpoint;
 use crate::policy::data::{Steps, Transitions};
 use crate::policy::run::{EvalSpec, Progress, RunSpec, StepLosses, Trainer};
@@ -37,6 +38,9 @@ pub struct PolicySettings {
     /// An attribute-conditioned run's evaluation target.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub target: Option<Vec<f32>>,
+    /// A keypoint-conditioned run's keypoint model (a reward-model run of a keypoint project).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub keypoint_model_id: Option<i32>,
 }
 
 /// Most steps one run may ask for.
@@ -74,6 +78,7 @@ impl PolicySettings {
             checkpoint_every,
             hyper,
             target: r.target.clone(),
+            keypoint_model_id: r.keypoint_model_id,
         })
     }
 }
@@ -144,63 +149,81 @@ async fn prepare(db: &DatabaseConnection, run: &policy_run::Model) -> Result<Pre
         Some(c) => Some(Checkpoint::from_parts(&c.meta, c.tensors).map_err(|e| e.to_string())?),
         None => None,
     };
+    let subgoal = match settings.keypoint_model_id {
+        Some(id) => Some(
+            reward_models::artifact(db, id)
+                .await
+                .map_err(|e| e.to_string())?,
+        ),
+        None => None,
+    };
     let name = d.name.clone();
     let target = settings.target.clone();
-    let (transitions, condition) = tokio::task::spawn_blocking(move || -> Result<_, String> {
-        let steps = Steps {
-            obs: &s.observations,
-            obs_dim: layout.obs_dim,
-            actions: &s.actions,
-            act_dim: layout.act_dim,
-            terminals: &s.terminals,
-            timeouts: &s.timeouts,
-        };
-        let data_err = |e: String| format!("dataset `{}`: {e}", d.name);
-        let model = match model {
-            Some(stored) => {
-                let dir = tempfile::tempdir().map_err(|e| e.to_string())?;
-                write_artifact(dir.path(), &stored.config, &stored.weights)
-                    .map_err(|e| e.to_string())?;
-                Some(artifact::load(dir.path()).map_err(|e| e.to_string())?.model)
-            }
-            None => None,
-        };
-        match (model, target) {
-            (Some(Model::Attribute(m)), Some(target)) => {
-                let c = conditioned::attribute_conditioned(&m, steps, target)
+    let (transitions, condition, subgoal) =
+        tokio::task::spawn_blocking(move || -> Result<_, String> {
+            let steps = Steps {
+                obs: &s.observations,
+                obs_dim: layout.obs_dim,
+                actions: &s.actions,
+                act_dim: layout.act_dim,
+                terminals: &s.terminals,
+                timeouts: &s.timeouts,
+            };
+            let data_err = |e: String| format!("dataset `{}`: {e}", d.name);
+            let subgoal = match subgoal {
+                Some(stored) => {
+                    let dir = tempfile::tempdir().map_err(|e| e.to_string())?;
+                    write_artifact(dir.path(), &stored.config, &stored.weights)
+                        .map_err(|e| e.to_string())?;
+                    match artifact::load(dir.path()).map_err(|e| e.to_string())?.model {
+                        Model::Keypoint(k) => {
+                            Some(conditioned::subgoal_of(&k).map_err(|e| e.to_string())?)
+                        }
+                        _ => return Err("the keypoint model is not a keypoint model".into()),
+                    }
+                }
+                None => None,
+            };
+            let model = match model {
+                Some(stored) => {
+                    let dir = tempfile::tempdir().map_err(|e| e.to_string())?;
+                    write_artifact(dir.path(), &stored.config, &stored.weights)
+                        .map_err(|e| e.to_string())?;
+                    Some(artifact::load(dir.path()).map_err(|e| e.to_string())?.model)
+                }
+                None => None,
+            };
+            match (model, target) {
+                (Some(Model::Attribute(m)), Some(target)) => {
+                    let c = conditioned::attribute_conditioned(&m, steps, target)
+                        .map_err(|e| data_err(e.to_string()))?;
+                    let t = Transitions::from_parts(
+                        Steps {
+                            obs: &c.obs,
+                            obs_dim: steps.obs_dim + c.condition.target.len(),
+                            ..steps
+                        },
+                        &c.rewards,
+                    )
                     .map_err(|e| data_err(e.to_string()))?;
-                let t = Transitions::from_parts(
-                    Steps {
-                        obs: &c.obs,
-                        obs_dim: steps.obs_dim + c.condition.target.len(),
-                        ..steps
-                    },
-                    &c.rewards,
-                )
-                .map_err(|e| data_err(e.to_string()))?;
-                Ok((t, Some(c.condition)))
+                    Ok((t, Some(c.condition)))
+                }
+                (Some(Model::Attribute(_)), None) => {
+                    Err("an attribute model needs a target to act for".into())
+                }
+                (Some(model), _) => {
+                    let model = model
+                        .as_reward()
+                        .ok_or("the reward model does not predict rewards")?;
+                    let rewards = sets::predict_store(model, &d, &s).map_err(|e| e.to_string())?;
+                    plain(steps, &rewards, subgoal.as_ref()).map_err(data_err)
+                }
+                (None, _) => plain(steps, &s.rewards, subgoal.as_ref()).map_err(data_err),
             }
-            (Some(Model::Attribute(_)), None) => {
-                Err("an attribute model needs a target to act for".into())
-            }
-            (Some(model), _) => {
-                let model = model
-                    .as_reward()
-                    .ok_or("the reward model does not predict rewards")?;
-                let rewards = sets::predict_store(model, &d, &s).map_err(|e| e.to_string())?;
-                let t = Transitions::from_parts(steps, &rewards)
-                    .map_err(|e| data_err(e.to_string()))?;
-                Ok((t, None))
-            }
-            (None, _) => {
-                let t = Transitions::from_parts(steps, &s.rewards)
-                    .map_err(|e| data_err(e.to_string()))?;
-                Ok((t, None))
-            }
-        }
-    })
-    .await
-    .map_err(|e| e.to_string())??;
+            .map(|(t, c)| (t, c, subgoal))
+        })
+        .await
+        .map_err(|e| e.to_string())??;
     let spec = RunSpec {
         algo,
         hyper: settings.hyper.clone(),
@@ -215,6 +238,7 @@ async fn prepare(db: &DatabaseConnection, run: &policy_run::Model) -> Result<Pre
         reward,
         dataset: name,
         condition,
+        subgoal,
     };
     Ok(Prepared {
         transitions,
@@ -222,6 +246,28 @@ async fn prepare(db: &DatabaseConnection, run: &policy_run::Model) -> Result<Pre
         settings,
         checkpoint,
     })
+}
+
+/// Transitions of `steps` with `rewards`, each observation with its subgoal appended when the
+/// run is keypoint-conditioned.
+fn plain(
+    steps: Steps,
+    rewards: &[f32],
+    subgoal: Option<&SubgoalNet>,
+) -> Result<(Transitions, Option<Condition>), String> {
+    let t = match subgoal {
+        Some(g) => {
+            let obs = conditioned::with_subgoals(g, &steps).map_err(|e| e.to_string())?;
+            let wide = Steps {
+                obs: &obs,
+                obs_dim: 2 * steps.obs_dim,
+                ..steps
+            };
+            Transitions::from_parts(wide, rewards)
+        }
+        None => Transitions::from_parts(steps, rewards),
+    };
+    Ok((t.map_err(|e| e.to_string())?, None))
 }
 
 /// What the blocking side sends back while it trains.

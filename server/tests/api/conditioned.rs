@@ -1,6 +1,7 @@
 //! The paper's attribute-conditioned TD3+BC from the CLI: scripted attribute labels of the
 //! demo data (return and effort) -> an attribute model -> a policy conditioned on target
-//! strengths that acts for whichever target it is given, in Rust and in the NumPy loader.
+//! strengths that acts for whichever target it is given, in Rust and in the NumPy loader; and
+//! the keypoint-conditioned TD3+BC, whose policy carries its keypoint predictor as a subgoal net.
 
 use super::cli::{failed, last_json, unirlhf};
 use server::policy::artifact::Policy;
@@ -211,4 +212,150 @@ fn an_attribute_conditioned_policy_acts_for_its_target() {
         d,
     ));
     assert!(err.contains("nothing"), "{err}");
+}
+
+/// The keypoint-conditioned TD3+BC: a keypoint predictor trained on scripted keypoint labels
+/// becomes the policy's subgoal net; the policy reads `concat(obs, g(obs))`, still scores well
+/// on the demo, carries g in its artifact, and the NumPy loader acts as the server does.
+#[test]
+fn a_keypoint_conditioned_policy_carries_its_subgoal_net() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let labels = d.join("keypoints.jsonl");
+    let out = unirlhf(
+        &[
+            "labels",
+            "generate",
+            "--dataset",
+            "demo",
+            "--feedback",
+            "keypoint",
+            "--num",
+            "300",
+            "--length",
+            "10",
+            "--threshold",
+            "0.02",
+            "--out",
+            labels.to_str().unwrap(),
+        ],
+        d,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let model = d.join("kp");
+    let out = unirlhf(
+        &[
+            "train",
+            "--dataset",
+            "demo",
+            "--labels",
+            labels.to_str().unwrap(),
+            "--model",
+            "mlp",
+            "--holdout",
+            "none",
+            "--epochs",
+            "20",
+            "--settings",
+            r#"{"lr": 0.001, "mlp": {"hidden": [32, 32]}}"#,
+            "--out",
+            model.to_str().unwrap(),
+        ],
+        d,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+
+    let pol = d.join("pol");
+    let p = pol.to_str().unwrap();
+    let report = last_json(&unirlhf(
+        &[
+            "policy",
+            "train",
+            "--algo",
+            "td3bc",
+            "--dataset",
+            "demo",
+            "--keypoint-model",
+            model.to_str().unwrap(),
+            "--steps",
+            "3000",
+            "--env",
+            "demo",
+            "--eval-every",
+            "0",
+            "--eval-episodes",
+            "10",
+            "--settings",
+            r#"{"hidden": [64, 64]}"#,
+            "--out",
+            p,
+        ],
+        d,
+    ));
+    // Measured 83.0 (the same TD3+BC on the observation alone: 89.8; BC of the data: ~70).
+    let score = report["normalized"].as_f64().unwrap();
+    assert!(score > 60.0, "{report}");
+
+    let policy = Policy::load(&pol).unwrap();
+    let g = policy.config.subgoal.clone().expect("a subgoal net");
+    assert_eq!(g.hidden, [32, 32]);
+    assert!((g.slope - 0.01).abs() < 1e-6, "{g:?}");
+    assert_eq!(policy.config.obs_dim, 6);
+    assert_eq!(policy.config.obs_mean.len(), 12);
+    assert!(policy.config.condition.is_none());
+    let obs: Vec<f32> = (0..18).map(|i| (i as f32 * 0.29).cos()).collect();
+    let ours = policy.act_batch(&obs).unwrap();
+    let rows: Vec<Vec<f32>> = obs.chunks(6).map(<[f32]>::to_vec).collect();
+    let obs_file = d.join("obs.json");
+    std::fs::write(&obs_file, serde_json::to_vec(&rows).unwrap()).unwrap();
+    let out = Command::new("python3")
+        .arg(repo().join("python/unirlhf_policy.py"))
+        .arg(&pol)
+        .arg(&obs_file)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let theirs: Vec<Vec<f32>> = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(theirs.len(), 3);
+    for (a, b) in ours.iter().zip(theirs.iter().flatten()) {
+        assert!((a - b).abs() < 1e-5, "{a} vs {b}");
+    }
+    // A keypoint policy takes no target; a reward model is not a keypoint model.
+    let err = failed(&unirlhf(
+        &[
+            "policy", "evaluate", "--policy", p, "--env", "demo", "--target", "1",
+        ],
+        d,
+    ));
+    assert!(err.contains("not conditioned on attributes"), "{err}");
+    let err = failed(&unirlhf(
+        &[
+            "policy",
+            "train",
+            "--algo",
+            "bc",
+            "--dataset",
+            "demo",
+            "--keypoint-model",
+            p,
+            "--steps",
+            "1",
+            "--out",
+            d.join("x").to_str().unwrap(),
+        ],
+        d,
+    ));
+    assert!(err.contains("pol"), "{err}");
 }

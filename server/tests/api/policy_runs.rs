@@ -218,43 +218,31 @@ async fn postgres_policy_runs_train_on_the_worker() {
     runs_train_on_the_worker(Backend::Postgres).await;
 }
 
-/// An attribute project's model trains the paper's attribute-conditioned policy on the
-/// worker: the run needs a target of one strength per attribute (and only such a model takes
-/// one), and its policy keeps the project's attribute names and the target it acts for.
-#[tokio::test]
-async fn an_attribute_model_trains_a_conditioned_policy_on_the_worker() {
-    let app = spawn(Backend::Sqlite).await;
-    let dataset = app.demo_project().await["dataset_id"].as_i64().unwrap();
-    let url = app.url.clone();
-    let (s, p) = post(
-        &app.admin,
-        app.at("/api/v1/projects"),
-        json!({"name": "attributes", "dataset_id": dataset, "segment_length": 10,
-            "num_queries": 1, "feedback_type": "attribute",
-            "feedback_config": {"attributes": [{"name": "return"}, {"name": "effort"}]}}),
-    )
-    .await;
+/// A project of `feedback` on the demo data with scripted-teacher labels (`labels generate
+/// ARGS`) and a small model trained on them: (project id, model id).
+async fn taught_model(app: &TestApp, feedback: Value, args: &[&str]) -> (i64, i64) {
+    let mut body = json!({"name": format!("{}", feedback["feedback_type"]), "dataset_id": 1,
+        "segment_length": 10, "num_queries": 1});
+    for (k, v) in feedback.as_object().unwrap() {
+        body[k] = v.clone();
+    }
+    let (s, p) = post(&app.admin, app.at("/api/v1/projects"), body).await;
     assert_eq!(s, StatusCode::CREATED, "{p}");
     let pid = p["id"].as_i64().unwrap();
-    let labels = app.dir.path().join("attributes.jsonl");
+    let labels = app.dir.path().join(format!("labels_{pid}.jsonl"));
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_unirlhf"))
         .args([
             "labels",
             "generate",
             "--dataset",
             "demo",
-            "--feedback",
-            "attribute",
-        ])
-        .args([
-            "--attributes",
-            "return,effort",
-            "--num",
-            "300",
             "--length",
             "10",
-            "--out",
+            "--num",
+            "300",
         ])
+        .args(args)
+        .arg("--out")
         .arg(&labels)
         .output()
         .unwrap();
@@ -281,13 +269,40 @@ async fn an_attribute_model_trains_a_conditioned_policy_on_the_worker() {
     assert_eq!(s, StatusCode::ACCEPTED, "{m}");
     let model = m["id"].as_i64().unwrap();
     let m = crate::training::wait_for(
-        &app,
+        app,
         model,
         &["succeeded", "failed", "cancelled"],
         Duration::from_secs(300),
     )
     .await;
     assert_eq!(m["status"], "succeeded", "{m}");
+    (pid, model)
+}
+
+/// The paper's conditioned policies on the worker. An attribute project's model trains the
+/// attribute-conditioned policy: the run needs a target of one strength per attribute (and
+/// only such a model takes one), and its policy keeps the project's attribute names and the
+/// target it acts for. A keypoint project's model trains the keypoint-conditioned policy,
+/// which carries the predictor as its subgoal net; other models are refused as keypoint
+/// models.
+#[tokio::test]
+async fn conditioned_policies_train_on_the_worker() {
+    let app = spawn(Backend::Sqlite).await;
+    let dataset = app.demo_project().await["dataset_id"].as_i64().unwrap();
+    let url = app.url.clone();
+    let (_, model) = taught_model(
+        &app,
+        json!({"feedback_type": "attribute",
+            "feedback_config": {"attributes": [{"name": "return"}, {"name": "effort"}]}}),
+        &["--feedback", "attribute", "--attributes", "return,effort"],
+    )
+    .await;
+    let (_, keypoints) = taught_model(
+        &app,
+        json!({"feedback_type": "keypoint"}),
+        &["--feedback", "keypoint", "--threshold", "0.02"],
+    )
+    .await;
 
     let run = |extra: Value| {
         let mut body = json!({"dataset_id": dataset, "algo": "td3bc", "steps": 200,
@@ -311,6 +326,15 @@ async fn an_attribute_model_trains_a_conditioned_policy_on_the_worker() {
         (
             json!({"target": [1.0, 0.0]}),
             "only a run with an attribute model",
+        ),
+        (
+            json!({"keypoint_model_id": model}),
+            "is not a keypoint model",
+        ),
+        (json!({"keypoint_model_id": 999}), "no model 999"),
+        (
+            json!({"reward_model_id": model, "target": [1.0, 0.0], "keypoint_model_id": keypoints}),
+            "not both",
         ),
     ] {
         let (s, e) = post(&app.admin, app.at("/api/v1/policies"), run(extra.clone())).await;
@@ -350,6 +374,34 @@ async fn an_attribute_model_trains_a_conditioned_policy_on_the_worker() {
         json!({"attributes": ["return", "effort"], "target": [1.0, 0.25]}),
         "{config}"
     );
+
+    let (s, r) = post(
+        &app.admin,
+        app.at("/api/v1/policies"),
+        run(json!({"keypoint_model_id": keypoints})),
+    )
+    .await;
+    assert_eq!(s, StatusCode::ACCEPTED, "{r}");
+    assert_eq!(r["settings"]["keypoint_model_id"], keypoints, "{r}");
+    let id = r["id"].as_i64().unwrap();
+    let r = wait_status(
+        &app.admin,
+        &url,
+        id,
+        &["succeeded", "failed", "cancelled"],
+        Duration::from_secs(300),
+    )
+    .await;
+    assert_eq!(r["status"], "succeeded", "{r}");
+    let (config, weights) = policy_bytes(&app.admin, &url, id, app.dir.path()).await;
+    assert_eq!(
+        config["subgoal"],
+        json!({"hidden": [16], "slope": 0.01}),
+        "{config}"
+    );
+    assert_eq!(config["obs_mean"].as_array().unwrap().len(), 12, "{config}");
+    let names = String::from_utf8_lossy(&weights[..weights.len().min(4096)]).into_owned();
+    assert!(names.contains("subgoal.l1.weight"), "{names}");
 }
 
 #[tokio::test]
