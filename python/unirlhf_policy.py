@@ -12,6 +12,9 @@ algorithm (IQL's Gaussian actor by its mean). An attribute-conditioned policy (i
 `concat(obs, target)` instead of `obs`: `policy(observation, target=[1.0, 0.5])`. A
 keypoint-conditioned one (a `subgoal` entry) carries its keypoint predictor g as
 `subgoal.l{i}.*` (leaky ReLU of the given slope between layers) and reads `concat(obs, g(obs))`.
+A discrete-action policy (discrete CQL: `"discrete": n` in `policy.json`) stores its Q-network
+as the actor, n outputs, and acts by the index of the largest: `policy(obs)` is `[a]` (an
+array of one action number per row).
 Run as a script to print the actions of observations read from a JSON file:
 `python3 unirlhf_policy.py DIR OBS.json [TARGET,...]`.
 """
@@ -61,6 +64,7 @@ class Policy:
         self.mean = np.asarray(self.config["obs_mean"], np.float32)
         self.std = np.asarray(self.config["obs_std"], np.float32)
         self.max_action = np.float32(self.config["max_action"])
+        self.discrete = self.config.get("discrete")
         subgoal = self.config.get("subgoal")
         self.subgoal = None
         if subgoal is not None:
@@ -98,7 +102,10 @@ class Policy:
             x = x @ w.T + b
             if i + 1 < len(self.layers):
                 x = np.maximum(x, 0.0)
-        a = self.max_action * np.tanh(x)
+        if self.discrete is not None:
+            a = np.argmax(x, axis=1).astype(np.float32)[:, None]
+        else:
+            a = self.max_action * np.tanh(x)
         return a[0] if single else a
 
 

@@ -144,8 +144,9 @@ async fn bench(args: BenchArgs) -> anyhow::Result<()> {
         .algos
         .split(',')
         .map(|a| {
-            <Algo as clap::ValueEnum>::from_str(a.trim(), true)
-                .map_err(|_| anyhow!("--algos: unknown algorithm `{a}` (td3bc, iql, cql, bc)"))
+            <Algo as clap::ValueEnum>::from_str(a.trim(), true).map_err(|_| {
+                anyhow!("--algos: unknown algorithm `{a}` (td3bc, iql, cql, bc, discrete_cql)")
+            })
         })
         .collect::<anyhow::Result<Vec<_>>>()?;
     if args.batch == 0 || args.hidden == 0 || args.obs_dim == 0 || args.act_dim == 0 {

@@ -7,6 +7,8 @@
 //! - [`data`]: D4RL `qlearning_dataset` transitions, state and reward normalization.
 //! - [`nets`]: the networks, as plain candle variables so that seeds decide everything.
 //! - [`td3bc`], [`iql`], [`cql`], [`bc`]: one gradient step each, and the deterministic action.
+//! - [`discrete_cql`]: CQL for discrete actions (d3rlpy's `DiscreteCQL`, the paper's Atari
+//!   backbone), acting by the Q-network's argmax.
 //! - [`artifact`]: a trained policy on disk (safetensors + JSON), loaded by CLI and server.
 //! - [`env`]: environments behind one protocol (built-in demo, child processes, gymnasium).
 //! - [`run`]: the training loop with evaluations, used by the CLI and the server's worker.
@@ -20,6 +22,7 @@ pub mod bench;
 pub mod checkpoint;
 pub mod cql;
 pub mod data;
+pub mod discrete_cql;
 pub mod env;
 pub mod iql;
 pub mod nets;
@@ -78,6 +81,11 @@ pub enum Algo {
     Cql,
     /// Behaviour cloning of the whole dataset (MSE to its actions).
     Bc,
+    /// Conservative Q-learning for discrete actions (d3rlpy's `DiscreteCQL`): one action
+    /// number `0..n` per step, for MiniGrid, Atari and other discrete tasks.
+    #[value(name = "discrete_cql", alias = "discrete-cql", alias = "dcql")]
+    #[serde(rename = "discrete_cql", alias = "discrete-cql")]
+    DiscreteCql,
 }
 
 impl Algo {
@@ -87,7 +95,13 @@ impl Algo {
             Algo::Iql => "iql",
             Algo::Cql => "cql",
             Algo::Bc => "bc",
+            Algo::DiscreteCql => "discrete_cql",
         }
+    }
+
+    /// Whether the algorithm takes discrete actions (one action number per step).
+    pub fn is_discrete(self) -> bool {
+        matches!(self, Algo::DiscreteCql)
     }
 }
 
@@ -131,6 +145,12 @@ pub struct Hyper {
     /// `cql.py`, whose defaults are 5 and −1; 1 and 0 for the others).
     pub reward_scale: f64,
     pub reward_bias: f64,
+    /// Discrete CQL: copy the Q-network into its target every this many steps (d3rlpy's
+    /// `target_update_interval`); 0 moves the target by `tau` every step.
+    pub target_update_interval: usize,
+    /// Discrete CQL: the number of actions (default: the environment's, else the largest
+    /// action in the data plus one).
+    pub n_actions: Option<usize>,
 }
 
 impl Default for Hyper {
@@ -156,6 +176,8 @@ impl Default for Hyper {
             normalize_reward: None,
             reward_scale: 1.0,
             reward_bias: 0.0,
+            target_update_interval: 0,
+            n_actions: None,
         }
     }
 }
@@ -178,6 +200,14 @@ impl Hyper {
                 normalize_reward: Some(true),
                 reward_scale: 5.0,
                 reward_bias: -1.0,
+                ..Hyper::default()
+            },
+            // d3rlpy's `DiscreteCQLConfig` (the paper's Atari runs) with its vector encoder.
+            Algo::DiscreteCql => Hyper {
+                batch_size: 32,
+                critic_lr: 6.25e-5,
+                cql_alpha: 1.0,
+                target_update_interval: 8000,
                 ..Hyper::default()
             },
             _ => Hyper::default(),
@@ -234,6 +264,9 @@ impl Hyper {
         }
         if !(self.cql_temp > 0.0 && self.cql_temp.is_finite()) {
             return Err(config_err("cql_temp: a positive number"));
+        }
+        if self.n_actions.is_some_and(|n| !(2..=65536).contains(&n)) {
+            return Err(config_err("n_actions: 2 to 65536"));
         }
         if self.target_entropy.is_some_and(|t| !t.is_finite()) {
             return Err(config_err("target_entropy: a finite number"));

@@ -25,7 +25,7 @@ pub const POLICIES_URL: &str = "/api/v1/policies";
 const LIST_POLL_MS: u64 = 2000;
 
 /// The algorithms a run can train: wire name, label, and what it is.
-pub const ALGOS: [(&str, &str, &str); 4] = [
+pub const ALGOS: [(&str, &str, &str); 5] = [
     (
         "iql",
         "IQL",
@@ -45,6 +45,11 @@ pub const ALGOS: [(&str, &str, &str); 4] = [
         "bc",
         "Behaviour cloning",
         "Copies the dataset's actions: the baseline the RL algorithms should beat.",
+    ),
+    (
+        "discrete_cql",
+        "Discrete CQL",
+        "CQL for discrete actions (one action number per step: MiniGrid, Atari, CartPole).",
     ),
 ];
 

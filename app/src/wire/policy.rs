@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 #[cfg_attr(feature = "ssr", derive(utoipa::ToSchema))]
 pub struct CreatePolicyRun {
     pub dataset_id: i32,
-    /// `td3bc`, `iql`, `cql` or `bc`.
+    /// `td3bc`, `iql`, `cql`, `bc` or `discrete_cql` (discrete actions).
     pub algo: String,
     /// Rewards from this trained reward model; none: the dataset's own rewards (the oracle).
     /// An attribute model (of an attribute project) trains the paper's attribute-conditioned

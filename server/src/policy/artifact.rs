@@ -6,7 +6,9 @@
 //! attribute-conditioned TD3+BC, [`Condition`]) takes `concat(obs, target)` in place of `obs`;
 //! a keypoint-conditioned one ([`Subgoal`]) `concat(obs, g(obs))`, with the keypoint predictor
 //! g stored beside the actor as `subgoal.l{i}.*`; `obs_mean` / `obs_std` cover the whole input
-//! (`obs`, then the subgoal, then the target).
+//! (`obs`, then the subgoal, then the target). A discrete-action policy (discrete CQL,
+//! [`PolicyConfig::discrete`] = n) stores its Q-network as the actor, `n` outputs, and acts
+//! by the index of the largest: one action number per step.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -19,9 +21,10 @@ use super::nets::{Mlp, dims};
 use super::{Algo, PolicyError, Result};
 
 pub const FORMAT: &str = "unirlhf-policy";
-/// Version 2 adds [`PolicyConfig::condition`] and [`PolicyConfig::subgoal`]; an unconditioned
-/// policy is still written as version 1, so older loaders keep reading it.
-pub const VERSION: u32 = 2;
+/// Version 2 adds [`PolicyConfig::condition`] and [`PolicyConfig::subgoal`], version 3
+/// [`PolicyConfig::discrete`]; a policy is written with the oldest version that holds it
+/// ([`PolicyConfig::min_version`]), so older loaders keep reading what they can.
+pub const VERSION: u32 = 3;
 pub const WEIGHTS: &str = "policy.safetensors";
 pub const CONFIG: &str = "policy.json";
 
@@ -48,6 +51,10 @@ pub struct PolicyConfig {
     /// A keypoint-conditioned policy's subgoal predictor.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub subgoal: Option<Subgoal>,
+    /// Discrete actions: the number of them; the actor gives one Q-value each and the
+    /// action is the argmax (`act_dim` is 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub discrete: Option<usize>,
 }
 
 /// The keypoint predictor g(s) of a keypoint-conditioned policy (the paper's appendix on
@@ -130,6 +137,26 @@ impl PolicyConfig {
             + self.condition.as_ref().map_or(0, |c| c.target.len())
     }
 
+    /// The actor's outputs: an action's numbers, or one Q-value per discrete action.
+    pub fn output_dim(&self) -> usize {
+        self.discrete.unwrap_or(self.act_dim)
+    }
+
+    /// The oldest format version that holds this config.
+    pub fn min_version(&self) -> u32 {
+        if self.discrete.is_some() {
+            3
+        } else if self.condition.is_some() || self.subgoal.is_some() {
+            2
+        } else {
+            1
+        }
+    }
+
+    fn actor_dims(&self) -> Vec<usize> {
+        dims(self.input_dim(), &self.hidden, self.output_dim())
+    }
+
     fn subgoal_dims(&self) -> Option<Vec<usize>> {
         self.subgoal
             .as_ref()
@@ -170,11 +197,7 @@ impl Policy {
             .into_iter()
             .map(|(k, t)| Ok((k, t.to_device(&Device::Cpu)?)))
             .collect::<Result<HashMap<_, _>>>()?;
-        let net = Mlp::from_named(
-            &tensors,
-            "actor",
-            &dims(config.input_dim(), &config.hidden, config.act_dim),
-        )?;
+        let net = Mlp::from_named(&tensors, "actor", &config.actor_dims())?;
         let subgoal = match config.subgoal_dims() {
             Some(d) => Some(Mlp::from_named(&tensors, "subgoal", &d)?),
             None => None,
@@ -232,7 +255,12 @@ impl Policy {
         }
         self.norm.apply(&mut x);
         let x = Tensor::from_vec(x, (n, self.config.input_dim()), &Device::Cpu)?;
-        let a = (self.net.forward(&x)?.tanh()? * f64::from(self.config.max_action))?;
+        let out = self.net.forward(&x)?;
+        if self.config.discrete.is_some() {
+            let best = out.argmax_keepdim(1)?.flatten_all()?.to_vec1::<u32>()?;
+            return Ok(best.into_iter().map(|a| a as f32).collect());
+        }
+        let a = (out.tanh()? * f64::from(self.config.max_action))?;
         Ok(a.flatten_all()?.to_vec1::<f32>()?)
     }
 
@@ -252,8 +280,7 @@ impl Policy {
         let io = |path: PathBuf| move |source| PolicyError::Io { path, source };
         std::fs::create_dir_all(dir).map_err(io(dir.to_path_buf()))?;
         let mut config = self.config.clone();
-        let conditioned = config.condition.is_some() || config.subgoal.is_some();
-        config.version = if conditioned { 2 } else { 1 };
+        config.version = config.min_version();
         let mut tensors = HashMap::new();
         self.net.named("actor", &mut tensors);
         if let Some(g) = &self.subgoal {
@@ -301,12 +328,17 @@ impl Policy {
         let weights = dir.join(WEIGHTS);
         let tensors = candle_core::safetensors::load(&weights, &Device::Cpu)
             .map_err(|e| artifact_err(&weights, e.to_string()))?;
-        let net = Mlp::from_named(
-            &tensors,
-            "actor",
-            &dims(config.input_dim(), &config.hidden, config.act_dim),
-        )
-        .map_err(|e| artifact_err(&weights, e.to_string()))?;
+        if config
+            .discrete
+            .is_some_and(|n| n < 2 || config.act_dim != 1)
+        {
+            return Err(artifact_err(
+                &cfg_path,
+                "a discrete policy has act_dim 1 and 2 or more actions",
+            ));
+        }
+        let net = Mlp::from_named(&tensors, "actor", &config.actor_dims())
+            .map_err(|e| artifact_err(&weights, e.to_string()))?;
         let subgoal = match config.subgoal_dims() {
             Some(d) => Some(
                 Mlp::from_named(&tensors, "subgoal", &d)

@@ -47,7 +47,15 @@ pub fn steps_per_s(
     dev: &Device,
 ) -> Result<f64> {
     let total = warmup + steps;
-    let mut learner = Learner::new(algo, t.obs_dim, t.act_dim, 1.0, hyper, total, 0, dev)?;
+    // A discrete learner gets as many actions as the continuous ones have dimensions.
+    let width = if algo.is_discrete() {
+        t.act_dim.max(2)
+    } else {
+        t.act_dim
+    };
+    let discrete = algo.is_discrete().then(|| as_discrete(t, width));
+    let t = discrete.as_ref().unwrap_or(t);
+    let mut learner = Learner::new(algo, t.obs_dim, width, 1.0, hyper, total, 0, dev)?;
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     let mut b = Batch::default();
     let mut started = Instant::now();
@@ -59,4 +67,23 @@ pub fn steps_per_s(
         learner.step(&b, i)?;
     }
     Ok(steps as f64 / started.elapsed().as_secs_f64().max(1e-9))
+}
+
+/// The transitions with one of `n` action numbers per step in place of each action (its first
+/// number's place in [−1, 1] cut into `n` bins), for discrete learners.
+fn as_discrete(t: &Transitions, n: usize) -> Transitions {
+    let act = t
+        .act
+        .chunks_exact(t.act_dim.max(1))
+        .map(|a| {
+            ((a[0] + 1.0) * 0.5 * n as f32)
+                .floor()
+                .clamp(0.0, (n - 1) as f32)
+        })
+        .collect();
+    Transitions {
+        act_dim: 1,
+        act,
+        ..t.clone()
+    }
 }

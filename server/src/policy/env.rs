@@ -27,6 +27,10 @@ pub struct EnvSpec {
     pub act_high: Vec<f32>,
     /// Episodes are truncated after this many steps.
     pub max_episode_steps: usize,
+    /// Discrete actions: one action number per step, from `act_low` to `act_high` (the
+    /// gymnasium adapter's `Discrete(n)` is `act_dim` 1, 0 to n − 1).
+    #[serde(default)]
+    pub discrete: bool,
     /// The task family whose D4RL references score it (`hopper`, `maze2d-umaze`, ...).
     #[serde(default)]
     pub family: Option<String>,
@@ -38,6 +42,14 @@ pub struct EnvSpec {
 }
 
 impl EnvSpec {
+    /// The number of discrete actions (`None` for continuous actions).
+    pub fn n_actions(&self) -> Option<usize> {
+        match (self.discrete, self.act_high.first()) {
+            (true, Some(&hi)) if self.act_dim == 1 && hi >= 1.0 => Some(hi as usize + 1),
+            _ => None,
+        }
+    }
+
     /// The score references: the environment's own, else its family's D4RL ones.
     pub fn references(&self) -> Option<(f64, f64)> {
         match (self.ref_min, self.ref_max) {

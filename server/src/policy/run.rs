@@ -14,6 +14,7 @@ use super::bc::Bc;
 use super::checkpoint::{self, Checkpoint, CheckpointMeta, Counters};
 use super::cql::Cql;
 use super::data::{Batch, ObsNorm, Transitions};
+use super::discrete_cql::{DiscreteCql, action_indices};
 use super::env::{self, EvalReport};
 use super::iql::Iql;
 use super::nets::Mlp;
@@ -84,10 +85,12 @@ pub(crate) enum Learner {
     Iql(Box<Iql>),
     Cql(Box<Cql>),
     Bc(Box<Bc>),
+    DiscreteCql(Box<DiscreteCql>),
 }
 
 impl Learner {
-    /// `total_steps` sets IQL's actor schedule.
+    /// `total_steps` sets IQL's actor schedule; for discrete CQL `act_dim` is the number of
+    /// actions.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn new(
         algo: Algo,
@@ -113,6 +116,9 @@ impl Learner {
             )?)),
             Algo::Cql => Learner::Cql(Box::new(Cql::new(od, ad, max_action, h, seed, dev)?)),
             Algo::Bc => Learner::Bc(Box::new(Bc::new(od, ad, max_action, h, seed, dev)?)),
+            Algo::DiscreteCql => {
+                Learner::DiscreteCql(Box::new(DiscreteCql::new(od, ad, h, seed, dev)?))
+            }
         })
     }
 
@@ -153,10 +159,21 @@ impl Learner {
                 actor_loss: Some(l.train_step(b)?),
                 ..Default::default()
             },
+            Learner::DiscreteCql(l) => {
+                let log = l.train_step(b)?;
+                StepLosses {
+                    step,
+                    actor_loss: None,
+                    critic_loss: Some(log.loss),
+                    value_loss: None,
+                    q_mean: Some(log.q_mean),
+                }
+            }
         })
     }
 
-    /// The net of the deterministic action `max_action · tanh(net(obs))`.
+    /// The net of the deterministic action `max_action · tanh(net(obs))` (discrete CQL: the
+    /// Q-network, whose argmax is the action).
     fn actor(&self) -> Result<Mlp> {
         let shared = |m: &Mlp| Mlp {
             layers: m
@@ -173,6 +190,7 @@ impl Learner {
             Learner::Iql(l) => shared(&l.actor.net),
             Learner::Cql(l) => l.actor.mean_net()?,
             Learner::Bc(l) => shared(&l.actor.net),
+            Learner::DiscreteCql(l) => shared(&l.q),
         })
     }
 }
@@ -184,6 +202,7 @@ impl Learner {
             Learner::Iql(l) => l.state_vars(),
             Learner::Cql(l) => l.state_vars(),
             Learner::Bc(l) => l.state_vars(),
+            Learner::DiscreteCql(l) => l.state_vars(),
         }
     }
 
@@ -193,6 +212,7 @@ impl Learner {
             Learner::Iql(l) => l.counters(),
             Learner::Cql(l) => l.counters(),
             Learner::Bc(l) => l.counters(),
+            Learner::DiscreteCql(l) => l.counters(),
         }
     }
 
@@ -202,6 +222,7 @@ impl Learner {
             Learner::Iql(l) => l.set_counters(c),
             Learner::Cql(l) => l.set_counters(c),
             Learner::Bc(l) => l.set_counters(c),
+            Learner::DiscreteCql(l) => l.set_counters(c),
         }
     }
 }
@@ -217,6 +238,8 @@ pub struct Trainer<'s> {
     norm: ObsNorm,
     reward_scale: f32,
     max_action: f32,
+    /// Discrete CQL: the number of actions.
+    n_actions: Option<usize>,
     learner: Learner,
     rng: ChaCha8Rng,
     batch: Batch,
@@ -272,8 +295,13 @@ impl<'s> Trainer<'s> {
         } else {
             1.0
         };
-        let max_action = t.max_action();
-        let (od, ad) = (t.obs_dim, t.act_dim);
+        let n_actions = discrete_actions(spec, &t, environment.as_deref())?;
+        let max_action = if n_actions.is_some() {
+            1.0
+        } else {
+            t.max_action()
+        };
+        let (od, ad) = (t.obs_dim, n_actions.unwrap_or(t.act_dim));
         let learner = Learner::new(spec.algo, od, ad, max_action, h, spec.steps, spec.seed, dev)?;
         Ok(Trainer {
             spec,
@@ -281,6 +309,7 @@ impl<'s> Trainer<'s> {
             norm,
             reward_scale,
             max_action,
+            n_actions,
             learner,
             // Batches from their own stream, so the networks' draws do not change with batch
             // size.
@@ -357,10 +386,9 @@ impl<'s> Trainer<'s> {
 
     fn config(&self, steps: usize) -> PolicyConfig {
         let (spec, h) = (self.spec, &self.spec.hyper);
-        let conditioned = spec.condition.is_some() || spec.subgoal.is_some();
-        PolicyConfig {
+        let mut config = PolicyConfig {
             format: FORMAT.into(),
-            version: if conditioned { VERSION } else { 1 },
+            version: VERSION,
             algo: spec.algo,
             obs_dim: env_obs_dim(spec, self.t.obs_dim).unwrap_or(self.t.obs_dim),
             act_dim: self.t.act_dim,
@@ -374,7 +402,10 @@ impl<'s> Trainer<'s> {
             dataset: spec.dataset.clone(),
             condition: spec.condition.clone(),
             subgoal: spec.subgoal.as_ref().map(|g| g.spec.clone()),
-        }
+            discrete: self.n_actions,
+        };
+        config.version = config.min_version();
+        config
     }
 
     /// The policy as trained so far.
@@ -462,6 +493,50 @@ impl<'s> Trainer<'s> {
             },
         ))
     }
+}
+
+/// The number of actions of a discrete run (`None` for the continuous algorithms), checked
+/// against the data and the environment: a discrete algorithm needs one whole action number
+/// per step, and each kind of algorithm an environment whose actions are of its kind.
+fn discrete_actions(
+    spec: &RunSpec,
+    t: &Transitions,
+    environment: Option<&dyn env::Env>,
+) -> Result<Option<usize>> {
+    let env_n = environment.and_then(|e| e.spec().n_actions());
+    if !spec.algo.is_discrete() {
+        if let Some(e) = environment.filter(|e| e.spec().discrete) {
+            return Err(config_err(format!(
+                "environment {} has discrete actions: train for it with discrete_cql",
+                e.spec().name
+            )));
+        }
+        return Ok(None);
+    }
+    if let Some(e) = environment.filter(|e| !e.spec().discrete) {
+        return Err(config_err(format!(
+            "environment {} has continuous actions: discrete_cql needs discrete ones",
+            e.spec().name
+        )));
+    }
+    if t.act_dim != 1 {
+        return Err(config_err(format!(
+            "discrete_cql takes one action number per step; this dataset has {} per step",
+            t.act_dim
+        )));
+    }
+    let largest = t.act.iter().fold(0f32, |m, &a| m.max(a));
+    let n = spec
+        .hyper
+        .n_actions
+        .or(env_n)
+        .unwrap_or(largest as usize + 1)
+        .max(2);
+    action_indices(&t.act, n).map_err(|e| match e {
+        super::PolicyError::Data(m) => config_err(format!("the dataset's actions: {m}")),
+        other => other,
+    })?;
+    Ok(Some(n))
 }
 
 /// The environment's observation width for transitions of `width` numbers per observation:

@@ -77,7 +77,7 @@ pub async fn create_policy_run(
     let algo: Algo =
         serde_json::from_value(serde_json::Value::String(req.algo.clone())).map_err(|_| {
             ApiError::Unprocessable(format!(
-                "algo: `{}` is not one of td3bc, iql, cql, bc",
+                "algo: `{}` is not one of td3bc, iql, cql, bc, discrete_cql",
                 req.algo
             ))
         })?;

@@ -80,3 +80,40 @@ pub fn write_npz(path: &Path, n: usize, obs_dim: usize, act_dim: usize) {
         .unwrap();
     assert!(made.success(), "cannot write {}", path.display());
 }
+
+/// The repository root (for `python/`).
+pub fn repo() -> &'static Path {
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+}
+
+/// The NumPy-only loader (`python/unirlhf_policy.py`) acts as `policy` (loaded from `pol`)
+/// does on the observations `obs` (rows of the policy's width), for `target` when given.
+pub fn assert_numpy_acts_as(
+    policy: &server::policy::artifact::Policy,
+    pol: &Path,
+    obs: &[f32],
+    target: Option<&str>,
+) {
+    let d = policy.config.obs_dim;
+    let ours = policy.act_batch(obs).unwrap();
+    let rows: Vec<Vec<f32>> = obs.chunks(d).map(<[f32]>::to_vec).collect();
+    let obs_file = pol.join("obs.json");
+    std::fs::write(&obs_file, serde_json::to_vec(&rows).unwrap()).unwrap();
+    let out = Command::new("python3")
+        .arg(repo().join("python/unirlhf_policy.py"))
+        .arg(pol)
+        .arg(&obs_file)
+        .args(target)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let theirs: Vec<Vec<f32>> = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(theirs.len(), rows.len());
+    for (a, b) in ours.iter().zip(theirs.iter().flatten()) {
+        assert!((a - b).abs() < 1e-5, "{a} vs {b}");
+    }
+}

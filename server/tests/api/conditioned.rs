@@ -3,14 +3,9 @@
 //! strengths that acts for whichever target it is given, in Rust and in the NumPy loader; and
 //! the keypoint-conditioned TD3+BC, whose policy carries its keypoint predictor as a subgoal net.
 
-use super::cli::{failed, last_json, unirlhf};
+use super::cli::{assert_numpy_acts_as, failed, last_json, unirlhf};
 use server::policy::artifact::Policy;
 use std::path::Path;
-use std::process::Command;
-
-fn repo() -> &'static Path {
-    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
-}
 
 fn evaluate(pol: &str, target: &str, dir: &Path) -> f64 {
     let report = last_json(&unirlhf(
@@ -155,26 +150,7 @@ fn an_attribute_conditioned_policy_acts_for_its_target() {
     // The NumPy loader, for another target than the default.
     let policy = policy.with_target(vec![0.0, 0.5]).unwrap();
     let obs: Vec<f32> = (0..18).map(|i| (i as f32 * 0.37).sin()).collect();
-    let ours = policy.act_batch(&obs).unwrap();
-    let rows: Vec<Vec<f32>> = obs.chunks(6).map(<[f32]>::to_vec).collect();
-    let obs_file = d.join("obs.json");
-    std::fs::write(&obs_file, serde_json::to_vec(&rows).unwrap()).unwrap();
-    let out = Command::new("python3")
-        .arg(repo().join("python/unirlhf_policy.py"))
-        .arg(&pol)
-        .arg(&obs_file)
-        .arg("0,0.5")
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let theirs: Vec<Vec<f32>> = serde_json::from_slice(&out.stdout).unwrap();
-    for (a, b) in ours.iter().zip(theirs.iter().flatten()) {
-        assert!((a - b).abs() < 1e-5, "{a} vs {b}");
-    }
+    assert_numpy_acts_as(&policy, &pol, &obs, Some("0,0.5"));
 
     // Errors name what is wrong.
     let err = failed(&unirlhf(
@@ -312,26 +288,7 @@ fn a_keypoint_conditioned_policy_carries_its_subgoal_net() {
     assert_eq!(policy.config.obs_mean.len(), 12);
     assert!(policy.config.condition.is_none());
     let obs: Vec<f32> = (0..18).map(|i| (i as f32 * 0.29).cos()).collect();
-    let ours = policy.act_batch(&obs).unwrap();
-    let rows: Vec<Vec<f32>> = obs.chunks(6).map(<[f32]>::to_vec).collect();
-    let obs_file = d.join("obs.json");
-    std::fs::write(&obs_file, serde_json::to_vec(&rows).unwrap()).unwrap();
-    let out = Command::new("python3")
-        .arg(repo().join("python/unirlhf_policy.py"))
-        .arg(&pol)
-        .arg(&obs_file)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let theirs: Vec<Vec<f32>> = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!(theirs.len(), 3);
-    for (a, b) in ours.iter().zip(theirs.iter().flatten()) {
-        assert!((a - b).abs() < 1e-5, "{a} vs {b}");
-    }
+    assert_numpy_acts_as(&policy, &pol, &obs, None);
     // A keypoint policy takes no target; a reward model is not a keypoint model.
     let err = failed(&unirlhf(
         &[

@@ -9,6 +9,7 @@ mod cli;
 mod conditioned;
 mod crowd;
 mod datasets;
+mod discrete;
 mod export;
 mod feedback;
 mod formats;

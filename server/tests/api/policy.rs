@@ -3,16 +3,12 @@
 //! the gymnasium adapter), clear errors, and the whole loop from scripted-teacher labels
 //! through a reward model to a policy that scores like the oracle reward's.
 
-use super::cli::{failed, last_json, teacher_labels, unirlhf, write_npz};
+use super::cli::{assert_numpy_acts_as, failed, last_json, teacher_labels, unirlhf, write_npz};
 use serde_json::Value;
 use server::policy::artifact::Policy;
 use server::policy::env;
 use std::path::Path;
 use std::process::Command;
-
-fn repo() -> &'static Path {
-    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
-}
 
 #[test]
 fn a_policy_trains_on_the_demo_and_numpy_reads_it() {
@@ -80,26 +76,7 @@ fn a_policy_trains_on_the_demo_and_numpy_reads_it() {
     let server::dataset::source::Observations::Vector { data, .. } = &raw.observations else {
         unreachable!()
     };
-    let ours = policy.act_batch(data).unwrap();
-    let rows: Vec<Vec<f32>> = data.chunks(6).map(<[f32]>::to_vec).collect();
-    let obs_file = dir.path().join("obs.json");
-    std::fs::write(&obs_file, serde_json::to_vec(&rows).unwrap()).unwrap();
-    let out = Command::new("python3")
-        .arg(repo().join("python/unirlhf_policy.py"))
-        .arg(&pol)
-        .arg(&obs_file)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let theirs: Vec<Vec<f32>> = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!(theirs.len(), 10);
-    for (a, b) in ours.iter().zip(theirs.iter().flatten()) {
-        assert!((a - b).abs() < 1e-5, "{a} vs {b}");
-    }
+    assert_numpy_acts_as(&policy, &pol, data, None);
 }
 
 #[test]
@@ -436,9 +413,11 @@ fn gymnasium_ids_go_to_the_adapter() {
 }
 
 /// The loop the paper closes: scripted-teacher labels on the demo data, an MLP reward model,
-/// and IQL on its rewards, scored in the demo environment. Sized for CI, this checks the loop
-/// and that the learned reward teaches far more than random behaviour; how close it comes to
-/// the oracle reward's policy is measured by longer runs (NOTES, #20).
+/// and IQL on its rewards, scored in the demo environment against IQL on the oracle reward
+/// over 3 seeds. The learned reward lands within noise of the oracle: the 95% Student-t
+/// interval of (learned − oracle), paired by seed, reaches 0. The MLP has no tanh head here:
+/// exact teacher labels drive Bradley–Terry logits apart without bound and a tanh head then
+/// piles the step rewards up at ±1 (reward r 0.85 with it, 0.95 without; longer runs in NOTES).
 #[test]
 fn a_reward_model_from_teacher_labels_trains_a_policy() {
     let dir = tempfile::tempdir().unwrap();
@@ -459,6 +438,8 @@ fn a_reward_model_from_teacher_labels_trains_a_policy() {
             "none",
             "--epochs",
             "30",
+            "--settings",
+            r#"{"mlp": {"output_tanh": false}}"#,
             "--out",
             model.to_str().unwrap(),
         ],
@@ -505,6 +486,19 @@ fn a_reward_model_from_teacher_labels_trains_a_policy() {
         assert_eq!(source.starts_with("model:"), reward.is_some(), "{source}");
         report["normalized"].as_f64().unwrap()
     };
-    let learned = score("iql", Some(&model), 0);
-    assert!(learned > 50.0, "learned-reward IQL scores {learned:.1}");
+    let learned: Vec<f64> = (0..3).map(|s| score("iql", Some(&model), s)).collect();
+    let oracle: Vec<f64> = (0..3).map(|s| score("iql", None, s)).collect();
+    let diff: Vec<f64> = learned.iter().zip(&oracle).map(|(l, o)| l - o).collect();
+    let mean = diff.iter().sum::<f64>() / 3.0;
+    let sd = (diff.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / 2.0).sqrt();
+    // t(0.975, 2 degrees of freedom).
+    let upper = mean + 4.303 * sd / 3f64.sqrt();
+    assert!(
+        upper >= 0.0,
+        "learned {learned:.1?} vs oracle {oracle:.1?}: the oracle is clearly better"
+    );
+    assert!(
+        learned.iter().all(|&l| l > 50.0),
+        "learned-reward IQL scores {learned:.1?}"
+    );
 }

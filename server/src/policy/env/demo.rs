@@ -44,6 +44,7 @@ impl DemoEnv {
                 act_low: vec![-1.0; demo::ACT_DIM],
                 act_high: vec![1.0; demo::ACT_DIM],
                 max_episode_steps: demo::EPISODE_LEN,
+                discrete: false,
                 family: None,
                 ref_min: Some(reference_return(Policy::Random)),
                 ref_max: Some(reference_return(Policy::Expert)),

@@ -100,6 +100,7 @@ impl ProcessEnv {
             act_low: vec![],
             act_high: vec![],
             max_episode_steps: 0,
+            discrete: false,
             family: None,
             ref_min: None,
             ref_max: None,
@@ -124,6 +125,12 @@ impl ProcessEnv {
         if spec.obs_dim == 0 || spec.act_dim == 0 || spec.max_episode_steps == 0 {
             return Err(env_err(
                 "its spec needs obs_dim, act_dim and max_episode_steps above 0".into(),
+            ));
+        }
+        if spec.discrete && spec.n_actions().is_none() {
+            return Err(env_err(
+                "its spec says discrete: that takes act_dim 1 and act_high n − 1 of n ≥ 2 actions"
+                    .into(),
             ));
         }
         if spec.family.is_none() {

@@ -1,0 +1,281 @@
+//! Known answers of discrete CQL: on a tabular MDP whose every state-action pair is in the
+//! data once, the learned Q-values are the exact fixed points, computed here in f64 —
+//! `Q* = r + γ·max Q*(s')` without the conservative term, and CQL(H)'s
+//! `Q = r + γ·max Q(s') − α·(|A|·softmax(Q(s))(a) − 1)` with it (Kumar et al., 2020, eq. 2's
+//! tabular solution for uniform data); the Huber loss and its gradient; the action checks;
+//! and the whole run: train, save, load, act by argmax.
+
+use candle_core::{Device, Tensor, Var};
+
+use super::{DiscreteCql, action_indices, huber};
+use crate::policy::artifact::Policy;
+use crate::policy::data::{Batch, Transitions};
+use crate::policy::run::{self, RunSpec};
+use crate::policy::{Algo, Hyper};
+
+const S: usize = 4;
+const A: usize = 2;
+const GAMMA: f64 = 0.9;
+
+/// A ring of 4 states: action 1 moves on, action 0 stays. Moving on from state 3 pays 1,
+/// staying in state 1 pays 0.3, everything else 0.
+fn next(s: usize, a: usize) -> usize {
+    if a == 1 { (s + 1) % S } else { s }
+}
+
+fn reward(s: usize, a: usize) -> f64 {
+    match (s, a) {
+        (3, 1) => 1.0,
+        (1, 0) => 0.3,
+        _ => 0.0,
+    }
+}
+
+fn one_hot(s: usize) -> Vec<f32> {
+    (0..S).map(|i| if i == s { 1.0 } else { 0.0 }).collect()
+}
+
+/// Every state-action pair once.
+fn full_batch() -> Batch {
+    let mut b = Batch::default();
+    for s in 0..S {
+        for a in 0..A {
+            b.obs.extend(one_hot(s));
+            b.next_obs.extend(one_hot(next(s, a)));
+            b.act.push(a as f32);
+            b.rew.push(reward(s, a) as f32);
+            b.done.push(0.0);
+        }
+    }
+    b.size = S * A;
+    b
+}
+
+/// The fixed point of `Q = r + γ·max Q(s') − α·(|A|·softmax(Q(s))(a) − 1)`, by damped
+/// iteration to a residual below 1e-10.
+fn fixed_point(alpha: f64) -> [[f64; A]; S] {
+    let mut q = [[0f64; A]; S];
+    for _ in 0..200_000 {
+        let mut residual = 0f64;
+        let mut new = q;
+        for s in 0..S {
+            let m = q[s].iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+            let z: f64 = q[s].iter().map(|v| (v - m).exp()).sum();
+            for a in 0..A {
+                let pi = (q[s][a] - m).exp() / z;
+                let s2 = next(s, a);
+                let best = q[s2].iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+                let f = reward(s, a) + GAMMA * best - alpha * (A as f64 * pi - 1.0);
+                residual = residual.max((f - q[s][a]).abs());
+                new[s][a] = 0.8 * q[s][a] + 0.2 * f;
+            }
+        }
+        q = new;
+        if residual < 1e-10 {
+            return q;
+        }
+    }
+    panic!("the fixed point iteration did not converge");
+}
+
+fn hyper(alpha: f64) -> Hyper {
+    Hyper {
+        hidden: vec![64],
+        batch_size: S * A,
+        discount: GAMMA,
+        tau: 0.05,
+        critic_lr: 3e-3,
+        cql_alpha: alpha,
+        target_update_interval: 0,
+        ..Hyper::defaults_for(Algo::DiscreteCql)
+    }
+}
+
+fn learned_q(alpha: f64, steps: usize) -> Vec<f32> {
+    let dev = Device::Cpu;
+    let mut learner = DiscreteCql::new(S, A, &hyper(alpha), 3, &dev).expect("learner");
+    let b = full_batch();
+    for _ in 0..steps {
+        learner.train_step(&b).expect("step");
+    }
+    let obs: Vec<f32> = (0..S).flat_map(one_hot).collect();
+    let obs = Tensor::from_vec(obs, (S, S), &dev).expect("obs");
+    learner
+        .q_values(&obs)
+        .and_then(|q| Ok(q.flatten_all()?.to_vec1::<f32>()?))
+        .expect("q")
+}
+
+fn assert_close(got: &[f32], want: &[[f64; A]; S], tol: f64) {
+    for s in 0..S {
+        for a in 0..A {
+            let g = f64::from(got[s * A + a]);
+            assert!(
+                (g - want[s][a]).abs() < tol,
+                "Q({s}, {a}) = {g:.4}, the fixed point {:.4}\nlearned {got:?}\nwant {want:?}",
+                want[s][a]
+            );
+        }
+    }
+}
+
+#[test]
+fn without_the_conservative_term_q_is_the_optimal_q() {
+    let want = fixed_point(0.0);
+    // Staying in state 1 forever is worth 0.3 / (1 − γ) = 3, more than moving on (γ·V(2) =
+    // γ²·(1 + γ²·3) ≈ 2.78), and state 3 moves on into it: 1 + γ²·3.
+    assert!((want[1][0] - 3.0).abs() < 1e-6, "{want:?}");
+    assert!(
+        (want[3][1] - (1.0 + GAMMA * GAMMA * 3.0)).abs() < 1e-6,
+        "{want:?}"
+    );
+    assert_close(&learned_q(0.0, 4000), &want, 0.03);
+}
+
+#[test]
+fn the_conservative_term_gives_cqls_tabular_solution() {
+    let alpha = 0.4;
+    let want = fixed_point(alpha);
+    let plain = fixed_point(0.0);
+    // Every value lies below the optimal one, and the gap is not a constant shift: the
+    // softmax penalizes the preferred action more.
+    for s in 0..S {
+        assert!(
+            want[s].iter().zip(&plain[s]).all(|(c, p)| c < p),
+            "{want:?}"
+        );
+    }
+    assert_close(&learned_q(alpha, 4000), &want, 0.03);
+}
+
+#[test]
+fn huber_is_quadratic_inside_one_and_linear_outside() {
+    let x = Var::from_tensor(&Tensor::new(&[0.5f32, -2.0, 3.0, -0.1], &Device::Cpu).expect("x"))
+        .expect("var");
+    let loss = huber(x.as_tensor()).expect("huber");
+    let want = (0.125 + 1.5 + 2.5 + 0.005) / 4.0;
+    let got = loss.to_scalar::<f32>().expect("value");
+    assert!((f64::from(got) - want).abs() < 1e-6, "{got} vs {want}");
+    let grad = loss
+        .backward()
+        .expect("backward")
+        .get(x.as_tensor())
+        .expect("gradient")
+        .to_vec1::<f32>()
+        .expect("values");
+    let want = [0.5f32 / 4.0, -1.0 / 4.0, 1.0 / 4.0, -0.1 / 4.0];
+    for (g, w) in grad.iter().zip(want) {
+        assert!((g - w).abs() < 1e-6, "{grad:?}");
+    }
+}
+
+#[test]
+fn actions_must_be_whole_numbers_below_n() {
+    assert_eq!(
+        action_indices(&[0.0, 2.0, 1.0], 3).expect("ok"),
+        vec![0, 2, 1]
+    );
+    for bad in [3.0, -1.0, 0.5, f32::NAN] {
+        let e = action_indices(&[0.0, bad], 3).expect_err("bad action");
+        assert!(e.to_string().contains("3 discrete actions"), "{e}");
+    }
+}
+
+/// Logged episodes of the ring (a behaviour policy that stays half the time) through the
+/// whole run: the saved policy, loaded back, takes the optimal action in every state.
+#[test]
+fn a_run_on_logged_episodes_acts_optimally_after_a_round_trip() {
+    let (mut obs, mut act, mut rew) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut terminals, mut timeouts) = (Vec::new(), Vec::new());
+    let mut s = 0usize;
+    for i in 0..400 {
+        // Stay, move, stay, move, ...: every state sees both actions equally often.
+        let a = (i % 2) as usize;
+        obs.extend(one_hot(s));
+        act.push(a as f32);
+        rew.push(reward(s, a) as f32);
+        terminals.push(false);
+        timeouts.push(i % 50 == 49);
+        s = next(s, a);
+    }
+    let steps = crate::policy::data::Steps {
+        obs: &obs,
+        obs_dim: S,
+        actions: &act,
+        act_dim: 1,
+        terminals: &terminals,
+        timeouts: &timeouts,
+    };
+    let t = Transitions::from_parts(steps, &rew).expect("transitions");
+    let spec = RunSpec {
+        algo: Algo::DiscreteCql,
+        hyper: Hyper {
+            batch_size: 64,
+            normalize_states: false,
+            ..hyper(0.1)
+        },
+        steps: 1500,
+        seed: 1,
+        eval: None,
+        max_episode_steps: None,
+        reward: "oracle".into(),
+        dataset: "ring".into(),
+        condition: None,
+        subgoal: None,
+    };
+    let (policy, report) = run::train(t, &spec, &Device::Cpu, |_| {
+        std::ops::ControlFlow::Continue(())
+    })
+    .expect("run");
+    assert_eq!(report.steps, 1500);
+    assert_eq!(policy.config.discrete, Some(2));
+    assert_eq!(policy.config.min_version(), 3);
+    let dir = tempfile::tempdir().expect("dir");
+    policy.save(dir.path()).expect("save");
+    let loaded = Policy::load(dir.path()).expect("load");
+    assert_eq!(loaded.config.version, 3);
+    // Optimal: move on everywhere but in state 1, which stays.
+    let q = fixed_point(0.0);
+    assert!(q[1][0] > q[1][1] && (0..S).all(|s| s == 1 || q[s][1] > q[s][0]));
+    for s in 0..S {
+        let best = if q[s][1] > q[s][0] { 1.0 } else { 0.0 };
+        assert_eq!(
+            loaded.act(&one_hot(s)).expect("act"),
+            vec![best],
+            "state {s}: {q:?}"
+        );
+    }
+    let batch: Vec<f32> = (0..S).flat_map(one_hot).collect();
+    assert_eq!(
+        loaded.act_batch(&batch).expect("batch"),
+        (0..S)
+            .map(|s| if q[s][1] > q[s][0] { 1.0 } else { 0.0 })
+            .collect::<Vec<_>>()
+    );
+}
+
+/// A continuous dataset (actions of several numbers, or fractions) is refused by name.
+#[test]
+fn discrete_cql_refuses_continuous_actions() {
+    let d = crate::dataset::demo::generate(2, 20, 1);
+    let rewards = vec![0f32; d.terminals.len()];
+    let t = Transitions::from_raw(&d, &rewards).expect("transitions");
+    let spec = RunSpec {
+        algo: Algo::DiscreteCql,
+        hyper: hyper(1.0),
+        steps: 10,
+        seed: 1,
+        eval: None,
+        max_episode_steps: None,
+        reward: "oracle".into(),
+        dataset: "demo".into(),
+        condition: None,
+        subgoal: None,
+    };
+    let e = run::train(t, &spec, &Device::Cpu, |_| {
+        std::ops::ControlFlow::Continue(())
+    })
+    .err()
+    .expect("refused");
+    assert!(e.to_string().contains("one action number per step"), "{e}");
+}
