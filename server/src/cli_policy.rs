@@ -12,7 +12,7 @@ use clap::{Args, Subcommand};
 use crate::dataset::demo;
 use crate::dataset::source::{Observations, read_dataset};
 use crate::policy::artifact::{Condition, Policy, SubgoalNet};
-use crate::policy::data::{Steps, Transitions};
+use crate::policy::data::{ImageSteps, Steps, Transitions};
 use crate::policy::env;
 use crate::policy::run::{self, EvalSpec, Progress, RunSpec};
 use crate::policy::{Algo, Hyper};
@@ -323,10 +323,22 @@ async fn transitions(
                     None => read_dataset(&path).map_err(|e| anyhow!("{}: {e}", path.display()))?,
                 };
                 let Observations::Vector { data, dim } = &raw.observations else {
-                    bail!(
-                        "{}: image observations: policies need vectors",
-                        path.display()
-                    );
+                    if attribute.is_some() || subgoal.is_some() {
+                        bail!(
+                            "{}: image observations: conditioned policies need vectors",
+                            path.display()
+                        );
+                    }
+                    let rewards = match (&rewards_path, &model_dir) {
+                        (Some(f), _) => rewards_file(f, raw.num_steps)?,
+                        (_, Some(m)) => {
+                            with_reward_model(m, |model| sets::predict_file(model, &path))?
+                        }
+                        _ => raw.rewards.clone(),
+                    };
+                    let t = Transitions::from_raw(&raw, &rewards)
+                        .map_err(|e| anyhow!("{}: {e}", path.display()))?;
+                    return Ok((t, None));
                 };
                 // The file is in memory already: predict on it rather than stream it again.
                 let rewards = match (&rewards_path, &model_dir) {
@@ -352,11 +364,15 @@ async fn transitions(
         let (db, d) = crate::cli_reward::store_dataset(database_url, &args.dataset).await?;
         let s = datasets::read_steps(&db, &d, 0, d.num_steps).await?;
         let layout = datasets::layout(&d);
-        if datasets::image_shape(&d).is_some() || layout.obs_dim == 0 {
+        let image = datasets::image_shape(&d);
+        if image.is_some() && (attribute.is_some() || subgoal.is_some()) {
             bail!(
-                "dataset `{}` has image observations: policies need vectors",
+                "dataset `{}` has image observations: conditioned policies need vectors",
                 d.name
             );
+        }
+        if image.is_none() && layout.obs_dim == 0 {
+            bail!("dataset `{}` has no observations", d.name);
         }
         let name = d.name.clone();
         tokio::task::spawn_blocking(
@@ -368,6 +384,20 @@ async fn transitions(
                     }
                     _ => s.rewards.clone(),
                 };
+                if let Some(shape) = image {
+                    let img =
+                        ImageSteps::of_frames(&s.frames, shape, datasets::frame_stack(&d).as_ref());
+                    let t = Transitions::from_images(
+                        img,
+                        &s.actions,
+                        layout.act_dim,
+                        &s.terminals,
+                        &s.timeouts,
+                        &rewards,
+                    )
+                    .map_err(|e| anyhow!("dataset `{name}`: {e}"))?;
+                    return Ok((t, None));
+                }
                 let steps = Steps {
                     obs: &s.observations,
                     obs_dim: layout.obs_dim,

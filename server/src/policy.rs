@@ -20,6 +20,7 @@ pub mod artifact;
 pub mod bc;
 pub mod bench;
 pub mod checkpoint;
+pub mod conv;
 pub mod cql;
 pub mod data;
 pub mod discrete_cql;
@@ -151,6 +152,12 @@ pub struct Hyper {
     /// Discrete CQL: the number of actions (default: the environment's, else the largest
     /// action in the data plus one).
     pub n_actions: Option<usize>,
+    /// Image observations (discrete CQL): the convolutions before the MLP (default the
+    /// Nature DQN's, [`conv::nature_convs`]) ...
+    pub convs: Vec<crate::reward::config::ConvLayer>,
+    /// ... and the MLP's hidden widths after them (d3rlpy's pixel encoder: one layer of 512),
+    /// in place of `hidden`.
+    pub image_hidden: Vec<usize>,
 }
 
 impl Default for Hyper {
@@ -178,6 +185,8 @@ impl Default for Hyper {
             reward_bias: 0.0,
             target_update_interval: 0,
             n_actions: None,
+            convs: conv::nature_convs(),
+            image_hidden: vec![512],
         }
     }
 }
@@ -235,6 +244,14 @@ impl Hyper {
     pub fn validate(&self) -> Result<()> {
         if self.hidden.is_empty() || self.hidden.iter().any(|&h| h == 0 || h > 4096) {
             return Err(config_err("hidden: 1 or more layers of 1 to 4096 units"));
+        }
+        if self.image_hidden.is_empty() || self.image_hidden.iter().any(|&h| h == 0 || h > 4096) {
+            return Err(config_err(
+                "image_hidden: 1 or more layers of 1 to 4096 units",
+            ));
+        }
+        if self.convs.is_empty() || self.convs.len() > 8 {
+            return Err(config_err("convs: 1 to 8 convolution layers"));
         }
         if self.batch_size == 0 || self.batch_size > 65536 {
             return Err(config_err("batch_size: 1 to 65536"));

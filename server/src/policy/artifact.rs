@@ -8,7 +8,9 @@
 //! g stored beside the actor as `subgoal.l{i}.*`; `obs_mean` / `obs_std` cover the whole input
 //! (`obs`, then the subgoal, then the target). A discrete-action policy (discrete CQL,
 //! [`PolicyConfig::discrete`] = n) stores its Q-network as the actor, `n` outputs, and acts
-//! by the index of the largest: one action number per step.
+//! by the index of the largest: one action number per step. On image observations
+//! ([`PolicyConfig::image`]) that Q-network starts with convolutions, `actor.conv{i}.*`
+//! ([`super::conv`]); it reads the pixels' byte values and `obs_mean` / `obs_std` are empty.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -16,13 +18,14 @@ use std::path::{Path, PathBuf};
 use candle_core::{Device, Tensor};
 use serde::{Deserialize, Serialize};
 
+use super::conv::{ImageInput, Net};
 use super::data::ObsNorm;
 use super::nets::{Mlp, dims};
 use super::{Algo, PolicyError, Result};
 
 pub const FORMAT: &str = "unirlhf-policy";
 /// Version 2 adds [`PolicyConfig::condition`] and [`PolicyConfig::subgoal`], version 3
-/// [`PolicyConfig::discrete`]; a policy is written with the oldest version that holds it
+/// [`PolicyConfig::discrete`] and [`PolicyConfig::image`]; a policy is written with the oldest version that holds it
 /// ([`PolicyConfig::min_version`]), so older loaders keep reading what they can.
 pub const VERSION: u32 = 3;
 pub const WEIGHTS: &str = "policy.safetensors";
@@ -55,6 +58,10 @@ pub struct PolicyConfig {
     /// action is the argmax (`act_dim` is 1).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub discrete: Option<usize>,
+    /// Image observations (`obs_dim` = `C · H · W` pixels, channels first) and the
+    /// convolutions before the actor's MLP, whose `hidden` widths follow them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub image: Option<ImageInput>,
 }
 
 /// The keypoint predictor g(s) of a keypoint-conditioned policy (the paper's appendix on
@@ -144,7 +151,7 @@ impl PolicyConfig {
 
     /// The oldest format version that holds this config.
     pub fn min_version(&self) -> u32 {
-        if self.discrete.is_some() {
+        if self.discrete.is_some() || self.image.is_some() {
             3
         } else if self.condition.is_some() || self.subgoal.is_some() {
             2
@@ -153,8 +160,18 @@ impl PolicyConfig {
         }
     }
 
-    fn actor_dims(&self) -> Vec<usize> {
-        dims(self.input_dim(), &self.hidden, self.output_dim())
+    /// The actor MLP's widths (on images, from the convolutions' features).
+    fn actor_dims(&self) -> Result<Vec<usize>> {
+        let input = match &self.image {
+            Some(i) => i.flat()?,
+            None => self.input_dim(),
+        };
+        Ok(dims(input, &self.hidden, self.output_dim()))
+    }
+
+    /// The actor from tensors `actor.*`, shapes checked.
+    fn actor(&self, tensors: &HashMap<String, Tensor>) -> Result<Net> {
+        Net::from_named(tensors, "actor", self.image.as_ref(), &self.actor_dims()?)
     }
 
     fn subgoal_dims(&self) -> Option<Vec<usize>> {
@@ -167,7 +184,7 @@ impl PolicyConfig {
 /// A loaded policy, acting on the CPU.
 pub struct Policy {
     pub config: PolicyConfig,
-    net: Mlp,
+    net: Net,
     norm: ObsNorm,
     subgoal: Option<Mlp>,
 }
@@ -182,7 +199,7 @@ fn artifact_err(path: &Path, reason: impl Into<String>) -> PolicyError {
 impl Policy {
     /// The policy of `config` with the actor `net` (and the subgoal net when the config has
     /// one).
-    pub fn new(config: PolicyConfig, net: &Mlp, subgoal: Option<&Mlp>) -> Result<Self> {
+    pub fn new(config: PolicyConfig, net: &Net, subgoal: Option<&Mlp>) -> Result<Self> {
         let norm = ObsNorm {
             mean: config.obs_mean.clone(),
             std: config.obs_std.clone(),
@@ -197,7 +214,7 @@ impl Policy {
             .into_iter()
             .map(|(k, t)| Ok((k, t.to_device(&Device::Cpu)?)))
             .collect::<Result<HashMap<_, _>>>()?;
-        let net = Mlp::from_named(&tensors, "actor", &config.actor_dims())?;
+        let net = config.actor(&tensors)?;
         let subgoal = match config.subgoal_dims() {
             Some(d) => Some(Mlp::from_named(&tensors, "subgoal", &d)?),
             None => None,
@@ -319,11 +336,33 @@ impl Policy {
                 .map_err(|e| artifact_err(&cfg_path, format!("condition: {e}")))?;
         }
         let input = config.input_dim();
-        if config.obs_mean.len() != input || config.obs_std.len() != input {
-            return Err(artifact_err(
-                &cfg_path,
-                "obs_mean / obs_std do not match obs_dim (plus the condition's target)",
-            ));
+        match &config.image {
+            Some(i) => {
+                if i.pixels() != config.obs_dim
+                    || config.discrete.is_none()
+                    || config.condition.is_some()
+                    || config.subgoal.is_some()
+                {
+                    return Err(artifact_err(
+                        &cfg_path,
+                        "an image policy is a discrete one on obs_dim = channels · height · \
+                         width pixels, with no condition or subgoal",
+                    ));
+                }
+                if !config.obs_mean.is_empty() || !config.obs_std.is_empty() {
+                    return Err(artifact_err(
+                        &cfg_path,
+                        "an image policy has no obs_mean / obs_std (pixels are scaled by 1/255)",
+                    ));
+                }
+            }
+            None if config.obs_mean.len() != input || config.obs_std.len() != input => {
+                return Err(artifact_err(
+                    &cfg_path,
+                    "obs_mean / obs_std do not match obs_dim (plus the condition's target)",
+                ));
+            }
+            None => {}
         }
         let weights = dir.join(WEIGHTS);
         let tensors = candle_core::safetensors::load(&weights, &Device::Cpu)
@@ -337,7 +376,8 @@ impl Policy {
                 "a discrete policy has act_dim 1 and 2 or more actions",
             ));
         }
-        let net = Mlp::from_named(&tensors, "actor", &config.actor_dims())
+        let net = config
+            .actor(&tensors)
             .map_err(|e| artifact_err(&weights, e.to_string()))?;
         let subgoal = match config.subgoal_dims() {
             Some(d) => Some(

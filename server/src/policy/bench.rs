@@ -34,6 +34,7 @@ pub fn synthetic(n: usize, obs_dim: usize, act_dim: usize, seed: u64) -> Transit
             .map(|_| if rng.gen_bool(0.01) { 1.0 } else { 0.0 })
             .collect(),
         longest_episode: 1000,
+        images: None,
     }
 }
 
@@ -55,7 +56,7 @@ pub fn steps_per_s(
     };
     let discrete = algo.is_discrete().then(|| as_discrete(t, width));
     let t = discrete.as_ref().unwrap_or(t);
-    let mut learner = Learner::new(algo, t.obs_dim, width, 1.0, hyper, total, 0, dev)?;
+    let mut learner = Learner::new(algo, t.obs_dim, None, width, 1.0, hyper, total, 0, dev)?;
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     let mut b = Batch::default();
     let mut started = Instant::now();

@@ -7,7 +7,7 @@
 use rand::Rng;
 
 use super::{Result, data_err};
-use crate::dataset::source::{Observations, RawDataset};
+use crate::dataset::source::{FrameStack, Observations, RawDataset, hwc_to_chw, restack};
 
 /// Flat transition arrays, row-major.
 #[derive(Clone, Debug, PartialEq)]
@@ -22,6 +22,42 @@ pub struct Transitions {
     /// Raw steps of the longest episode (ended by a terminal, a timeout or the data's end):
     /// the `max_episode_steps` of reward scaling when the environment does not say.
     pub longest_episode: usize,
+    /// Image observations: `obs` and `next_obs` are then empty and the pixels live here once
+    /// per raw step (a transition's next observation is the step after it), so a million
+    /// Atari steps hold one copy of their frames, as bytes; `obs_dim` is the pixel count.
+    pub images: Option<ImageSteps>,
+}
+
+/// The pixels of image transitions.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImageSteps {
+    pub channels: usize,
+    pub height: usize,
+    pub width: usize,
+    /// Every raw step's image `[C, H, W]`, row-major, frame stacks rebuilt as channels.
+    pub chw: Vec<u8>,
+    /// Each transition's raw step.
+    pub steps: Vec<u32>,
+}
+
+impl ImageSteps {
+    /// From a dataset's frames `[N, H, W, C]` (`shape` = `[H, W, C]`); with a frame stack, the
+    /// frames are each step's newest and the stacks are rebuilt as the channels.
+    pub fn of_frames(frames: &[u8], shape: [usize; 3], stack: Option<&FrameStack>) -> Self {
+        let [height, width, channels] = shape;
+        let (chw, channels) = match (stack, channels) {
+            // Already channels first: the K frames of each stack.
+            (Some(stack), 1) => (restack(frames, height * width, stack), stack.depth),
+            _ => (hwc_to_chw(frames, height, width, channels), channels),
+        };
+        ImageSteps {
+            channels,
+            height,
+            width,
+            chw,
+            steps: Vec::new(),
+        }
+    }
 }
 
 /// A dataset's per-step arrays, borrowed.
@@ -89,6 +125,10 @@ impl ObsNorm {
 
     pub fn apply(&self, obs: &mut [f32]) {
         let dim = self.mean.len();
+        if dim == 0 {
+            // No standardization (image policies).
+            return;
+        }
         for row in obs.chunks_exact_mut(dim) {
             for ((x, m), s) in row.iter_mut().zip(&self.mean).zip(&self.std) {
                 *x = (*x - m) / s;
@@ -101,16 +141,33 @@ impl Transitions {
     /// From a dataset with vector observations and one reward per raw step (the file's own,
     /// a relabeled array or a reward model's predictions).
     pub fn from_raw(d: &RawDataset, rewards: &[f32]) -> Result<Self> {
-        let Observations::Vector { data, dim } = &d.observations else {
-            return Err(data_err(
-                "image observations need the discrete-action CQL of a later release; \
-                 this dataset's observations are images",
-            ));
+        let (data, dim) = match &d.observations {
+            Observations::Vector { data, dim } => (data, *dim),
+            Observations::Image {
+                data,
+                height,
+                width,
+                channels,
+            } => {
+                let img = ImageSteps::of_frames(
+                    data,
+                    [*height, *width, *channels],
+                    d.frame_stack.as_ref(),
+                );
+                return Self::from_images(
+                    img,
+                    &d.actions,
+                    d.act_dim,
+                    &d.terminals,
+                    &d.timeouts,
+                    rewards,
+                );
+            }
         };
         Self::from_parts(
             Steps {
                 obs: data,
-                obs_dim: *dim,
+                obs_dim: dim,
                 actions: &d.actions,
                 act_dim: d.act_dim,
                 terminals: &d.terminals,
@@ -148,27 +205,14 @@ impl Transitions {
             rew: Vec::with_capacity(n),
             next_obs: Vec::with_capacity(n * dim),
             done: Vec::with_capacity(n),
-            longest_episode: 0,
+            longest_episode: longest_episode(s.terminals, s.timeouts),
+            images: None,
         };
-        let mut run = 0usize;
-        for i in 0..n {
-            run += 1;
-            if s.terminals[i] || s.timeouts[i] || i + 1 == n {
-                t.longest_episode = t.longest_episode.max(run);
-                run = 0;
-            }
-        }
-        for i in 0..n.saturating_sub(1) {
-            if s.timeouts[i] {
-                continue;
-            }
+        for i in kept_steps(s.timeouts) {
             t.obs.extend_from_slice(&data[i * dim..(i + 1) * dim]);
             t.next_obs
                 .extend_from_slice(&data[(i + 1) * dim..(i + 2) * dim]);
-            t.act
-                .extend_from_slice(&s.actions[i * act_dim..(i + 1) * act_dim]);
-            t.rew.push(rewards[i]);
-            t.done.push(if s.terminals[i] { 1.0 } else { 0.0 });
+            t.push(i, s.actions, s.terminals, rewards);
         }
         if t.rew.is_empty() {
             return Err(data_err(
@@ -187,6 +231,77 @@ impl Transitions {
             )));
         }
         Ok(t)
+    }
+
+    /// From image steps (`img.steps` is filled here) with their per-step arrays.
+    pub fn from_images(
+        mut img: ImageSteps,
+        actions: &[f32],
+        act_dim: usize,
+        terminals: &[bool],
+        timeouts: &[bool],
+        rewards: &[f32],
+    ) -> Result<Self> {
+        let n = terminals.len();
+        let dim = img.channels * img.height * img.width;
+        if dim == 0 || img.chw.len() != n * dim || timeouts.len() != n {
+            return Err(data_err(format!(
+                "images of {} bytes and {} timeouts for {n} steps of {}x{}x{}",
+                img.chw.len(),
+                timeouts.len(),
+                img.channels,
+                img.height,
+                img.width
+            )));
+        }
+        if rewards.len() != n {
+            return Err(data_err(format!(
+                "{} rewards for {n} steps: the rewards must come from this dataset",
+                rewards.len()
+            )));
+        }
+        if act_dim == 0 || actions.len() != n * act_dim {
+            return Err(data_err("the dataset has no actions for its steps"));
+        }
+        if n > u32::MAX as usize {
+            return Err(data_err("more than 4 billion image steps"));
+        }
+        let mut t = Transitions {
+            obs_dim: dim,
+            act_dim,
+            obs: Vec::new(),
+            act: Vec::with_capacity(n * act_dim),
+            rew: Vec::with_capacity(n),
+            next_obs: Vec::new(),
+            done: Vec::with_capacity(n),
+            longest_episode: longest_episode(terminals, timeouts),
+            images: None,
+        };
+        img.steps.clear();
+        for i in kept_steps(timeouts) {
+            img.steps.push(i as u32);
+            t.push(i, actions, terminals, rewards);
+        }
+        if t.rew.is_empty() {
+            return Err(data_err(
+                "the dataset has no transitions (fewer than 2 steps)",
+            ));
+        }
+        if let Some(i) = t.rew.iter().chain(&t.act).position(|x| !x.is_finite()) {
+            return Err(data_err(format!(
+                "a reward or action is not finite (value {i} of the transitions)"
+            )));
+        }
+        t.images = Some(img);
+        Ok(t)
+    }
+
+    /// Appends raw step `i`'s action, reward and terminal flag.
+    fn push(&mut self, i: usize, actions: &[f32], terminals: &[bool], rewards: &[f32]) {
+        let ad = self.act_dim;
+        self.act.extend_from_slice(&actions[i * ad..(i + 1) * ad]);
+        self.rew.push(rewards[i]);
+        self.done.push(if terminals[i] { 1.0 } else { 0.0 });
     }
 
     pub fn len(&self) -> usize {
@@ -263,14 +378,41 @@ impl Transitions {
         }
         for _ in 0..size {
             let i = rng.gen_range(0..self.len());
-            b.obs.extend_from_slice(&self.obs[i * od..(i + 1) * od]);
-            b.next_obs
-                .extend_from_slice(&self.next_obs[i * od..(i + 1) * od]);
+            if let Some(img) = &self.images {
+                // Pixels as their byte values: the Q-network's trunk scales them.
+                let step = img.steps[i] as usize;
+                let px = |j: usize| img.chw[j * od..(j + 1) * od].iter().map(|&p| f32::from(p));
+                b.obs.extend(px(step));
+                b.next_obs.extend(px(step + 1));
+            } else {
+                b.obs.extend_from_slice(&self.obs[i * od..(i + 1) * od]);
+                b.next_obs
+                    .extend_from_slice(&self.next_obs[i * od..(i + 1) * od]);
+            }
             b.act.extend_from_slice(&self.act[i * ad..(i + 1) * ad]);
             b.rew.push(self.rew[i]);
             b.done.push(self.done[i]);
         }
     }
+}
+
+/// Raw steps of the longest episode, ended by a terminal, a timeout or the data's end.
+fn longest_episode(terminals: &[bool], timeouts: &[bool]) -> usize {
+    let n = terminals.len();
+    let (mut longest, mut run) = (0, 0);
+    for i in 0..n {
+        run += 1;
+        if terminals[i] || timeouts[i] || i + 1 == n {
+            longest = longest.max(run);
+            run = 0;
+        }
+    }
+    longest
+}
+
+/// The raw steps that make transitions: all but the last and those with a timeout.
+fn kept_steps(timeouts: &[bool]) -> impl Iterator<Item = usize> + '_ {
+    (0..timeouts.len().saturating_sub(1)).filter(|&i| !timeouts[i])
 }
 
 #[cfg(test)]
@@ -314,6 +456,7 @@ mod tests {
             next_obs: vec![0.0; 5],
             done: vec![0.0, 1.0, 0.0, 0.0, 0.0],
             longest_episode: 2,
+            images: None,
         };
         // Episodes: [1, 1] (terminal) = 2, [3, 0.5] (2 steps = max) = 3.5, [0.5] = 0.5.
         let f = t.scale_rewards(2);

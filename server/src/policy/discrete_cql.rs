@@ -14,15 +14,15 @@ use rand_chacha::ChaCha8Rng;
 
 use super::adam::Adam;
 use super::checkpoint::Counters;
+use super::conv::{ImageInput, Net};
 use super::cql::soft_max;
 use super::data::Batch;
-use super::nets::{Mlp, dims};
 use super::td3bc::adam;
 use super::{Hyper, Result, config_err, data_err};
 
 pub struct DiscreteCql {
-    pub q: Mlp,
-    q_target: Mlp,
+    pub q: Net,
+    q_target: Net,
     opt: Adam,
     n_actions: usize,
     hyper: Hyper,
@@ -66,8 +66,11 @@ pub fn action_indices(act: &[f32], n: usize) -> Result<Vec<u32>> {
 }
 
 impl DiscreteCql {
+    /// On vector observations of `obs_dim` numbers, or on `image`s (the Nature-DQN trunk,
+    /// then `hyper.image_hidden`).
     pub fn new(
         obs_dim: usize,
+        image: Option<&ImageInput>,
         n_actions: usize,
         hyper: &Hyper,
         seed: u64,
@@ -77,7 +80,12 @@ impl DiscreteCql {
             return Err(config_err("discrete CQL needs at least 2 actions"));
         }
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let q = Mlp::new(&mut rng, &dims(obs_dim, &hyper.hidden, n_actions), dev)?;
+        let hidden = if image.is_some() {
+            &hyper.image_hidden
+        } else {
+            &hyper.hidden
+        };
+        let q = Net::new(&mut rng, obs_dim, image, hidden, n_actions, dev)?;
         Ok(DiscreteCql {
             opt: adam(q.vars(), hyper.critic_lr)?,
             q_target: q.duplicate()?,

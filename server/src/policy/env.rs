@@ -31,6 +31,10 @@ pub struct EnvSpec {
     /// gymnasium adapter's `Discrete(n)` is `act_dim` 1, 0 to n − 1).
     #[serde(default)]
     pub discrete: bool,
+    /// Image observations: `[channels, height, width]`, each observation that many pixel
+    /// values (0 to 255) channels first (`obs_dim` is their product); `None` for vectors.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub image: Option<[usize; 3]>,
     /// The task family whose D4RL references score it (`hopper`, `maze2d-umaze`, ...).
     #[serde(default)]
     pub family: Option<String>,

@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 use super::artifact::{Condition, FORMAT, Policy, PolicyConfig, SubgoalNet, VERSION};
 use super::bc::Bc;
 use super::checkpoint::{self, Checkpoint, CheckpointMeta, Counters};
+use super::conv::{ImageInput, Net};
 use super::cql::Cql;
 use super::data::{Batch, ObsNorm, Transitions};
 use super::discrete_cql::{DiscreteCql, action_indices};
@@ -90,11 +91,12 @@ pub(crate) enum Learner {
 
 impl Learner {
     /// `total_steps` sets IQL's actor schedule; for discrete CQL `act_dim` is the number of
-    /// actions.
+    /// actions, and `image` the observations' shape when they are images.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn new(
         algo: Algo,
         obs_dim: usize,
+        image: Option<&ImageInput>,
         act_dim: usize,
         max_action: f32,
         h: &Hyper,
@@ -117,7 +119,7 @@ impl Learner {
             Algo::Cql => Learner::Cql(Box::new(Cql::new(od, ad, max_action, h, seed, dev)?)),
             Algo::Bc => Learner::Bc(Box::new(Bc::new(od, ad, max_action, h, seed, dev)?)),
             Algo::DiscreteCql => {
-                Learner::DiscreteCql(Box::new(DiscreteCql::new(od, ad, h, seed, dev)?))
+                Learner::DiscreteCql(Box::new(DiscreteCql::new(od, image, ad, h, seed, dev)?))
             }
         })
     }
@@ -174,7 +176,7 @@ impl Learner {
 
     /// The net of the deterministic action `max_action · tanh(net(obs))` (discrete CQL: the
     /// Q-network, whose argmax is the action).
-    fn actor(&self) -> Result<Mlp> {
+    fn actor(&self) -> Result<Net> {
         let shared = |m: &Mlp| Mlp {
             layers: m
                 .layers
@@ -186,11 +188,11 @@ impl Learner {
                 .collect(),
         };
         Ok(match self {
-            Learner::Td3Bc(l) => shared(&l.actor.net),
-            Learner::Iql(l) => shared(&l.actor.net),
-            Learner::Cql(l) => l.actor.mean_net()?,
-            Learner::Bc(l) => shared(&l.actor.net),
-            Learner::DiscreteCql(l) => shared(&l.q),
+            Learner::Td3Bc(l) => shared(&l.actor.net).into(),
+            Learner::Iql(l) => shared(&l.actor.net).into(),
+            Learner::Cql(l) => l.actor.mean_net()?.into(),
+            Learner::Bc(l) => shared(&l.actor.net).into(),
+            Learner::DiscreteCql(l) => l.q.to_device(&Device::Cpu)?,
         })
     }
 }
@@ -240,6 +242,8 @@ pub struct Trainer<'s> {
     max_action: f32,
     /// Discrete CQL: the number of actions.
     n_actions: Option<usize>,
+    /// Image observations: their shape and the convolutions that read them.
+    image: Option<ImageInput>,
     learner: Learner,
     rng: ChaCha8Rng,
     batch: Batch,
@@ -277,7 +281,14 @@ impl<'s> Trainer<'s> {
             )));
         }
         let h = &spec.hyper;
-        let norm = if h.normalize_states {
+        let image = image_input(spec, &t, environment.as_deref())?;
+        let norm = if image.is_some() {
+            // Pixels are scaled inside the network, not standardized.
+            ObsNorm {
+                mean: Vec::new(),
+                std: Vec::new(),
+            }
+        } else if h.normalize_states {
             ObsNorm::of(&t.obs, t.obs_dim)
         } else {
             ObsNorm::identity(t.obs_dim)
@@ -302,7 +313,17 @@ impl<'s> Trainer<'s> {
             t.max_action()
         };
         let (od, ad) = (t.obs_dim, n_actions.unwrap_or(t.act_dim));
-        let learner = Learner::new(spec.algo, od, ad, max_action, h, spec.steps, spec.seed, dev)?;
+        let learner = Learner::new(
+            spec.algo,
+            od,
+            image.as_ref(),
+            ad,
+            max_action,
+            h,
+            spec.steps,
+            spec.seed,
+            dev,
+        )?;
         Ok(Trainer {
             spec,
             t,
@@ -310,6 +331,7 @@ impl<'s> Trainer<'s> {
             reward_scale,
             max_action,
             n_actions,
+            image,
             learner,
             // Batches from their own stream, so the networks' draws do not change with batch
             // size.
@@ -392,7 +414,11 @@ impl<'s> Trainer<'s> {
             algo: spec.algo,
             obs_dim: env_obs_dim(spec, self.t.obs_dim).unwrap_or(self.t.obs_dim),
             act_dim: self.t.act_dim,
-            hidden: h.hidden.clone(),
+            hidden: if self.image.is_some() {
+                h.image_hidden.clone()
+            } else {
+                h.hidden.clone()
+            },
             max_action: self.max_action,
             obs_mean: self.norm.mean.clone(),
             obs_std: self.norm.std.clone(),
@@ -403,6 +429,7 @@ impl<'s> Trainer<'s> {
             condition: spec.condition.clone(),
             subgoal: spec.subgoal.as_ref().map(|g| g.spec.clone()),
             discrete: self.n_actions,
+            image: self.image.clone(),
         };
         config.version = config.min_version();
         config
@@ -537,6 +564,65 @@ fn discrete_actions(
         other => other,
     })?;
     Ok(Some(n))
+}
+
+/// The images' shape and convolutions for image transitions (`None` for vectors), checked:
+/// only discrete CQL reads images, with neither a condition nor a subgoal, and an environment
+/// must give images of the same shape.
+fn image_input(
+    spec: &RunSpec,
+    t: &Transitions,
+    environment: Option<&dyn env::Env>,
+) -> Result<Option<ImageInput>> {
+    let env_image = environment.and_then(|e| e.spec().image);
+    let Some(img) = &t.images else {
+        if let (Some(e), Some([c, h, w])) = (environment, env_image) {
+            return Err(config_err(format!(
+                "environment {} gives {c}x{h}x{w} images; the dataset's observations are vectors",
+                e.spec().name
+            )));
+        }
+        return Ok(None);
+    };
+    let shape = [img.channels, img.height, img.width];
+    if !spec.algo.is_discrete() {
+        return Err(config_err(format!(
+            "{} reads vector observations; this dataset's are {}x{}x{} images: train on it \
+             with discrete_cql",
+            spec.algo.name(),
+            shape[0],
+            shape[1],
+            shape[2]
+        )));
+    }
+    if spec.condition.is_some() || spec.subgoal.is_some() {
+        return Err(config_err(
+            "conditioned policies read vector observations; this dataset's are images",
+        ));
+    }
+    if let Some(e) = environment
+        && env_image != Some(shape)
+    {
+        let gives = env_image.map_or_else(
+            || "vector observations".to_owned(),
+            |[c, h, w]| format!("{c}x{h}x{w} images"),
+        );
+        return Err(config_err(format!(
+            "environment {} gives {gives}; the dataset's observations are {}x{}x{} images",
+            e.spec().name,
+            shape[0],
+            shape[1],
+            shape[2]
+        )));
+    }
+    let input = ImageInput {
+        channels: img.channels,
+        height: img.height,
+        width: img.width,
+        convs: spec.hyper.convs.clone(),
+    };
+    input.flat()?;
+    Ok(Some(input))
 }
 
 /// The environment's observation width for transitions of `width` numbers per observation:

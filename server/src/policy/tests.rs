@@ -69,6 +69,7 @@ fn iql_finds_the_exact_values_of_a_chain() {
         next_obs: next,
         done: vec![0.0, 0.0, 0.0, 0.0, 1.0],
         longest_episode: 5,
+        images: None,
     };
     let mut exact = [0f32; 5];
     let mut g = 0f32;
@@ -130,6 +131,7 @@ fn td3bc_fits_q_and_takes_its_closed_form_trade_off() {
         next_obs: vec![1.0; n],
         done: vec![1.0; n],
         longest_episode: 1,
+        images: None,
     };
     let h = small(3e-4);
     let mut td3 = Td3Bc::new(1, 1, 1.0, &h, 3, &Device::Cpu).expect("td3bc");
@@ -179,6 +181,7 @@ fn bc_regresses_the_mean_action() {
         next_obs: obs,
         done: vec![0.0; 400],
         longest_episode: 400,
+        images: None,
     };
     let h = small(1e-3);
     let mut bc = Bc::new(2, 1, 1.0, &h, 7, &Device::Cpu).expect("bc");

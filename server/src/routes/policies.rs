@@ -85,9 +85,22 @@ pub async fn create_policy_run(
     let d = datasets::by_id(&state.db, req.dataset_id)
         .await
         .map_err(|_| ApiError::Unprocessable(format!("no dataset {}", req.dataset_id)))?;
-    if datasets::image_shape(&d).is_some() || datasets::layout(&d).obs_dim == 0 {
+    if datasets::image_shape(&d).is_some() {
+        if !algo.is_discrete() {
+            return Err(ApiError::Unprocessable(format!(
+                "dataset `{}` has image observations: train on it with discrete_cql",
+                d.name
+            )));
+        }
+        if req.target.is_some() || req.keypoint_model_id.is_some() {
+            return Err(ApiError::Unprocessable(format!(
+                "dataset `{}` has image observations: conditioned policies need vectors",
+                d.name
+            )));
+        }
+    } else if datasets::layout(&d).obs_dim == 0 {
         return Err(ApiError::Unprocessable(format!(
-            "dataset `{}` has image observations: policies need vectors",
+            "dataset `{}` has no observations",
             d.name
         )));
     }

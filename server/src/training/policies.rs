@@ -17,7 +17,7 @@ use super::worker::write_artifact;
 use super::{conditioned, sets};
 use crate::policy::artifact::{Condition, SubgoalNet};
 use crate::policy::checkpoint::Checkpoint;
-use crate::policy::data::{Steps, Transitions};
+use crate::policy::data::{ImageSteps, Steps, Transitions};
 use crate::policy::run::{EvalSpec, Progress, RunSpec, StepLosses, Trainer};
 use crate::policy::{Algo, Hyper, PolicyError};
 use crate::reward::artifact;
@@ -121,12 +121,17 @@ async fn prepare(db: &DatabaseConnection, run: &policy_run::Model) -> Result<Pre
         .await
         .map_err(|e| e.to_string())?;
     let layout = datasets::layout(&d);
-    if datasets::image_shape(&d).is_some() || layout.obs_dim == 0 {
+    let image = datasets::image_shape(&d);
+    if image.is_some() && (settings.target.is_some() || settings.keypoint_model_id.is_some()) {
         return Err(format!(
-            "dataset `{}` has image observations: policies need vectors",
+            "dataset `{}` has image observations: conditioned policies need vectors",
             d.name
         ));
     }
+    if image.is_none() && layout.obs_dim == 0 {
+        return Err(format!("dataset `{}` has no observations", d.name));
+    }
+    let stack = datasets::frame_stack(&d);
     let s = datasets::read_steps(db, &d, 0, d.num_steps)
         .await
         .map_err(|e| e.to_string())?;
@@ -193,6 +198,28 @@ async fn prepare(db: &DatabaseConnection, run: &policy_run::Model) -> Result<Pre
                 }
                 None => None,
             };
+            if let Some(shape) = image {
+                let rewards = match model {
+                    Some(m) => {
+                        let m = m
+                            .as_reward()
+                            .ok_or("the reward model does not predict rewards")?;
+                        sets::predict_store(m, &d, &s).map_err(|e| e.to_string())?
+                    }
+                    None => s.rewards.clone(),
+                };
+                let img = ImageSteps::of_frames(&s.frames, shape, stack.as_ref());
+                let t = Transitions::from_images(
+                    img,
+                    &s.actions,
+                    layout.act_dim,
+                    &s.terminals,
+                    &s.timeouts,
+                    &rewards,
+                )
+                .map_err(|e| data_err(e.to_string()))?;
+                return Ok((t, None, None));
+            }
             match (model, target) {
                 (Some(Model::Attribute(m)), Some(target)) => {
                     let c = conditioned::attribute_conditioned(&m, steps, target)

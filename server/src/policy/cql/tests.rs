@@ -141,6 +141,7 @@ fn cql_takes_the_paid_data_action_and_holds_unseen_actions_down() {
         next_obs: vec![1.0; n],
         done: vec![1.0; n],
         longest_episode: 1,
+        images: None,
     };
     let h = Hyper {
         hidden: vec![32, 32],

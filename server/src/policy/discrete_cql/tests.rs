@@ -9,9 +9,11 @@ use candle_core::{Device, Tensor, Var};
 
 use super::{DiscreteCql, action_indices, huber};
 use crate::policy::artifact::Policy;
+use crate::policy::conv::ImageInput;
 use crate::policy::data::{Batch, Transitions};
 use crate::policy::run::{self, RunSpec};
 use crate::policy::{Algo, Hyper};
+use crate::reward::config::ConvLayer;
 
 const S: usize = 4;
 const A: usize = 2;
@@ -93,7 +95,7 @@ fn hyper(alpha: f64) -> Hyper {
 
 fn learned_q(alpha: f64, steps: usize) -> Vec<f32> {
     let dev = Device::Cpu;
-    let mut learner = DiscreteCql::new(S, A, &hyper(alpha), 3, &dev).expect("learner");
+    let mut learner = DiscreteCql::new(S, None, A, &hyper(alpha), 3, &dev).expect("learner");
     let b = full_batch();
     for _ in 0..steps {
         learner.train_step(&b).expect("step");
@@ -278,4 +280,154 @@ fn discrete_cql_refuses_continuous_actions() {
     .err()
     .expect("refused");
     assert!(e.to_string().contains("one action number per step"), "{e}");
+}
+
+/// The ring drawn as 1×8×8 images: state s lights the 4×4 quadrant s, pixel value 255.
+fn picture(s: usize) -> Vec<f32> {
+    let (r0, c0) = ((s / 2) * 4, (s % 2) * 4);
+    (0..64)
+        .map(|p| {
+            let (r, c) = (p / 8, p % 8);
+            if (r0..r0 + 4).contains(&r) && (c0..c0 + 4).contains(&c) {
+                255.0
+            } else {
+                0.0
+            }
+        })
+        .collect()
+}
+
+fn ring_images() -> ImageInput {
+    ImageInput {
+        channels: 1,
+        height: 8,
+        width: 8,
+        convs: vec![ConvLayer {
+            channels: 8,
+            kernel: 4,
+            stride: 4,
+        }],
+    }
+}
+
+/// With a convolution trunk in front, Q on the ring's pictures is still the exact fixed point.
+#[test]
+fn on_images_the_conv_q_network_learns_the_optimal_q() {
+    let dev = Device::Cpu;
+    let hyper = Hyper {
+        image_hidden: vec![64],
+        ..hyper(0.0)
+    };
+    let mut learner =
+        DiscreteCql::new(64, Some(&ring_images()), A, &hyper, 3, &dev).expect("learner");
+    let one_hot_batch = full_batch();
+    let mut b = one_hot_batch.clone();
+    b.obs = b
+        .obs
+        .chunks_exact(S)
+        .flat_map(|o| picture(state_of(o)))
+        .collect();
+    b.next_obs = b
+        .next_obs
+        .chunks_exact(S)
+        .flat_map(|o| picture(state_of(o)))
+        .collect();
+    for _ in 0..4000 {
+        learner.train_step(&b).expect("step");
+    }
+    let obs: Vec<f32> = (0..S).flat_map(picture).collect();
+    let q = learner
+        .q_values(&Tensor::from_vec(obs, (S, 64), &dev).expect("obs"))
+        .and_then(|q| Ok(q.flatten_all()?.to_vec1::<f32>()?))
+        .expect("q");
+    assert_close(&q, &fixed_point(0.0), 0.05);
+}
+
+fn state_of(one_hot: &[f32]) -> usize {
+    one_hot.iter().position(|&x| x > 0.5).expect("a state")
+}
+
+/// An image dataset (uint8 `[N, H, W, 1]` frames, as a file holds them) through the whole
+/// run: the saved policy holds its convolutions, and loaded back acts optimally on pictures.
+#[test]
+fn an_image_run_saves_a_conv_policy_that_acts_optimally() {
+    let (mut frames, mut act, mut rew) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut terminals, mut timeouts) = (Vec::new(), Vec::new());
+    let mut s = 0usize;
+    for i in 0..400 {
+        let a = i % 2;
+        frames.extend(picture(s).into_iter().map(|p| p as u8));
+        act.push(a as f32);
+        rew.push(reward(s, a) as f32);
+        terminals.push(false);
+        timeouts.push(i % 50 == 49);
+        s = next(s, a);
+    }
+    let base = crate::dataset::demo::generate(1, 400, 1);
+    let raw = crate::dataset::source::RawDataset {
+        num_steps: 400,
+        observations: crate::dataset::source::Observations::Image {
+            data: frames,
+            height: 8,
+            width: 8,
+            channels: 1,
+        },
+        actions: act,
+        act_dim: 1,
+        rewards: rew.clone(),
+        terminals,
+        timeouts,
+        ..base
+    };
+    let t = Transitions::from_raw(&raw, &rew).expect("transitions");
+    assert!(t.obs.is_empty() && t.images.as_ref().is_some_and(|i| i.steps.len() == 392));
+    let spec = RunSpec {
+        algo: Algo::DiscreteCql,
+        hyper: Hyper {
+            batch_size: 64,
+            image_hidden: vec![64],
+            convs: ring_images().convs,
+            ..hyper(0.1)
+        },
+        steps: 1500,
+        seed: 1,
+        eval: None,
+        max_episode_steps: None,
+        reward: "oracle".into(),
+        dataset: "ring-images".into(),
+        condition: None,
+        subgoal: None,
+    };
+    let (policy, _) = run::train(t.clone(), &spec, &Device::Cpu, |_| {
+        std::ops::ControlFlow::Continue(())
+    })
+    .expect("run");
+    assert_eq!(policy.config.image, Some(ring_images()));
+    assert!(policy.config.obs_mean.is_empty() && policy.config.hidden == vec![64]);
+    let dir = tempfile::tempdir().expect("dir");
+    policy.save(dir.path()).expect("save");
+    let loaded = Policy::load(dir.path()).expect("load");
+    let q = fixed_point(0.0);
+    for s in 0..S {
+        let best = if q[s][1] > q[s][0] { 1.0 } else { 0.0 };
+        assert_eq!(
+            loaded.act(&picture(s)).expect("act"),
+            vec![best],
+            "state {s}"
+        );
+    }
+    // The continuous algorithms refuse images by name.
+    let td3 = RunSpec {
+        algo: Algo::Td3Bc,
+        ..spec
+    };
+    let e = run::train(t, &td3, &Device::Cpu, |_| {
+        std::ops::ControlFlow::Continue(())
+    })
+    .err()
+    .expect("refused");
+    assert!(
+        e.to_string().contains("1x8x8 images") && e.to_string().contains("discrete_cql"),
+        "{e}"
+    );
 }

@@ -45,6 +45,7 @@ impl DemoEnv {
                 act_high: vec![1.0; demo::ACT_DIM],
                 max_episode_steps: demo::EPISODE_LEN,
                 discrete: false,
+                image: None,
                 family: None,
                 ref_min: Some(reference_return(Policy::Random)),
                 ref_max: Some(reference_return(Policy::Expert)),

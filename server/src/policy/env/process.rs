@@ -101,6 +101,7 @@ impl ProcessEnv {
             act_high: vec![],
             max_episode_steps: 0,
             discrete: false,
+            image: None,
             family: None,
             ref_min: None,
             ref_max: None,
