@@ -6,6 +6,13 @@ spec, reset {seed}, step {action}, render, close. The server runs it as
 `python3 python/gymnasium_env.py Hopper-v5`. Needs numpy and gymnasium, plus the simulator
 of the task (`pip install "gymnasium[mujoco]"`, `minigrid`, `ale-py`). Set
 UNIRLHF_RENDER=1 to answer `render` with RGB frames.
+
+Image observations (a uint8 Box of [H, W], [H, W, C] or a frame stack [K, H, W]) go out as
+their pixel values channels first, and the spec says `"image": [C, H, W]`. Atari ids (`ALE/...`)
+get the DQN preprocessing the offline Atari datasets hold (d4rl-atari, the paper's Atari
+tasks): no-op starts, frame skip 4 with max-pooling, 84x84 grayscale, 4 frames stacked; that
+needs opencv (`pip install opencv-python-headless`). UNIRLHF_ATARI_RAW=1 keeps ALE's own
+frames instead.
 """
 
 import base64
@@ -55,8 +62,22 @@ def main():
     except ImportError as e:
         fail_forever(f"{e.name} is not installed for {python}: {python} -m pip install {e.name}")
     render = os.environ.get("UNIRLHF_RENDER") == "1"
+    atari = low.startswith("ale/") and os.environ.get("UNIRLHF_ATARI_RAW") != "1"
     try:
-        env = gym.make(env_id, render_mode="rgb_array" if render else None)
+        if atari:
+            from gymnasium.wrappers import AtariPreprocessing, FrameStackObservation
+
+            env = gym.make(env_id, frameskip=1, render_mode="rgb_array" if render else None)
+            try:
+                env = AtariPreprocessing(env, frame_skip=4, screen_size=84, grayscale_obs=True)
+            except gym.error.DependencyNotInstalled:
+                fail_forever(
+                    f"{env_id}: the DQN preprocessing needs opencv for {python}: {python} -m pip "
+                    "install opencv-python-headless (or UNIRLHF_ATARI_RAW=1 for raw frames)"
+                )
+            env = FrameStackObservation(env, 4)
+        else:
+            env = gym.make(env_id, render_mode="rgb_array" if render else None)
     except gym.error.DependencyNotInstalled as e:
         fail_forever(f"{env_id} needs a simulator that is missing for {python}: {e}")
     except ImportError as e:
@@ -66,8 +87,20 @@ def main():
 
     space = env.observation_space
     minigrid_obs = isinstance(space, gym.spaces.Dict) and "image" in space.spaces
+    # Images: how an observation becomes [C, H, W].
+    image, to_chw = None, None
+    if isinstance(space, gym.spaces.Box) and space.dtype == np.uint8 and len(space.shape) in (2, 3):
+        shape = space.shape
+        if len(shape) == 2:
+            image, to_chw = [1, shape[0], shape[1]], lambda o: o[None]
+        elif shape[-1] <= 4 < shape[0]:
+            image, to_chw = [shape[2], shape[0], shape[1]], lambda o: np.transpose(o, (2, 0, 1))
+        else:
+            image, to_chw = list(shape), lambda o: o
 
     def flat(obs):
+        if image is not None:
+            return np.asarray(to_chw(np.asarray(obs)), np.float32).ravel()
         if minigrid_obs:
             # The 7x7x3 egocentric view and a one-hot direction (151 numbers).
             direction = np.zeros(4, dtype=np.float32)
@@ -85,7 +118,10 @@ def main():
         act_dim = int(np.prod(act.shape))
         act_low = [float(x) for x in np.asarray(act.low, np.float64).ravel()]
         act_high = [float(x) for x in np.asarray(act.high, np.float64).ravel()]
-    steps = (env.spec.max_episode_steps if env.spec else None) or 1000
+    # ALE ends an episode after 108000 frames (27000 agent steps at frame skip 4) itself.
+    steps = (env.spec.max_episode_steps if env.spec else None) or (
+        27000 if low.startswith("ale/") else 1000
+    )
 
     for line in sys.stdin:
         line = line.strip()
@@ -103,6 +139,7 @@ def main():
                     "act_high": act_high,
                     "max_episode_steps": int(steps),
                     "discrete": discrete,
+                    **({"image": [int(x) for x in image]} if image is not None else {}),
                 })
             elif cmd == "reset":
                 obs, _ = env.reset(seed=int(req.get("seed", 0)))

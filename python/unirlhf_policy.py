@@ -14,7 +14,11 @@ keypoint-conditioned one (a `subgoal` entry) carries its keypoint predictor g as
 `subgoal.l{i}.*` (leaky ReLU of the given slope between layers) and reads `concat(obs, g(obs))`.
 A discrete-action policy (discrete CQL: `"discrete": n` in `policy.json`) stores its Q-network
 as the actor, n outputs, and acts by the index of the largest: `policy(obs)` is `[a]` (an
-array of one action number per row).
+array of one action number per row). On image observations (an `image` entry: channels,
+height, width and its `convs`) the Q-network starts with convolutions `actor.conv{i}.weight`
+[OC, C, K, K] / `.bias` (valid, ReLU after each) on the pixels' byte values divided by 255,
+channels first: `policy(obs)` takes rows of C*H*W pixel values; `obs_mean` / `obs_std` are
+empty.
 Run as a script to print the actions of observations read from a JSON file:
 `python3 unirlhf_policy.py DIR OBS.json [TARGET,...]`.
 """
@@ -61,6 +65,18 @@ class Policy:
             )
             for i in range(n)
         ]
+        image = self.config.get("image")
+        self.image = image
+        self.convs = []
+        if image is not None:
+            self.convs = [
+                (
+                    tensors[f"actor.conv{i}.weight"].astype(np.float32),
+                    tensors[f"actor.conv{i}.bias"].astype(np.float32),
+                    int(layer["stride"]),
+                )
+                for i, layer in enumerate(image["convs"])
+            ]
         self.mean = np.asarray(self.config["obs_mean"], np.float32)
         self.std = np.asarray(self.config["obs_std"], np.float32)
         self.max_action = np.float32(self.config["max_action"])
@@ -97,7 +113,14 @@ class Policy:
             x = np.concatenate([x, np.broadcast_to(t, (x.shape[0], t.size))], axis=1)
         elif target is not None:
             raise ValueError("this policy is not conditioned on attributes: it takes no target")
-        x = (x - self.mean) / self.std
+        if self.image is not None:
+            c, h, w = self.image["channels"], self.image["height"], self.image["width"]
+            x = x.reshape(x.shape[0], c, h, w) / np.float32(255.0)
+            for weight, bias, stride in self.convs:
+                x = np.maximum(_conv2d(x, weight, stride) + bias[None, :, None, None], 0.0)
+            x = x.reshape(x.shape[0], -1)
+        elif self.mean.size:
+            x = (x - self.mean) / self.std
         for i, (w, b) in enumerate(self.layers):
             x = x @ w.T + b
             if i + 1 < len(self.layers):
@@ -107,6 +130,19 @@ class Policy:
         else:
             a = self.max_action * np.tanh(x)
         return a[0] if single else a
+
+
+def _conv2d(x, weight, stride):
+    """Valid cross-correlation of [N, C, H, W] with [OC, C, K, K] at `stride` (PyTorch's
+    `conv2d`), by gathering every K x K window once and one tensor contraction."""
+    k = weight.shape[2]
+    n, c, h, w = x.shape
+    oh, ow = (h - k) // stride + 1, (w - k) // stride + 1
+    sn, sc, sh, sw = x.strides
+    windows = np.lib.stride_tricks.as_strided(
+        x, (n, c, oh, ow, k, k), (sn, sc, sh * stride, sw * stride, sh, sw), writeable=False
+    )
+    return np.einsum("nchwij,ocij->nohw", windows, weight, optimize=True).astype(np.float32)
 
 
 def load(folder):

@@ -48,11 +48,17 @@ pub struct BenchArgs {
     steps: usize,
     #[arg(long, default_value_t = 50)]
     warmup: usize,
-    /// Comma-separated: td3bc, iql, cql, bc.
-    #[arg(long, default_value = "td3bc,iql,bc")]
-    algos: String,
+    /// Comma-separated: td3bc, iql, cql, bc, discrete_cql (default td3bc,iql,bc; with
+    /// `--image`, discrete_cql, the one algorithm that reads images).
+    #[arg(long)]
+    algos: Option<String>,
     #[arg(long, default_value = "cpu")]
     device: TrainingDevice,
+    /// Image observations `C,H,W` (e.g. `4,84,84`, Atari's stacked frames) for discrete CQL
+    /// with its Nature-DQN trunk and d3rlpy's defaults (batch 32 unless `--batch` says),
+    /// `--act-dim` actions.
+    #[arg(long, value_delimiter = ',')]
+    image: Option<Vec<usize>>,
 }
 
 #[derive(Args)]
@@ -60,7 +66,7 @@ pub struct TrainArgs {
     #[arg(long, value_enum)]
     algo: Algo,
     /// An HDF5/NPZ file, `demo` (the built-in demo data), or the name of a dataset in the
-    /// store. Vector observations.
+    /// store. Vector observations, or images for discrete_cql.
     #[arg(long)]
     dataset: String,
     /// Rewards from a relabeled file of the same dataset (`unirlhf relabel --out`), instead
@@ -142,6 +148,8 @@ pub async fn run(database_url: &str, cmd: PolicyCmd) -> anyhow::Result<()> {
 async fn bench(args: BenchArgs) -> anyhow::Result<()> {
     let algos = args
         .algos
+        .as_deref()
+        .unwrap_or("td3bc,iql,bc")
         .split(',')
         .map(|a| {
             <Algo as clap::ValueEnum>::from_str(a.trim(), true).map_err(|_| {
@@ -151,6 +159,9 @@ async fn bench(args: BenchArgs) -> anyhow::Result<()> {
         .collect::<anyhow::Result<Vec<_>>>()?;
     if args.batch == 0 || args.hidden == 0 || args.obs_dim == 0 || args.act_dim == 0 {
         bail!("--batch, --hidden, --obs-dim and --act-dim must be above 0");
+    }
+    if let Some(image) = args.image.clone() {
+        return bench_images(args, image).await;
     }
     let device = args.device.open()?;
     let report = tokio::task::spawn_blocking(move || -> anyhow::Result<serde_json::Value> {
@@ -169,6 +180,7 @@ async fn bench(args: BenchArgs) -> anyhow::Result<()> {
             let sps = crate::policy::bench::steps_per_s(
                 algo,
                 &t,
+                None,
                 &hyper,
                 args.warmup,
                 args.steps,
@@ -179,6 +191,56 @@ async fn bench(args: BenchArgs) -> anyhow::Result<()> {
             out[format!("{}_steps_per_s", algo.name())] = sps.into();
         }
         Ok(out)
+    })
+    .await??;
+    println!("{report}");
+    Ok(())
+}
+
+/// `policy bench --image C,H,W`: discrete CQL's steps per second on synthetic frames.
+async fn bench_images(args: BenchArgs, image: Vec<usize>) -> anyhow::Result<()> {
+    let [channels, height, width] = image[..] else {
+        bail!("--image: C,H,W");
+    };
+    if args
+        .algos
+        .as_deref()
+        .is_some_and(|a| a.split(',').any(|a| a.trim() != "discrete_cql"))
+    {
+        bail!("--image: only discrete_cql reads images (--algos discrete_cql)");
+    }
+    let input = crate::policy::conv::ImageInput {
+        channels,
+        height,
+        width,
+        convs: crate::policy::conv::nature_convs(),
+    };
+    input.flat().map_err(|e| anyhow!("--image: {e}"))?;
+    let batch = if args.batch == 256 { 32 } else { args.batch };
+    let device = args.device.open()?;
+    let report = tokio::task::spawn_blocking(move || -> anyhow::Result<serde_json::Value> {
+        let hyper = Hyper {
+            batch_size: batch,
+            ..Hyper::defaults_for(Algo::DiscreteCql)
+        };
+        let t = crate::policy::bench::synthetic_images(2_000, &input, args.act_dim.max(2), 0)
+            .map_err(|e| anyhow!("{e}"))?;
+        let sps = crate::policy::bench::steps_per_s(
+            Algo::DiscreteCql,
+            &t,
+            Some(&input),
+            &hyper,
+            args.warmup,
+            args.steps,
+            &device,
+        )
+        .map_err(|e| anyhow!("{e}"))?;
+        println!("discrete_cql on {channels}x{height}x{width} images: {sps:.1} steps/s");
+        Ok(serde_json::json!({
+            "image": [channels, height, width], "actions": args.act_dim.max(2), "batch": batch,
+            "steps": args.steps, "threads": rayon::current_num_threads(),
+            "discrete_cql_steps_per_s": sps,
+        }))
     })
     .await??;
     println!("{report}");

@@ -7,7 +7,8 @@ use candle_core::Device;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::data::{Batch, Transitions};
+use super::conv::ImageInput;
+use super::data::{Batch, ImageSteps, Transitions};
 use super::run::Learner;
 use super::{Algo, Hyper, Result};
 
@@ -38,25 +39,51 @@ pub fn synthetic(n: usize, obs_dim: usize, act_dim: usize, seed: u64) -> Transit
     }
 }
 
+/// `n` steps of random frames of `image`'s shape, random action numbers below `n_actions`.
+pub fn synthetic_images(
+    n: usize,
+    image: &ImageInput,
+    n_actions: usize,
+    seed: u64,
+) -> Result<Transitions> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let chw = (0..n * image.pixels()).map(|_| rng.r#gen::<u8>()).collect();
+    let act: Vec<f32> = (0..n).map(|_| rng.gen_range(0..n_actions) as f32).collect();
+    let rew: Vec<f32> = (0..n).map(|_| rng.gen_range(-1.0..1.0)).collect();
+    let terminals: Vec<bool> = (0..n).map(|_| rng.gen_bool(0.01)).collect();
+    let img = ImageSteps {
+        channels: image.channels,
+        height: image.height,
+        width: image.width,
+        chw,
+        steps: Vec::new(),
+    };
+    Transitions::from_images(img, &act, 1, &terminals, &vec![false; n], &rew)
+}
+
 /// Steps per second of `algo` over `steps` timed steps after `warmup` untimed ones.
 pub fn steps_per_s(
     algo: Algo,
     t: &Transitions,
+    image: Option<&ImageInput>,
     hyper: &Hyper,
     warmup: usize,
     steps: usize,
     dev: &Device,
 ) -> Result<f64> {
     let total = warmup + steps;
-    // A discrete learner gets as many actions as the continuous ones have dimensions.
-    let width = if algo.is_discrete() {
+    // A discrete learner gets as many actions as the continuous ones have dimensions (image
+    // transitions hold action numbers already).
+    let width = if image.is_some() {
+        t.act.iter().fold(1f32, |m, &a| m.max(a)) as usize + 1
+    } else if algo.is_discrete() {
         t.act_dim.max(2)
     } else {
         t.act_dim
     };
-    let discrete = algo.is_discrete().then(|| as_discrete(t, width));
+    let discrete = (algo.is_discrete() && image.is_none()).then(|| as_discrete(t, width));
     let t = discrete.as_ref().unwrap_or(t);
-    let mut learner = Learner::new(algo, t.obs_dim, None, width, 1.0, hyper, total, 0, dev)?;
+    let mut learner = Learner::new(algo, t.obs_dim, image, width, 1.0, hyper, total, 0, dev)?;
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     let mut b = Batch::default();
     let mut started = Instant::now();

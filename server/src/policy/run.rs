@@ -267,6 +267,7 @@ impl<'s> Trainer<'s> {
             Some(e) => Some(env::open(&e.env)?),
             None => None,
         };
+        let image = image_input(spec, &t, environment.as_deref())?;
         let obs_dim = env_obs_dim(spec, t.obs_dim)?;
         if let Some(e) = &environment
             && (e.spec().obs_dim != obs_dim || e.spec().act_dim != t.act_dim)
@@ -281,7 +282,6 @@ impl<'s> Trainer<'s> {
             )));
         }
         let h = &spec.hyper;
-        let image = image_input(spec, &t, environment.as_deref())?;
         let norm = if image.is_some() {
             // Pixels are scaled inside the network, not standardized.
             ObsNorm {

@@ -10,7 +10,7 @@ use reqwest::StatusCode;
 use serde_json::{Value, json};
 use std::time::{Duration, Instant};
 
-async fn wait_status(
+pub async fn wait_status(
     c: &reqwest::Client,
     url: &str,
     id: i64,
@@ -29,7 +29,7 @@ async fn wait_status(
     }
 }
 
-async fn policy_bytes(
+pub async fn policy_bytes(
     c: &reqwest::Client,
     url: &str,
     id: i64,

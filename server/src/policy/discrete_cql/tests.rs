@@ -407,9 +407,8 @@ fn an_image_run_saves_a_conv_policy_that_acts_optimally() {
     let dir = tempfile::tempdir().expect("dir");
     policy.save(dir.path()).expect("save");
     let loaded = Policy::load(dir.path()).expect("load");
-    let q = fixed_point(0.0);
-    for s in 0..S {
-        let best = if q[s][1] > q[s][0] { 1.0 } else { 0.0 };
+    for (s, q) in fixed_point(0.0).iter().enumerate() {
+        let best = if q[1] > q[0] { 1.0 } else { 0.0 };
         assert_eq!(
             loaded.act(&picture(s)).expect("act"),
             vec![best],

@@ -134,6 +134,14 @@ impl ProcessEnv {
                     .into(),
             ));
         }
+        if let Some([c, h, w]) = spec.image
+            && c * h * w != spec.obs_dim
+        {
+            return Err(env_err(format!(
+                "its spec gives {c}x{h}x{w} images, which are not obs_dim {} pixels",
+                spec.obs_dim
+            )));
+        }
         if spec.family.is_none() {
             spec.family = family;
         }
