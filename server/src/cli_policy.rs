@@ -59,6 +59,9 @@ pub struct BenchArgs {
     /// `--act-dim` actions.
     #[arg(long, value_delimiter = ',')]
     image: Option<Vec<usize>>,
+    /// Adam as composed tensor ops (the baseline of the in-place update).
+    #[arg(long)]
+    candle_baseline: bool,
 }
 
 #[derive(Args)]
@@ -168,12 +171,13 @@ async fn bench(args: BenchArgs) -> anyhow::Result<()> {
         let hyper = Hyper {
             hidden: vec![args.hidden; 2],
             batch_size: args.batch,
+            fused_adam: !args.candle_baseline,
             ..Hyper::default()
         };
         let t = crate::policy::bench::synthetic(100_000, args.obs_dim, args.act_dim, 0);
         let mut out = serde_json::json!({
             "obs_dim": args.obs_dim, "act_dim": args.act_dim, "batch": args.batch,
-            "hidden": args.hidden, "steps": args.steps,
+            "hidden": args.hidden, "steps": args.steps, "fused_adam": !args.candle_baseline,
             "threads": rayon::current_num_threads(),
         });
         for algo in algos {
@@ -221,6 +225,7 @@ async fn bench_images(args: BenchArgs, image: Vec<usize>) -> anyhow::Result<()> 
     let report = tokio::task::spawn_blocking(move || -> anyhow::Result<serde_json::Value> {
         let hyper = Hyper {
             batch_size: batch,
+            fused_adam: !args.candle_baseline,
             ..Hyper::defaults_for(Algo::DiscreteCql)
         };
         let t = crate::policy::bench::synthetic_images(2_000, &input, args.act_dim.max(2), 0)

@@ -158,6 +158,8 @@ pub struct Hyper {
     /// ... and the MLP's hidden widths after them (d3rlpy's pixel encoder: one layer of 512),
     /// in place of `hidden`.
     pub image_hidden: Vec<usize>,
+    /// Adam's update in place on the CPU (the same numbers as the composed ops, faster).
+    pub fused_adam: bool,
 }
 
 impl Default for Hyper {
@@ -187,6 +189,7 @@ impl Default for Hyper {
             n_actions: None,
             convs: conv::nature_convs(),
             image_hidden: vec![512],
+            fused_adam: true,
         }
     }
 }

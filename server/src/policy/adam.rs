@@ -3,6 +3,11 @@
 //! them private, and a checkpointed run must resume with the optimizer exactly where it was.
 //! The update is candle's `AdamW` one with a zero decay (tests hold the two equal), which is
 //! PyTorch's Adam with bias-corrected moments and `eps` added after the square root.
+//!
+//! On the CPU the update runs in place, one pass per moment and one for the parameter
+//! ([`fused`]), instead of eleven tensor ops that each allocate a copy: an optimizer step of
+//! a 2×256 critic pair was some 130 allocating passes. Each fused pass does the composed ops'
+//! f32 arithmetic in their order, so the results are the same bits (held in the tests).
 
 use candle_core::backprop::GradStore;
 use candle_core::{Tensor, Var};
@@ -17,6 +22,9 @@ pub struct Adam {
     /// Updates made so far (the bias corrections' exponent).
     pub t: u64,
     pub lr: f64,
+    /// Update in place on the CPU ([`fused`]); false takes the composed tensor ops everywhere
+    /// (the baseline `policy bench --candle-baseline` measures).
+    pub fused: bool,
 }
 
 const BETA1: f64 = 0.9;
@@ -32,6 +40,7 @@ impl Adam {
             vars,
             t: 0,
             lr,
+            fused: true,
         })
     }
 
@@ -47,6 +56,34 @@ impl Adam {
         let scale_v = 1.0 / (1.0 - BETA2.powi(t));
         for ((theta, m), v) in self.vars.iter().zip(&self.m).zip(&self.v) {
             let Some(g) = grads.get(theta) else { continue };
+            if self.fused && theta.device().is_cpu() && theta.dtype() == candle_core::DType::F32 {
+                let g = g.contiguous()?;
+                m.inplace_op2(
+                    &g,
+                    &fused::Moment {
+                        keep: BETA1,
+                        square: false,
+                    },
+                )?;
+                v.inplace_op2(
+                    &g,
+                    &fused::Moment {
+                        keep: BETA2,
+                        square: true,
+                    },
+                )?;
+                theta.inplace_op3(
+                    m,
+                    v,
+                    &fused::Update {
+                        scale_m,
+                        scale_v,
+                        eps: EPS,
+                        lr: self.lr,
+                    },
+                )?;
+                continue;
+            }
             let next_m = ((m.as_tensor() * BETA1)? + (g * (1.0 - BETA1))?)?;
             let next_v = ((v.as_tensor() * BETA2)? + (g.sqr()? * (1.0 - BETA2))?)?;
             let m_hat = (&next_m * scale_m)?;
@@ -67,6 +104,95 @@ impl Adam {
         m.map(|(i, x)| (format!("{prefix}.m{i}"), x))
             .chain(v.map(|(i, x)| (format!("{prefix}.v{i}"), x)))
             .collect()
+    }
+}
+
+/// The in-place CPU passes of the update.
+mod fused {
+    use candle_core::{CpuStorage, InplaceOp2, InplaceOp3, Layout, Result, bail};
+
+    fn slice<'a>(s: &'a CpuStorage, l: &Layout) -> Result<&'a [f32]> {
+        match (s, l.contiguous_offsets()) {
+            (CpuStorage::F32(d), Some((a, b))) => Ok(&d[a..b]),
+            _ => bail!("adam: a contiguous f32 tensor"),
+        }
+    }
+
+    fn slice_mut<'a>(s: &'a mut CpuStorage, l: &Layout) -> Result<&'a mut [f32]> {
+        match (s, l.contiguous_offsets()) {
+            (CpuStorage::F32(d), Some((a, b))) => Ok(&mut d[a..b]),
+            _ => bail!("adam: a contiguous f32 tensor"),
+        }
+    }
+
+    /// `x ← x·keep + g·(1 − keep)` (`g²` when `square`), as `(x * keep) + (g * (1 − keep))`
+    /// computes it.
+    pub struct Moment {
+        pub keep: f64,
+        pub square: bool,
+    }
+
+    impl InplaceOp2 for Moment {
+        fn name(&self) -> &'static str {
+            "adam-moment"
+        }
+
+        fn cpu_fwd(
+            &self,
+            dst: &mut CpuStorage,
+            dst_l: &Layout,
+            g: &CpuStorage,
+            g_l: &Layout,
+        ) -> Result<()> {
+            let (keep, rest) = (self.keep as f32, (1.0 - self.keep) as f32);
+            let g = slice(g, g_l)?;
+            let x = slice_mut(dst, dst_l)?;
+            if x.len() != g.len() {
+                bail!("adam: {} moments for {} gradients", x.len(), g.len());
+            }
+            for (x, &g) in x.iter_mut().zip(g) {
+                let g = if self.square { g * g } else { g };
+                *x = (*x * keep + 0.0) + (g * rest + 0.0);
+            }
+            Ok(())
+        }
+    }
+
+    /// `θ ← θ − lr · (m·scale_m) / (√(v·scale_v) + eps)`.
+    pub struct Update {
+        pub scale_m: f64,
+        pub scale_v: f64,
+        pub eps: f64,
+        pub lr: f64,
+    }
+
+    impl InplaceOp3 for Update {
+        fn name(&self) -> &'static str {
+            "adam-update"
+        }
+
+        fn cpu_fwd(
+            &self,
+            dst: &mut CpuStorage,
+            dst_l: &Layout,
+            m: &CpuStorage,
+            m_l: &Layout,
+            v: &CpuStorage,
+            v_l: &Layout,
+        ) -> Result<()> {
+            let (sm, sv) = (self.scale_m as f32, self.scale_v as f32);
+            let (eps, lr) = (self.eps as f32, self.lr as f32);
+            let (m, v) = (slice(m, m_l)?, slice(v, v_l)?);
+            let theta = slice_mut(dst, dst_l)?;
+            if theta.len() != m.len() || theta.len() != v.len() {
+                bail!("adam: moments and parameters differ in size");
+            }
+            for ((t, &m), &v) in theta.iter_mut().zip(m).zip(v) {
+                let adjusted = (m * sm + 0.0) / ((v * sv + 0.0).sqrt() * 1.0 + eps);
+                *t -= adjusted * lr + 0.0;
+            }
+            Ok(())
+        }
     }
 }
 
@@ -106,6 +232,53 @@ mod tests {
         assert_eq!(x, y);
         assert_eq!(ours.t, 25);
         assert_eq!(ours.state_vars("o").len(), 2);
+        Ok(())
+    }
+
+    /// Gradients through `x · Wᵀ` (how the nets use their weights) and a bias, as candle's
+    /// AdamW moves them: the in-place passes take whatever layout backprop gives.
+    #[test]
+    fn matches_adamw_on_a_layer() -> Result<()> {
+        let dev = Device::Cpu;
+        let x = Tensor::new(&[[0.5f32, -1.0, 2.0], [1.5, 0.25, -0.75]], &dev)?;
+        let y = Tensor::new(&[[1.0f32, 0.0], [-1.0, 2.0]], &dev)?;
+        let w0 = Tensor::new(&[[0.1f32, 0.2, -0.3], [0.4, -0.5, 0.6]], &dev)?;
+        let b0 = Tensor::new(&[0.05f32, -0.05], &dev)?;
+        let loss = |w: &Var, b: &Var| -> Result<Tensor> {
+            Ok((x
+                .matmul(&w.as_tensor().t()?)?
+                .broadcast_add(b.as_tensor())?
+                - &y)?
+                .sqr()?
+                .mean_all()?)
+        };
+        let (w1, b1) = (Var::from_tensor(&w0)?, Var::from_tensor(&b0)?);
+        let (w2, b2) = (Var::from_tensor(&w0)?, Var::from_tensor(&b0)?);
+        let mut ours = Adam::new(vec![w1.clone(), b1.clone()], 0.01)?;
+        let mut theirs = AdamW::new(
+            vec![w2.clone(), b2.clone()],
+            ParamsAdamW {
+                lr: 0.01,
+                beta1: BETA1,
+                beta2: BETA2,
+                eps: EPS,
+                weight_decay: 0.0,
+            },
+        )?;
+        for _ in 0..40 {
+            ours.backward_step(&loss(&w1, &b1)?)?;
+            theirs.backward_step(&loss(&w2, &b2)?)?;
+        }
+        for (a, b) in [(&w1, &w2), (&b1, &b2)] {
+            assert_eq!(
+                a.flatten_all()?.to_vec1::<f32>()?,
+                b.flatten_all()?.to_vec1::<f32>()?
+            );
+        }
+        assert_ne!(
+            w1.flatten_all()?.to_vec1::<f32>()?,
+            w0.flatten_all()?.to_vec1::<f32>()?
+        );
         Ok(())
     }
 }

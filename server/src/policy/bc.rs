@@ -31,7 +31,7 @@ impl Bc {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let net = Mlp::new(&mut rng, &dims(obs_dim, &hyper.hidden, act_dim), dev)?;
         Ok(Bc {
-            opt: adam(net.vars(), hyper.actor_lr)?,
+            opt: adam(net.vars(), hyper.actor_lr, hyper.fused_adam)?,
             actor: Actor {
                 net,
                 max_action: f64::from(max_action),

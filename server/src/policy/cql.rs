@@ -178,10 +178,14 @@ impl Cql {
         let q2 = orthogonal_mlp(&mut rng, &critic_dims, dev)?;
         let log_alpha = scalar(0.0)?;
         Ok(Cql {
-            actor_opt: adam(actor.vars(), hyper.actor_lr)?,
-            critic_opt: adam([q1.vars(), q2.vars()].concat(), hyper.critic_lr)?,
+            actor_opt: adam(actor.vars(), hyper.actor_lr, hyper.fused_adam)?,
+            critic_opt: adam(
+                [q1.vars(), q2.vars()].concat(),
+                hyper.critic_lr,
+                hyper.fused_adam,
+            )?,
             // CORL tunes the temperature at the policy's learning rate.
-            alpha_opt: adam(vec![log_alpha.clone()], hyper.actor_lr)?,
+            alpha_opt: adam(vec![log_alpha.clone()], hyper.actor_lr, hyper.fused_adam)?,
             q1_target: q1.duplicate()?,
             q2_target: q2.duplicate()?,
             actor,

@@ -87,7 +87,7 @@ impl DiscreteCql {
         };
         let q = Net::new(&mut rng, obs_dim, image, hidden, n_actions, dev)?;
         Ok(DiscreteCql {
-            opt: adam(q.vars(), hyper.critic_lr)?,
+            opt: adam(q.vars(), hyper.critic_lr, hyper.fused_adam)?,
             q_target: q.duplicate()?,
             q,
             n_actions,

@@ -78,9 +78,13 @@ impl Iql {
         let q2 = Mlp::new(&mut rng, &critic_dims, dev)?;
         let v = Mlp::new(&mut rng, &dims(obs_dim, &hyper.hidden, 1), dev)?;
         Ok(Iql {
-            actor_opt: adam(actor.vars(), hyper.actor_lr)?,
-            q_opt: adam([q1.vars(), q2.vars()].concat(), hyper.critic_lr)?,
-            v_opt: adam(v.vars(), hyper.critic_lr)?,
+            actor_opt: adam(actor.vars(), hyper.actor_lr, hyper.fused_adam)?,
+            q_opt: adam(
+                [q1.vars(), q2.vars()].concat(),
+                hyper.critic_lr,
+                hyper.fused_adam,
+            )?,
+            v_opt: adam(v.vars(), hyper.critic_lr, hyper.fused_adam)?,
             q1_target: q1.duplicate()?,
             q2_target: q2.duplicate()?,
             actor,

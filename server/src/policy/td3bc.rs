@@ -37,8 +37,10 @@ pub struct Td3BcLog {
     pub q_mean: f32,
 }
 
-pub(crate) fn adam(vars: Vec<candle_core::Var>, lr: f64) -> Result<Adam> {
-    Adam::new(vars, lr)
+pub(crate) fn adam(vars: Vec<candle_core::Var>, lr: f64, fused: bool) -> Result<Adam> {
+    let mut opt = Adam::new(vars, lr)?;
+    opt.fused = fused;
+    Ok(opt)
 }
 
 /// A batch as tensors: observations, actions, rewards, next observations, not-done.
@@ -81,8 +83,12 @@ impl Td3Bc {
         let critic_dims = dims(obs_dim + act_dim, &hyper.hidden, 1);
         let q1 = Mlp::new(&mut rng, &critic_dims, dev)?;
         let q2 = Mlp::new(&mut rng, &critic_dims, dev)?;
-        let actor_opt = adam(actor.vars(), hyper.actor_lr)?;
-        let critic_opt = adam([q1.vars(), q2.vars()].concat(), hyper.critic_lr)?;
+        let actor_opt = adam(actor.vars(), hyper.actor_lr, hyper.fused_adam)?;
+        let critic_opt = adam(
+            [q1.vars(), q2.vars()].concat(),
+            hyper.critic_lr,
+            hyper.fused_adam,
+        )?;
         let max_action = f64::from(max_action);
         Ok(Td3Bc {
             actor_target: Actor {
