@@ -12,7 +12,7 @@ use clap::{Args, Subcommand};
 use crate::dataset::demo;
 use crate::dataset::source::{Observations, read_dataset};
 use crate::policy::artifact::{Condition, Policy, SubgoalNet};
-use crate::policy::data::{ImageSteps, Steps, Transitions};
+use crate::policy::data::{Steps, Transitions};
 use crate::policy::env;
 use crate::policy::run::{self, EvalSpec, Progress, RunSpec};
 use crate::policy::{Algo, Hyper};
@@ -452,14 +452,12 @@ async fn transitions(
                     _ => s.rewards.clone(),
                 };
                 if let Some(shape) = image {
-                    let img =
-                        ImageSteps::of_frames(&s.frames, shape, datasets::frame_stack(&d).as_ref());
-                    let t = Transitions::from_images(
-                        img,
-                        &s.actions,
+                    let stack = datasets::frame_stack(&d);
+                    let t = Transitions::from_stored_images(
+                        &s,
+                        shape,
+                        stack.as_ref(),
                         layout.act_dim,
-                        &s.terminals,
-                        &s.timeouts,
                         &rewards,
                     )
                     .map_err(|e| anyhow!("dataset `{name}`: {e}"))?;

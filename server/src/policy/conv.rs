@@ -12,12 +12,12 @@
 
 use std::collections::HashMap;
 
-use candle_core::{DType, Device, Tensor, Var};
+use candle_core::{Device, Tensor, Var};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
-use super::nets::{Mlp, dims};
-use super::{PolicyError, Result, config_err};
+use super::nets::{Mlp, dims, named_var, soft_update};
+use super::{Result, config_err};
 use crate::reward::config::ConvLayer;
 use crate::reward::conv::{ConvOp, conv2d};
 
@@ -163,18 +163,8 @@ impl ConvTrunk {
         let mut c = input.channels;
         let mut layers = Vec::with_capacity(input.convs.len());
         for (i, l) in input.convs.iter().enumerate() {
-            let get = |p: &str, shape: &[usize]| -> Result<Var> {
-                let name = format!("{prefix}.conv{i}.{p}");
-                let t = tensors.get(&name).ok_or_else(|| {
-                    PolicyError::Config(format!("the policy has no tensor {name}"))
-                })?;
-                if t.dims() != shape {
-                    return Err(PolicyError::Config(format!(
-                        "tensor {name} has shape {:?}, expected {shape:?}",
-                        t.dims()
-                    )));
-                }
-                Ok(Var::from_tensor(&t.to_dtype(DType::F32)?)?)
+            let get = |p: &str, shape: &[usize]| {
+                named_var(tensors, &format!("{prefix}.conv{i}.{p}"), shape)
             };
             layers.push(ConvParams {
                 w: get("weight", &[l.channels, c, l.kernel, l.kernel])?,
@@ -304,15 +294,7 @@ impl Net {
 
     /// Sets every parameter to `tau · source + (1 − tau) · self` (`tau = 1` copies).
     pub fn soft_update(&self, source: &Net, tau: f64) -> Result<()> {
-        for (t, s) in self.vars().iter().zip(source.vars()) {
-            let v = if tau >= 1.0 {
-                s.as_tensor().copy()?
-            } else {
-                ((t.as_tensor() * (1.0 - tau))? + (s.as_tensor() * tau)?)?
-            };
-            t.set(&v)?;
-        }
-        Ok(())
+        soft_update(&self.vars(), &source.vars(), tau)
     }
 
     /// A copy with its own parameters (target networks).

@@ -296,6 +296,18 @@ impl Transitions {
         Ok(t)
     }
 
+    /// From a store dataset's decoded image steps (`shape` = `[H, W, C]` of its frames).
+    pub fn from_stored_images(
+        s: &crate::dataset::blocks::Steps,
+        shape: [usize; 3],
+        stack: Option<&FrameStack>,
+        act_dim: usize,
+        rewards: &[f32],
+    ) -> Result<Self> {
+        let img = ImageSteps::of_frames(&s.frames, shape, stack);
+        Self::from_images(img, &s.actions, act_dim, &s.terminals, &s.timeouts, rewards)
+    }
+
     /// Appends raw step `i`'s action, reward and terminal flag.
     fn push(&mut self, i: usize, actions: &[f32], terminals: &[bool], rewards: &[f32]) {
         let ad = self.act_dim;

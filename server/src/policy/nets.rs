@@ -169,19 +169,8 @@ impl Mlp {
     ) -> Result<Self> {
         let mut layers = Vec::new();
         for (i, w) in dims.windows(2).enumerate() {
-            let get = |p: &str, shape: &[usize]| -> Result<Var> {
-                let name = format!("{prefix}.l{i}.{p}");
-                let t = tensors.get(&name).ok_or_else(|| {
-                    PolicyError::Config(format!("the policy has no tensor {name}"))
-                })?;
-                if t.dims() != shape {
-                    return Err(PolicyError::Config(format!(
-                        "tensor {name} has shape {:?}, expected {shape:?}",
-                        t.dims()
-                    )));
-                }
-                Ok(Var::from_tensor(&t.to_dtype(DType::F32)?)?)
-            };
+            let get =
+                |p: &str, shape: &[usize]| named_var(tensors, &format!("{prefix}.l{i}.{p}"), shape);
             layers.push(Dense {
                 w: get("weight", &[w[1], w[0]])?,
                 b: get("bias", &[w[1]])?,
@@ -192,15 +181,7 @@ impl Mlp {
 
     /// Sets every parameter to `tau · source + (1 − tau) · self` (`tau = 1` copies).
     pub fn soft_update(&self, source: &Mlp, tau: f64) -> Result<()> {
-        for (t, s) in self.vars().iter().zip(source.vars()) {
-            let v = if tau >= 1.0 {
-                s.as_tensor().copy()?
-            } else {
-                ((t.as_tensor() * (1.0 - tau))? + (s.as_tensor() * tau)?)?
-            };
-            t.set(&v)?;
-        }
-        Ok(())
+        soft_update(&self.vars(), &source.vars(), tau)
     }
 
     /// A copy with its own parameters (target networks).
@@ -217,6 +198,33 @@ impl Mlp {
             .collect::<Result<Vec<_>>>()?;
         Ok(Mlp { layers })
     }
+}
+
+/// Sets each of `targets` to `tau · source + (1 − tau) · target` (`tau = 1` copies).
+pub fn soft_update(targets: &[Var], sources: &[Var], tau: f64) -> Result<()> {
+    for (t, s) in targets.iter().zip(sources) {
+        let v = if tau >= 1.0 {
+            s.as_tensor().copy()?
+        } else {
+            ((t.as_tensor() * (1.0 - tau))? + (s.as_tensor() * tau)?)?
+        };
+        t.set(&v)?;
+    }
+    Ok(())
+}
+
+/// A tensor of `tensors` by name as an f32 var, its shape checked (artifacts and checkpoints).
+pub fn named_var(tensors: &HashMap<String, Tensor>, name: &str, shape: &[usize]) -> Result<Var> {
+    let t = tensors
+        .get(name)
+        .ok_or_else(|| PolicyError::Config(format!("the policy has no tensor {name}")))?;
+    if t.dims() != shape {
+        return Err(PolicyError::Config(format!(
+            "tensor {name} has shape {:?}, expected {shape:?}",
+            t.dims()
+        )));
+    }
+    Ok(Var::from_tensor(&t.to_dtype(DType::F32)?)?)
 }
 
 /// Widths of an MLP from `input` through `hidden` to `output`.

@@ -17,7 +17,7 @@ use super::worker::write_artifact;
 use super::{conditioned, sets};
 use crate::policy::artifact::{Condition, SubgoalNet};
 use crate::policy::checkpoint::Checkpoint;
-use crate::policy::data::{ImageSteps, Steps, Transitions};
+use crate::policy::data::{Steps, Transitions};
 use crate::policy::run::{EvalSpec, Progress, RunSpec, StepLosses, Trainer};
 use crate::policy::{Algo, Hyper, PolicyError};
 use crate::reward::artifact;
@@ -208,13 +208,11 @@ async fn prepare(db: &DatabaseConnection, run: &policy_run::Model) -> Result<Pre
                     }
                     None => s.rewards.clone(),
                 };
-                let img = ImageSteps::of_frames(&s.frames, shape, stack.as_ref());
-                let t = Transitions::from_images(
-                    img,
-                    &s.actions,
+                let t = Transitions::from_stored_images(
+                    &s,
+                    shape,
+                    stack.as_ref(),
                     layout.act_dim,
-                    &s.terminals,
-                    &s.timeouts,
                     &rewards,
                 )
                 .map_err(|e| data_err(e.to_string()))?;

@@ -4,13 +4,12 @@
 //! that keep continuous and discrete algorithms, data and environments apart.
 
 use super::cli::{assert_numpy_acts_as, failed, last_json, unirlhf};
-use super::helpers::{Backend, post, spawn, upload};
+use super::helpers::{Backend, post, python, spawn, upload};
 use super::policy_runs::{policy_bytes, wait_status};
 use reqwest::StatusCode;
 use serde_json::json;
 use server::policy::artifact::Policy;
 use std::path::Path;
-use std::process::Command;
 use std::time::Duration;
 
 /// Logged CartPole-v1 episodes (D4RL layout, `actions` as `[N]` int64): a pole-balancing
@@ -38,16 +37,7 @@ print(json.dumps({{k: float(np.mean(v)) for k, v in rets.items()}} | {{"steps": 
 "#,
         path.display()
     );
-    let out = Command::new("python3")
-        .args(["-c", &code])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "the test set-up installs gymnasium: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
+    serde_json::from_str(&python(&code)).unwrap()
 }
 
 #[test]
@@ -237,6 +227,7 @@ fn write_ring_images(dir: &Path) -> std::path::PathBuf {
     let path = dir.join("ring.npz");
     let code = format!(
         r#"
+import sys; sys.path.insert(0, r"{}")
 import numpy as np, ringimg
 env = ringimg.RingImages(); O, A, R, T, TO = [], [], [], [], []
 for ep in range(8):
@@ -249,18 +240,10 @@ for ep in range(8):
 np.savez(r"{}", observations=np.array(O), actions=np.array(A, "i8"),
          rewards=np.array(R, "f4"), terminals=np.array(T), timeouts=np.array(TO))
 "#,
+        dir.display(),
         path.display()
     );
-    let out = Command::new("python3")
-        .args(["-c", &code])
-        .current_dir(dir)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    python(&code);
     path
 }
 

@@ -183,23 +183,44 @@ fn actions_must_be_whole_numbers_below_n() {
     }
 }
 
+/// 400 logged steps of the ring in episodes of 50: stay, move, stay, move, ..., so every
+/// state sees both actions equally often.
+struct Log {
+    states: Vec<usize>,
+    actions: Vec<f32>,
+    rewards: Vec<f32>,
+    terminals: Vec<bool>,
+    timeouts: Vec<bool>,
+}
+
+fn logged_ring() -> Log {
+    let mut log = Log {
+        states: Vec::new(),
+        actions: Vec::new(),
+        rewards: Vec::new(),
+        terminals: Vec::new(),
+        timeouts: Vec::new(),
+    };
+    let mut s = 0usize;
+    for i in 0..400 {
+        let a = i % 2;
+        log.states.push(s);
+        log.actions.push(a as f32);
+        log.rewards.push(reward(s, a) as f32);
+        log.terminals.push(false);
+        log.timeouts.push(i % 50 == 49);
+        s = next(s, a);
+    }
+    log
+}
+
 /// Logged episodes of the ring (a behaviour policy that stays half the time) through the
 /// whole run: the saved policy, loaded back, takes the optimal action in every state.
 #[test]
 fn a_run_on_logged_episodes_acts_optimally_after_a_round_trip() {
-    let (mut obs, mut act, mut rew) = (Vec::new(), Vec::new(), Vec::new());
-    let (mut terminals, mut timeouts) = (Vec::new(), Vec::new());
-    let mut s = 0usize;
-    for i in 0..400 {
-        // Stay, move, stay, move, ...: every state sees both actions equally often.
-        let a = (i % 2) as usize;
-        obs.extend(one_hot(s));
-        act.push(a as f32);
-        rew.push(reward(s, a) as f32);
-        terminals.push(false);
-        timeouts.push(i % 50 == 49);
-        s = next(s, a);
-    }
+    let log = logged_ring();
+    let obs: Vec<f32> = log.states.iter().flat_map(|&s| one_hot(s)).collect();
+    let (act, rew, terminals, timeouts) = (log.actions, log.rewards, log.terminals, log.timeouts);
     let steps = crate::policy::data::Steps {
         obs: &obs,
         obs_dim: S,
@@ -351,18 +372,13 @@ fn state_of(one_hot: &[f32]) -> usize {
 /// run: the saved policy holds its convolutions, and loaded back acts optimally on pictures.
 #[test]
 fn an_image_run_saves_a_conv_policy_that_acts_optimally() {
-    let (mut frames, mut act, mut rew) = (Vec::new(), Vec::new(), Vec::new());
-    let (mut terminals, mut timeouts) = (Vec::new(), Vec::new());
-    let mut s = 0usize;
-    for i in 0..400 {
-        let a = i % 2;
-        frames.extend(picture(s).into_iter().map(|p| p as u8));
-        act.push(a as f32);
-        rew.push(reward(s, a) as f32);
-        terminals.push(false);
-        timeouts.push(i % 50 == 49);
-        s = next(s, a);
-    }
+    let log = logged_ring();
+    let frames: Vec<u8> = log
+        .states
+        .iter()
+        .flat_map(|&s| picture(s).into_iter().map(|p| p as u8))
+        .collect();
+    let (act, rew, terminals, timeouts) = (log.actions, log.rewards, log.terminals, log.timeouts);
     let base = crate::dataset::demo::generate(1, 400, 1);
     let raw = crate::dataset::source::RawDataset {
         num_steps: 400,
