@@ -399,7 +399,7 @@ async fn transitions(
                     let rewards = match (&rewards_path, &model_dir) {
                         (Some(f), _) => rewards_file(f, raw.num_steps)?,
                         (_, Some(m)) => {
-                            with_reward_model(m, |model| sets::predict_file(model, &path))?
+                            with_reward_model(m, |model| sets::predict_raw(model, &raw))?
                         }
                         _ => raw.rewards.clone(),
                     };

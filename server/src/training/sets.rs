@@ -193,23 +193,48 @@ pub fn predict_store(
             &s.timeouts,
         );
     };
-    let ends = episode_ends(&s.terminals, &s.timeouts);
+    predict_frames(
+        model,
+        &s.frames,
+        [h, w, c],
+        stack.as_ref(),
+        &s.actions,
+        layout.act_dim,
+        &s.terminals,
+        &s.timeouts,
+    )
+}
+
+/// Per-step rewards (ensemble mean) of image steps held in memory: frames `[N, H, W, C]`
+/// (`shape` = `[H, W, C]`; with a stack, each step's newest frame), channels first and stacks
+/// rebuilt a bounded piece at a time. The caller has checked them against the model.
+#[allow(clippy::too_many_arguments)]
+fn predict_frames(
+    model: &RewardEnsemble,
+    frames: &[u8],
+    [h, w, c]: [usize; 3],
+    stack: Option<&FrameStack>,
+    actions: &[f32],
+    ad: usize,
+    terminals: &[bool],
+    timeouts: &[bool],
+) -> anyhow::Result<Vec<f32>> {
+    let ends = episode_ends(terminals, timeouts);
     let n = ends.len();
     let mut relabeler = Relabeler::new(model, PREDICT_BATCH)?;
     let mut out = Vec::with_capacity(n);
     let frame = h * w * c;
-    let step_bytes = stack.as_ref().map_or(frame, |k| k.depth * frame).max(1);
+    let step_bytes = stack.map_or(frame, |k| k.depth * frame).max(1);
     let rows = (STORE_PIECE_BYTES / step_bytes).max(1);
-    let ad = layout.act_dim;
     for lo in (0..n).step_by(rows) {
         let hi = (lo + rows).min(n);
-        let chw = match &stack {
-            Some(stack) => restack_range(&s.frames, h * w, stack, lo, hi),
-            None => hwc_to_chw(&s.frames[lo * frame..hi * frame], h, w, c),
+        let chw = match stack {
+            Some(stack) => restack_range(frames, h * w, stack, lo, hi),
+            None => hwc_to_chw(&frames[lo * frame..hi * frame], h, w, c),
         };
         relabeler.push(
             ObsChunk::Image(&chw),
-            &s.actions[lo * ad..hi * ad],
+            &actions[lo * ad..hi * ad],
             &ends[lo..hi],
             &mut out,
         )?;
@@ -248,15 +273,47 @@ pub fn predict_vectors(
     Ok(out)
 }
 
-/// Per-step rewards of a dataset file read into memory with vector observations.
+/// Per-step rewards of a dataset file read into memory.
 pub fn predict_raw(model: &RewardEnsemble, raw: &RawDataset) -> anyhow::Result<Vec<f32>> {
-    let Observations::Vector { data, dim } = &raw.observations else {
-        anyhow::bail!("image observations: predict with `predict_file` or the store path");
+    let (data, dim) = match &raw.observations {
+        Observations::Vector { data, dim } => (data, *dim),
+        Observations::Image {
+            data,
+            height,
+            width,
+            channels,
+        } => {
+            let stack = raw.frame_stack.as_ref();
+            let want = ObsSpec::Image {
+                channels: stack.map_or(*channels, |s| s.depth),
+                height: *height,
+                width: *width,
+            };
+            if want != model.spec.obs || raw.act_dim != model.spec.act_dim {
+                anyhow::bail!(
+                    "the dataset has observations {want:?} and {} action values, the model \
+                     expects {:?} and {}",
+                    raw.act_dim,
+                    model.spec.obs,
+                    model.spec.act_dim
+                );
+            }
+            return predict_frames(
+                model,
+                data,
+                [*height, *width, *channels],
+                stack,
+                &raw.actions,
+                raw.act_dim,
+                &raw.terminals,
+                &raw.timeouts,
+            );
+        }
     };
     predict_vectors(
         model,
         data,
-        *dim,
+        dim,
         &raw.actions,
         raw.act_dim,
         &raw.terminals,

@@ -209,4 +209,34 @@ async fn image_relabel_streams_from_the_file() {
         store_out.display()
     ));
     assert_eq!(same.trim(), "1500 True");
+
+    // Discrete CQL on the file's frame stacks with the CNN's rewards, predicted on the frames
+    // already in memory.
+    let said = run(
+        &app,
+        &[
+            "policy",
+            "train",
+            "--algo",
+            "discrete_cql",
+            "--dataset",
+            small_s,
+            "--reward-model",
+            model.to_str().unwrap(),
+            "--steps",
+            "2",
+            "--settings",
+            r#"{"batch_size": 4, "image_hidden": [8], "convs": [{"channels": 4, "kernel": 8, "stride": 4}]}"#,
+            "--out",
+            dir.join("pol").to_str().unwrap(),
+        ],
+    );
+    assert!(said.contains(r#""steps":2"#), "{said}");
+    let policy = server::policy::artifact::Policy::load(&dir.join("pol")).unwrap();
+    assert_eq!(policy.config.obs_dim, 4 * 84 * 84);
+    assert!(
+        policy.config.reward.starts_with("model:"),
+        "{}",
+        policy.config.reward
+    );
 }
