@@ -18,6 +18,7 @@ use serde::{Deserialize, Serialize};
 
 use super::nets::{Mlp, dims, named_var, soft_update};
 use super::{Result, config_err};
+use crate::reward::cnn::trunk_output;
 use crate::reward::config::ConvLayer;
 use crate::reward::conv::{ConvOp, conv2d};
 
@@ -53,27 +54,23 @@ impl ImageInput {
         if self.convs.is_empty() || self.convs.len() > 8 {
             return Err(config_err("convs: 1 to 8 convolution layers"));
         }
-        let (mut c, mut h, mut w) = (self.channels, self.height, self.width);
-        for (i, l) in self.convs.iter().enumerate() {
-            if l.channels == 0 || l.channels > 1024 || l.kernel == 0 || l.stride == 0 {
-                return Err(config_err(format!(
-                    "convs[{i}]: channels 1 to 1024, kernel and stride at least 1"
-                )));
-            }
-            match (h.checked_sub(l.kernel), w.checked_sub(l.kernel)) {
-                (Some(dh), Some(dw)) => {
-                    (c, h, w) = (l.channels, dh / l.stride + 1, dw / l.stride + 1);
-                }
-                _ => {
-                    return Err(config_err(format!(
-                        "images of {}x{} are too small for convs[{i}] (kernel {} on {h}x{w}): \
-                         give smaller kernels in the `convs` setting",
-                        self.height, self.width, l.kernel
-                    )));
-                }
-            }
+        if let Some(i) = self
+            .convs
+            .iter()
+            .position(|l| l.channels == 0 || l.channels > 1024 || l.kernel == 0 || l.stride == 0)
+        {
+            return Err(config_err(format!(
+                "convs[{i}]: channels 1 to 1024, kernel and stride at least 1"
+            )));
         }
-        Ok(c * h * w)
+        match trunk_output(&self.convs, (self.channels, self.height, self.width)) {
+            Ok((c, h, w)) => Ok(c * h * w),
+            Err((i, h, w)) => Err(config_err(format!(
+                "images of {}x{} are too small for convs[{i}] (kernel {} on {h}x{w}): \
+                 give smaller kernels in the `convs` setting",
+                self.height, self.width, self.convs[i].kernel
+            ))),
+        }
     }
 }
 

@@ -10,7 +10,7 @@
 use candle_core::{Device, Tensor};
 use candle_nn::{Linear, VarBuilder};
 
-use super::config::CnnConfig;
+use super::config::{CnnConfig, ConvLayer};
 use super::conv::{ConvOp, conv2d};
 use super::error::{Result, config_err};
 use super::nn;
@@ -44,30 +44,34 @@ fn conv_out(size: usize, kernel: usize, stride: usize) -> Option<usize> {
     size.checked_sub(kernel).map(|d| d / stride + 1)
 }
 
-/// Flattened feature size after the conv trunk for a `[C, H, W]` image.
-pub fn flat_size(cfg: &CnnConfig, image: (usize, usize, usize)) -> Result<usize> {
-    let (_, mut h, mut w) = image;
-    let mut c = image.0;
-    for (i, l) in cfg.convs.iter().enumerate() {
+/// The `[C, H, W]` after valid convolutions `convs` of a `[C, H, W]` image, or the first layer
+/// whose kernel does not fit with the `H, W` it got (the policy's image nets use it too).
+pub fn trunk_output(
+    convs: &[ConvLayer],
+    (mut c, mut h, mut w): (usize, usize, usize),
+) -> std::result::Result<(usize, usize, usize), (usize, usize, usize)> {
+    for (i, l) in convs.iter().enumerate() {
         match (
             conv_out(h, l.kernel, l.stride),
             conv_out(w, l.kernel, l.stride),
         ) {
-            (Some(nh), Some(nw)) => {
-                h = nh;
-                w = nw;
-                c = l.channels;
-            }
-            _ => {
-                return Err(config_err(format!(
-                    "image {}x{} is too small for conv layer {i} (kernel {}) of the CNN; \
-                     use smaller kernels in cnn.convs",
-                    image.1, image.2, l.kernel
-                )));
-            }
+            (Some(nh), Some(nw)) => (c, h, w) = (l.channels, nh, nw),
+            _ => return Err((i, h, w)),
         }
     }
-    Ok(c * h * w)
+    Ok((c, h, w))
+}
+
+/// Flattened feature size after the conv trunk for a `[C, H, W]` image.
+pub fn flat_size(cfg: &CnnConfig, image: (usize, usize, usize)) -> Result<usize> {
+    match trunk_output(&cfg.convs, image) {
+        Ok((c, h, w)) => Ok(c * h * w),
+        Err((i, _, _)) => Err(config_err(format!(
+            "image {}x{} is too small for conv layer {i} (kernel {}) of the CNN; \
+             use smaller kernels in cnn.convs",
+            image.1, image.2, cfg.convs[i].kernel
+        ))),
+    }
 }
 
 impl RewardCnn {
